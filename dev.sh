@@ -1,0 +1,61 @@
+#!/usr/bin/env bash
+# One entry point for developers and CI: installs what is missing, builds, runs.
+#   ./dev.sh example         build and run the flagship example (writes out/communication_channel)
+#   ./dev.sh test            build and run the whole test suite
+#   ./dev.sh test-sanitize   the same under AddressSanitizer and UndefinedBehaviorSanitizer
+#   ./dev.sh bench           build and run the benchmarks (bench/README.md)
+set -euo pipefail
+cd "$(dirname "$0")"
+
+packages=(cmake g++ libeigen3-dev libboost-graph-dev libboost-program-options-dev libyaml-cpp-dev
+          libgtest-dev googletest libbenchmark-dev)
+
+install_missing() {
+  local missing=()
+  for p in "${packages[@]}"; do
+    dpkg -s "$p" >/dev/null 2>&1 || missing+=("$p")
+  done
+  if ((${#missing[@]})); then
+    echo "dev.sh: installing ${missing[*]}"
+    local sudo=""
+    [ "$(id -u)" -eq 0 ] || sudo="sudo"
+    $sudo apt-get update -qq
+    DEBIAN_FRONTEND=noninteractive $sudo apt-get install -y -qq "${missing[@]}"
+  fi
+}
+
+jobs=$(nproc 2>/dev/null || echo 2)
+
+build() {  # build DIR [cmake args...]
+  local dir=$1; shift
+  cmake -S . -B "$dir" -DCMAKE_BUILD_TYPE=Release "$@" >/dev/null
+  cmake --build "$dir" -j "$jobs"
+}
+
+case "${1:-}" in
+  example)
+    install_missing
+    build build
+    build/bin/nefsim run examples/communication_channel.yaml --out out/communication_channel
+    ;;
+  test)
+    install_missing
+    build build
+    ctest --test-dir build --output-on-failure -j "$jobs"
+    ;;
+  test-sanitize)
+    install_missing
+    build build-sanitize -DNEFSIM_SANITIZE=address,undefined -DNEFSIM_BUILD_BENCH=OFF \
+      -DCMAKE_BUILD_TYPE=RelWithDebInfo
+    ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1 \
+      ctest --test-dir build-sanitize --output-on-failure -j "$jobs"
+    ;;
+  bench)
+    install_missing
+    bench/run_benchmarks.sh
+    ;;
+  *)
+    echo "usage: ./dev.sh example|test|test-sanitize|bench" >&2
+    exit 2
+    ;;
+esac
