@@ -1,0 +1,11 @@
+add_library(nefsim_core
+  src/rng.cpp
+  src/distributions.cpp
+  src/neuron_types.cpp
+  src/synapse.cpp
+  src/solvers.cpp
+  src/node_model.cpp
+  src/value_function.cpp
+)
+target_include_directories(nefsim_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(nefsim_core PUBLIC Eigen3::Eigen)

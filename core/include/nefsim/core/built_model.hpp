@@ -1,0 +1,111 @@
+#pragma once
+// The built model: everything a backend needs to run a network, as plain arrays and
+// already-solved numbers. It knows no graph and no frontend types; the builder produces it
+// and every backend consumes the same one.
+
+#include <cstddef>
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <Eigen/Dense>
+#include <Eigen/SparseCore>
+
+#include "nefsim/core/neuron_types.hpp"
+#include "nefsim/core/node_model.hpp"
+#include "nefsim/core/solvers.hpp"
+#include "nefsim/core/synapse.hpp"
+#include "nefsim/core/value_function.hpp"
+
+namespace nefsim {
+
+struct BuiltEnsemble {
+  std::string name;
+  std::size_t n_neurons = 0, dimensions = 0;
+  double radius = 1.0;
+  NeuronTypePtr neuron;
+  Eigen::MatrixXd encoders;         // n x d, unit length
+  Eigen::MatrixXd scaled_encoders;  // n x d: encoders * gain / radius, so J = bias + E x
+  Eigen::VectorXd gain, bias, max_rates, intercepts;
+  Eigen::MatrixXd eval_points;      // m x d, in represented units (scaled by radius)
+  std::uint64_t seed = 0;           // the ensemble's own seed, derived from the network's
+};
+
+struct BuiltNode {
+  std::string name;
+  std::size_t size_in = 0, size_out = 0;
+  bool direct_feedthrough = true;
+  NodeModelPtr model;  // cloned by each simulator
+};
+
+/// Where a connection reads from.
+enum class SourceKind {
+  neurons,  // the outputs of an ensemble's neurons (spikes or rates), source_size = n
+  node,     // a node's output, sliced and passed through `function`
+};
+
+/// Where a connection writes to.
+enum class SinkKind {
+  ensemble,  // an ensemble's represented value (d dims), encoded into currents by the sink
+  neurons,   // the input currents of an ensemble's neurons (n), already scaled by gain
+  node,      // a node's input (size_in)
+  probe,     // a probe's recorded value
+};
+
+struct SolveReport {
+  Eigen::VectorXd rmses;        // per decoded dimension, over the eval points
+  double seconds = 0.0;
+  std::size_t n_eval_points = 0;
+  std::string solver;           // "lstsq_l2(reg=0.1)"
+  std::string method;
+};
+
+/// A linear map from a source vector to a sink vector, filtered and delayed:
+///   sink += filter(delay(W s)), where s is the neuron output vector or f(node output[slice]).
+struct BuiltConnection {
+  std::string label;  // "a -> b", or the user's name
+  SourceKind source = SourceKind::node;
+  std::size_t source_index = 0;            // into ensembles or nodes
+  std::vector<std::size_t> source_slice;   // node sources: outputs fed to `function` (all if empty)
+  ValueFunction function;                  // node sources only; empty means identity
+  SinkKind sink = SinkKind::node;
+  std::size_t sink_index = 0;              // into ensembles, nodes or probes
+  /// sink_size x source_size, column-major: column j lists the sink entries that source entry
+  /// j reaches (its fan-out) with their weights. Post slices are already scattered into rows.
+  Eigen::SparseMatrix<double> weights;
+  Synapse synapse;
+  std::size_t delay_steps = 0;             // whole steps between emission and arrival
+  std::optional<SolveReport> solve;        // set for decoded connections
+  Eigen::MatrixXd decoders;                // decoded connections: d_function x n, before transform
+};
+
+struct BuiltProbe {
+  std::string name;
+  enum class Kind { connection, voltage } kind = Kind::connection;
+  std::size_t size = 0;                    // values per sample
+  std::size_t period_steps = 1;            // sample every this many steps
+  std::size_t ensemble_index = 0;          // voltage probes: the ensemble
+  std::vector<std::size_t> neuron_slice;   // voltage probes: neurons recorded (all if empty)
+  std::string target;                      // "b", "a.neurons", for headers and reports
+  std::string attr;                        // "decoded", "spikes", "voltage", "output"
+};
+
+struct BuiltModel {
+  double dt = 0.001;
+  std::uint64_t seed = 0;
+  std::vector<BuiltEnsemble> ensembles;
+  std::vector<BuiltNode> nodes;
+  std::vector<BuiltConnection> connections;
+  std::vector<BuiltProbe> probes;
+  /// Ensembles and nodes in the order a step must evaluate them so that every connection
+  /// without synapse or delay is computed before it is read.
+  struct Unit {
+    enum class Kind { ensemble, node } kind;
+    std::size_t index;
+  };
+  std::vector<Unit> order;
+  double build_seconds = 0.0;
+};
+
+}  // namespace nefsim

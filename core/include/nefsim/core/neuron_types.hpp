@@ -1,0 +1,144 @@
+#pragma once
+// Neuron types (Nengo's nengo.neurons): the tuning curve used to solve decoders, the
+// gain/bias that place a neuron's onset and maximum rate, and the fixed-step update that
+// the simulator runs. A type is an immutable description; a NeuronGroup holds the state of
+// one population of it.
+//
+// Adding a type: one class here (or in its own header) plus one line in the registry in
+// neuron_types.cpp; the YAML key is its name().
+
+#include <cstddef>
+#include <cstdint>
+#include <map>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <Eigen/Dense>
+
+#include "nefsim/core/rng.hpp"
+
+namespace nefsim {
+
+/// The running state of n neurons of one type, advanced one fixed step at a time.
+class NeuronGroup {
+ public:
+  virtual ~NeuronGroup() = default;
+  /// Advances every neuron by one step with input currents J[0..n). Writes the indices of
+  /// neurons whose output is non-zero this step to `active` (ascending) and their outputs to
+  /// `value` (rates in Hz; a spike is amplitude / dt), both of capacity n, and returns how
+  /// many. Allocation-free.
+  virtual std::size_t step(const double* J, std::uint32_t* active, double* value) = 0;
+  /// Membrane voltages of the n neurons, or nullptr for a type without one.
+  virtual const double* voltage() const = 0;
+  virtual std::size_t size() const = 0;
+};
+
+class NeuronType {
+ public:
+  virtual ~NeuronType() = default;
+  /// Registry and YAML name, e.g. "lif".
+  virtual std::string name() const = 0;
+  /// Parameters and their values, e.g. {"tau_rc": 0.02, "tau_ref": 0.002}.
+  virtual std::map<std::string, double> params() const = 0;
+  /// True when the output is spikes (amplitude / dt), false for a continuous rate.
+  virtual bool spiking() const = 0;
+  /// Steady-state output rate (Hz) for a constant input current J.
+  virtual double rate(double J) const = 0;
+  /// out[i] = rate(J[i]) for i < n; overridden where a loop without virtual calls is faster.
+  virtual void rates(const double* J, double* out, std::size_t n) const;
+  /// Gain and bias such that rate(gain * x + bias) is 0 up to x = intercept and equals
+  /// max_rate at x = 1. Throws ValidationError naming the first neuron whose values cannot
+  /// be met (object "neuron", attr "max_rates" or "intercepts").
+  virtual void gain_bias(const Eigen::VectorXd& max_rates, const Eigen::VectorXd& intercepts,
+                         Eigen::VectorXd& gain, Eigen::VectorXd& bias) const = 0;
+  /// State for n neurons stepped with dt; initial state drawn from rng as Nengo does
+  /// (LIF: voltage ~ U(0, 1), no neuron refractory).
+  virtual std::unique_ptr<NeuronGroup> make_group(std::size_t n, double dt, Rng& rng) const = 0;
+  /// "lif(tau_rc=0.02, tau_ref=0.002)".
+  std::string describe() const;
+};
+using NeuronTypePtr = std::shared_ptr<const NeuronType>;
+
+/// Leaky integrate-and-fire, Nengo-exact: the voltage decays toward J by the exact
+/// exponential over the part of the step outside the refractory period, a spike happens when
+/// the voltage exceeds 1, its time within the step is interpolated, and the refractory period
+/// counts from that time. Voltage is clamped below at min_voltage.
+class Lif final : public NeuronType {
+ public:
+  explicit Lif(double tau_rc = 0.02, double tau_ref = 0.002, double min_voltage = 0.0,
+               double amplitude = 1.0);
+  std::string name() const override { return "lif"; }
+  std::map<std::string, double> params() const override;
+  bool spiking() const override { return true; }
+  double rate(double J) const override;
+  void rates(const double* J, double* out, std::size_t n) const override;
+  void gain_bias(const Eigen::VectorXd& max_rates, const Eigen::VectorXd& intercepts,
+                 Eigen::VectorXd& gain, Eigen::VectorXd& bias) const override;
+  std::unique_ptr<NeuronGroup> make_group(std::size_t n, double dt, Rng& rng) const override;
+  double tau_rc() const { return tau_rc_; }
+  double tau_ref() const { return tau_ref_; }
+  double min_voltage() const { return min_voltage_; }
+  double amplitude() const { return amplitude_; }
+
+ private:
+  double tau_rc_, tau_ref_, min_voltage_, amplitude_;
+};
+
+/// The rate of Lif as a continuous output: amplitude / (tau_ref + tau_rc log(1 + 1/(J-1))).
+class LifRate final : public NeuronType {
+ public:
+  explicit LifRate(double tau_rc = 0.02, double tau_ref = 0.002, double amplitude = 1.0);
+  std::string name() const override { return "lif_rate"; }
+  std::map<std::string, double> params() const override;
+  bool spiking() const override { return false; }
+  double rate(double J) const override;
+  void gain_bias(const Eigen::VectorXd& max_rates, const Eigen::VectorXd& intercepts,
+                 Eigen::VectorXd& gain, Eigen::VectorXd& bias) const override;
+  std::unique_ptr<NeuronGroup> make_group(std::size_t n, double dt, Rng& rng) const override;
+
+ private:
+  Lif lif_;  // shares the rate curve and gain/bias
+};
+
+/// amplitude * max(J, 0).
+class RectifiedLinear final : public NeuronType {
+ public:
+  explicit RectifiedLinear(double amplitude = 1.0);
+  std::string name() const override { return "rectified_linear"; }
+  std::map<std::string, double> params() const override;
+  bool spiking() const override { return false; }
+  double rate(double J) const override;
+  void gain_bias(const Eigen::VectorXd& max_rates, const Eigen::VectorXd& intercepts,
+                 Eigen::VectorXd& gain, Eigen::VectorXd& bias) const override;
+  std::unique_ptr<NeuronGroup> make_group(std::size_t n, double dt, Rng& rng) const override;
+
+ private:
+  double amplitude_;
+};
+
+/// Integrate max(J, 0) without leak; emit floor(v) spikes and keep the remainder, so the rate
+/// equals RectifiedLinear's. Initial voltage ~ U(0, 1).
+class SpikingRectifiedLinear final : public NeuronType {
+ public:
+  explicit SpikingRectifiedLinear(double amplitude = 1.0);
+  std::string name() const override { return "spiking_rectified_linear"; }
+  std::map<std::string, double> params() const override;
+  bool spiking() const override { return true; }
+  double rate(double J) const override;
+  void gain_bias(const Eigen::VectorXd& max_rates, const Eigen::VectorXd& intercepts,
+                 Eigen::VectorXd& gain, Eigen::VectorXd& bias) const override;
+  std::unique_ptr<NeuronGroup> make_group(std::size_t n, double dt, Rng& rng) const override;
+
+ private:
+  double amplitude_;
+};
+
+/// Creates a registered neuron type from its name and parameters (unset ones keep their
+/// defaults). Throws ValidationError for an unknown name or parameter, or a bad value.
+NeuronTypePtr make_neuron_type(const std::string& name,
+                               const std::map<std::string, double>& params = {});
+/// Names of the registered neuron types, for help texts and error messages.
+std::vector<std::string> neuron_type_names();
+
+}  // namespace nefsim

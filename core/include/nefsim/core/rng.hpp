@@ -1,0 +1,34 @@
+#pragma once
+// Seeded random numbers with results fixed by this code alone (not by the standard
+// library's distributions, which differ between implementations), and stable seed
+// derivation so that adding an object to a model does not change another object's draws.
+
+#include <cstdint>
+#include <string_view>
+
+namespace nefsim {
+
+/// xoshiro256** seeded through SplitMix64.
+class Rng {
+ public:
+  explicit Rng(std::uint64_t seed);
+
+  std::uint64_t next_u64();
+  /// Uniform on [0, 1) with 53 random bits.
+  double uniform();
+  /// Uniform on [lo, hi).
+  double uniform(double lo, double hi) { return lo + (hi - lo) * uniform(); }
+  /// Standard normal by the Box–Muller transform (one draw per call, no cached pair).
+  double normal();
+  /// Uniform integer on [0, n); n > 0.
+  std::uint64_t below(std::uint64_t n);
+
+ private:
+  std::uint64_t s_[4];
+};
+
+/// A child seed from a parent seed and a key (e.g. "ensemble/a/encoders"); a pure function
+/// of both, so each object's stream depends only on the network seed and its own name.
+std::uint64_t derive_seed(std::uint64_t parent, std::string_view key);
+
+}  // namespace nefsim

@@ -1,0 +1,455 @@
+#include "nefsim/core/neuron_types.hpp"
+
+#include <algorithm>
+#include <charconv>
+#include <cmath>
+#include <limits>
+
+#include "nefsim/core/errors.hpp"
+
+namespace nefsim {
+namespace {
+
+using Params = std::map<std::string, double>;
+
+// Shortest text that reads back as the same double ("0.02", not "0.0200000").
+std::string fmt(double x) {
+  char buf[32];
+  return std::string(buf, std::to_chars(buf, buf + sizeof buf, x).ptr);
+}
+
+void require(bool ok, const char* type, const char* attr, const char* what, double value) {
+  if (!ok) throw ValidationError(type, attr, std::string("must be ") + what + " (got " + fmt(value) + ")");
+}
+
+void check_lif_params(const char* type, double tau_rc, double tau_ref, double amplitude) {
+  require(std::isfinite(tau_rc) && tau_rc > 0, type, "tau_rc", "> 0", tau_rc);
+  require(std::isfinite(tau_ref) && tau_ref >= 0, type, "tau_ref", ">= 0", tau_ref);
+  require(std::isfinite(amplitude) && amplitude > 0, type, "amplitude", "> 0", amplitude);
+}
+
+void check_group_args(std::size_t n, double dt) {
+  if (!(std::isfinite(dt) && dt > 0)) throw ValidationError("simulator", "dt", "must be > 0 (got " + fmt(dt) + ")");
+  if (n > std::numeric_limits<std::uint32_t>::max())
+    throw Error("a population of " + std::to_string(n) + " neurons is too large (at most 2^32 - 1)");
+}
+
+void check_sizes(const Eigen::VectorXd& max_rates, const Eigen::VectorXd& intercepts) {
+  if (max_rates.size() != intercepts.size())
+    throw ValidationError("neuron", "intercepts",
+                          "has " + std::to_string(intercepts.size()) + " values for " +
+                              std::to_string(max_rates.size()) + " max rates");
+}
+
+std::string neuron_prefix(Eigen::Index i) { return "neuron " + std::to_string(i) + ": "; }
+
+// The checks shared by every type's gain_bias, before its own formula.
+void check_tuning(Eigen::Index i, double max_rate, double intercept) {
+  if (!(std::isfinite(max_rate) && max_rate > 0))
+    throw ValidationError("neuron", "max_rates",
+                          neuron_prefix(i) + "max rate " + fmt(max_rate) + " Hz must be finite and > 0");
+  if (!(std::isfinite(intercept) && intercept < 1))
+    throw ValidationError("neuron", "intercepts",
+                          neuron_prefix(i) + "intercept " + fmt(intercept) +
+                              " must be finite and < 1 (the neuron must fire somewhere below x = 1)");
+}
+
+void check_gain(Eigen::Index i, double gain, double bias, double max_rate, double intercept) {
+  if (!(std::isfinite(gain) && gain > 0 && std::isfinite(bias)))
+    throw ValidationError("neuron", "max_rates",
+                          neuron_prefix(i) + "max rate " + fmt(max_rate) + " Hz and intercept " +
+                              fmt(intercept) + " give gain " + fmt(gain) + " and bias " + fmt(bias) +
+                              "; choose a larger max rate or an intercept further below 1");
+}
+
+// Writes the non-zero entries of rate(J[i]) to active/value in ascending order, branch-free.
+template <class RateFn>
+std::size_t compact_rates(std::size_t n, const double* J, std::uint32_t* active, double* value,
+                          RateFn rate) {
+  std::size_t k = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    const double r = rate(J[i]);
+    active[k] = static_cast<std::uint32_t>(i);
+    value[k] = r;
+    k += (r != 0);
+  }
+  return k;
+}
+
+// Nengo's LIF.step, restructured for speed with results identical to its formula:
+//   1. every neuron takes the whole-step update, whose factor expm1(-dt/tau_rc) is a constant,
+//      or, while its refractory time covers the step, the factor expm1(-0) = -0, which leaves
+//      the voltage unchanged as the formula does (a branch-free, vectorised pass);
+//   2. the neurons in the refractory list that leave refractoriness within the step redo
+//      their update over the remaining fraction, with its own expm1;
+//   3. passes 1 and 2 flag the spiking neurons (v > 1) in a byte per neuron; a branch-free
+//      scan of the flags lists them in `active`, and only those compute log1p for their
+//      spike time and join the refractory list.
+// The refractory list holds every neuron whose refractory time stays > 0 after this step's
+// decrement (it joins when it spikes), so pass 2 touches only the few neurons near a spike.
+class LifGroup final : public NeuronGroup {
+ public:
+  LifGroup(const Lif& type, std::size_t n, double dt, Rng& rng)
+      : dt_(dt), tau_rc_(type.tau_rc()), tau_ref_(type.tau_ref()), vmin_(type.min_voltage()),
+        spike_(type.amplitude() / dt), em1_(std::expm1(-dt / type.tau_rc())),
+        v_(n), rt_(n, 0.0), spiked_(n, 0), refractory_(n), partial_(n) {
+    for (auto& v : v_) v = rng.uniform();
+  }
+
+  std::size_t step(const double* J, std::uint32_t* active, double* value) override {
+    const std::size_t n = v_.size();
+    double* v = v_.data();
+    double* rt = rt_.data();
+    std::uint8_t* spiked = spiked_.data();
+    const double dt = dt_, vmin = vmin_;
+
+    // 1. Fixed-size blocks let GCC vectorise at -O2 (its cheap cost model wants a trip count
+    //    that is a multiple of the vector width).
+    std::size_t b = 0;
+    for (; b + kBlock <= n; b += kBlock) whole_step(v + b, rt + b, J + b, spiked + b, kBlock);
+    whole_step(v + b, rt + b, J + b, spiked + b, n - b);
+
+    // 2. Split the refractory list into neurons still refractory for the whole step (kept)
+    //    and those leaving it within the step (partial); those at r <= 0 took a whole step.
+    std::uint32_t* refr = refractory_.data();
+    std::uint32_t* partial = partial_.data();
+    std::size_t n_kept = 0, n_partial = 0;
+    for (std::size_t f = 0; f < n_refractory_; ++f) {
+      const std::uint32_t i = refr[f];
+      const double r = rt[i];
+      refr[n_kept] = i;
+      partial[n_partial] = i;
+      n_kept += (r >= dt);
+      n_partial += (r > 0) & (r < dt);
+    }
+    for (std::size_t f = 0; f < n_partial; ++f) {
+      const std::uint32_t i = partial[f];
+      const double delta_t = dt - rt[i];  // in (0, dt], so clip(dt - r, 0, dt) is a no-op
+      const double vn = v[i] - (J[i] - v[i]) * std::expm1(-delta_t / tau_rc_);
+      v[i] = std::max(vn, vmin);
+      spiked[i] = vn > 1;
+    }
+
+    // 3. Spikes, in ascending order.
+    std::size_t k = 0;
+    for (std::size_t i = 0; i < n; ++i) {
+      active[k] = static_cast<std::uint32_t>(i);
+      k += spiked[i];
+    }
+    for (std::size_t f = 0; f < k; ++f) {
+      const std::uint32_t i = active[f];
+      const double t_spike = dt + tau_rc_ * std::log1p(-(v[i] - 1) / (J[i] - 1));
+      v[i] = 0;
+      rt[i] = tau_ref_ + t_spike;
+      value[f] = spike_;
+      refr[n_kept++] = i;  // at most n: a kept neuron cannot spike
+    }
+    n_refractory_ = n_kept;
+    return k;
+  }
+
+  const double* voltage() const override { return v_.data(); }
+  std::size_t size() const override { return v_.size(); }
+
+ private:
+  static constexpr std::size_t kBlock = 64;
+
+  // Always inlined, so that the constant count of the full blocks reaches the vectoriser.
+  [[gnu::always_inline]] void whole_step(double* __restrict v, double* __restrict rt,
+                                         const double* __restrict J,
+                                         std::uint8_t* __restrict spiked, std::size_t count) const {
+    const double dt = dt_, em1 = em1_, vmin = vmin_;
+    for (std::size_t i = 0; i < count; ++i) {
+      const double r = rt[i] - dt;
+      rt[i] = r;
+      const double vn = v[i] - (J[i] - v[i]) * (r <= 0 ? em1 : -0.0);
+      v[i] = std::max(vn, vmin);  // voltages never start below vmin, so exact for all
+      spiked[i] = vn > 1;         // only a whole step can reach 1 here: others keep v <= 1
+    }
+  }
+
+  double dt_, tau_rc_, tau_ref_, vmin_, spike_, em1_;
+  std::vector<double> v_, rt_;
+  std::vector<std::uint8_t> spiked_;                 // 0 or 1 per neuron
+  std::vector<std::uint32_t> refractory_, partial_;  // neuron indices, capacity n
+  std::size_t n_refractory_ = 0;
+};
+
+class LifRateGroup final : public NeuronGroup {
+ public:
+  LifRateGroup(const Lif& lif, std::size_t n) : lif_(lif), n_(n) {}
+  std::size_t step(const double* J, std::uint32_t* active, double* value) override {
+    return compact_rates(n_, J, active, value, [this](double j) { return lif_.rate(j); });
+  }
+  const double* voltage() const override { return nullptr; }
+  std::size_t size() const override { return n_; }
+
+ private:
+  Lif lif_;  // a final class: rate() is called directly, not through the vtable
+  std::size_t n_;
+};
+
+class RectifiedLinearGroup final : public NeuronGroup {
+ public:
+  RectifiedLinearGroup(double amplitude, std::size_t n) : amplitude_(amplitude), n_(n) {}
+  std::size_t step(const double* J, std::uint32_t* active, double* value) override {
+    const double a = amplitude_;
+    return compact_rates(n_, J, active, value, [a](double j) { return a * std::max(j, 0.0); });
+  }
+  const double* voltage() const override { return nullptr; }
+  std::size_t size() const override { return n_; }
+
+ private:
+  double amplitude_;
+  std::size_t n_;
+};
+
+// Nengo's SpikingRectifiedLinear.step.
+class SpikingRectifiedLinearGroup final : public NeuronGroup {
+ public:
+  SpikingRectifiedLinearGroup(double amplitude, std::size_t n, double dt, Rng& rng)
+      : dt_(dt), spike_(amplitude / dt), v_(n) {
+    for (auto& v : v_) v = rng.uniform();
+  }
+  std::size_t step(const double* J, std::uint32_t* active, double* value) override {
+    std::size_t k = 0;
+    for (std::size_t i = 0; i < v_.size(); ++i) {
+      // std::max(J, 0) keeps a NaN current, as numpy.maximum does.
+      const double v = v_[i] + std::max(J[i], 0.0) * dt_;
+      const double spikes = std::floor(v);
+      v_[i] = v - spikes;
+      active[k] = static_cast<std::uint32_t>(i);
+      value[k] = spike_ * spikes;
+      k += (spikes != 0);
+    }
+    return k;
+  }
+  const double* voltage() const override { return v_.data(); }
+  std::size_t size() const override { return v_.size(); }
+
+ private:
+  double dt_, spike_;
+  std::vector<double> v_;
+};
+
+// Nengo's LIFRate.gain_bias. Like Nengo, it ignores the amplitude, which scales the output.
+void lif_gain_bias(double tau_rc, double tau_ref, const Eigen::VectorXd& max_rates,
+                   const Eigen::VectorXd& intercepts, Eigen::VectorXd& gain, Eigen::VectorXd& bias) {
+  check_sizes(max_rates, intercepts);
+  const double inv_tau_ref = tau_ref > 0 ? 1.0 / tau_ref : std::numeric_limits<double>::infinity();
+  gain.resize(max_rates.size());
+  bias.resize(max_rates.size());
+  for (Eigen::Index i = 0; i < max_rates.size(); ++i) {
+    const double r = max_rates[i], c = intercepts[i];
+    check_tuning(i, r, c);
+    if (r > inv_tau_ref)  // (at 1/tau_ref exactly the gain is infinite, caught below)
+      throw ValidationError("neuron", "max_rates",
+                            neuron_prefix(i) + "max rate " + fmt(r) + " Hz exceeds 1/tau_ref = " +
+                                fmt(inv_tau_ref) + " Hz; lower the max rate or tau_ref");
+    const double x = 1.0 / (1 - std::exp((tau_ref - 1.0 / r) / tau_rc));
+    gain[i] = (1 - x) / (c - 1.0);
+    bias[i] = 1 - gain[i] * c;
+    check_gain(i, gain[i], bias[i], r, c);
+  }
+}
+
+// Nengo's RectifiedLinear.gain_bias, shared with the spiking version.
+void relu_gain_bias(const Eigen::VectorXd& max_rates, const Eigen::VectorXd& intercepts,
+                    Eigen::VectorXd& gain, Eigen::VectorXd& bias) {
+  check_sizes(max_rates, intercepts);
+  gain.resize(max_rates.size());
+  bias.resize(max_rates.size());
+  for (Eigen::Index i = 0; i < max_rates.size(); ++i) {
+    const double r = max_rates[i], c = intercepts[i];
+    check_tuning(i, r, c);
+    gain[i] = r / (1 - c);
+    bias[i] = -c * gain[i];
+    check_gain(i, gain[i], bias[i], r, c);
+  }
+}
+
+}  // namespace
+
+void NeuronType::rates(const double* J, double* out, std::size_t n) const {
+  for (std::size_t i = 0; i < n; ++i) out[i] = rate(J[i]);
+}
+
+std::string NeuronType::describe() const {
+  std::string s = name() + "(";
+  const char* sep = "";
+  for (const auto& [key, value] : params()) {
+    s += sep + key + "=" + fmt(value);
+    sep = ", ";
+  }
+  return s + ")";
+}
+
+// --- Lif
+
+Lif::Lif(double tau_rc, double tau_ref, double min_voltage, double amplitude)
+    : tau_rc_(tau_rc), tau_ref_(tau_ref), min_voltage_(min_voltage), amplitude_(amplitude) {
+  check_lif_params("lif", tau_rc, tau_ref, amplitude);
+  // Nengo's bound; the step relies on it (a voltage above 1 is always a spike).
+  require(std::isfinite(min_voltage) && min_voltage <= 0, "lif", "min_voltage", "<= 0", min_voltage);
+}
+
+Params Lif::params() const {
+  return {{"tau_rc", tau_rc_}, {"tau_ref", tau_ref_}, {"min_voltage", min_voltage_}, {"amplitude", amplitude_}};
+}
+
+double Lif::rate(double J) const {
+  const double j = J - 1;
+  return j > 0 ? amplitude_ / (tau_ref_ + tau_rc_ * std::log1p(1.0 / j)) : 0.0;
+}
+
+void Lif::rates(const double* J, double* out, std::size_t n) const {
+  for (std::size_t i = 0; i < n; ++i) out[i] = Lif::rate(J[i]);
+}
+
+void Lif::gain_bias(const Eigen::VectorXd& max_rates, const Eigen::VectorXd& intercepts,
+                    Eigen::VectorXd& gain, Eigen::VectorXd& bias) const {
+  lif_gain_bias(tau_rc_, tau_ref_, max_rates, intercepts, gain, bias);
+}
+
+std::unique_ptr<NeuronGroup> Lif::make_group(std::size_t n, double dt, Rng& rng) const {
+  check_group_args(n, dt);
+  return std::make_unique<LifGroup>(*this, n, dt, rng);
+}
+
+// --- LifRate
+
+namespace {
+Lif checked_lif_rate(double tau_rc, double tau_ref, double amplitude) {
+  check_lif_params("lif_rate", tau_rc, tau_ref, amplitude);  // named as this type, not "lif"
+  return Lif(tau_rc, tau_ref, 0.0, amplitude);
+}
+}  // namespace
+
+LifRate::LifRate(double tau_rc, double tau_ref, double amplitude)
+    : lif_(checked_lif_rate(tau_rc, tau_ref, amplitude)) {}
+
+Params LifRate::params() const {
+  return {{"tau_rc", lif_.tau_rc()}, {"tau_ref", lif_.tau_ref()}, {"amplitude", lif_.amplitude()}};
+}
+
+double LifRate::rate(double J) const { return lif_.rate(J); }
+
+void LifRate::gain_bias(const Eigen::VectorXd& max_rates, const Eigen::VectorXd& intercepts,
+                        Eigen::VectorXd& gain, Eigen::VectorXd& bias) const {
+  lif_.gain_bias(max_rates, intercepts, gain, bias);
+}
+
+std::unique_ptr<NeuronGroup> LifRate::make_group(std::size_t n, double dt, Rng&) const {
+  check_group_args(n, dt);
+  return std::make_unique<LifRateGroup>(lif_, n);
+}
+
+// --- RectifiedLinear and SpikingRectifiedLinear
+
+RectifiedLinear::RectifiedLinear(double amplitude) : amplitude_(amplitude) {
+  require(std::isfinite(amplitude) && amplitude > 0, "rectified_linear", "amplitude", "> 0", amplitude);
+}
+
+Params RectifiedLinear::params() const { return {{"amplitude", amplitude_}}; }
+
+double RectifiedLinear::rate(double J) const { return amplitude_ * std::max(J, 0.0); }
+
+void RectifiedLinear::gain_bias(const Eigen::VectorXd& max_rates, const Eigen::VectorXd& intercepts,
+                                Eigen::VectorXd& gain, Eigen::VectorXd& bias) const {
+  relu_gain_bias(max_rates, intercepts, gain, bias);
+}
+
+std::unique_ptr<NeuronGroup> RectifiedLinear::make_group(std::size_t n, double dt, Rng&) const {
+  check_group_args(n, dt);
+  return std::make_unique<RectifiedLinearGroup>(amplitude_, n);
+}
+
+SpikingRectifiedLinear::SpikingRectifiedLinear(double amplitude) : amplitude_(amplitude) {
+  require(std::isfinite(amplitude) && amplitude > 0, "spiking_rectified_linear", "amplitude", "> 0",
+          amplitude);
+}
+
+Params SpikingRectifiedLinear::params() const { return {{"amplitude", amplitude_}}; }
+
+double SpikingRectifiedLinear::rate(double J) const { return amplitude_ * std::max(J, 0.0); }
+
+void SpikingRectifiedLinear::gain_bias(const Eigen::VectorXd& max_rates,
+                                       const Eigen::VectorXd& intercepts, Eigen::VectorXd& gain,
+                                       Eigen::VectorXd& bias) const {
+  relu_gain_bias(max_rates, intercepts, gain, bias);
+}
+
+std::unique_ptr<NeuronGroup> SpikingRectifiedLinear::make_group(std::size_t n, double dt,
+                                                                Rng& rng) const {
+  check_group_args(n, dt);
+  return std::make_unique<SpikingRectifiedLinearGroup>(amplitude_, n, dt, rng);
+}
+
+// --- Registry
+
+namespace {
+
+struct Registered {
+  const char* name;
+  NeuronTypePtr (*make_default)();        // gives the type's parameter names and defaults
+  NeuronTypePtr (*make)(const Params& p);  // p holds every parameter of the type
+};
+
+template <class T>
+NeuronTypePtr make_default() {
+  return std::make_shared<T>();
+}
+
+const Registered kRegistry[] = {
+    {"lif", make_default<Lif>,
+     [](const Params& p) -> NeuronTypePtr {
+       return std::make_shared<Lif>(p.at("tau_rc"), p.at("tau_ref"), p.at("min_voltage"),
+                                    p.at("amplitude"));
+     }},
+    {"lif_rate", make_default<LifRate>,
+     [](const Params& p) -> NeuronTypePtr {
+       return std::make_shared<LifRate>(p.at("tau_rc"), p.at("tau_ref"), p.at("amplitude"));
+     }},
+    {"rectified_linear", make_default<RectifiedLinear>,
+     [](const Params& p) -> NeuronTypePtr { return std::make_shared<RectifiedLinear>(p.at("amplitude")); }},
+    {"spiking_rectified_linear", make_default<SpikingRectifiedLinear>,
+     [](const Params& p) -> NeuronTypePtr {
+       return std::make_shared<SpikingRectifiedLinear>(p.at("amplitude"));
+     }},
+};
+
+std::string join(const std::vector<std::string>& names) {
+  std::string s;
+  for (const auto& n : names) s += (s.empty() ? "" : ", ") + n;
+  return s;
+}
+
+}  // namespace
+
+std::vector<std::string> neuron_type_names() {
+  std::vector<std::string> names;
+  for (const auto& r : kRegistry) names.emplace_back(r.name);
+  return names;
+}
+
+NeuronTypePtr make_neuron_type(const std::string& name, const Params& params) {
+  for (const auto& r : kRegistry) {
+    if (name != r.name) continue;
+    Params all = r.make_default()->params();
+    for (const auto& [key, value] : params) {
+      auto it = all.find(key);
+      if (it == all.end()) {
+        std::vector<std::string> known;
+        for (const auto& kv : all) known.push_back(kv.first);
+        throw ValidationError(name, key, "unknown parameter '" + key + "'; " + name +
+                                             " takes: " + join(known));
+      }
+      it->second = value;
+    }
+    return r.make(all);
+  }
+  throw ValidationError("neuron", "type",
+                        "unknown neuron type '" + name + "'; known: " + join(neuron_type_names()));
+}
+
+}  // namespace nefsim

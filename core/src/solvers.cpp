@@ -1,0 +1,231 @@
+// GCC 12's AVX-512 intrinsics trip false (maybe-)uninitialized warnings inside Eigen's matrix
+// products (GCC bug 105593, fixed in GCC 13); the pragmas must precede the first Eigen include.
+#if defined(__GNUC__) && !defined(__clang__) && __GNUC__ == 12
+#pragma GCC diagnostic ignored "-Wuninitialized"
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+#endif
+
+#include "nefsim/core/solvers.hpp"
+
+#include <algorithm>
+#include <charconv>
+#include <chrono>
+#include <cmath>
+#include <limits>
+
+#include "nefsim/core/errors.hpp"
+
+namespace nefsim {
+namespace {
+
+using Params = std::map<std::string, double>;
+using Clock = std::chrono::steady_clock;
+
+// Rows of A held at once by the primal solve: 1024 x 10,000 neurons is 82 MB.
+constexpr std::size_t kBlockRows = 1024;
+
+// Shortest text that reads back as the same double ("0.1", not "0.100000").
+std::string fmt(double x) {
+  char buf[32];
+  return std::string(buf, std::to_chars(buf, buf + sizeof buf, x).ptr);
+}
+
+Eigen::Index idx(std::size_t n) { return static_cast<Eigen::Index>(n); }
+
+double seconds_since(Clock::time_point t0) {
+  return std::chrono::duration<double>(Clock::now() - t0).count();
+}
+
+void check_problem(const std::string& solver, const ActivitySource& A, const Eigen::MatrixXd& Y) {
+  if (!A.fill) throw InternalError(solver + ": activity source without a fill function");
+  if (A.rows == 0 || A.cols == 0)
+    throw BuildError(solver + ": needs at least one eval point and one neuron (activities are " +
+                     std::to_string(A.rows) + "x" + std::to_string(A.cols) + ")");
+  if (idx(A.rows) != Y.rows())
+    throw BuildError(solver + ": " + std::to_string(Y.rows()) + " target rows for " +
+                     std::to_string(A.rows) + " eval points");
+  if (!Y.allFinite()) throw BuildError(solver + ": the targets contain a non-finite value");
+}
+
+void check_finite(const std::string& solver, const Eigen::MatrixXd& activities) {
+  if (!activities.allFinite())
+    throw BuildError(solver + ": the neuron activities contain a non-finite value");
+}
+
+// Calls fn(row0, block) for consecutive row blocks of A, in order.
+template <class Fn>
+void for_each_block(const ActivitySource& A, Fn fn) {
+  Eigen::MatrixXd block;
+  for (std::size_t row0 = 0; row0 < A.rows; row0 += kBlockRows) {
+    const std::size_t count = std::min(kBlockRows, A.rows - row0);
+    block.resize(idx(count), idx(A.cols));
+    A.fill(row0, count, block);
+    fn(idx(row0), block);
+  }
+}
+
+Eigen::MatrixXd materialise(const std::string& solver, const ActivitySource& A) {
+  Eigen::MatrixXd full(idx(A.rows), idx(A.cols));
+  A.fill(0, A.rows, full);
+  check_finite(solver, full);
+  return full;
+}
+
+// sqrt(mean((A X - Y)^2)) per column of Y, computing A X a block of rows at a time.
+Eigen::VectorXd rmses(const ActivitySource& A, const Eigen::MatrixXd& X, const Eigen::MatrixXd& Y) {
+  Eigen::ArrayXd sum_sq = Eigen::ArrayXd::Zero(Y.cols());
+  for_each_block(A, [&](Eigen::Index row0, const Eigen::MatrixXd& block) {
+    const Eigen::MatrixXd err = block * X - Y.middleRows(row0, block.rows());
+    sum_sq += err.array().square().colwise().sum().transpose();
+  });
+  return (sum_sq / static_cast<double>(A.rows)).sqrt().matrix();
+}
+
+// Solves G Z = B in place of G (lower triangle used), G = the regularised Gram matrix.
+Eigen::MatrixXd cholesky_solve(const std::string& solver, Eigen::MatrixXd& G,
+                               const Eigen::MatrixXd& B) {
+  const Eigen::LLT<Eigen::Ref<Eigen::MatrixXd>, Eigen::Lower> llt(G);
+  if (llt.info() != Eigen::Success)
+    throw BuildError(solver + ": the Cholesky factorisation failed (the regularised Gram matrix is "
+                              "not positive definite); increase reg");
+  return llt.solve(B);
+}
+
+std::string join(const std::vector<std::string>& names) {
+  std::string s;
+  for (const auto& n : names) s += (s.empty() ? "" : ", ") + n;
+  return s;
+}
+
+}  // namespace
+
+ActivitySource activities_from(const Eigen::MatrixXd& A) {
+  // Refers to A, which must outlive the source (as it does inside Solver::solve).
+  const Eigen::MatrixXd* a = &A;
+  return {static_cast<std::size_t>(A.rows()), static_cast<std::size_t>(A.cols()),
+          [a](std::size_t row0, std::size_t count, Eigen::MatrixXd& out) {
+            out = a->middleRows(idx(row0), idx(count));
+          }};
+}
+
+std::string Solver::describe() const {
+  std::string s = name() + "(";
+  const char* sep = "";
+  for (const auto& [key, value] : params()) {
+    s += sep + key + "=" + fmt(value);
+    sep = ", ";
+  }
+  return s + ")";
+}
+
+LstsqL2::LstsqL2(double reg) : reg_(reg) {
+  if (!(std::isfinite(reg) && reg >= 0))
+    throw ValidationError("lstsq_l2", "reg", "must be >= 0 (got " + fmt(reg) + ")");
+}
+
+// Nengo's LstsqL2 with its Cholesky solver: the primal when m >= n, else the dual.
+Eigen::MatrixXd LstsqL2::solve(const ActivitySource& A, const Eigen::MatrixXd& Y,
+                               SolveInfo& info) const {
+  const auto t0 = Clock::now();
+  check_problem(name(), A, Y);
+  const auto m = static_cast<double>(A.rows);
+  Eigen::MatrixXd X;
+  if (A.rows >= A.cols) {
+    // One pass accumulates the lower triangle of A^T A, A^T Y and max(A); the regularisation
+    // m sigma^2 depends on max(A), so it is added to the diagonal afterwards.
+    const Eigen::Index n = idx(A.cols);
+    Eigen::MatrixXd G = Eigen::MatrixXd::Zero(n, n);
+    Eigen::MatrixXd AtY = Eigen::MatrixXd::Zero(n, Y.cols());
+    double max_a = -std::numeric_limits<double>::infinity();
+    for_each_block(A, [&](Eigen::Index row0, const Eigen::MatrixXd& block) {
+      check_finite(name(), block);
+      max_a = std::max(max_a, block.maxCoeff());
+      G.selfadjointView<Eigen::Lower>().rankUpdate(block.transpose());
+      AtY.noalias() += block.transpose() * Y.middleRows(row0, block.rows());
+    });
+    const double sigma = reg_ * max_a;
+    G.diagonal().array() += m * (sigma * sigma);
+    X = cholesky_solve(name(), G, AtY);
+    info.method = "cholesky-primal";
+    info.rmses = rmses(A, X, Y);
+  } else {
+    const Eigen::MatrixXd full = materialise(name(), A);
+    const double sigma = reg_ * full.maxCoeff();
+    Eigen::MatrixXd G = Eigen::MatrixXd::Zero(full.rows(), full.rows());
+    G.selfadjointView<Eigen::Lower>().rankUpdate(full);
+    G.diagonal().array() += m * (sigma * sigma);
+    X = full.transpose() * cholesky_solve(name(), G, Y);
+    info.method = "cholesky-dual";
+    info.rmses = rmses(activities_from(full), X, Y);
+  }
+  info.seconds = seconds_since(t0);
+  return X;
+}
+
+Lstsq::Lstsq(double rcond) : rcond_(rcond) {
+  if (!(std::isfinite(rcond) && rcond >= 0))
+    throw ValidationError("lstsq", "rcond", "must be >= 0 (got " + fmt(rcond) + ")");
+}
+
+Eigen::MatrixXd Lstsq::solve(const ActivitySource& A, const Eigen::MatrixXd& Y, SolveInfo& info) const {
+  const auto t0 = Clock::now();
+  check_problem(name(), A, Y);
+  const Eigen::MatrixXd full = materialise(name(), A);
+  Eigen::CompleteOrthogonalDecomposition<Eigen::MatrixXd> cod(full.rows(), full.cols());
+  cod.setThreshold(rcond_);  // before compute(): the rank it decides shapes the decomposition
+  cod.compute(full);
+  Eigen::MatrixXd X = cod.solve(Y);
+  info.method = "complete-orthogonal";
+  info.rmses = rmses(activities_from(full), X, Y);
+  info.seconds = seconds_since(t0);
+  return X;
+}
+
+namespace {
+
+struct Registered {
+  const char* name;
+  SolverPtr (*make_default)();        // gives the solver's parameter names and defaults
+  SolverPtr (*make)(const Params& p);  // p holds every parameter of the solver
+};
+
+template <class T>
+SolverPtr make_default() {
+  return std::make_shared<T>();
+}
+
+const Registered kRegistry[] = {
+    {"lstsq_l2", make_default<LstsqL2>,
+     [](const Params& p) -> SolverPtr { return std::make_shared<LstsqL2>(p.at("reg")); }},
+    {"lstsq", make_default<Lstsq>,
+     [](const Params& p) -> SolverPtr { return std::make_shared<Lstsq>(p.at("rcond")); }},
+};
+
+}  // namespace
+
+std::vector<std::string> solver_names() {
+  std::vector<std::string> names;
+  for (const auto& r : kRegistry) names.emplace_back(r.name);
+  return names;
+}
+
+SolverPtr make_solver(const std::string& name, const Params& params) {
+  for (const auto& r : kRegistry) {
+    if (name != r.name) continue;
+    Params all = r.make_default()->params();
+    for (const auto& [key, value] : params) {
+      auto it = all.find(key);
+      if (it == all.end()) {
+        std::vector<std::string> known;
+        for (const auto& kv : all) known.push_back(kv.first);
+        throw ValidationError(name, key, "unknown parameter '" + key + "'; " + name +
+                                             " takes: " + join(known));
+      }
+      it->second = value;
+    }
+    return r.make(all);
+  }
+  throw ValidationError("solver", "type", "unknown solver '" + name + "'; known: " + join(solver_names()));
+}
+
+}  // namespace nefsim
