@@ -1,0 +1,21 @@
+add_library(nefsim_frontend
+  src/network.cpp
+  src/graph.cpp
+  src/builder.cpp
+  src/model_file.cpp
+  src/model_values.cpp
+  src/yaml_values.cpp
+)
+target_include_directories(nefsim_frontend PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_include_directories(nefsim_frontend PRIVATE ${Boost_INCLUDE_DIRS})
+target_link_libraries(nefsim_frontend PUBLIC nefsim_core PRIVATE yaml-cpp)
+
+add_executable(nefsim
+  cli/main.cpp
+  cli/run_command.cpp
+  cli/outputs.cpp
+  cli/resources.cpp
+)
+target_include_directories(nefsim PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/cli)
+target_link_libraries(nefsim PRIVATE nefsim_frontend nefsim_backends Boost::program_options)
+target_compile_definitions(nefsim PRIVATE NEFSIM_VERSION="${PROJECT_VERSION}")

@@ -1,0 +1,254 @@
+#pragma once
+// The frontend: a Network describes a model (ensembles, nodes, connections, probes) and holds
+// no computed numbers. Setters validate at once and throw nefsim::ValidationError naming the
+// object and the field, so a C++ user and a YAML file get the same checks. Defaults follow
+// Nengo: LIF(tau_rc 0.02, tau_ref 0.002), max rates U(200, 400), intercepts U(-1, 1),
+// encoders on the unit sphere, eval points in the unit ball, connections Lowpass(0.005) and
+// LstsqL2(reg 0.1), probes unfiltered.
+
+#include <cstddef>
+#include <cstdint>
+#include <deque>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <Eigen/Dense>
+#include <Eigen/SparseCore>
+
+#include "nefsim/core/distributions.hpp"
+#include "nefsim/core/neuron_types.hpp"
+#include "nefsim/core/node_model.hpp"
+#include "nefsim/core/solvers.hpp"
+#include "nefsim/core/synapse.hpp"
+#include "nefsim/core/value_function.hpp"
+
+namespace nefsim::frontend {
+
+/// Where an object was declared (a model file position), for error messages. Empty for
+/// objects made in C++.
+struct SourceLocation {
+  std::string file;
+  int line = 0, col = 0;
+  std::string path;  // e.g. "connections[1]"
+  bool empty() const { return file.empty(); }
+  /// "model.yaml:12:5: connections[1]: " or "".
+  std::string prefix() const;
+};
+
+/// A selection of indices (Nengo's ens[0:2]); empty means all.
+struct Slice {
+  std::vector<std::size_t> indices;
+  bool all() const { return indices.empty(); }
+  static Slice range(std::size_t start, std::size_t stop, std::size_t step = 1);
+  /// "", "[0]", "[0, 2, 3]".
+  std::string describe() const;
+};
+
+/// What a connection end or a probe refers to, by name.
+struct Endpoint {
+  enum class Kind { ensemble, neurons, node };
+  Kind kind = Kind::node;
+  std::string name;
+  Slice slice;
+  /// "a", "a.neurons", "stim[1]".
+  std::string describe() const;
+  /// The same endpoint restricted to some indices.
+  Endpoint operator[](Slice s) const { Endpoint e = *this; e.slice = std::move(s); return e; }
+};
+
+/// A linear transform: a scalar, a diagonal (vector), a dense matrix or a sparse matrix
+/// (post x pre).
+struct Transform {
+  enum class Kind { scalar, diagonal, dense, sparse };
+  Kind kind = Kind::scalar;
+  double scalar = 1.0;
+  Eigen::VectorXd diagonal;
+  Eigen::MatrixXd dense;
+  Eigen::SparseMatrix<double> sparse;
+
+  static Transform identity() { return {}; }
+  static Transform of(double s) { Transform t; t.scalar = s; return t; }
+  static Transform diag(Eigen::VectorXd d);
+  static Transform matrix(Eigen::MatrixXd m);
+  static Transform sparse_matrix(Eigen::SparseMatrix<double> m);
+  /// Input and output sizes; for scalar and diagonal the input size is that of the output.
+  std::optional<std::size_t> size_in() const;
+  std::optional<std::size_t> size_out() const;
+  std::string describe() const;
+};
+
+class Ensemble {
+ public:
+  Ensemble(std::string name, int n_neurons, int dimensions);
+  const std::string& name() const { return name_; }
+
+  Ensemble& n_neurons(int n);            // >= 1
+  Ensemble& dimensions(int d);           // >= 1
+  Ensemble& radius(double r);            // > 0
+  Ensemble& neuron(NeuronTypePtr t);
+  Ensemble& encoders(DistributionPtr d);
+  Ensemble& intercepts(DistributionPtr d);
+  Ensemble& max_rates(DistributionPtr d);
+  Ensemble& eval_points(DistributionPtr d);
+  Ensemble& n_eval_points(int n);        // >= 1
+  Ensemble& seed(std::uint64_t s);
+  Ensemble& location(SourceLocation loc) { loc_ = std::move(loc); return *this; }
+
+  std::size_t n_neurons() const { return n_neurons_; }
+  std::size_t dimensions() const { return dimensions_; }
+  double radius() const { return radius_; }
+  const NeuronTypePtr& neuron() const { return neuron_; }
+  const DistributionPtr& encoders() const { return encoders_; }
+  const DistributionPtr& intercepts() const { return intercepts_; }
+  const DistributionPtr& max_rates() const { return max_rates_; }
+  const DistributionPtr& eval_points() const { return eval_points_; }
+  /// Set by the user, or Nengo's default max(clip(500 d, 750, 2500), 2 n).
+  std::size_t n_eval_points() const;
+  const std::optional<std::uint64_t>& seed() const { return seed_; }
+  const SourceLocation& location() const { return loc_; }
+
+  /// The ensemble as a decoded-value endpoint, and its neurons as an endpoint.
+  operator Endpoint() const { return {Endpoint::Kind::ensemble, name_, {}}; }
+  Endpoint operator[](Slice s) const { return Endpoint(*this)[std::move(s)]; }
+  Endpoint neurons() const { return {Endpoint::Kind::neurons, name_, {}}; }
+
+ private:
+  std::string name_;
+  std::size_t n_neurons_ = 1, dimensions_ = 1;
+  double radius_ = 1.0;
+  NeuronTypePtr neuron_;
+  DistributionPtr encoders_, intercepts_, max_rates_, eval_points_;
+  std::optional<std::size_t> n_eval_points_;
+  std::optional<std::uint64_t> seed_;
+  SourceLocation loc_;
+};
+
+class Node {
+ public:
+  /// A node computing `model` (constant, time function, passthrough, plant, ...).
+  Node(std::string name, NodeModelPtr model);
+  const std::string& name() const { return name_; }
+  const NodeModelPtr& model() const { return model_; }
+  std::size_t size_in() const { return model_->size_in(); }
+  std::size_t size_out() const { return model_->size_out(); }
+  Node& location(SourceLocation loc) { loc_ = std::move(loc); return *this; }
+  const SourceLocation& location() const { return loc_; }
+
+  operator Endpoint() const { return {Endpoint::Kind::node, name_, {}}; }
+  Endpoint operator[](Slice s) const { return Endpoint(*this)[std::move(s)]; }
+
+ private:
+  std::string name_;
+  NodeModelPtr model_;
+  SourceLocation loc_;
+};
+
+class Connection {
+ public:
+  Connection(Endpoint pre, Endpoint post);
+  Connection& name(std::string n);
+  Connection& transform(Transform t);
+  /// A function of the decoded value (ensemble pre) or of the node output (node pre).
+  Connection& function(ValueFunction f);
+  Connection& synapse(Synapse s);
+  Connection& solver(SolverPtr s);
+  /// Eval points for the decoder solve instead of the pre ensemble's.
+  Connection& eval_points(DistributionPtr d);
+  /// Whole steps between a value leaving pre and reaching post.
+  Connection& delay_steps(int steps);  // >= 0
+  Connection& location(SourceLocation loc) { loc_ = std::move(loc); return *this; }
+
+  const Endpoint& pre() const { return pre_; }
+  const Endpoint& post() const { return post_; }
+  /// The user's name, or "pre -> post".
+  std::string label() const;
+  const std::string& name() const { return name_; }
+  const Transform& transform() const { return transform_; }
+  const ValueFunction& function() const { return function_; }
+  const Synapse& synapse() const { return synapse_; }
+  const SolverPtr& solver() const { return solver_; }
+  const DistributionPtr& eval_points() const { return eval_points_; }
+  std::size_t delay_steps() const { return delay_steps_; }
+  const SourceLocation& location() const { return loc_; }
+
+ private:
+  Endpoint pre_, post_;
+  std::string name_;
+  Transform transform_;
+  ValueFunction function_;
+  Synapse synapse_;
+  SolverPtr solver_;
+  DistributionPtr eval_points_;
+  std::size_t delay_steps_ = 0;
+  SourceLocation loc_;
+};
+
+class Probe {
+ public:
+  enum class Attr { decoded, spikes, voltage, output };
+  /// The default attribute follows the target: decoded for an ensemble, spikes for neurons,
+  /// output for a node.
+  Probe(std::string name, Endpoint target);
+  const std::string& name() const { return name_; }
+  Probe& attr(Attr a);
+  Probe& synapse(Synapse s);
+  Probe& sample_every(double seconds);  // > 0; a whole number of steps at build
+  Probe& solver(SolverPtr s);
+  Probe& location(SourceLocation loc) { loc_ = std::move(loc); return *this; }
+
+  const Endpoint& target() const { return target_; }
+  Attr attr() const { return attr_; }
+  const Synapse& synapse() const { return synapse_; }
+  const std::optional<double>& sample_every() const { return sample_every_; }
+  const SolverPtr& solver() const { return solver_; }
+  const SourceLocation& location() const { return loc_; }
+  static std::string attr_name(Attr a);
+
+ private:
+  std::string name_;
+  Endpoint target_;
+  Attr attr_;
+  Synapse synapse_;
+  std::optional<double> sample_every_;
+  SolverPtr solver_;
+  SourceLocation loc_;
+};
+
+/// A model description. Object names are unique per kind (ensembles and nodes share one
+/// namespace, since both can be connection ends); adding a duplicate throws.
+class Network {
+ public:
+  explicit Network(std::uint64_t seed = 0) : seed_(seed) {}
+  std::uint64_t seed() const { return seed_; }
+  void set_seed(std::uint64_t s) { seed_ = s; }
+
+  Ensemble& ensemble(std::string name, int n_neurons, int dimensions);
+  Node& node(std::string name, NodeModelPtr model);
+  /// Defaults: synapse Lowpass(0.005), transform 1, solver LstsqL2(0.1).
+  Connection& connect(Endpoint pre, Endpoint post);
+  Probe& probe(std::string name, Endpoint target);
+
+  const std::deque<Ensemble>& ensembles() const { return ensembles_; }
+  const std::deque<Node>& nodes() const { return nodes_; }
+  const std::deque<Connection>& connections() const { return connections_; }
+  const std::deque<Probe>& probes() const { return probes_; }
+  std::deque<Ensemble>& ensembles() { return ensembles_; }
+  std::deque<Node>& nodes() { return nodes_; }
+  std::deque<Connection>& connections() { return connections_; }
+  std::deque<Probe>& probes() { return probes_; }
+
+  const Ensemble* find_ensemble(const std::string& name) const;
+  const Node* find_node(const std::string& name) const;
+
+ private:
+  void check_new_name(const std::string& kind, const std::string& name) const;
+
+  std::uint64_t seed_;
+  std::deque<Ensemble> ensembles_;
+  std::deque<Node> nodes_;
+  std::deque<Connection> connections_;
+  std::deque<Probe> probes_;
+};
+
+}  // namespace nefsim::frontend

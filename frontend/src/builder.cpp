@@ -1,0 +1,314 @@
+#include "nefsim/frontend/builder.hpp"
+
+#include <chrono>
+#include <cmath>
+#include <string>
+
+#include "nefsim/core/errors.hpp"
+#include "nefsim/core/rng.hpp"
+#include "nefsim/frontend/graph.hpp"
+
+namespace nefsim::frontend {
+namespace {
+
+using Triplets = std::vector<Eigen::Triplet<double>>;
+
+// Seeds: an ensemble's stream depends only on the network seed and the ensemble's name (or
+// on its own seed when set), and each sampled quantity has its own child stream, so adding
+// an object or changing how many eval points are drawn leaves every other number unchanged.
+Rng stream(std::uint64_t ensemble_seed, const char* what) {
+  return Rng(derive_seed(ensemble_seed, what));
+}
+
+std::string ens_where(const Ensemble& e) { return e.location().prefix() + "ensemble '" + e.name() + "': "; }
+
+Eigen::MatrixXd sample_or_explain(const Distribution& dist, std::size_t n, std::size_t d, Rng& rng,
+                                  const std::string& where, const char* attr) {
+  try {
+    return dist.sample(n, d, rng);
+  } catch (const Error& e) {
+    throw BuildError(where + attr + ": " + e.what());
+  }
+}
+
+BuiltEnsemble build_ensemble(const Ensemble& e, std::uint64_t network_seed) {
+  BuiltEnsemble b;
+  b.name = e.name();
+  b.n_neurons = e.n_neurons();
+  b.dimensions = e.dimensions();
+  b.radius = e.radius();
+  b.neuron = e.neuron();
+  b.seed = e.seed().value_or(derive_seed(network_seed, "ensemble/" + e.name()));
+  const std::string where = ens_where(e);
+  const std::size_t n = b.n_neurons, d = b.dimensions;
+
+  Rng enc_rng = stream(b.seed, "encoders");
+  b.encoders = sample_or_explain(*e.encoders(), n, d, enc_rng, where, "encoders");
+  for (std::size_t i = 0; i < n; ++i) {
+    const double norm = b.encoders.row(i).norm();
+    if (!(norm > 0) || !std::isfinite(norm))
+      throw BuildError(where + "encoder " + std::to_string(i) + " has zero or non-finite length");
+    b.encoders.row(i) /= norm;
+  }
+  Rng icpt_rng = stream(b.seed, "intercepts");
+  b.intercepts = sample_or_explain(*e.intercepts(), n, 1, icpt_rng, where, "intercepts").col(0);
+  Rng rate_rng = stream(b.seed, "max_rates");
+  b.max_rates = sample_or_explain(*e.max_rates(), n, 1, rate_rng, where, "max_rates").col(0);
+  try {
+    e.neuron()->gain_bias(b.max_rates, b.intercepts, b.gain, b.bias);
+  } catch (const ValidationError& err) {
+    throw BuildError(where + err.attr() + ": " + err.message());
+  }
+  b.scaled_encoders = b.encoders.array().colwise() * (b.gain.array() / b.radius);
+
+  Rng eval_rng = stream(b.seed, "eval_points");
+  b.eval_points = sample_or_explain(*e.eval_points(), e.n_eval_points(), d, eval_rng, where, "eval_points");
+  // Sampled eval points live in the unit ball and are scaled to the radius; explicit ones are
+  // already in represented units (as in Nengo).
+  if (!dynamic_cast<const Samples*>(e.eval_points().get())) b.eval_points *= b.radius;
+  return b;
+}
+
+// The rates of an ensemble's neurons at eval points, generated in row blocks for the solver.
+ActivitySource activities(const BuiltEnsemble& ens, const Eigen::MatrixXd& eval_points) {
+  ActivitySource src;
+  src.rows = static_cast<std::size_t>(eval_points.rows());
+  src.cols = ens.n_neurons;
+  src.fill = [&ens, &eval_points](std::size_t row0, std::size_t count, Eigen::MatrixXd& out) {
+    out.noalias() = eval_points.middleRows(row0, count) * ens.scaled_encoders.transpose();
+    out.rowwise() += ens.bias.transpose();
+    ens.neuron->rates(out.data(), out.data(), static_cast<std::size_t>(out.size()));
+  };
+  return src;
+}
+
+// The transform as a dense post x mid matrix (it is small wherever it follows a decoder).
+Eigen::MatrixXd dense_transform(const Transform& t, std::size_t mid) {
+  switch (t.kind) {
+    case Transform::Kind::scalar: return t.scalar * Eigen::MatrixXd::Identity(mid, mid);
+    case Transform::Kind::diagonal: return t.diagonal.asDiagonal();
+    case Transform::Kind::dense: return t.dense;
+    case Transform::Kind::sparse: return Eigen::MatrixXd(t.sparse);
+  }
+  return {};
+}
+
+// Appends T (post_slice x mid) as triplets whose rows go to the post slice and whose columns
+// go through `column_of` (the source entry feeding each mid entry), times a row scale.
+void transform_triplets(const Transform& t, std::size_t mid, const std::vector<std::size_t>& post_rows,
+                        const std::vector<std::size_t>& column_of, const Eigen::VectorXd* row_scale,
+                        Triplets& out) {
+  auto push = [&](std::size_t r, std::size_t c, double v) {
+    if (v == 0.0) return;
+    const std::size_t row = post_rows[r];
+    out.emplace_back(static_cast<int>(row), static_cast<int>(column_of[c]),
+                     row_scale ? v * (*row_scale)[static_cast<Eigen::Index>(row)] : v);
+  };
+  switch (t.kind) {
+    case Transform::Kind::scalar:
+      for (std::size_t i = 0; i < mid; ++i) push(i, i, t.scalar);
+      break;
+    case Transform::Kind::diagonal:
+      for (std::size_t i = 0; i < mid; ++i) push(i, i, t.diagonal[static_cast<Eigen::Index>(i)]);
+      break;
+    case Transform::Kind::dense:
+      for (Eigen::Index c = 0; c < t.dense.cols(); ++c)
+        for (Eigen::Index r = 0; r < t.dense.rows(); ++r)
+          push(static_cast<std::size_t>(r), static_cast<std::size_t>(c), t.dense(r, c));
+      break;
+    case Transform::Kind::sparse:
+      for (int c = 0; c < t.sparse.outerSize(); ++c)
+        for (Eigen::SparseMatrix<double>::InnerIterator it(t.sparse, c); it; ++it)
+          push(static_cast<std::size_t>(it.row()), static_cast<std::size_t>(it.col()), it.value());
+      break;
+  }
+}
+
+struct SinkSpec {
+  SinkKind kind;
+  std::size_t index, size;
+  std::vector<std::size_t> rows;
+  const Eigen::VectorXd* gain = nullptr;  // connections into neurons are scaled by their gains
+};
+
+SinkSpec sink_of(const ResolvedEnd& post, const std::vector<BuiltEnsemble>& ensembles) {
+  SinkSpec s{SinkKind::node, post.index, post.full_size, post.indices, nullptr};
+  if (post.kind == Endpoint::Kind::ensemble) s.kind = SinkKind::ensemble;
+  if (post.kind == Endpoint::Kind::neurons) {
+    s.kind = SinkKind::neurons;
+    s.gain = &ensembles[post.index].gain;
+  }
+  return s;
+}
+
+// A decoded connection: decoders for f(x[pre slice]) over eval points, then the transform.
+void build_decoded(BuiltConnection& bc, const BuiltEnsemble& pre, const std::vector<std::size_t>& pre_dims,
+                   const ValueFunction& function, const DistributionPtr& eval_dist, const Solver& solver,
+                   const Transform& transform, const SinkSpec& sink, const std::string& where,
+                   std::uint64_t seed) {
+  Eigen::MatrixXd eval_points = pre.eval_points;
+  if (eval_dist) {
+    Rng rng(seed);
+    eval_points = sample_or_explain(*eval_dist, pre.eval_points.rows(), pre.dimensions, rng, where, "eval_points");
+    if (!dynamic_cast<const Samples*>(eval_dist.get())) eval_points *= pre.radius;
+  }
+  const std::size_t m = static_cast<std::size_t>(eval_points.rows());
+  const std::size_t mid = function.empty() ? pre_dims.size() : function.size_out(pre_dims.size());
+  Eigen::MatrixXd targets(m, mid);
+  std::vector<double> x(pre_dims.size()), y(mid);
+  for (std::size_t i = 0; i < m; ++i) {
+    for (std::size_t k = 0; k < pre_dims.size(); ++k)
+      x[k] = eval_points(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(pre_dims[k]));
+    if (function.empty()) {
+      y = x;
+    } else {
+      function.fn(x, y);
+    }
+    for (std::size_t k = 0; k < mid; ++k) {
+      if (!std::isfinite(y[k]))
+        throw BuildError(where + "function '" + function.name + "' is not finite at an eval point");
+      targets(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(k)) = y[k];
+    }
+  }
+  SolveInfo info;
+  Eigen::MatrixXd dec;
+  try {
+    dec = solver.solve(activities(pre, eval_points), targets, info);  // n x mid
+  } catch (const Error& e) {
+    throw BuildError(where + "decoder solve failed: " + e.what());
+  }
+  bc.decoders = dec.transpose();
+  bc.solve = SolveReport{info.rmses, info.seconds, m, solver.describe(), info.method};
+
+  const Eigen::MatrixXd W = dense_transform(transform, mid) * bc.decoders;  // post slice x n
+  Triplets trip;
+  trip.reserve(static_cast<std::size_t>(W.size()));
+  for (Eigen::Index j = 0; j < W.cols(); ++j)
+    for (Eigen::Index r = 0; r < W.rows(); ++r) {
+      const std::size_t row = sink.rows[static_cast<std::size_t>(r)];
+      const double scale = sink.gain ? (*sink.gain)[static_cast<Eigen::Index>(row)] : 1.0;
+      if (W(r, j) != 0.0) trip.emplace_back(static_cast<int>(row), static_cast<int>(j), W(r, j) * scale);
+    }
+  bc.weights.resize(static_cast<Eigen::Index>(sink.size), static_cast<Eigen::Index>(pre.n_neurons));
+  bc.weights.setFromTriplets(trip.begin(), trip.end());
+}
+
+// A connection whose source entries feed the transform directly: neurons (sliced) or a node's
+// output (sliced, then through its function).
+void build_direct(BuiltConnection& bc, std::size_t source_size, const std::vector<std::size_t>& columns,
+                  std::size_t mid, const Transform& transform, const SinkSpec& sink) {
+  Triplets trip;
+  transform_triplets(transform, mid, sink.rows, columns, sink.gain, trip);
+  bc.weights.resize(static_cast<Eigen::Index>(sink.size), static_cast<Eigen::Index>(source_size));
+  bc.weights.setFromTriplets(trip.begin(), trip.end());
+}
+
+std::vector<std::size_t> iota(std::size_t n) {
+  std::vector<std::size_t> v(n);
+  for (std::size_t i = 0; i < n; ++i) v[i] = i;
+  return v;
+}
+
+std::size_t period_steps(const Probe& p, double dt) {
+  if (!p.sample_every()) return 1;
+  const double ratio = *p.sample_every() / dt;
+  const double rounded = std::round(ratio);
+  if (rounded < 1 || std::abs(ratio - rounded) > 1e-9 * std::max(1.0, ratio))
+    throw BuildError(p.location().prefix() + "probe '" + p.name() + "': sample_every " +
+                     std::to_string(*p.sample_every()) + " s is not a whole number of steps of dt " +
+                     std::to_string(dt) + " s");
+  return static_cast<std::size_t>(rounded);
+}
+
+}  // namespace
+
+BuiltModel build(const Network& net, const BuildOptions& options) {
+  const auto t0 = std::chrono::steady_clock::now();
+  if (!(options.dt > 0) || !std::isfinite(options.dt))
+    throw ValidationError("build", "dt", "must be > 0 (got " + std::to_string(options.dt) + ")");
+  const GraphCheck graph = check_graph(net);
+
+  BuiltModel m;
+  m.dt = options.dt;
+  m.seed = net.seed();
+  m.order = graph.order;
+  for (const Ensemble& e : net.ensembles()) m.ensembles.push_back(build_ensemble(e, net.seed()));
+  for (const Node& n : net.nodes())
+    m.nodes.push_back({n.name(), n.size_in(), n.size_out(), n.model()->direct_feedthrough(), n.model()});
+
+  for (std::size_t c = 0; c < net.connections().size(); ++c) {
+    const Connection& conn = net.connections()[c];
+    const ResolvedEnd& pre = graph.pre[c];
+    const std::string where = conn.location().prefix() + "connection '" + conn.label() + "': ";
+    BuiltConnection bc;
+    bc.label = conn.label();
+    bc.synapse = conn.synapse();
+    bc.delay_steps = conn.delay_steps();
+    const SinkSpec sink = sink_of(graph.post[c], m.ensembles);
+    bc.sink = sink.kind;
+    bc.sink_index = sink.index;
+    bc.source_index = pre.index;
+    if (pre.kind == Endpoint::Kind::ensemble) {
+      bc.source = SourceKind::neurons;
+      const std::uint64_t seed = derive_seed(net.seed(), "connection/" + conn.label() + "/eval_points");
+      build_decoded(bc, m.ensembles[pre.index], pre.indices, conn.function(), conn.eval_points(),
+                    *conn.solver(), conn.transform(), sink, where, seed);
+    } else if (pre.kind == Endpoint::Kind::neurons) {
+      bc.source = SourceKind::neurons;
+      build_direct(bc, pre.full_size, pre.indices, pre.indices.size(), conn.transform(), sink);
+    } else {
+      bc.source = SourceKind::node;
+      bc.source_slice = pre.indices;
+      bc.function = conn.function();
+      const std::size_t mid = bc.function.empty() ? pre.indices.size() : bc.function.size_out(pre.indices.size());
+      build_direct(bc, mid, iota(mid), mid, conn.transform(), sink);
+    }
+    m.connections.push_back(std::move(bc));
+  }
+
+  // Probes: every probe but a voltage probe is fed by a connection into it, so filtering,
+  // slicing and decoding work exactly as for any other connection.
+  for (std::size_t p = 0; p < net.probes().size(); ++p) {
+    const Probe& probe = net.probes()[p];
+    const ResolvedEnd& target = graph.probe[p];
+    BuiltProbe bp;
+    bp.name = probe.name();
+    bp.size = target.indices.size();
+    bp.period_steps = period_steps(probe, options.dt);
+    bp.target = probe.target().describe();
+    bp.attr = Probe::attr_name(probe.attr());
+    if (probe.attr() == Probe::Attr::voltage) {
+      bp.kind = BuiltProbe::Kind::voltage;
+      bp.ensemble_index = target.index;
+      bp.neuron_slice = target.indices;
+      m.probes.push_back(std::move(bp));
+      continue;
+    }
+    BuiltConnection bc;
+    bc.label = "probe " + probe.name();
+    bc.synapse = probe.synapse();
+    bc.sink = SinkKind::probe;
+    bc.sink_index = m.probes.size();
+    bc.source_index = target.index;
+    const SinkSpec sink{SinkKind::probe, bc.sink_index, bp.size, iota(bp.size), nullptr};
+    const std::string where = probe.location().prefix() + "probe '" + probe.name() + "': ";
+    if (target.kind == Endpoint::Kind::ensemble) {
+      bc.source = SourceKind::neurons;
+      build_decoded(bc, m.ensembles[target.index], target.indices, {}, nullptr, *probe.solver(),
+                    Transform::identity(), sink, where, 0);
+    } else if (target.kind == Endpoint::Kind::neurons) {
+      bc.source = SourceKind::neurons;
+      build_direct(bc, target.full_size, target.indices, bp.size, Transform::identity(), sink);
+    } else {
+      bc.source = SourceKind::node;
+      bc.source_slice = target.indices;
+      build_direct(bc, bp.size, iota(bp.size), bp.size, Transform::identity(), sink);
+    }
+    m.connections.push_back(std::move(bc));
+    m.probes.push_back(std::move(bp));
+  }
+  m.build_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return m;
+}
+
+}  // namespace nefsim::frontend

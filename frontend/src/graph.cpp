@@ -1,0 +1,219 @@
+#include "nefsim/frontend/graph.hpp"
+
+#include <algorithm>
+#include <optional>
+#include <string>
+
+#include <boost/graph/adjacency_list.hpp>
+#include <boost/graph/depth_first_search.hpp>
+#include <boost/graph/topological_sort.hpp>
+
+#include "nefsim/core/errors.hpp"
+
+namespace nefsim::frontend {
+namespace {
+
+using Graph = boost::adjacency_list<boost::vecS, boost::vecS, boost::directedS,
+                                    boost::no_property, boost::property<boost::edge_index_t, std::size_t>>;
+using Vertex = boost::graph_traits<Graph>::vertex_descriptor;
+using Edge = boost::graph_traits<Graph>::edge_descriptor;
+
+// Levenshtein distance, for "did you mean" hints on misspelt names.
+std::size_t edit_distance(const std::string& a, const std::string& b) {
+  std::vector<std::size_t> row(b.size() + 1);
+  for (std::size_t j = 0; j <= b.size(); ++j) row[j] = j;
+  for (std::size_t i = 1; i <= a.size(); ++i) {
+    std::size_t diag = row[0];
+    row[0] = i;
+    for (std::size_t j = 1; j <= b.size(); ++j) {
+      const std::size_t up = row[j];
+      row[j] = std::min({row[j] + 1, row[j - 1] + 1, diag + (a[i - 1] == b[j - 1] ? 0 : 1)});
+      diag = up;
+    }
+  }
+  return row[b.size()];
+}
+
+std::string known_names(const Network& net, const std::string& wanted) {
+  std::vector<std::string> names;
+  for (const auto& e : net.ensembles()) names.push_back(e.name());
+  for (const auto& n : net.nodes()) names.push_back(n.name());
+  if (names.empty()) return "the model has no ensembles or nodes";
+  std::string best;
+  std::size_t best_d = 3;  // only suggest close names
+  std::string list;
+  for (const auto& n : names) {
+    list += (list.empty() ? "" : ", ") + n;
+    const std::size_t d = edit_distance(n, wanted);
+    if (d < best_d) best_d = d, best = n;
+  }
+  return (best.empty() ? "" : "did you mean '" + best + "'? ") + "known: " + list;
+}
+
+ResolvedEnd resolve(const Network& net, const Endpoint& end, bool as_post, const std::string& where) {
+  ResolvedEnd r;
+  r.kind = end.kind;
+  bool found = false;
+  for (std::size_t i = 0; i < net.ensembles().size() && !found; ++i) {
+    const Ensemble& e = net.ensembles()[i];
+    if (e.name() != end.name) continue;
+    found = true;
+    r.index = i;
+    if (end.kind == Endpoint::Kind::node)
+      r.kind = Endpoint::Kind::ensemble;  // a name resolves to whatever it names
+    r.full_size = r.kind == Endpoint::Kind::neurons ? e.n_neurons() : e.dimensions();
+  }
+  for (std::size_t i = 0; i < net.nodes().size() && !found; ++i) {
+    const Node& n = net.nodes()[i];
+    if (n.name() != end.name) continue;
+    found = true;
+    if (end.kind == Endpoint::Kind::neurons)
+      throw BuildError(where + "'" + end.describe() + "': '" + n.name() + "' is a node and has no neurons");
+    r.kind = Endpoint::Kind::node;
+    r.index = i;
+    r.full_size = as_post ? n.size_in() : n.size_out();
+  }
+  if (!found)
+    throw BuildError(where + "unknown object '" + end.name + "' (" + known_names(net, end.name) + ")");
+  if (end.slice.all()) {
+    r.indices.resize(r.full_size);
+    for (std::size_t i = 0; i < r.full_size; ++i) r.indices[i] = i;
+  } else {
+    for (std::size_t i : end.slice.indices)
+      if (i >= r.full_size)
+        throw BuildError(where + "'" + end.describe() + "': index " + std::to_string(i) +
+                         " is out of range for size " + std::to_string(r.full_size));
+    r.indices = end.slice.indices;
+  }
+  return r;
+}
+
+std::size_t unit_vertex(const Network& net, const ResolvedEnd& r) {
+  return r.kind == Endpoint::Kind::node ? net.ensembles().size() + r.index : r.index;
+}
+
+std::string unit_name(const Network& net, std::size_t v) {
+  return v < net.ensembles().size() ? net.ensembles()[v].name()
+                                    : net.nodes()[v - net.ensembles().size()].name();
+}
+
+// Records the DFS tree and the first back edge, which closes a cycle.
+struct CycleFinder : boost::dfs_visitor<> {
+  std::vector<Vertex>* parent;
+  std::vector<std::size_t>* parent_edge;
+  std::optional<Edge>* back;
+  void tree_edge(Edge e, const Graph& g) {
+    (*parent)[boost::target(e, g)] = boost::source(e, g);
+    (*parent_edge)[boost::target(e, g)] = boost::get(boost::edge_index, g, e);
+  }
+  void back_edge(Edge e, const Graph&) {
+    if (!*back) *back = e;
+  }
+};
+
+}  // namespace
+
+GraphCheck check_graph(const Network& net) {
+  GraphCheck out;
+  const std::size_t n_units = net.ensembles().size() + net.nodes().size();
+  Graph g(n_units);
+
+  for (std::size_t c = 0; c < net.connections().size(); ++c) {
+    const Connection& conn = net.connections()[c];
+    const std::string where = conn.location().prefix() + "connection '" + conn.label() + "': ";
+    ResolvedEnd pre = resolve(net, conn.pre(), false, where + "pre ");
+    ResolvedEnd post = resolve(net, conn.post(), true, where + "post ");
+
+    if (pre.kind == Endpoint::Kind::neurons && !conn.function().empty())
+      throw BuildError(where + "a function needs a decoded value; it cannot apply to '" +
+                       conn.pre().describe() + "'");
+    if (post.kind == Endpoint::Kind::node && post.full_size == 0)
+      throw BuildError(where + "node '" + conn.post().name +
+                       "' takes no input (size_in 0); give it size_in or connect elsewhere");
+    if (pre.kind == Endpoint::Kind::node && pre.full_size == 0)
+      throw BuildError(where + "node '" + conn.pre().name + "' has no output (size_out 0)");
+
+    // Sizes along the connection: pre slice -> function -> transform -> post slice.
+    std::size_t mid = pre.indices.size();
+    if (!conn.function().empty()) mid = conn.function().size_out(mid);
+    const Transform& t = conn.transform();
+    const auto t_in = t.size_in(), t_out = t.size_out();
+    const std::size_t in_expected = t_in.value_or(mid);
+    const std::size_t out_size = t_out.value_or(mid);
+    if (in_expected != mid)
+      throw BuildError(where + "transform " + t.describe() + " takes " + std::to_string(in_expected) +
+                       " inputs but pre '" + conn.pre().describe() + "'" +
+                       (conn.function().empty() ? "" : " through function '" + conn.function().name + "'") +
+                       " gives " + std::to_string(mid));
+    if (out_size != post.indices.size())
+      throw BuildError(where + "dimension mismatch: the connection gives " + std::to_string(out_size) +
+                       " values but post '" + conn.post().describe() + "' takes " +
+                       std::to_string(post.indices.size()) +
+                       " (set a transform of shape " + std::to_string(post.indices.size()) + "x" +
+                       std::to_string(mid) + ", or slice pre or post)");
+
+    const bool orders = conn.synapse().is_none() && conn.delay_steps() == 0 &&
+                        !(post.kind == Endpoint::Kind::node &&
+                          !net.nodes()[post.index].model()->direct_feedthrough());
+    if (orders) boost::add_edge(unit_vertex(net, pre), unit_vertex(net, post), c, g);
+    out.pre.push_back(std::move(pre));
+    out.post.push_back(std::move(post));
+  }
+
+  for (const Probe& p : net.probes()) {
+    const std::string where = p.location().prefix() + "probe '" + p.name() + "': target ";
+    Endpoint target = p.target();
+    ResolvedEnd r = resolve(net, target, false, where);
+    if (r.kind != target.kind) {
+      // The target named another kind of object than the probe was made for; re-check attr.
+      Probe check(p.name(), Endpoint{r.kind, target.name, target.slice});
+      try {
+        check.attr(p.attr());
+      } catch (const ValidationError& e) {
+        throw BuildError(p.location().prefix() + e.what());
+      }
+    }
+    out.probe.push_back(std::move(r));
+  }
+
+  // Find a cycle of ordering edges (an algebraic loop), naming its connections.
+  std::vector<Vertex> parent(n_units);
+  std::vector<std::size_t> parent_edge(n_units);
+  std::optional<Edge> back;
+  CycleFinder finder;
+  finder.parent = &parent;
+  finder.parent_edge = &parent_edge;
+  finder.back = &back;
+  std::vector<boost::default_color_type> colors(n_units);
+  boost::depth_first_search(g, boost::visitor(finder).color_map(boost::make_iterator_property_map(
+                                   colors.begin(), boost::get(boost::vertex_index, g))));
+  if (back) {
+    const Vertex from = boost::source(*back, g), to = boost::target(*back, g);
+    std::vector<std::size_t> edges{boost::get(boost::edge_index, g, *back)};
+    for (Vertex v = from; v != to; v = parent[v]) edges.push_back(parent_edge[v]);
+    std::reverse(edges.begin(), edges.end());
+    std::string cycle = unit_name(net, to), conns;
+    for (std::size_t e : edges) {
+      const Connection& c = net.connections()[e];
+      cycle += " -> " + unit_name(net, unit_vertex(net, out.post[e]));
+      conns += (conns.empty() ? "'" : ", '") + c.label() + "'";
+    }
+    const Connection& first = net.connections()[edges.front()];
+    throw BuildError(first.location().prefix() + "algebraic loop " + cycle + ": connections " + conns +
+                     " have no synapse and no delay, so each needs the others' value in the same step; "
+                     "give one of them a synapse or delay_steps >= 1");
+  }
+
+  std::vector<Vertex> reversed;
+  boost::topological_sort(g, std::back_inserter(reversed));
+  for (auto it = reversed.rbegin(); it != reversed.rend(); ++it) {
+    const std::size_t v = *it;
+    if (v < net.ensembles().size())
+      out.order.push_back({BuiltModel::Unit::Kind::ensemble, v});
+    else
+      out.order.push_back({BuiltModel::Unit::Kind::node, v - net.ensembles().size()});
+  }
+  return out;
+}
+
+}  // namespace nefsim::frontend

@@ -1,0 +1,292 @@
+// The model-file loader: YAML (read by yaml-cpp) into a Network and run settings, one reader
+// per object kind. The schema is documented in docs/model-files.md; typed reads that carry
+// error locations are in yaml_values.cpp, the schema's value types in model_values.cpp.
+// Values are checked by the frontend setters and core constructors, whose ValidationErrors
+// are relocated to the offending field.
+
+#include "nefsim/frontend/model_file.hpp"
+
+#include <algorithm>
+#include <cerrno>
+#include <cstdio>
+#include <cstring>
+#include <map>
+#include <optional>
+#include <span>
+#include <vector>
+
+#include "model_values.hpp"
+#include "yaml_values.hpp"
+
+namespace nefsim::frontend {
+namespace {
+
+using yaml::Fields;
+using yaml::Value;
+
+/// The items of a top-level list; an empty key ("probes:") is an empty list.
+std::vector<Value> section(const Fields& f, const std::string& key) {
+  const auto v = f.get(key);
+  if (!v || yaml::is_null(*v)) return {};
+  return yaml::read_list(*v);
+}
+
+/// Names already used in one namespace, and where they were declared.
+using Names = std::map<std::string, SourceLocation>;
+
+/// Reads the required name, checks that it is new in `names` and makes the messages about
+/// the object mention it ("ensemble 'a': ...").
+std::string read_name(Fields& f, const std::string& kind, Names& names) {
+  const Value v = f.require("name");
+  const std::string name = yaml::read_string(v);
+  if (const auto it = names.find(name); it != names.end())
+    v.fail("duplicate name '" + name + "' (already used at line " +
+           std::to_string(it->second.line) + ", " + it->second.path + ")");
+  names.emplace(name, f.self().location());
+  f.set_owner(kind + " '" + name + "'");
+  return name;
+}
+
+/// {sine: {frequency, amplitude, phase, offset}} or {step: {time, before, after}}.
+NodeModelPtr time_function(const std::string& kind, const Value& arg) {
+  const Fields p(arg);
+  const auto optional = [&](const std::string& key, double fallback) {
+    const auto x = p.get(key);
+    return x ? yaml::read_double(*x) : fallback;
+  };
+  if (kind == "sine") {
+    p.check_known({"frequency", "amplitude", "phase", "offset"});
+    const double frequency = yaml::read_double(p.require("frequency"));
+    const double amplitude = optional("amplitude", 1.0), phase = optional("phase", 0.0),
+                 offset = optional("offset", 0.0);
+    return p.guard([&] { return sine_node(frequency, amplitude, phase, offset); });
+  }
+  p.check_known({"time", "before", "after"});
+  const double time = yaml::read_double(p.require("time"));
+  const double before = optional("before", 0.0), after = optional("after", 1.0);
+  return p.guard([&] { return step_node(time, before, after); });
+}
+
+/// What a node computes, from its `output` and `size_in` keys: a constant, a function of
+/// time, a named function of its input, or (output omitted) a passthrough.
+NodeModelPtr node_model(const Fields& f) {
+  const auto size_in_value = f.get("size_in");
+  std::optional<std::size_t> size_in;
+  if (size_in_value) {
+    const int n = yaml::read_int(*size_in_value);
+    if (n < 1) size_in_value->fail("must be >= 1 (got " + std::to_string(n) + ")");
+    size_in = static_cast<std::size_t>(n);
+  }
+  const auto output = f.get("output");
+  if (!output) {
+    if (!size_in) f.self().fail("needs an 'output' or, for a passthrough node, a 'size_in'");
+    return f.self().guard([&] { return passthrough_node(*size_in); });
+  }
+  const Value& v = *output;
+  // Constants and functions of time take no input, so a size_in there is a mistake.
+  const auto without_input = [&] {
+    if (size_in)
+      size_in_value->fail("only a function output or a passthrough node (no output) takes input");
+  };
+  if (v.node.IsScalar() || v.node.IsSequence()) {
+    without_input();
+    const Eigen::VectorXd value = v.node.IsScalar()
+                                      ? Eigen::VectorXd::Constant(1, yaml::read_double(v))
+                                      : yaml::read_vector(v);
+    return v.guard([&] { return constant_node(value); });
+  }
+  if (!v.node.IsMap())
+    v.fail("expected a number, a list of numbers or {sine|step|function: ...}, got " +
+           yaml::describe(v.node));
+  const auto [kind, arg] = yaml::single_entry(v, {"sine", "step", "function"}, "node output");
+  if (kind != "function") {
+    without_input();
+    return time_function(kind, arg);
+  }
+  if (!size_in) f.self().fail("a function output needs 'size_in', the size of its input");
+  const ValueFunction fn = yaml::read_function(arg);
+  return arg.guard([&] {
+    return function_node(
+        *size_in, fn.size_out(*size_in),
+        [fn](double, std::span<const double> in, std::span<double> out) { fn.fn(in, out); },
+        fn.name);
+  });
+}
+
+Probe::Attr read_attr(const Value& v) {
+  const std::vector<Probe::Attr> attrs{Probe::Attr::decoded, Probe::Attr::spikes,
+                                       Probe::Attr::voltage, Probe::Attr::output};
+  std::vector<std::string> names;
+  for (const auto a : attrs) names.push_back(Probe::attr_name(a));
+  const std::string text = yaml::read_string(v);
+  yaml::check_choice(v, text, names, "probe attribute");
+  return attrs[static_cast<std::size_t>(std::find(names.begin(), names.end(), text) -
+                                        names.begin())];
+}
+
+class Loader {
+ public:
+  explicit Loader(const std::string& file) : file_(file) {}
+
+  ModelFile load(const YAML::Node& root) {
+    const Fields f(Value{root, &file_, root.Mark(), "", ""});
+    f.check_known({"seed", "dt", "duration", "nodes", "ensembles", "connections", "probes"});
+    ModelFile out;
+    out.path = file_;
+    if (const auto v = f.get("seed")) network_.set_seed(yaml::read_uint64(*v));
+    if (const auto v = f.get("dt")) out.run.dt = yaml::read_positive(*v);
+    if (const auto v = f.get("duration")) out.run.duration = yaml::read_positive(*v);
+    // Connections and probes name nodes and ensembles, so those come first whatever the
+    // order of the keys in the file.
+    for (const Value& v : section(f, "nodes")) node(v);
+    for (const Value& v : section(f, "ensembles")) ensemble(v);
+    for (const Value& v : section(f, "connections")) connection(v);
+    for (const Value& v : section(f, "probes")) probe(v);
+    out.network = std::move(network_);
+    return out;
+  }
+
+ private:
+  /// "a", "a.neurons", "stim[0]", "a[0:2]", "a.neurons[1:10:2]". The kind comes from the
+  /// declared nodes and ensembles, so an unknown name fails here, where it is written.
+  Endpoint read_endpoint(const Value& v) const {
+    const std::string text = yaml::read_string(v);
+    const std::size_t bracket = std::min(text.find('['), text.size());
+    std::string name = text.substr(0, bracket);
+    const std::string suffix = ".neurons";
+    const bool neurons = name.size() > suffix.size() && name.ends_with(suffix);
+    if (neurons) name.resize(name.size() - suffix.size());
+    Endpoint e{Endpoint::Kind::ensemble, name, yaml::read_slice(v, text.substr(bracket))};
+    if (network_.find_node(name)) {
+      if (neurons) v.fail("'" + name + "' is a node; only ensembles have .neurons");
+      e.kind = Endpoint::Kind::node;
+    } else if (network_.find_ensemble(name)) {
+      e.kind = neurons ? Endpoint::Kind::neurons : Endpoint::Kind::ensemble;
+    } else {
+      std::vector<std::string> known;
+      for (const auto& n : network_.nodes()) known.push_back(n.name());
+      for (const auto& en : network_.ensembles()) known.push_back(en.name());
+      v.fail("unknown object " + yaml::with_suggestion(name, known) +
+             (known.empty() ? " (no nodes or ensembles are declared)"
+                            : " (known: " + yaml::join(known) + ")"));
+    }
+    return e;
+  }
+
+  void node(const Value& v) {
+    Fields f(v);
+    const std::string name = read_name(f, "node", objects_);
+    f.check_known({"name", "output", "size_in"});
+    const NodeModelPtr model = node_model(f);
+    f.guard([&]() -> Node& { return network_.node(name, model); }).location(v.location());
+  }
+
+  void ensemble(const Value& v) {
+    Fields f(v);
+    const std::string name = read_name(f, "ensemble", objects_);
+    f.check_known({"name", "n_neurons", "dimensions", "radius", "neuron", "max_rates",
+                   "intercepts", "encoders", "eval_points", "n_eval_points", "seed"});
+    const int n = yaml::read_int(f.require("n_neurons"));
+    const int d = yaml::read_int(f.require("dimensions"));
+    f.guard([&] {
+      Ensemble& e = network_.ensemble(name, n, d);
+      e.location(v.location());
+      if (const auto x = f.get("radius")) e.radius(yaml::read_double(*x));
+      if (const auto x = f.get("neuron")) e.neuron(yaml::read_neuron(*x));
+      if (const auto x = f.get("max_rates")) e.max_rates(yaml::read_distribution(*x));
+      if (const auto x = f.get("intercepts")) e.intercepts(yaml::read_distribution(*x));
+      if (const auto x = f.get("encoders")) e.encoders(yaml::read_distribution(*x));
+      if (const auto x = f.get("eval_points")) e.eval_points(yaml::read_distribution(*x));
+      if (const auto x = f.get("n_eval_points")) e.n_eval_points(yaml::read_int(*x));
+      if (const auto x = f.get("seed")) e.seed(yaml::read_uint64(*x));
+    });
+  }
+
+  void connection(const Value& v) {
+    Fields f(v);
+    // The name is optional; without one, messages name the connection by its ends.
+    const std::string name = f.get("name") ? read_name(f, "connection", connection_names_) : "";
+    if (name.empty()) f.set_owner("connection");
+    f.check_known({"pre", "post", "name", "transform", "function", "synapse", "solver",
+                   "eval_points", "delay_steps"});
+    const Endpoint pre = read_endpoint(f.require("pre"));
+    const Endpoint post = read_endpoint(f.require("post"));
+    Connection& c = network_.connect(pre, post);
+    c.location(v.location());
+    if (name.empty())
+      f.set_owner("connection '" + c.label() + "'");
+    else
+      c.name(name);
+    f.guard([&] {
+      if (const auto x = f.get("transform")) c.transform(yaml::read_transform(*x));
+      if (const auto x = f.get("function")) c.function(yaml::read_function(*x));
+      if (const auto x = f.get("synapse")) c.synapse(yaml::read_synapse(*x));
+      if (const auto x = f.get("solver")) c.solver(yaml::read_solver(*x));
+      if (const auto x = f.get("eval_points")) c.eval_points(yaml::read_distribution(*x));
+      if (const auto x = f.get("delay_steps")) c.delay_steps(yaml::read_int(*x));
+    });
+  }
+
+  void probe(const Value& v) {
+    Fields f(v);
+    const std::string name = read_name(f, "probe", probe_names_);
+    f.check_known({"name", "target", "attr", "synapse", "sample_every", "solver"});
+    const Endpoint target = read_endpoint(f.require("target"));
+    f.guard([&] {
+      Probe& p = network_.probe(name, target);
+      p.location(v.location());
+      if (const auto x = f.get("attr")) p.attr(read_attr(*x));
+      if (const auto x = f.get("synapse")) p.synapse(yaml::read_synapse(*x));
+      if (const auto x = f.get("sample_every")) p.sample_every(yaml::read_double(*x));
+      if (const auto x = f.get("solver")) p.solver(yaml::read_solver(*x));
+    });
+  }
+
+  const std::string& file_;
+  Network network_;
+  // Ensembles and nodes share one namespace, since both are connection ends; probes and
+  // named connections have their own.
+  Names objects_, connection_names_, probe_names_;
+};
+
+}  // namespace
+
+ModelFile parse_model_text(const std::string& text, const std::string& file_name) {
+  std::vector<YAML::Node> documents;
+  try {
+    documents = YAML::LoadAll(text);
+  } catch (const YAML::Exception& e) {
+    // yaml-cpp marks are 0-based; an exception without a position reports 0:0.
+    const bool known = !e.mark.is_null();
+    throw ModelFileError(file_name, known ? e.mark.line + 1 : 0, known ? e.mark.column + 1 : 0, "",
+                         "YAML syntax error: " + e.msg);
+  }
+  if (documents.empty() || documents[0].IsNull())
+    throw ModelFileError(file_name, 1, 1, "",
+                         "the model file is empty; expected a mapping with 'ensembles', "
+                         "'nodes', 'connections', 'probes', ...");
+  if (documents.size() > 1) {
+    const YAML::Mark m = documents[1].Mark();
+    throw ModelFileError(file_name, m.line + 1, m.column + 1, "",
+                         "a model file holds one YAML document, but a second one starts here");
+  }
+  return Loader(file_name).load(documents[0]);
+}
+
+ModelFile load_model_file(const std::string& path) {
+  const auto cannot_read = [&](int error) {
+    return Error("cannot read model file '" + path + "': " + std::strerror(error));
+  };
+  std::FILE* file = std::fopen(path.c_str(), "rb");
+  if (!file) throw cannot_read(errno);
+  std::string text;
+  char buffer[65536];
+  std::size_t n;
+  while ((n = std::fread(buffer, 1, sizeof buffer, file)) > 0) text.append(buffer, n);
+  const int error = std::ferror(file) ? errno : 0;  // e.g. EISDIR: fopen accepts a directory
+  std::fclose(file);
+  if (error) throw cannot_read(error);
+  return parse_model_text(text, path);
+}
+
+}  // namespace nefsim::frontend

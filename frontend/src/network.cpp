@@ -1,0 +1,380 @@
+#include "nefsim/frontend/network.hpp"
+
+#include <algorithm>
+#include <cctype>
+#include <cmath>
+#include <sstream>
+
+#include "nefsim/core/errors.hpp"
+
+namespace nefsim::frontend {
+namespace {
+
+std::string num(double v) {
+  std::ostringstream s;
+  s << v;
+  return s.str();
+}
+
+void require(bool ok, const std::string& object, const std::string& attr,
+             const std::string& message) {
+  if (!ok) throw ValidationError(object, attr, message);
+}
+
+template <class T>
+void require_set(const std::shared_ptr<T>& p, const std::string& object, const std::string& attr) {
+  require(p != nullptr, object, attr, "must be set (got null)");
+}
+
+}  // namespace
+
+std::string SourceLocation::prefix() const {
+  if (empty()) return {};
+  std::string p = file + ":" + std::to_string(line) + ":" + std::to_string(col) + ": ";
+  if (!path.empty()) p += path + ": ";
+  return p;
+}
+
+Slice Slice::range(std::size_t start, std::size_t stop, std::size_t step) {
+  if (step == 0) throw ValidationError("slice", "step", "must be >= 1 (got 0)");
+  Slice s;
+  for (std::size_t i = start; i < stop; i += step) s.indices.push_back(i);
+  if (s.indices.empty())
+    throw ValidationError("slice", "range",
+                          "selects nothing (" + std::to_string(start) + ":" + std::to_string(stop) + ")");
+  return s;
+}
+
+std::string Slice::describe() const {
+  if (all()) return {};
+  std::string out = "[";
+  for (std::size_t i = 0; i < indices.size(); ++i) {
+    if (i) out += ", ";
+    out += std::to_string(indices[i]);
+  }
+  return out + "]";
+}
+
+std::string Endpoint::describe() const {
+  return name + (kind == Kind::neurons ? ".neurons" : "") + slice.describe();
+}
+
+Transform Transform::diag(Eigen::VectorXd d) {
+  Transform t;
+  t.kind = Kind::diagonal;
+  t.diagonal = std::move(d);
+  return t;
+}
+
+Transform Transform::matrix(Eigen::MatrixXd m) {
+  Transform t;
+  t.kind = Kind::dense;
+  t.dense = std::move(m);
+  return t;
+}
+
+Transform Transform::sparse_matrix(Eigen::SparseMatrix<double> m) {
+  Transform t;
+  t.kind = Kind::sparse;
+  t.sparse = std::move(m);
+  return t;
+}
+
+std::optional<std::size_t> Transform::size_in() const {
+  switch (kind) {
+    case Kind::scalar: return std::nullopt;
+    case Kind::diagonal: return static_cast<std::size_t>(diagonal.size());
+    case Kind::dense: return static_cast<std::size_t>(dense.cols());
+    case Kind::sparse: return static_cast<std::size_t>(sparse.cols());
+  }
+  return std::nullopt;
+}
+
+std::optional<std::size_t> Transform::size_out() const {
+  switch (kind) {
+    case Kind::scalar: return std::nullopt;
+    case Kind::diagonal: return static_cast<std::size_t>(diagonal.size());
+    case Kind::dense: return static_cast<std::size_t>(dense.rows());
+    case Kind::sparse: return static_cast<std::size_t>(sparse.rows());
+  }
+  return std::nullopt;
+}
+
+std::string Transform::describe() const {
+  switch (kind) {
+    case Kind::scalar: return num(scalar);
+    case Kind::diagonal: return "diagonal(" + std::to_string(diagonal.size()) + ")";
+    case Kind::dense:
+      return "matrix(" + std::to_string(dense.rows()) + "x" + std::to_string(dense.cols()) + ")";
+    case Kind::sparse:
+      return "sparse(" + std::to_string(sparse.rows()) + "x" + std::to_string(sparse.cols()) + ")";
+  }
+  return {};
+}
+
+// ---------------------------------------------------------------------------------- Ensemble
+
+Ensemble::Ensemble(std::string name, int n_neurons_value, int dimensions_value)
+    : name_(std::move(name)),
+      neuron_(std::make_shared<Lif>()),
+      encoders_(std::make_shared<UniformHypersphere>(true)),
+      intercepts_(std::make_shared<Uniform>(-1.0, 1.0)),
+      max_rates_(std::make_shared<Uniform>(200.0, 400.0)),
+      eval_points_(std::make_shared<UniformHypersphere>(false)) {
+  require(!name_.empty(), "ensemble", "name", "must not be empty");
+  n_neurons(n_neurons_value);
+  dimensions(dimensions_value);
+}
+
+Ensemble& Ensemble::n_neurons(int n) {
+  require(n >= 1, "ensemble '" + name_ + "'", "n_neurons", "must be >= 1 (got " + std::to_string(n) + ")");
+  n_neurons_ = static_cast<std::size_t>(n);
+  return *this;
+}
+
+Ensemble& Ensemble::dimensions(int d) {
+  require(d >= 1, "ensemble '" + name_ + "'", "dimensions", "must be >= 1 (got " + std::to_string(d) + ")");
+  dimensions_ = static_cast<std::size_t>(d);
+  return *this;
+}
+
+Ensemble& Ensemble::radius(double r) {
+  require(std::isfinite(r) && r > 0, "ensemble '" + name_ + "'", "radius",
+          "must be > 0 and finite (got " + num(r) + ")");
+  radius_ = r;
+  return *this;
+}
+
+Ensemble& Ensemble::neuron(NeuronTypePtr t) {
+  require_set(t, "ensemble '" + name_ + "'", "neuron");
+  neuron_ = std::move(t);
+  return *this;
+}
+
+Ensemble& Ensemble::encoders(DistributionPtr d) {
+  require_set(d, "ensemble '" + name_ + "'", "encoders");
+  encoders_ = std::move(d);
+  return *this;
+}
+
+Ensemble& Ensemble::intercepts(DistributionPtr d) {
+  require_set(d, "ensemble '" + name_ + "'", "intercepts");
+  intercepts_ = std::move(d);
+  return *this;
+}
+
+Ensemble& Ensemble::max_rates(DistributionPtr d) {
+  require_set(d, "ensemble '" + name_ + "'", "max_rates");
+  max_rates_ = std::move(d);
+  return *this;
+}
+
+Ensemble& Ensemble::eval_points(DistributionPtr d) {
+  require_set(d, "ensemble '" + name_ + "'", "eval_points");
+  eval_points_ = std::move(d);
+  return *this;
+}
+
+Ensemble& Ensemble::n_eval_points(int n) {
+  require(n >= 1, "ensemble '" + name_ + "'", "n_eval_points", "must be >= 1 (got " + std::to_string(n) + ")");
+  n_eval_points_ = static_cast<std::size_t>(n);
+  return *this;
+}
+
+Ensemble& Ensemble::seed(std::uint64_t s) {
+  seed_ = s;
+  return *this;
+}
+
+std::size_t Ensemble::n_eval_points() const {
+  if (n_eval_points_) return *n_eval_points_;
+  // Nengo's default_n_eval_points: enough points per dimension, and at least twice the
+  // number of neurons so that the least-squares problem is overdetermined.
+  const std::size_t per_dim = std::clamp<std::size_t>(500 * dimensions_, 750, 2500);
+  return std::max(per_dim, 2 * n_neurons_);
+}
+
+// -------------------------------------------------------------------------------------- Node
+
+Node::Node(std::string name, NodeModelPtr model) : name_(std::move(name)), model_(std::move(model)) {
+  require(!name_.empty(), "node", "name", "must not be empty");
+  require_set(model_, "node '" + name_ + "'", "output");
+}
+
+// -------------------------------------------------------------------------------- Connection
+
+Connection::Connection(Endpoint pre, Endpoint post)
+    : pre_(std::move(pre)),
+      post_(std::move(post)),
+      synapse_(Synapse::lowpass(0.005)),
+      solver_(std::make_shared<LstsqL2>(0.1)) {}
+
+std::string Connection::label() const {
+  return name_.empty() ? pre_.describe() + " -> " + post_.describe() : name_;
+}
+
+Connection& Connection::name(std::string n) {
+  name_ = std::move(n);
+  return *this;
+}
+
+Connection& Connection::transform(Transform t) {
+  const std::string obj = "connection '" + label() + "'";
+  switch (t.kind) {
+    case Transform::Kind::scalar:
+      require(std::isfinite(t.scalar), obj, "transform", "must be finite (got " + num(t.scalar) + ")");
+      break;
+    case Transform::Kind::diagonal:
+      require(t.diagonal.size() > 0 && t.diagonal.allFinite(), obj, "transform",
+              "a diagonal transform must be non-empty and finite");
+      break;
+    case Transform::Kind::dense:
+      require(t.dense.size() > 0 && t.dense.allFinite(), obj, "transform",
+              "a matrix transform must be non-empty and finite");
+      break;
+    case Transform::Kind::sparse: {
+      bool finite = true;
+      for (int k = 0; k < t.sparse.outerSize(); ++k)
+        for (Eigen::SparseMatrix<double>::InnerIterator it(t.sparse, k); it; ++it)
+          finite = finite && std::isfinite(it.value());
+      require(t.sparse.rows() > 0 && t.sparse.cols() > 0 && finite, obj, "transform",
+              "a sparse transform must have a non-empty shape and finite values");
+      break;
+    }
+  }
+  transform_ = std::move(t);
+  return *this;
+}
+
+Connection& Connection::function(ValueFunction f) {
+  function_ = std::move(f);
+  return *this;
+}
+
+Connection& Connection::synapse(Synapse s) {
+  synapse_ = s;
+  return *this;
+}
+
+Connection& Connection::solver(SolverPtr s) {
+  require_set(s, "connection '" + label() + "'", "solver");
+  solver_ = std::move(s);
+  return *this;
+}
+
+Connection& Connection::eval_points(DistributionPtr d) {
+  require_set(d, "connection '" + label() + "'", "eval_points");
+  eval_points_ = std::move(d);
+  return *this;
+}
+
+Connection& Connection::delay_steps(int steps) {
+  require(steps >= 0, "connection '" + label() + "'", "delay_steps",
+          "must be >= 0 (got " + std::to_string(steps) + ")");
+  delay_steps_ = static_cast<std::size_t>(steps);
+  return *this;
+}
+
+// ------------------------------------------------------------------------------------- Probe
+
+Probe::Probe(std::string name, Endpoint target) : name_(std::move(name)), target_(std::move(target)) {
+  require(!name_.empty(), "probe", "name", "must not be empty");
+  switch (target_.kind) {
+    case Endpoint::Kind::ensemble: attr_ = Attr::decoded; break;
+    case Endpoint::Kind::neurons: attr_ = Attr::spikes; break;
+    case Endpoint::Kind::node: attr_ = Attr::output; break;
+  }
+  solver_ = std::make_shared<LstsqL2>(0.1);
+}
+
+std::string Probe::attr_name(Attr a) {
+  switch (a) {
+    case Attr::decoded: return "decoded";
+    case Attr::spikes: return "spikes";
+    case Attr::voltage: return "voltage";
+    case Attr::output: return "output";
+  }
+  return {};
+}
+
+Probe& Probe::attr(Attr a) {
+  const bool ok = (target_.kind == Endpoint::Kind::ensemble && a == Attr::decoded) ||
+                  (target_.kind == Endpoint::Kind::neurons && (a == Attr::spikes || a == Attr::voltage)) ||
+                  (target_.kind == Endpoint::Kind::node && a == Attr::output);
+  require(ok, "probe '" + name_ + "'", "attr",
+          "'" + attr_name(a) + "' cannot be probed on '" + target_.describe() +
+              "' (an ensemble has 'decoded', its .neurons 'spikes' and 'voltage', a node 'output')");
+  attr_ = a;
+  return *this;
+}
+
+Probe& Probe::synapse(Synapse s) {
+  synapse_ = s;
+  return *this;
+}
+
+Probe& Probe::sample_every(double seconds) {
+  require(std::isfinite(seconds) && seconds > 0, "probe '" + name_ + "'", "sample_every",
+          "must be > 0 (got " + num(seconds) + ")");
+  sample_every_ = seconds;
+  return *this;
+}
+
+Probe& Probe::solver(SolverPtr s) {
+  require_set(s, "probe '" + name_ + "'", "solver");
+  solver_ = std::move(s);
+  return *this;
+}
+
+// ----------------------------------------------------------------------------------- Network
+
+void Network::check_new_name(const std::string& kind, const std::string& name) const {
+  // Names become file names (probes) and key paths ("a.neurons", "a[0]"), so they are
+  // identifiers: a letter or underscore, then letters, digits, '_' or '-'.
+  const auto ident = [](char c) { return std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '-'; };
+  const bool ok = !name.empty() && (std::isalpha(static_cast<unsigned char>(name[0])) || name[0] == '_') &&
+                  std::all_of(name.begin(), name.end(), ident);
+  if (!ok)
+    throw ValidationError(kind + " '" + name + "'", "name",
+                          "must start with a letter or '_' and hold only letters, digits, '_' and '-'");
+  if (kind == "probe") {
+    for (const auto& p : probes_)
+      if (p.name() == name) throw ValidationError("probe '" + name + "'", "name", "a probe with this name already exists");
+    return;
+  }
+  if (find_ensemble(name) || find_node(name))
+    throw ValidationError(kind + " '" + name + "'", "name", "an ensemble or node with this name already exists");
+}
+
+Ensemble& Network::ensemble(std::string name, int n_neurons, int dimensions) {
+  check_new_name("ensemble", name);
+  return ensembles_.emplace_back(std::move(name), n_neurons, dimensions);
+}
+
+Node& Network::node(std::string name, NodeModelPtr model) {
+  check_new_name("node", name);
+  return nodes_.emplace_back(std::move(name), std::move(model));
+}
+
+Connection& Network::connect(Endpoint pre, Endpoint post) {
+  return connections_.emplace_back(std::move(pre), std::move(post));
+}
+
+Probe& Network::probe(std::string name, Endpoint target) {
+  check_new_name("probe", name);
+  return probes_.emplace_back(std::move(name), std::move(target));
+}
+
+const Ensemble* Network::find_ensemble(const std::string& name) const {
+  for (const auto& e : ensembles_)
+    if (e.name() == name) return &e;
+  return nullptr;
+}
+
+const Node* Network::find_node(const std::string& name) const {
+  for (const auto& n : nodes_)
+    if (n.name() == name) return &n;
+  return nullptr;
+}
+
+}  // namespace nefsim::frontend
