@@ -1,0 +1,289 @@
+#include "reference/reference_simulator.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <deque>
+#include <span>
+#include <string>
+
+#include "nefsim/core/errors.hpp"
+
+namespace nefsim::reference {
+namespace {
+
+// A connection's weights as flat fan-out lists: the sink entries and weights reached by
+// source entry j are row[start[j] .. start[j+1]) and w[...].
+struct FanOut {
+  std::vector<std::uint32_t> start, row;
+  std::vector<double> w;
+
+  explicit FanOut(const Eigen::SparseMatrix<double>& m) {
+    Eigen::SparseMatrix<double> c = m;
+    c.makeCompressed();
+    start.assign(c.outerIndexPtr(), c.outerIndexPtr() + c.outerSize() + 1);
+    row.assign(c.innerIndexPtr(), c.innerIndexPtr() + c.nonZeros());
+    w.assign(c.valuePtr(), c.valuePtr() + c.nonZeros());
+  }
+  // sink[row] += v * w for every entry of column j.
+  void deliver(std::uint32_t j, double v, double* sink) const {
+    for (std::uint32_t p = start[j], e = start[j + 1]; p < e; ++p) sink[row[p]] += w[p] * v;
+  }
+};
+
+struct Conn {
+  const BuiltConnection* built;
+  FanOut fan;
+  std::size_t size, slots, delay;
+  std::vector<double> arrivals;  // slots x size ring of per-step arrivals
+  std::unique_ptr<FilterState> filter;
+  std::vector<double> filtered;  // the synapse output, read in the step after it is computed
+  // Node sources: the sliced output and the function's result, when not the output itself.
+  bool node_identity = true;
+  std::vector<double> gathered, mapped;
+
+  Conn(const BuiltConnection& c, double dt)
+      : built(&c),
+        fan(c.weights),
+        size(static_cast<std::size_t>(c.weights.rows())),
+        slots(c.delay_steps + 1),
+        delay(c.delay_steps),
+        arrivals(slots * size, 0.0) {
+    if (!c.synapse.is_none()) {
+      filter = std::make_unique<FilterState>(discretize(c.synapse, dt), size);
+      filtered.assign(size, 0.0);
+    }
+  }
+  double* arrival_slot(std::size_t step) { return arrivals.data() + ((step + delay) % slots) * size; }
+  const double* visible(std::size_t step) const {
+    return filter ? filtered.data() : arrivals.data() + (step % slots) * size;
+  }
+};
+
+struct EnsembleRun {
+  const BuiltEnsemble* built;
+  std::unique_ptr<NeuronGroup> group;
+  std::vector<double> x, J, value;
+  std::vector<std::uint32_t> active;
+  std::size_t n_active = 0;
+  std::vector<Conn*> in_value, in_current, out;
+  std::uint64_t spikes = 0;
+};
+
+struct NodeRun {
+  const BuiltNode* built;
+  std::unique_ptr<NodeModel> model;
+  std::vector<double> in, out;
+  std::vector<Conn*> inputs, outputs;
+};
+
+struct ProbeRun {
+  const BuiltProbe* built;
+  const Conn* conn = nullptr;  // null for a voltage probe
+};
+
+void add_into(double* dst, const double* src, std::size_t n) {
+  for (std::size_t i = 0; i < n; ++i) dst[i] += src[i];
+}
+
+class ReferenceSimulator final : public Simulator {
+ public:
+  // Keeps its own copy of the model, so the simulator outlives whatever built it.
+  explicit ReferenceSimulator(const BuiltModel& model) : model_(model) {
+    conns_.reserve(model_.connections.size());
+    for (const auto& c : model_.connections) conns_.emplace_back(c, model_.dt);
+    for (const auto& e : model_.ensembles) {
+      EnsembleRun& r = ens_.emplace_back();
+      r.built = &e;
+      Rng rng(derive_seed(e.seed, "neuron_state"));
+      r.group = e.neuron->make_group(e.n_neurons, model_.dt, rng);
+      r.x.assign(e.dimensions, 0.0);
+      r.J.assign(e.n_neurons, 0.0);
+      r.value.assign(e.n_neurons, 0.0);
+      r.active.assign(e.n_neurons, 0);
+    }
+    for (const auto& n : model_.nodes) {
+      NodeRun& r = nodes_.emplace_back();
+      r.built = &n;
+      r.model = n.model->clone();
+      r.in.assign(n.size_in, 0.0);
+      r.out.assign(n.size_out, 0.0);
+    }
+    for (Conn& c : conns_) wire(c);
+    for (const auto& p : model_.probes) {
+      if (p.kind == BuiltProbe::Kind::voltage && !ens_[p.ensemble_index].group->voltage())
+        throw BuildError("probe '" + p.name + "': neuron type '" +
+                         model_.ensembles[p.ensemble_index].neuron->name() + "' has no voltage to probe");
+      ProbeRun& r = probes_.emplace_back();
+      r.built = &p;
+      data_.push_back({p.name, p.size, {}, {}});
+    }
+    for (const Conn& c : conns_)
+      if (c.built->sink == SinkKind::probe) probes_[c.built->sink_index].conn = &c;
+  }
+
+  void run_steps(std::size_t n) override {
+    reserve_probes(n);
+    for (std::size_t i = 0; i < n; ++i) step();
+  }
+  std::size_t steps() const override { return steps_; }
+  double dt() const override { return model_.dt; }
+  const std::vector<ProbeData>& probe_data() const override { return data_; }
+  std::vector<std::uint64_t> spike_counts() const override {
+    std::vector<std::uint64_t> counts;
+    for (const auto& e : ens_) counts.push_back(e.spikes);
+    return counts;
+  }
+
+ private:
+  void wire(Conn& c) {
+    const BuiltConnection& b = *c.built;
+    if (b.source == SourceKind::neurons) {
+      ens_[b.source_index].out.push_back(&c);
+    } else {
+      NodeRun& src = nodes_[b.source_index];
+      src.outputs.push_back(&c);
+      c.node_identity = b.function.empty() && b.source_slice.size() == src.out.size();
+      for (std::size_t i = 0; c.node_identity && i < b.source_slice.size(); ++i)
+        c.node_identity = b.source_slice[i] == i;
+      c.gathered.assign(b.source_slice.size(), 0.0);
+      c.mapped.assign(static_cast<std::size_t>(b.weights.cols()), 0.0);
+    }
+    switch (b.sink) {
+      case SinkKind::ensemble: ens_[b.sink_index].in_value.push_back(&c); break;
+      case SinkKind::neurons: ens_[b.sink_index].in_current.push_back(&c); break;
+      case SinkKind::node: nodes_[b.sink_index].inputs.push_back(&c); break;
+      case SinkKind::probe: break;
+    }
+  }
+
+  void reserve_probes(std::size_t n) {
+    for (std::size_t p = 0; p < probes_.size(); ++p) {
+      const std::size_t period = probes_[p].built->period_steps;
+      const std::size_t samples = (steps_ + n) / period;
+      data_[p].t.reserve(samples);
+      data_[p].values.reserve(samples * data_[p].size);
+    }
+  }
+
+  void step() {
+    const std::size_t k = steps_;
+    const double t = static_cast<double>(k + 1) * model_.dt;
+    for (const auto& unit : model_.order) {
+      if (unit.kind == BuiltModel::Unit::Kind::ensemble)
+        run_ensemble(ens_[unit.index], k);
+      else
+        run_node(nodes_[unit.index], k, t);
+    }
+    for (NodeRun& n : nodes_) {
+      if (!n.built->direct_feedthrough) gather(n, k);
+      call_node(n, t, [&] { n.model->advance(t, n.in); });
+    }
+    for (Conn& c : conns_)
+      if (c.filter) c.filter->step(c.arrivals.data() + (k % c.slots) * c.size, c.filtered.data());
+    ++steps_;
+    record_probes(k);
+    for (Conn& c : conns_) {
+      double* slot = c.arrivals.data() + (k % c.slots) * c.size;
+      std::fill(slot, slot + c.size, 0.0);
+    }
+  }
+
+  void run_ensemble(EnsembleRun& e, std::size_t k) {
+    const BuiltEnsemble& b = *e.built;
+    const std::size_t n = b.n_neurons, d = b.dimensions;
+    std::fill(e.x.begin(), e.x.end(), 0.0);
+    for (const Conn* c : e.in_value) add_into(e.x.data(), c->visible(k), d);
+    const double* bias = b.bias.data();
+    for (std::size_t i = 0; i < n; ++i) e.J[i] = bias[i];
+    for (std::size_t j = 0; j < d; ++j) {
+      const double xj = e.x[j];
+      if (xj == 0.0) continue;
+      const double* col = b.scaled_encoders.col(static_cast<Eigen::Index>(j)).data();
+      for (std::size_t i = 0; i < n; ++i) e.J[i] += col[i] * xj;
+    }
+    for (const Conn* c : e.in_current) add_into(e.J.data(), c->visible(k), n);
+    e.n_active = e.group->step(e.J.data(), e.active.data(), e.value.data());
+    if (b.neuron->spiking()) e.spikes += e.n_active;
+    for (Conn* c : e.out) {
+      double* slot = c->arrival_slot(k);
+      for (std::size_t a = 0; a < e.n_active; ++a) c->fan.deliver(e.active[a], e.value[a], slot);
+    }
+  }
+
+  void gather(NodeRun& n, std::size_t k) {
+    std::fill(n.in.begin(), n.in.end(), 0.0);
+    for (const Conn* c : n.inputs) add_into(n.in.data(), c->visible(k), n.in.size());
+  }
+
+  template <class F>
+  void call_node(const NodeRun& n, double t, F&& f) {
+    try {
+      f();
+    } catch (const Error&) {
+      throw;
+    } catch (const std::exception& e) {
+      throw SimulationError("node '" + n.built->name + "' failed at t = " + std::to_string(t) + " s: " + e.what());
+    }
+  }
+
+  void run_node(NodeRun& n, std::size_t k, double t) {
+    std::span<const double> in;
+    if (n.built->direct_feedthrough) {
+      gather(n, k);
+      in = n.in;
+    }
+    call_node(n, t, [&] { n.model->output(t, in, n.out); });
+    for (std::size_t i = 0; i < n.out.size(); ++i)
+      if (!std::isfinite(n.out[i]))
+        throw SimulationError("node '" + n.built->name + "' output[" + std::to_string(i) +
+                              "] is not finite at t = " + std::to_string(t) + " s");
+    for (Conn* c : n.outputs) {
+      const double* src = n.out.data();
+      if (!c->node_identity) {
+        const auto& slice = c->built->source_slice;
+        for (std::size_t i = 0; i < slice.size(); ++i) c->gathered[i] = n.out[slice[i]];
+        src = c->gathered.data();
+        if (!c->built->function.empty()) {
+          c->built->function.fn(c->gathered, c->mapped);
+          src = c->mapped.data();
+        }
+      }
+      double* slot = c->arrival_slot(k);
+      const std::size_t cols = c->fan.start.size() - 1;
+      for (std::uint32_t j = 0; j < cols; ++j)
+        if (src[j] != 0.0) c->fan.deliver(j, src[j], slot);
+    }
+  }
+
+  void record_probes(std::size_t k) {
+    for (std::size_t p = 0; p < probes_.size(); ++p) {
+      const BuiltProbe& b = *probes_[p].built;
+      if (steps_ % b.period_steps != 0) continue;
+      ProbeData& d = data_[p];
+      d.t.push_back(static_cast<double>(steps_) * model_.dt);
+      if (const Conn* c = probes_[p].conn) {
+        const double* v = c->visible(k);
+        d.values.insert(d.values.end(), v, v + b.size);
+      } else {
+        const double* v = ens_[b.ensemble_index].group->voltage();
+        for (std::size_t i : b.neuron_slice) d.values.push_back(v[i]);
+      }
+    }
+  }
+
+  const BuiltModel model_;
+  std::vector<Conn> conns_;
+  std::deque<EnsembleRun> ens_;
+  std::deque<NodeRun> nodes_;
+  std::vector<ProbeRun> probes_;
+  std::vector<ProbeData> data_;
+  std::size_t steps_ = 0;
+};
+
+}  // namespace
+
+std::unique_ptr<Simulator> ReferenceBackend::compile(const BuiltModel& model) const {
+  return std::make_unique<ReferenceSimulator>(model);
+}
+
+}  // namespace nefsim::reference

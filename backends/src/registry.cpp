@@ -1,0 +1,38 @@
+// The list of backends: adding one is one line here (an explicit list rather than static
+// self-registration, which a static library can silently drop).
+
+#include <memory>
+
+#include "nefsim/backends/backend.hpp"
+#include "nefsim/core/errors.hpp"
+#include "reference/reference_simulator.hpp"
+
+namespace nefsim {
+namespace {
+
+const std::vector<std::unique_ptr<Backend>>& registry() {
+  static const std::vector<std::unique_ptr<Backend>> backends = [] {
+    std::vector<std::unique_ptr<Backend>> b;
+    b.push_back(std::make_unique<reference::ReferenceBackend>());
+    return b;
+  }();
+  return backends;
+}
+
+}  // namespace
+
+const Backend& backend(const std::string& name) {
+  for (const auto& b : registry())
+    if (b->name() == name) return *b;
+  std::string known;
+  for (const auto& n : backend_names()) known += (known.empty() ? "" : ", ") + n;
+  throw Error("unknown backend '" + name + "' (known: " + known + ")");
+}
+
+std::vector<std::string> backend_names() {
+  std::vector<std::string> names;
+  for (const auto& b : registry()) names.push_back(b->name());
+  return names;
+}
+
+}  // namespace nefsim
