@@ -1,0 +1,89 @@
+// nefsim: the command line. `nefsim COMMAND [options]`; each command parses its own options
+// with Boost.program_options. Every error ends the process with one line on stderr and a
+// non-zero exit code.
+
+#include <cstdio>
+#include <iostream>
+#include <string>
+#include <vector>
+
+#include <boost/program_options.hpp>
+
+#include "nefsim/core/errors.hpp"
+#include "run_command.hpp"
+
+namespace po = boost::program_options;
+
+namespace {
+
+constexpr const char* kUsage =
+    "nefsim: spiking neural networks in the Neural Engineering Framework\n"
+    "\n"
+    "usage: nefsim COMMAND [options]\n"
+    "\n"
+    "commands:\n"
+    "  run MODEL.yaml   build and simulate a model file, print a summary, write probes\n"
+    "\n"
+    "options:\n"
+    "  -h [ --help ]    show this help (or `nefsim COMMAND --help`)\n"
+    "  --version        print the version\n";
+
+int run_main(const std::vector<std::string>& args) {
+  po::options_description opts("nefsim run MODEL.yaml [options]");
+  opts.add_options()
+      ("help,h", "show this help")
+      ("duration", po::value<double>(), "simulated seconds (overrides the model file)")
+      ("dt", po::value<double>(), "step in seconds (overrides the model file; default 0.001)")
+      ("seed", po::value<std::uint64_t>(), "network seed (overrides the model file)")
+      ("out", po::value<std::string>(), "write DIR/probes/<probe>.csv and DIR/summary.json")
+      ("backend", po::value<std::string>()->default_value("reference"), "backend to run on");
+  po::options_description hidden;
+  hidden.add_options()("model", po::value<std::string>());
+  po::options_description all;
+  all.add(opts).add(hidden);
+  po::positional_options_description pos;
+  pos.add("model", 1);
+  po::variables_map vm;
+  po::store(po::command_line_parser(args).options(all).positional(pos).run(), vm);
+  po::notify(vm);
+  if (vm.count("help")) {
+    std::cout << opts;
+    return 0;
+  }
+  if (!vm.count("model")) throw nefsim::Error("run: missing MODEL.yaml (see `nefsim run --help`)");
+  nefsim::cli::RunOptions o;
+  o.model_path = vm["model"].as<std::string>();
+  if (vm.count("duration")) o.duration = vm["duration"].as<double>();
+  if (vm.count("dt")) o.dt = vm["dt"].as<double>();
+  if (vm.count("seed")) o.seed = vm["seed"].as<std::uint64_t>();
+  if (vm.count("out")) o.out_dir = vm["out"].as<std::string>();
+  o.backend = vm["backend"].as<std::string>();
+  return nefsim::cli::run_command(o);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  std::vector<std::string> args(argv + 1, argv + argc);
+  try {
+    if (args.empty() || args[0] == "-h" || args[0] == "--help") {
+      std::cout << kUsage;
+      return args.empty() ? 2 : 0;
+    }
+    if (args[0] == "--version") {
+      std::cout << "nefsim " << NEFSIM_VERSION << "\n";
+      return 0;
+    }
+    const std::string command = args[0];
+    args.erase(args.begin());
+    if (command == "run") return run_main(args);
+    throw nefsim::Error("unknown command '" + command + "' (commands: run; see `nefsim --help`)");
+  } catch (const po::error& e) {
+    std::fprintf(stderr, "nefsim: error: %s\n", e.what());
+  } catch (const nefsim::Error& e) {
+    std::fprintf(stderr, "nefsim: error: %s\n", e.what());
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "nefsim: internal error: %s\n", e.what());
+  }
+  return 1;
+}

@@ -1,0 +1,155 @@
+#include "run_command.hpp"
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+
+#include "nefsim/backends/backend.hpp"
+#include "nefsim/core/errors.hpp"
+#include "nefsim/frontend/builder.hpp"
+#include "nefsim/frontend/model_file.hpp"
+#include "outputs.hpp"
+#include "resources.hpp"
+
+namespace nefsim::cli {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double seconds_since(Clock::time_point t0) {
+  return std::chrono::duration<double>(Clock::now() - t0).count();
+}
+
+std::size_t step_count(double duration, double dt) {
+  if (!(duration > 0) || !std::isfinite(duration))
+    throw Error("duration must be > 0 seconds (got " + format_number(duration) + ")");
+  const double steps = std::round(duration / dt);
+  if (std::abs(steps * dt - duration) > 1e-9 * duration)
+    throw Error("duration " + format_number(duration) + " s is not a whole number of steps of dt " +
+                format_number(dt) + " s");
+  return static_cast<std::size_t>(steps);
+}
+
+struct RunRecord {
+  const BuiltModel* model;
+  const Simulator* sim;
+  double build_seconds, run_seconds;
+  std::string status;
+};
+
+std::string summary_json(const RunOptions& opt, const RunRecord& r) {
+  const BuiltModel& m = *r.model;
+  const double sim_seconds = r.sim->time();
+  JsonObject ensembles;
+  const auto spikes = r.sim->spike_counts();
+  for (std::size_t i = 0; i < m.ensembles.size(); ++i) {
+    const auto& e = m.ensembles[i];
+    JsonObject o;
+    o.add("n_neurons", static_cast<std::uint64_t>(e.n_neurons))
+        .add("dimensions", static_cast<std::uint64_t>(e.dimensions))
+        .add("neuron", e.neuron->describe())
+        .add("spikes", spikes[i])
+        .add("spikes_per_neuron", static_cast<double>(spikes[i]) / static_cast<double>(e.n_neurons));
+    ensembles.add_raw(e.name, o.str());
+  }
+  JsonObject decoders;
+  for (const auto& c : m.connections) {
+    if (!c.solve) continue;
+    JsonObject o;
+    o.add("solver", c.solve->solver).add("method", c.solve->method)
+        .add("n_eval_points", static_cast<std::uint64_t>(c.solve->n_eval_points))
+        .add("rmse", c.solve->rmses.size() ? c.solve->rmses.mean() : 0.0)
+        .add("seconds", c.solve->seconds);
+    decoders.add_raw(c.label, o.str());
+  }
+  JsonObject probes;
+  for (const auto& p : r.sim->probe_data()) probes.add(p.name, "probes/" + p.name + ".csv");
+  JsonObject s;
+  s.add("model", opt.model_path)
+      .add("status", r.status)
+      .add("backend", opt.backend)
+      .add("seed", m.seed)
+      .add("dt", m.dt)
+      .add("steps", static_cast<std::uint64_t>(r.sim->steps()))
+      .add("simulated_seconds", sim_seconds)
+      .add("build_seconds", r.build_seconds)
+      .add("run_seconds", r.run_seconds)
+      .add("real_time_factor", r.run_seconds > 0 ? sim_seconds / r.run_seconds : 0.0)
+      .add("peak_rss_mib", peak_rss_mib())
+      .add_raw("ensembles", ensembles.str())
+      .add_raw("decoders", decoders.str())
+      .add_raw("probes", probes.str());
+  return s.str() + "\n";
+}
+
+void write_outputs(const std::string& dir, const RunOptions& opt, const RunRecord& r) {
+  std::error_code ec;
+  std::filesystem::create_directories(dir + "/probes", ec);
+  if (ec) throw Error("cannot create output folder '" + dir + "/probes': " + ec.message());
+  for (const auto& p : r.sim->probe_data()) write_probe_csv(dir + "/probes", p);
+  write_file_atomically(dir + "/summary.json", summary_json(opt, r));
+}
+
+void print_summary(const RunRecord& r, const std::string& model_path) {
+  const BuiltModel& m = *r.model;
+  std::printf("nefsim run %s\n", model_path.c_str());
+  const auto count = [](std::size_t n, const char* what) {
+    return std::to_string(n) + " " + what + (n == 1 ? "" : "s");
+  };
+  std::printf("  built in %.3f s: %s, %s, %s\n", r.build_seconds, count(m.ensembles.size(), "ensemble").c_str(),
+              count(m.nodes.size(), "node").c_str(), count(m.probes.size(), "probe").c_str());
+  for (const auto& c : m.connections)
+    if (c.solve && c.sink != SinkKind::probe)
+      std::printf("  decoders %s: rmse %.4g over %zu eval points (%.3f s)\n", c.label.c_str(),
+                  c.solve->rmses.size() ? c.solve->rmses.mean() : 0.0, c.solve->n_eval_points,
+                  c.solve->seconds);
+  const double sim_seconds = r.sim->time();
+  std::printf("  ran %zu steps (%.4g s simulated at dt %g) in %.4f s: %.0fx real time\n", r.sim->steps(),
+              sim_seconds, m.dt, r.run_seconds, r.run_seconds > 0 ? sim_seconds / r.run_seconds : 0.0);
+  const auto spikes = r.sim->spike_counts();
+  for (std::size_t i = 0; i < m.ensembles.size(); ++i)
+    std::printf("  ensemble %s: %llu spikes, %.1f Hz per neuron\n", m.ensembles[i].name.c_str(),
+                static_cast<unsigned long long>(spikes[i]),
+                sim_seconds > 0 ? static_cast<double>(spikes[i]) / static_cast<double>(m.ensembles[i].n_neurons) / sim_seconds : 0.0);
+  std::printf("  peak RSS %.1f MiB\n", peak_rss_mib());
+}
+
+}  // namespace
+
+int run_command(const RunOptions& opt) {
+  const auto t_build = Clock::now();
+  frontend::ModelFile file = frontend::load_model_file(opt.model_path);
+  if (opt.seed) file.network.set_seed(*opt.seed);
+  const double dt = opt.dt.value_or(file.run.dt);
+  if (!(dt > 0) || !std::isfinite(dt)) throw Error("--dt must be > 0 seconds (got " + format_number(dt) + ")");
+  const std::optional<double> duration = opt.duration ? opt.duration : file.run.duration;
+  if (!duration)
+    throw Error(opt.model_path + ": no duration; set 'duration:' in the model file or pass --duration");
+  const std::size_t steps = step_count(*duration, dt);
+  const BuiltModel model = frontend::build(file.network, {dt});
+  const auto sim = backend(opt.backend).compile(model);
+  const double build_seconds = seconds_since(t_build);
+
+  RunRecord record{&model, sim.get(), build_seconds, 0.0, "ok"};
+  const auto t_run = Clock::now();
+  std::optional<std::string> failure;
+  try {
+    sim->run_steps(steps);
+  } catch (const SimulationError& e) {
+    failure = e.what();
+    record.status = std::string("failed: ") + e.what();
+  }
+  record.run_seconds = seconds_since(t_run);
+
+  print_summary(record, opt.model_path);
+  if (opt.out_dir) {
+    write_outputs(*opt.out_dir, opt, record);
+    std::printf("  wrote %s/summary.json and %zu probe files in %s/probes\n", opt.out_dir->c_str(),
+                sim->probe_data().size(), opt.out_dir->c_str());
+  }
+  if (failure) throw SimulationError(*failure + " (data up to the failure kept)");
+  return 0;
+}
+
+}  // namespace nefsim::cli

@@ -1,0 +1,22 @@
+#pragma once
+// `nefsim run MODEL.yaml`: load, build, simulate, report.
+
+#include <cstdint>
+#include <optional>
+#include <string>
+
+namespace nefsim::cli {
+
+struct RunOptions {
+  std::string model_path;
+  std::optional<double> duration, dt;
+  std::optional<std::uint64_t> seed;
+  std::optional<std::string> out_dir;
+  std::string backend = "reference";
+};
+
+/// Runs the model and prints a short summary; returns the process exit code. Throws
+/// nefsim::Error for anything the user must fix.
+int run_command(const RunOptions& options);
+
+}  // namespace nefsim::cli
