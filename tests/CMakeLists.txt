@@ -1,0 +1,19 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+add_executable(nefsim_tests
+  unit/test_rng_distributions.cpp
+  unit/test_neuron_types.cpp
+  unit/test_synapse.cpp
+  unit/test_solvers.cpp
+  unit/test_model_file.cpp
+  unit/test_builder.cpp
+  unit/test_reference_simulator.cpp
+  unit/test_cli.cpp
+)
+target_link_libraries(nefsim_tests PRIVATE nefsim_frontend nefsim_backends GTest::gtest_main)
+target_compile_definitions(nefsim_tests PRIVATE
+  NEFSIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  NEFSIM_CLI="$<TARGET_FILE:nefsim>")
+add_dependencies(nefsim_tests nefsim)
+gtest_discover_tests(nefsim_tests DISCOVERY_TIMEOUT 60)

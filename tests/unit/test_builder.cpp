@@ -1,0 +1,227 @@
+// The builder: sampled parameters, seeding, decoders, and the graph checks.
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <string>
+
+#include "nefsim/core/errors.hpp"
+#include "nefsim/frontend/builder.hpp"
+#include "nefsim/frontend/model_file.hpp"
+
+namespace nefsim::frontend {
+namespace {
+
+BuiltModel build_text(const std::string& yaml) {
+  const ModelFile f = parse_model_text(yaml, "model.yaml");
+  return build(f.network, {f.run.dt});
+}
+
+std::string build_error(const std::string& yaml) {
+  try {
+    build_text(yaml);
+  } catch (const Error& e) {
+    return e.what();
+  }
+  return "(no error)";
+}
+
+TEST(Builder, GainAndBiasPlaceInterceptsAndMaxRates) {
+  Network net(3);
+  net.ensemble("a", 50, 1);
+  net.node("sink", passthrough_node(1));
+  net.connect(*net.find_ensemble("a"), *net.find_node("sink"));
+  const BuiltModel m = build(net, {0.001});
+  const BuiltEnsemble& a = m.ensembles[0];
+  for (std::size_t i = 0; i < a.n_neurons; ++i) {
+    const auto k = static_cast<Eigen::Index>(i);
+    EXPECT_GE(a.intercepts[k], -1.0);
+    EXPECT_LT(a.intercepts[k], 1.0);
+    EXPECT_GE(a.max_rates[k], 200.0);
+    EXPECT_LT(a.max_rates[k], 400.0);
+    // At x = 1 along the encoder the neuron fires at its max rate; below the intercept, not at all.
+    EXPECT_NEAR(a.neuron->rate(a.gain[k] + a.bias[k]), a.max_rates[k], 1e-9 * a.max_rates[k]);
+    EXPECT_EQ(a.neuron->rate(a.gain[k] * (a.intercepts[k] - 1e-6) + a.bias[k]), 0.0);
+    EXPECT_GT(a.neuron->rate(a.gain[k] * (a.intercepts[k] + 1e-3) + a.bias[k]), 0.0);
+    EXPECT_NEAR(std::abs(a.encoders(k, 0)), 1.0, 1e-15);
+  }
+}
+
+TEST(Builder, UnrelatedObjectsDoNotChangeAnEnsemblesNumbers) {
+  auto make = [](std::uint64_t seed, bool extra) {
+    Network net(seed);
+    if (extra) net.ensemble("other", 30, 2);
+    net.ensemble("a", 40, 2);
+    return build(net, {0.001});
+  };
+  const BuiltModel base = make(7, false), with_extra = make(7, true), other_seed = make(8, false);
+  const BuiltEnsemble& a = base.ensembles[0];
+  const BuiltEnsemble& a2 = with_extra.ensembles[1];
+  EXPECT_EQ(a.encoders, a2.encoders);
+  EXPECT_EQ(a.gain, a2.gain);
+  EXPECT_EQ(a.bias, a2.bias);
+  EXPECT_EQ(a.eval_points, a2.eval_points);
+  EXPECT_NE(a.encoders, other_seed.ensembles[0].encoders);
+}
+
+TEST(Builder, EnsembleSeedOverridesTheNetworkSeed) {
+  auto make = [](std::uint64_t net_seed) {
+    Network net(net_seed);
+    net.ensemble("a", 20, 1).seed(99);
+    return build(net, {0.001});
+  };
+  EXPECT_EQ(make(1).ensembles[0].gain, make(2).ensembles[0].gain);
+}
+
+TEST(Builder, HundredLifNeuronsDecodeIdentityWithinTwoPercentOfRadius) {
+  for (double radius : {1.0, 2.5}) {
+    Network net(1);
+    net.ensemble("a", 100, 1).radius(radius);
+    net.node("sink", passthrough_node(1));
+    net.connect(*net.find_ensemble("a"), *net.find_node("sink"));
+    const BuiltModel m = build(net, {0.001});
+    ASSERT_TRUE(m.connections[0].solve.has_value());
+    EXPECT_LT(m.connections[0].solve->rmses[0], 0.02 * radius) << "radius " << radius;
+    EXPECT_EQ(m.connections[0].solve->n_eval_points, 750u);  // Nengo's default for 1-D, 100 neurons
+  }
+}
+
+TEST(Builder, DecodedFunctionIsSolvedForItsTargets) {
+  Network net(1);
+  net.ensemble("a", 200, 1);
+  net.node("sink", passthrough_node(1));
+  net.connect(*net.find_ensemble("a"), *net.find_node("sink")).function(named_function("square"));
+  const BuiltModel m = build(net, {0.001});
+  const BuiltConnection& c = m.connections[0];
+  // Decode x^2 at a few points from the ideal rates and compare with the target.
+  const BuiltEnsemble& a = m.ensembles[0];
+  for (double x : {-0.8, -0.3, 0.0, 0.4, 0.9}) {
+    Eigen::VectorXd J = a.scaled_encoders.col(0) * x + a.bias;
+    Eigen::VectorXd r(J.size());
+    a.neuron->rates(J.data(), r.data(), static_cast<std::size_t>(J.size()));
+    EXPECT_NEAR((c.decoders * r)(0), x * x, 0.03) << "x = " << x;
+  }
+}
+
+TEST(Builder, ConnectionsIntoNeuronsAreScaledByTheirGains) {
+  Network net(1);
+  net.node("in", constant_node(Eigen::VectorXd::Ones(1)));
+  net.ensemble("b", 3, 1);
+  net.connect(*net.find_node("in"), net.find_ensemble("b")->neurons())
+      .transform(Transform::matrix(Eigen::MatrixXd::Constant(3, 1, 2.0)));
+  const BuiltModel m = build(net, {0.001});
+  const Eigen::MatrixXd W(m.connections[0].weights);
+  for (Eigen::Index i = 0; i < 3; ++i) EXPECT_DOUBLE_EQ(W(i, 0), 2.0 * m.ensembles[0].gain[i]);
+}
+
+TEST(Builder, DirectConnectionsOrderPreBeforePost) {
+  const BuiltModel m = build_text(R"(
+nodes:
+  - {name: late, size_in: 1}
+  - {name: early, output: 1.0}
+ensembles:
+  - {name: a, n_neurons: 10, dimensions: 1}
+connections:
+  - {pre: a, post: late, synapse: null}
+  - {pre: early, post: a, synapse: null}
+)");
+  std::vector<std::string> order;
+  for (const auto& u : m.order)
+    order.push_back(u.kind == BuiltModel::Unit::Kind::ensemble ? m.ensembles[u.index].name : m.nodes[u.index].name);
+  auto pos = [&](const std::string& n) { return std::find(order.begin(), order.end(), n) - order.begin(); };
+  EXPECT_LT(pos("early"), pos("a"));
+  EXPECT_LT(pos("a"), pos("late"));
+}
+
+// --- Bad input found by the graph checks, reported at the model-file location. -------------
+
+TEST(BuilderErrors, AlgebraicLoopNamesTheCycleAndItsLocation) {
+  const std::string msg = build_error(R"(ensembles:
+  - {name: a, n_neurons: 10, dimensions: 1}
+  - {name: b, n_neurons: 10, dimensions: 1}
+connections:
+  - {pre: a, post: b, synapse: null}
+  - {pre: b, post: a, synapse: null}
+)");
+  EXPECT_NE(msg.find("model.yaml:5:5: connections[0]"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("algebraic loop a -> b -> a"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("'a -> b', 'b -> a'"), std::string::npos) << msg;
+}
+
+TEST(BuilderErrors, LoopThroughASynapseOrDelayIsFine) {
+  EXPECT_NO_THROW(build_text(R"(ensembles:
+  - {name: a, n_neurons: 10, dimensions: 1}
+  - {name: b, n_neurons: 10, dimensions: 1}
+connections:
+  - {pre: a, post: b, synapse: null}
+  - {pre: b, post: a, synapse: null, delay_steps: 1}
+  - {pre: a, post: a}
+)"));
+}
+
+TEST(BuilderErrors, DimensionMismatchSaysWhatFits) {
+  const std::string msg = build_error(R"(nodes:
+  - {name: stim, output: [1, 2]}
+ensembles:
+  - {name: a, n_neurons: 10, dimensions: 1}
+connections:
+  - {pre: stim, post: a}
+)");
+  EXPECT_NE(msg.find("model.yaml:6:5: connections[0]"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("gives 2 values but post 'a' takes 1"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("1x2"), std::string::npos) << msg;
+}
+
+TEST(BuilderErrors, TransformShapeMustMatchPre) {
+  const std::string msg = build_error(R"(nodes:
+  - {name: stim, output: [1, 2]}
+ensembles:
+  - {name: a, n_neurons: 10, dimensions: 1}
+connections:
+  - {pre: stim, post: a, transform: [[1, 2, 3]]}
+)");
+  EXPECT_NE(msg.find("takes 3 inputs but pre 'stim' gives 2"), std::string::npos) << msg;
+}
+
+TEST(BuilderErrors, SliceOutOfRange) {
+  const std::string msg = build_error(R"(ensembles:
+  - {name: a, n_neurons: 10, dimensions: 2}
+  - {name: b, n_neurons: 10, dimensions: 1}
+connections:
+  - {pre: "a[2]", post: b}
+)");
+  EXPECT_NE(msg.find("index 2 is out of range for size 2"), std::string::npos) << msg;
+}
+
+TEST(BuilderErrors, SampleEveryMustBeWholeSteps) {
+  const std::string msg = build_error(R"(nodes:
+  - {name: stim, output: 1.0}
+probes:
+  - {name: p, target: stim, sample_every: 0.0015}
+)");
+  EXPECT_NE(msg.find("model.yaml:4:5: probes[0]: probe 'p': sample_every"), std::string::npos) << msg;
+}
+
+TEST(BuilderErrors, ImpossibleMaxRateNamesTheEnsemble) {
+  const std::string msg = build_error(R"(ensembles:
+  - {name: a, n_neurons: 10, dimensions: 1, max_rates: {uniform: [600, 700]}}
+)");
+  EXPECT_NE(msg.find("ensemble 'a'"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("max_rates"), std::string::npos) << msg;
+}
+
+TEST(BuilderErrors, NodeWithoutInputCannotBeAPost) {
+  Network net;
+  net.node("c", constant_node(Eigen::VectorXd::Ones(1)));
+  net.node("d", constant_node(Eigen::VectorXd::Ones(1)));
+  net.connect(*net.find_node("c"), *net.find_node("d"));
+  try {
+    build(net, {0.001});
+    FAIL() << "expected an error";
+  } catch (const BuildError& e) {
+    EXPECT_NE(std::string(e.what()).find("node 'd' takes no input"), std::string::npos) << e.what();
+  }
+}
+
+}  // namespace
+}  // namespace nefsim::frontend

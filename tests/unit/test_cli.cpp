@@ -1,0 +1,119 @@
+// The nefsim command line, run as a user would: exit codes, files written, error lines.
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cstdio>
+#include <sys/wait.h>
+#include <unistd.h>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+namespace {
+
+namespace fs = std::filesystem;
+
+struct Result {
+  int code;
+  std::string output;  // stdout and stderr
+};
+
+Result nefsim(const std::string& args) {
+  const std::string cmd = std::string(NEFSIM_CLI) + " " + args + " 2>&1";
+  Result r{0, {}};
+  FILE* p = popen(cmd.c_str(), "r");
+  char buf[4096];
+  while (std::size_t n = std::fread(buf, 1, sizeof buf, p)) r.output.append(buf, n);
+  const int status = pclose(p);
+  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return r;
+}
+
+std::string read(const fs::path& p) {
+  std::ifstream f(p);
+  std::stringstream s;
+  s << f.rdbuf();
+  return s.str();
+}
+
+fs::path temp_dir(const std::string& name) {
+  const fs::path d = fs::temp_directory_path() / ("nefsim_cli_" + name + "_" + std::to_string(::getpid()));
+  fs::remove_all(d);
+  fs::create_directories(d);
+  return d;
+}
+
+const std::string kExample = std::string(NEFSIM_SOURCE_DIR) + "/examples/communication_channel.yaml";
+
+TEST(Cli, RunWritesProbesAndSummary) {
+  const fs::path out = temp_dir("run");
+  const Result r = nefsim("run " + kExample + " --duration 1 --out " + out.string());
+  ASSERT_EQ(r.code, 0) << r.output;
+  EXPECT_NE(r.output.find("ran 1000 steps"), std::string::npos) << r.output;
+
+  const std::string spikes = read(out / "probes" / "a_spikes.csv");
+  EXPECT_EQ(spikes.rfind("t,a_spikes[0],a_spikes[1],", 0), 0u);
+  EXPECT_NE(spikes.find("a_spikes[99]\n"), std::string::npos);
+  EXPECT_EQ(std::count(spikes.begin(), spikes.end(), '\n'), 1001);  // header + one row per step
+  const std::string b = read(out / "probes" / "b.csv");
+  EXPECT_EQ(b.rfind("t,b[0]\n0.001,", 0), 0u) << b.substr(0, 40);
+
+  const std::string summary = read(out / "summary.json");
+  for (const char* key : {"\"build_seconds\"", "\"run_seconds\"", "\"real_time_factor\"", "\"steps\": 1000",
+                          "\"peak_rss_mib\"", "\"n_neurons\": 100", "\"spikes\"", "\"spikes_per_neuron\"",
+                          "\"status\": \"ok\""})
+    EXPECT_NE(summary.find(key), std::string::npos) << key << " missing in\n" << summary;
+  for (const auto& entry : fs::directory_iterator(out / "probes"))
+    EXPECT_NE(entry.path().extension(), ".tmp");
+  fs::remove_all(out);
+}
+
+TEST(Cli, SeedFlagChangesTheSpikes) {
+  const fs::path o1 = temp_dir("s1"), o2 = temp_dir("s2");
+  ASSERT_EQ(nefsim("run " + kExample + " --duration 0.2 --seed 5 --out " + o1.string()).code, 0);
+  ASSERT_EQ(nefsim("run " + kExample + " --duration 0.2 --seed 6 --out " + o2.string()).code, 0);
+  EXPECT_NE(read(o1 / "probes" / "a_spikes.csv"), read(o2 / "probes" / "a_spikes.csv"));
+  fs::remove_all(o1);
+  fs::remove_all(o2);
+}
+
+TEST(Cli, BadModelFailsWithOneLocatedLine) {
+  const fs::path dir = temp_dir("bad");
+  std::ofstream(dir / "bad.yaml") << "ensembles:\n  - {name: a, n_neurons: -5, dimensions: 1}\n";
+  const Result r = nefsim("run " + (dir / "bad.yaml").string() + " --duration 1");
+  EXPECT_NE(r.code, 0);
+  EXPECT_EQ(std::count(r.output.begin(), r.output.end(), '\n'), 1) << r.output;
+  EXPECT_NE(r.output.find("bad.yaml:2:"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("n_neurons"), std::string::npos) << r.output;
+  fs::remove_all(dir);
+}
+
+TEST(Cli, MissingFileAndBadFlagsAreErrors) {
+  Result r = nefsim("run /nonexistent/model.yaml");
+  EXPECT_NE(r.code, 0);
+  EXPECT_NE(r.output.find("/nonexistent/model.yaml"), std::string::npos) << r.output;
+  r = nefsim("run " + kExample + " --dt -1");
+  EXPECT_NE(r.code, 0);
+  EXPECT_NE(r.output.find("dt"), std::string::npos) << r.output;
+  r = nefsim("run " + kExample + " --duration abc");
+  EXPECT_NE(r.code, 0);
+  r = nefsim("frobnicate");
+  EXPECT_NE(r.code, 0);
+  EXPECT_NE(r.output.find("unknown command 'frobnicate'"), std::string::npos) << r.output;
+}
+
+TEST(Cli, HelpAndVersion) {
+  Result r = nefsim("--help");
+  EXPECT_EQ(r.code, 0);
+  EXPECT_NE(r.output.find("run MODEL.yaml"), std::string::npos);
+  r = nefsim("run --help");
+  EXPECT_EQ(r.code, 0);
+  EXPECT_NE(r.output.find("--duration"), std::string::npos);
+  r = nefsim("--version");
+  EXPECT_EQ(r.code, 0);
+  EXPECT_EQ(r.output.rfind("nefsim ", 0), 0u);
+}
+
+}  // namespace

@@ -1,0 +1,390 @@
+// Neuron types: rate curves against their closed forms, gain/bias against their definition,
+// the spiking LIF against a direct transcription of Nengo's LIF.step and against the analytic
+// rate, and the registry's errors.
+
+// GCC 12's AVX-512 intrinsics trip false (maybe-)uninitialized warnings inside Eigen
+// (GCC bug 105593, fixed in GCC 13); the pragmas must precede the first Eigen include.
+#if defined(__GNUC__) && !defined(__clang__) && __GNUC__ == 12
+#pragma GCC diagnostic ignored "-Wuninitialized"
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+#endif
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <atomic>
+#include <cmath>
+#include <cstdlib>
+#include <new>
+#include <vector>
+
+#include "nefsim/core/distributions.hpp"
+#include "nefsim/core/errors.hpp"
+#include "nefsim/core/neuron_types.hpp"
+
+using namespace nefsim;
+
+// Counts every allocation made through operator new in this test binary, so that a test can
+// check that a step allocates nothing. Not inlined, so that GCC pairs new with delete rather
+// than with the malloc and free inside them.
+namespace {
+std::atomic<long> g_allocations{0};
+}
+[[gnu::noinline]] void* operator new(std::size_t size) {
+  ++g_allocations;
+  if (void* p = std::malloc(size ? size : 1)) return p;
+  throw std::bad_alloc();
+}
+[[gnu::noinline]] void operator delete(void* p) noexcept { std::free(p); }
+[[gnu::noinline]] void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+
+namespace {
+
+// 1 / (tau_ref + tau_rc log(1 + 1/(J - 1))), written with log rather than log1p.
+double lif_rate_closed_form(double J, double tau_rc, double tau_ref) {
+  return J > 1 ? 1.0 / (tau_ref + tau_rc * std::log(1.0 + 1.0 / (J - 1.0))) : 0.0;
+}
+
+// Nengo 3's LIF.step, transcribed line by line over whole arrays.
+struct ReferenceLif {
+  double dt, tau_rc, tau_ref, min_voltage, amplitude;
+  std::vector<double> voltage, refractory_time;
+
+  std::vector<std::uint32_t> step(const std::vector<double>& J) {
+    std::vector<std::uint32_t> spikes;
+    for (std::size_t i = 0; i < J.size(); ++i) {
+      double& v = voltage[i];
+      double& rt = refractory_time[i];
+      rt -= dt;
+      const double delta_t = std::clamp(dt - rt, 0.0, dt);
+      v -= (J[i] - v) * std::expm1(-delta_t / tau_rc);
+      const bool spiked = v > 1;
+      double t_spike = 0;
+      if (spiked) t_spike = dt + tau_rc * std::log1p(-(v - 1) / (J[i] - 1));
+      if (v < min_voltage) v = min_voltage;
+      if (spiked) {
+        v = 0;
+        rt = tau_ref + t_spike;
+        spikes.push_back(static_cast<std::uint32_t>(i));
+      }
+    }
+    return spikes;
+  }
+};
+
+struct Outputs {
+  std::vector<std::uint32_t> active;
+  std::vector<double> value;
+};
+
+Outputs step(NeuronGroup& g, const std::vector<double>& J) {
+  Outputs out{std::vector<std::uint32_t>(g.size()), std::vector<double>(g.size())};
+  const std::size_t k = g.step(J.data(), out.active.data(), out.value.data());
+  out.active.resize(k);
+  out.value.resize(k);
+  return out;
+}
+
+// Spikes of one neuron per current in J over `seconds`.
+std::vector<double> spike_counts(const NeuronType& type, const std::vector<double>& J, double dt,
+                                 double seconds) {
+  Rng rng(1);
+  auto g = type.make_group(J.size(), dt, rng);
+  std::vector<std::uint32_t> active(J.size());
+  std::vector<double> value(J.size()), counts(J.size(), 0.0);
+  const long steps = std::lround(seconds / dt);
+  for (long s = 0; s < steps; ++s) {
+    const std::size_t k = g->step(J.data(), active.data(), value.data());
+    for (std::size_t f = 0; f < k; ++f) counts[active[f]] += value[f] * dt;  // spikes x amplitude
+  }
+  return counts;
+}
+
+template <class F>
+ValidationError validation_error(F f) {
+  try {
+    f();
+  } catch (const ValidationError& e) {
+    return e;
+  }
+  ADD_FAILURE() << "no ValidationError";
+  return ValidationError("", "", "");
+}
+
+bool contains(const std::string& s, const std::string& part) { return s.find(part) != std::string::npos; }
+
+}  // namespace
+
+TEST(Lif, RateMatchesClosedForm) {
+  const Lif lif(0.02, 0.002);
+  for (const double J : {-3.0, 0.0, 1.0, 1.0 + 1e-9, 1.01, 1.5, 2.0, 5.0, 100.0, 1e6}) {
+    const double expected = lif_rate_closed_form(J, 0.02, 0.002);
+    if (expected == 0) {
+      EXPECT_EQ(lif.rate(J), 0.0) << J;
+    } else {
+      EXPECT_NEAR(lif.rate(J), expected, 1e-9 * expected) << J;
+    }
+  }
+  EXPECT_NEAR(Lif(0.05, 0.001, 0, 2.5).rate(3.0), 2.5 * lif_rate_closed_form(3.0, 0.05, 0.001), 1e-9);
+
+  const std::vector<double> J = {0.5, 1.2, 2, 7, -1};
+  std::vector<double> out(J.size());
+  lif.rates(J.data(), out.data(), J.size());
+  for (std::size_t i = 0; i < J.size(); ++i) EXPECT_EQ(out[i], lif.rate(J[i]));
+}
+
+TEST(LifRate, RateAndGroupOutput) {
+  const LifRate type(0.03, 0.004, 1.5);
+  const Lif lif(0.03, 0.004, 0, 1.5);
+  const std::vector<double> J = {0.2, 1.0, 1.3, 4.0, 0.9, 20.0};
+  for (const double j : J) EXPECT_EQ(type.rate(j), lif.rate(j));
+  EXPECT_FALSE(type.spiking());
+  Rng rng(3);
+  auto g = type.make_group(J.size(), 0.001, rng);
+  EXPECT_EQ(g->voltage(), nullptr);
+  const Outputs out = step(*g, J);
+  EXPECT_EQ(out.active, (std::vector<std::uint32_t>{2, 3, 5}));
+  for (std::size_t f = 0; f < out.active.size(); ++f) EXPECT_EQ(out.value[f], lif.rate(J[out.active[f]]));
+}
+
+TEST(GainBias, PlacesInterceptAndMaxRate) {
+  Rng rng(4);
+  const int n = 200;
+  const Eigen::VectorXd max_rates = Uniform(200, 400).sample(n, 1, rng).col(0);
+  const Eigen::VectorXd intercepts = Uniform(-1, 0.95).sample(n, 1, rng).col(0);
+  const std::vector<NeuronTypePtr> types = {std::make_shared<Lif>(), std::make_shared<LifRate>(),
+                                            std::make_shared<RectifiedLinear>(),
+                                            std::make_shared<SpikingRectifiedLinear>()};
+  for (const auto& type : types) {
+    Eigen::VectorXd gain, bias;
+    type->gain_bias(max_rates, intercepts, gain, bias);
+    ASSERT_EQ(gain.size(), n);
+    ASSERT_EQ(bias.size(), n);
+    const bool relu = type->name().find("rectified") != std::string::npos;
+    for (int i = 0; i < n; ++i) {
+      const double c = intercepts[i];
+      // At the intercept J is the threshold (1 for LIF, 0 for ReLU) up to rounding.
+      EXPECT_NEAR(gain[i] * c + bias[i], relu ? 0.0 : 1.0, 8e-16 * (1 + std::abs(bias[i])));
+      EXPECT_EQ(type->rate(gain[i] * (c - 1e-9) + bias[i]), 0.0) << type->name() << " " << i;
+      EXPECT_GT(type->rate(gain[i] * (c + 1e-6) + bias[i]), 0.0) << type->name() << " " << i;
+      EXPECT_NEAR(type->rate(gain[i] + bias[i]), max_rates[i], 1e-9 * max_rates[i]) << type->name();
+    }
+  }
+}
+
+TEST(GainBias, Errors) {
+  const Lif lif;  // 1/tau_ref = 500 Hz
+  Eigen::VectorXd gain, bias;
+  auto e = validation_error([&] { lif.gain_bias(Eigen::Vector3d(100, 600, 100), Eigen::Vector3d(0, 0, 0), gain, bias); });
+  EXPECT_EQ(e.object(), "neuron");
+  EXPECT_EQ(e.attr(), "max_rates");
+  EXPECT_TRUE(contains(e.message(), "neuron 1: max rate 600 Hz exceeds 1/tau_ref = 500 Hz")) << e.what();
+
+  e = validation_error([&] { lif.gain_bias(Eigen::Vector2d(100, 100), Eigen::Vector2d(0.5, 1.0), gain, bias); });
+  EXPECT_EQ(e.attr(), "intercepts");
+  EXPECT_TRUE(contains(e.message(), "neuron 1: intercept 1")) << e.what();
+
+  e = validation_error([&] { lif.gain_bias(Eigen::Vector2d(0, 100), Eigen::Vector2d(0, 0), gain, bias); });
+  EXPECT_EQ(e.attr(), "max_rates");
+  EXPECT_TRUE(contains(e.message(), "neuron 0:")) << e.what();
+
+  e = validation_error([&] { lif.gain_bias(Eigen::Vector2d(500, 100), Eigen::Vector2d(0, 0), gain, bias); });
+  EXPECT_TRUE(contains(e.message(), "neuron 0:")) << e.what();  // exactly 1/tau_ref: infinite gain
+
+  EXPECT_THROW(RectifiedLinear().gain_bias(Eigen::Vector2d(100, -5), Eigen::Vector2d(0, 0), gain, bias),
+               ValidationError);
+  EXPECT_THROW(lif.gain_bias(Eigen::Vector2d(100, 100), Eigen::Vector3d(0, 0, 0), gain, bias), ValidationError);
+
+  // Without a refractory period any rate is reachable.
+  Lif(0.02, 0.0).gain_bias(Eigen::Vector2d(5000, 1e5), Eigen::Vector2d(0, 0.5), gain, bias);
+  EXPECT_NEAR(Lif(0.02, 0.0).rate(gain[1] + bias[1]), 1e5, 1e-9 * 1e5);
+}
+
+TEST(Lif, MatchesNengoStepBitForBit) {
+  struct Case {
+    double dt, tau_rc, tau_ref, min_voltage, amplitude;
+  };
+  // A refractory period that is a whole number of steps, one that is not, none, and a
+  // negative voltage floor with negative currents.
+  for (const Case c : {Case{0.001, 0.02, 0.002, 0, 1}, Case{0.001, 0.02, 0.0015, 0, 1},
+                       Case{0.0005, 0.05, 0.0, 0, 2}, Case{0.001, 0.01, 0.003, -1, 1}}) {
+    const std::size_t n = 300;
+    const Lif lif(c.tau_rc, c.tau_ref, c.min_voltage, c.amplitude);
+    Rng rng(11), ref_rng(11), input(12);
+    auto g = lif.make_group(n, c.dt, rng);
+    ReferenceLif ref{c.dt, c.tau_rc, c.tau_ref, c.min_voltage, c.amplitude,
+                     std::vector<double>(n), std::vector<double>(n, 0.0)};
+    for (auto& v : ref.voltage) v = ref_rng.uniform();  // initial state: U(0, 1) in order
+    ASSERT_TRUE(std::equal(ref.voltage.begin(), ref.voltage.end(), g->voltage()));
+
+    const Eigen::MatrixXd base = Uniform(-2, 30).sample(n, 1, input);
+    std::vector<double> J(n);
+    long total_spikes = 0;
+    for (int s = 0; s < 3000; ++s) {
+      for (std::size_t i = 0; i < n; ++i) J[i] = base(static_cast<Eigen::Index>(i), 0) * (1 + 0.5 * std::sin(0.01 * s + i));
+      const Outputs out = step(*g, J);
+      const auto expected = ref.step(J);
+      ASSERT_EQ(out.active, expected) << "step " << s;
+      for (const double v : out.value) ASSERT_EQ(v, c.amplitude / c.dt);
+      ASSERT_TRUE(std::equal(ref.voltage.begin(), ref.voltage.end(), g->voltage())) << "step " << s;
+      total_spikes += static_cast<long>(expected.size());
+    }
+    EXPECT_GT(total_spikes, 10000);  // the comparison covered many spikes and refractory exits
+  }
+}
+
+TEST(Lif, HandSteppedNeuron) {
+  // One neuron, J = 30, dt = 1 ms, tau_rc = 20 ms, tau_ref = 2 ms.
+  const double dt = 0.001, tau_rc = 0.02, tau_ref = 0.002, J = 30;
+  Rng rng(5);
+  const double v0 = Rng(5).uniform();
+  auto g = Lif(tau_rc, tau_ref).make_group(1, dt, rng);
+  const std::vector<double> current{J};
+  // Step 1: a whole step, v1 = v0 + (J - v0)(1 - exp(-dt/tau_rc)) = about 1.46 > 1: a spike.
+  const double v1 = v0 + (J - v0) * (1 - std::exp(-dt / tau_rc));
+  ASSERT_GT(v1, 1.0);
+  Outputs out = step(*g, current);
+  ASSERT_EQ(out.active, std::vector<std::uint32_t>{0});
+  EXPECT_EQ(out.value[0], 1.0 / dt);
+  EXPECT_EQ(g->voltage()[0], 0.0);
+  // The spike happened s seconds before the end of the step, where J + (1 - J) e^(-s/tau) = v1.
+  const double s = -tau_rc * std::log((J - v1) / (J - 1));
+  ASSERT_GT(s, 0.0);
+  ASSERT_LT(s, dt);
+  // Step 2: refractory time tau_ref + dt - s - dt = tau_ref - s > dt, so the voltage stays 0.
+  out = step(*g, current);
+  EXPECT_TRUE(out.active.empty());
+  EXPECT_EQ(g->voltage()[0], 0.0);
+  // Step 3: refractory until tau_ref - s - dt into the step, then integrates from 0 for the rest.
+  //         That fraction is dt - (tau_ref - s - dt) = s here, as tau_ref = 2 dt.
+  const double v3 = J * (1 - std::exp(-s / tau_rc));
+  ASSERT_LT(v3, 1.0);  // (for this seed's v0 = 0.288...)
+  out = step(*g, current);
+  EXPECT_TRUE(out.active.empty());
+  EXPECT_NEAR(g->voltage()[0], v3, 1e-12);
+}
+
+TEST(Lif, SpikeCountMatchesAnalyticRate) {
+  const Lif lif;
+  const std::vector<double> J = {1.05, 1.5, 2.0, 3.0, 6.0, 15.0, 50.0};
+  for (const double dt : {1e-3, 1e-4}) {
+    const double seconds = 10;
+    const auto counts = spike_counts(lif, J, dt, seconds);
+    for (std::size_t i = 0; i < J.size(); ++i) {
+      const double rate = lif.rate(J[i]);
+      // Nengo's sub-step spike times make the rate exact up to the partial first interval.
+      EXPECT_NEAR(counts[i] / seconds, rate, std::max(0.005 * rate, 0.15)) << "J " << J[i] << " dt " << dt;
+      EXPECT_NEAR(counts[i], rate * seconds, 1.0) << "J " << J[i] << " dt " << dt;
+    }
+  }
+}
+
+TEST(Lif, StepDoesNotAllocate) {
+  const std::size_t n = 1000;
+  Rng rng(6);
+  auto g = Lif().make_group(n, 0.001, rng);
+  std::vector<double> J(n), value(n);
+  std::vector<std::uint32_t> active(n);
+  for (std::size_t i = 0; i < n; ++i) J[i] = 0.5 + 0.02 * static_cast<double>(i);
+  const long before = g_allocations.load();
+  std::size_t spikes = 0;
+  for (int s = 0; s < 200; ++s) spikes += g->step(J.data(), active.data(), value.data());
+  EXPECT_EQ(g_allocations.load(), before);
+  EXPECT_GT(spikes, 0u);
+}
+
+TEST(Lif, InitialVoltageUniformAndNotRefractory) {
+  Rng rng(7), same(7);
+  auto g = Lif().make_group(5, 0.001, rng);
+  for (int i = 0; i < 5; ++i) EXPECT_EQ(g->voltage()[i], same.uniform());
+  EXPECT_EQ(g->size(), 5u);
+  // Not refractory: with J below threshold the first step is a whole step for every neuron.
+  const double v0 = g->voltage()[2];
+  const std::vector<double> J(5, 0.5);
+  step(*g, J);
+  EXPECT_EQ(g->voltage()[2], v0 - (0.5 - v0) * std::expm1(-0.001 / 0.02));
+}
+
+TEST(RectifiedLinear, RateAndGroup) {
+  const RectifiedLinear relu(2.0);
+  EXPECT_EQ(relu.rate(-1), 0.0);
+  EXPECT_EQ(relu.rate(0), 0.0);
+  EXPECT_EQ(relu.rate(3.5), 7.0);
+  EXPECT_FALSE(relu.spiking());
+  Rng rng(8);
+  auto g = relu.make_group(4, 0.001, rng);
+  EXPECT_EQ(g->voltage(), nullptr);
+  const Outputs out = step(*g, {-1, 2, 0, 5});
+  EXPECT_EQ(out.active, (std::vector<std::uint32_t>{1, 3}));
+  EXPECT_EQ(out.value, (std::vector<double>{4, 10}));
+}
+
+TEST(SpikingRectifiedLinear, CountMatchesRate) {
+  const SpikingRectifiedLinear type(1.0);
+  EXPECT_TRUE(type.spiking());
+  // Includes more than one spike per step (J dt = 2.5) and no spikes at all (J <= 0).
+  const std::vector<double> J = {-5, 0, 3.3, 47.0, 250.0, 2500.0};
+  const double seconds = 10;
+  const auto counts = spike_counts(type, J, 0.001, seconds);
+  for (std::size_t i = 0; i < J.size(); ++i)
+    EXPECT_NEAR(counts[i], type.rate(J[i]) * seconds, 1.0 + 1e-9 * J[i] * seconds) << J[i];
+  // Amplitude scales each spike's value, not the spike count.
+  const auto scaled = spike_counts(SpikingRectifiedLinear(3.0), J, 0.001, seconds);
+  for (std::size_t i = 0; i < J.size(); ++i) EXPECT_NEAR(scaled[i], 3 * counts[i], 1e-6 * (1 + counts[i]));
+}
+
+TEST(SpikingRectifiedLinear, StepFormula) {
+  const double dt = 0.001;
+  Rng rng(9);
+  const double v0 = Rng(9).uniform();
+  auto g = SpikingRectifiedLinear(2.0).make_group(1, dt, rng);
+  EXPECT_EQ(g->voltage()[0], v0);
+  const Outputs out = step(*g, {1800.0});  // v = v0 + 1.8: one or two spikes
+  const double v = v0 + 1800.0 * dt, spikes = std::floor(v);
+  ASSERT_EQ(out.active.size(), 1u);
+  EXPECT_EQ(out.value[0], 2.0 / dt * spikes);
+  EXPECT_EQ(g->voltage()[0], v - spikes);
+}
+
+TEST(NeuronTypes, ConstructorValidation) {
+  auto e = validation_error([] { Lif(-1); });
+  EXPECT_EQ(e.object(), "lif");
+  EXPECT_EQ(e.attr(), "tau_rc");
+  EXPECT_EQ(e.message(), "must be > 0 (got -1)");
+  EXPECT_EQ(validation_error([] { Lif(0.02, -0.001); }).attr(), "tau_ref");
+  EXPECT_EQ(validation_error([] { Lif(0.02, 0.002, 0.5); }).attr(), "min_voltage");
+  EXPECT_EQ(validation_error([] { Lif(0.02, 0.002, 0, 0); }).attr(), "amplitude");
+  EXPECT_EQ(validation_error([] { Lif(NAN); }).attr(), "tau_rc");
+  EXPECT_EQ(validation_error([] { Lif(0.02, INFINITY); }).attr(), "tau_ref");
+  e = validation_error([] { LifRate(0); });
+  EXPECT_EQ(e.object(), "lif_rate");
+  EXPECT_EQ(e.attr(), "tau_rc");
+  EXPECT_EQ(validation_error([] { RectifiedLinear(-2); }).object(), "rectified_linear");
+  EXPECT_EQ(validation_error([] { SpikingRectifiedLinear(0); }).object(), "spiking_rectified_linear");
+  Rng rng(1);
+  EXPECT_THROW(Lif().make_group(3, 0.0, rng), ValidationError);
+}
+
+TEST(NeuronTypes, RegistryAndDescribe) {
+  EXPECT_EQ(neuron_type_names(),
+            (std::vector<std::string>{"lif", "lif_rate", "rectified_linear", "spiking_rectified_linear"}));
+  const auto lif = make_neuron_type("lif", {{"tau_rc", 0.05}});
+  ASSERT_NE(dynamic_cast<const Lif*>(lif.get()), nullptr);
+  EXPECT_EQ(lif->params().at("tau_rc"), 0.05);
+  EXPECT_EQ(lif->params().at("tau_ref"), 0.002);
+  EXPECT_EQ(make_neuron_type("lif")->describe(), "lif(amplitude=1, min_voltage=0, tau_rc=0.02, tau_ref=0.002)");
+  EXPECT_EQ(make_neuron_type("lif_rate", {{"amplitude", 0.5}})->describe(),
+            "lif_rate(amplitude=0.5, tau_rc=0.02, tau_ref=0.002)");
+  EXPECT_EQ(make_neuron_type("rectified_linear")->describe(), "rectified_linear(amplitude=1)");
+  EXPECT_EQ(make_neuron_type("spiking_rectified_linear")->name(), "spiking_rectified_linear");
+
+  auto e = validation_error([] { make_neuron_type("izhikevich"); });
+  EXPECT_EQ(e.object(), "neuron");
+  EXPECT_EQ(e.attr(), "type");
+  EXPECT_EQ(e.message(),
+            "unknown neuron type 'izhikevich'; known: lif, lif_rate, rectified_linear, spiking_rectified_linear");
+  e = validation_error([] { make_neuron_type("lif", {{"tau", 0.1}}); });
+  EXPECT_EQ(e.attr(), "tau");
+  EXPECT_TRUE(contains(e.message(), "amplitude, min_voltage, tau_rc, tau_ref")) << e.what();
+  EXPECT_EQ(validation_error([] { make_neuron_type("lif", {{"tau_rc", -1}}); }).attr(), "tau_rc");
+}
