@@ -64,9 +64,9 @@ Choice::Choice(Eigen::MatrixXd options, std::vector<double> weights)
   if (!options_.allFinite()) throw ValidationError("Choice", "options", "must be finite");
   if (weights.empty()) weights.assign(k, 1.0);
   if (weights.size() != k)
-    throw ValidationError("Choice", "weights",
-                          "has " + std::to_string(weights.size()) + " entries for " +
-                              std::to_string(k) + " options");
+    throw ValidationError(
+        "Choice", "weights",
+        "has " + std::to_string(weights.size()) + " entries for " + std::to_string(k) + " options");
   double total = 0;
   for (const double w : weights) {
     if (!std::isfinite(w) || w < 0)
@@ -86,8 +86,8 @@ Choice::Choice(Eigen::MatrixXd options, std::vector<double> weights)
 
 Eigen::MatrixXd Choice::sample(std::size_t n, std::size_t d, Rng& rng) const {
   if (idx(d) != options_.cols())
-    throw Error("Choice: options have dimension " + std::to_string(options_.cols()) +
-                ", but " + std::to_string(d) + " dimensions were requested");
+    throw Error("Choice: options have dimension " + std::to_string(options_.cols()) + ", but " +
+                std::to_string(d) + " dimensions were requested");
   Eigen::MatrixXd out(idx(n), idx(d));
   for (Eigen::Index i = 0; i < out.rows(); ++i) {
     // The first option whose cumulative weight exceeds u: a zero-weight option is never drawn.

@@ -19,7 +19,8 @@ std::string fmt(double x) {
 }
 
 void require(bool ok, const char* type, const char* attr, const char* what, double value) {
-  if (!ok) throw ValidationError(type, attr, std::string("must be ") + what + " (got " + fmt(value) + ")");
+  if (!ok)
+    throw ValidationError(type, attr, std::string("must be ") + what + " (got " + fmt(value) + ")");
 }
 
 void check_lif_params(const char* type, double tau_rc, double tau_ref, double amplitude) {
@@ -29,9 +30,11 @@ void check_lif_params(const char* type, double tau_rc, double tau_ref, double am
 }
 
 void check_group_args(std::size_t n, double dt) {
-  if (!(std::isfinite(dt) && dt > 0)) throw ValidationError("simulator", "dt", "must be > 0 (got " + fmt(dt) + ")");
+  if (!(std::isfinite(dt) && dt > 0))
+    throw ValidationError("simulator", "dt", "must be > 0 (got " + fmt(dt) + ")");
   if (n > std::numeric_limits<std::uint32_t>::max())
-    throw Error("a population of " + std::to_string(n) + " neurons is too large (at most 2^32 - 1)");
+    throw Error("a population of " + std::to_string(n) +
+                " neurons is too large (at most 2^32 - 1)");
 }
 
 void check_sizes(const Eigen::VectorXd& max_rates, const Eigen::VectorXd& intercepts) {
@@ -46,20 +49,22 @@ std::string neuron_prefix(Eigen::Index i) { return "neuron " + std::to_string(i)
 // The checks shared by every type's gain_bias, before its own formula.
 void check_tuning(Eigen::Index i, double max_rate, double intercept) {
   if (!(std::isfinite(max_rate) && max_rate > 0))
-    throw ValidationError("neuron", "max_rates",
-                          neuron_prefix(i) + "max rate " + fmt(max_rate) + " Hz must be finite and > 0");
+    throw ValidationError(
+        "neuron", "max_rates",
+        neuron_prefix(i) + "max rate " + fmt(max_rate) + " Hz must be finite and > 0");
   if (!(std::isfinite(intercept) && intercept < 1))
-    throw ValidationError("neuron", "intercepts",
-                          neuron_prefix(i) + "intercept " + fmt(intercept) +
-                              " must be finite and < 1 (the neuron must fire somewhere below x = 1)");
+    throw ValidationError(
+        "neuron", "intercepts",
+        neuron_prefix(i) + "intercept " + fmt(intercept) +
+            " must be finite and < 1 (the neuron must fire somewhere below x = 1)");
 }
 
 void check_gain(Eigen::Index i, double gain, double bias, double max_rate, double intercept) {
   if (!(std::isfinite(gain) && gain > 0 && std::isfinite(bias)))
     throw ValidationError("neuron", "max_rates",
                           neuron_prefix(i) + "max rate " + fmt(max_rate) + " Hz and intercept " +
-                              fmt(intercept) + " give gain " + fmt(gain) + " and bias " + fmt(bias) +
-                              "; choose a larger max rate or an intercept further below 1");
+                              fmt(intercept) + " give gain " + fmt(gain) + " and bias " +
+                              fmt(bias) + ", but the gain must be finite and > 0");
 }
 
 // Writes the non-zero entries of rate(J[i]) to active/value in ascending order, branch-free.
@@ -76,12 +81,14 @@ std::size_t compact_rates(std::size_t n, const double* J, std::uint32_t* active,
   return k;
 }
 
-// Nengo's LIF.step, restructured for speed with results identical to its formula:
+// Nengo's LIF.step, restructured for speed with results identical to its formula (for finite
+// currents):
 //   1. every neuron takes the whole-step update, whose factor expm1(-dt/tau_rc) is a constant,
-//      or, while its refractory time covers the step, the factor expm1(-0) = -0, which leaves
-//      the voltage unchanged as the formula does (a branch-free, vectorised pass);
-//   2. the neurons in the refractory list that leave refractoriness within the step redo
-//      their update over the remaining fraction, with its own expm1;
+//      or, while still refractory, the factor expm1(-0) = -0, which leaves the voltage
+//      unchanged exactly as the formula does for a step spent refractory (a branch-free,
+//      vectorised pass);
+//   2. the neurons in the refractory list whose refractory period ends within the step then
+//      integrate over the rest of it, with their own expm1;
 //   3. passes 1 and 2 flag the spiking neurons (v > 1) in a byte per neuron; a branch-free
 //      scan of the flags lists them in `active`, and only those compute log1p for their
 //      spike time and join the refractory list.
@@ -90,9 +97,17 @@ std::size_t compact_rates(std::size_t n, const double* J, std::uint32_t* active,
 class LifGroup final : public NeuronGroup {
  public:
   LifGroup(const Lif& type, std::size_t n, double dt, Rng& rng)
-      : dt_(dt), tau_rc_(type.tau_rc()), tau_ref_(type.tau_ref()), vmin_(type.min_voltage()),
-        spike_(type.amplitude() / dt), em1_(std::expm1(-dt / type.tau_rc())),
-        v_(n), rt_(n, 0.0), spiked_(n, 0), refractory_(n), partial_(n) {
+      : dt_(dt),
+        tau_rc_(type.tau_rc()),
+        tau_ref_(type.tau_ref()),
+        vmin_(type.min_voltage()),
+        spike_(type.amplitude() / dt),
+        em1_(std::expm1(-dt / type.tau_rc())),
+        v_(n),
+        rt_(n, 0.0),
+        spiked_(n, 0),
+        refractory_(n),
+        partial_(n) {
     for (auto& v : v_) v = rng.uniform();
   }
 
@@ -234,7 +249,8 @@ class SpikingRectifiedLinearGroup final : public NeuronGroup {
 
 // Nengo's LIFRate.gain_bias. Like Nengo, it ignores the amplitude, which scales the output.
 void lif_gain_bias(double tau_rc, double tau_ref, const Eigen::VectorXd& max_rates,
-                   const Eigen::VectorXd& intercepts, Eigen::VectorXd& gain, Eigen::VectorXd& bias) {
+                   const Eigen::VectorXd& intercepts, Eigen::VectorXd& gain,
+                   Eigen::VectorXd& bias) {
   check_sizes(max_rates, intercepts);
   const double inv_tau_ref = tau_ref > 0 ? 1.0 / tau_ref : std::numeric_limits<double>::infinity();
   gain.resize(max_rates.size());
@@ -290,11 +306,15 @@ Lif::Lif(double tau_rc, double tau_ref, double min_voltage, double amplitude)
     : tau_rc_(tau_rc), tau_ref_(tau_ref), min_voltage_(min_voltage), amplitude_(amplitude) {
   check_lif_params("lif", tau_rc, tau_ref, amplitude);
   // Nengo's bound; the step relies on it (a voltage above 1 is always a spike).
-  require(std::isfinite(min_voltage) && min_voltage <= 0, "lif", "min_voltage", "<= 0", min_voltage);
+  require(std::isfinite(min_voltage) && min_voltage <= 0, "lif", "min_voltage", "<= 0",
+          min_voltage);
 }
 
 Params Lif::params() const {
-  return {{"tau_rc", tau_rc_}, {"tau_ref", tau_ref_}, {"min_voltage", min_voltage_}, {"amplitude", amplitude_}};
+  return {{"tau_rc", tau_rc_},
+          {"tau_ref", tau_ref_},
+          {"min_voltage", min_voltage_},
+          {"amplitude", amplitude_}};
 }
 
 double Lif::rate(double J) const {
@@ -347,7 +367,8 @@ std::unique_ptr<NeuronGroup> LifRate::make_group(std::size_t n, double dt, Rng&)
 // --- RectifiedLinear and SpikingRectifiedLinear
 
 RectifiedLinear::RectifiedLinear(double amplitude) : amplitude_(amplitude) {
-  require(std::isfinite(amplitude) && amplitude > 0, "rectified_linear", "amplitude", "> 0", amplitude);
+  require(std::isfinite(amplitude) && amplitude > 0, "rectified_linear", "amplitude", "> 0",
+          amplitude);
 }
 
 Params RectifiedLinear::params() const { return {{"amplitude", amplitude_}}; }
@@ -391,7 +412,7 @@ namespace {
 
 struct Registered {
   const char* name;
-  NeuronTypePtr (*make_default)();        // gives the type's parameter names and defaults
+  NeuronTypePtr (*make_default)();         // gives the type's parameter names and defaults
   NeuronTypePtr (*make)(const Params& p);  // p holds every parameter of the type
 };
 
@@ -411,7 +432,9 @@ const Registered kRegistry[] = {
        return std::make_shared<LifRate>(p.at("tau_rc"), p.at("tau_ref"), p.at("amplitude"));
      }},
     {"rectified_linear", make_default<RectifiedLinear>,
-     [](const Params& p) -> NeuronTypePtr { return std::make_shared<RectifiedLinear>(p.at("amplitude")); }},
+     [](const Params& p) -> NeuronTypePtr {
+       return std::make_shared<RectifiedLinear>(p.at("amplitude"));
+     }},
     {"spiking_rectified_linear", make_default<SpikingRectifiedLinear>,
      [](const Params& p) -> NeuronTypePtr {
        return std::make_shared<SpikingRectifiedLinear>(p.at("amplitude"));
@@ -441,8 +464,8 @@ NeuronTypePtr make_neuron_type(const std::string& name, const Params& params) {
       if (it == all.end()) {
         std::vector<std::string> known;
         for (const auto& kv : all) known.push_back(kv.first);
-        throw ValidationError(name, key, "unknown parameter '" + key + "'; " + name +
-                                             " takes: " + join(known));
+        throw ValidationError(
+            name, key, "unknown parameter '" + key + "'; " + name + " takes: " + join(known));
       }
       it->second = value;
     }

@@ -91,7 +91,8 @@ class SineNode final : public Stateless<SineNode> {
 
 class StepNode final : public Stateless<StepNode> {
  public:
-  StepNode(double time, double before, double after) : time_(time), before_(before), after_(after) {}
+  StepNode(double time, double before, double after)
+      : time_(time), before_(before), after_(after) {}
   std::size_t size_in() const override { return 0; }
   std::size_t size_out() const override { return 1; }
   bool direct_feedthrough() const override { return false; }
@@ -115,7 +116,9 @@ class PassthroughNode final : public Stateless<PassthroughNode> {
   void output(double, std::span<const double> in, std::span<double> out) override {
     std::copy(in.begin(), in.end(), out.begin());
   }
-  std::string describe() const override { return "passthrough(size=" + std::to_string(size_) + ")"; }
+  std::string describe() const override {
+    return "passthrough(size=" + std::to_string(size_) + ")";
+  }
 
  private:
   std::size_t size_;
@@ -128,7 +131,9 @@ class FunctionNode final : public Stateless<FunctionNode> {
   std::size_t size_in() const override { return size_in_; }
   std::size_t size_out() const override { return size_out_; }
   bool direct_feedthrough() const override { return true; }
-  void output(double t, std::span<const double> in, std::span<double> out) override { f_(t, in, out); }
+  void output(double t, std::span<const double> in, std::span<double> out) override {
+    f_(t, in, out);
+  }
   std::string describe() const override { return label_; }
 
  private:
@@ -153,7 +158,8 @@ NodeModelPtr time_function_node(std::size_t size_out, TimeFunction f, std::strin
 
 NodeModelPtr sine_node(double frequency, double amplitude, double phase, double offset) {
   require_finite("sine", "frequency", frequency);
-  if (frequency < 0) throw ValidationError("sine", "frequency", "must be >= 0 (got " + fmt(frequency) + ")");
+  if (frequency < 0)
+    throw ValidationError("sine", "frequency", "must be >= 0 (got " + fmt(frequency) + ")");
   require_finite("sine", "amplitude", amplitude);
   require_finite("sine", "phase", phase);
   require_finite("sine", "offset", offset);

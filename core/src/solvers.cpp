@@ -86,8 +86,9 @@ Eigen::MatrixXd cholesky_solve(const std::string& solver, Eigen::MatrixXd& G,
                                const Eigen::MatrixXd& B) {
   const Eigen::LLT<Eigen::Ref<Eigen::MatrixXd>, Eigen::Lower> llt(G);
   if (llt.info() != Eigen::Success)
-    throw BuildError(solver + ": the Cholesky factorisation failed (the regularised Gram matrix is "
-                              "not positive definite); increase reg");
+    throw BuildError(solver +
+                     ": the Cholesky factorisation failed (the regularised Gram matrix is "
+                     "not positive definite); increase reg");
   return llt.solve(B);
 }
 
@@ -167,7 +168,8 @@ Lstsq::Lstsq(double rcond) : rcond_(rcond) {
     throw ValidationError("lstsq", "rcond", "must be >= 0 (got " + fmt(rcond) + ")");
 }
 
-Eigen::MatrixXd Lstsq::solve(const ActivitySource& A, const Eigen::MatrixXd& Y, SolveInfo& info) const {
+Eigen::MatrixXd Lstsq::solve(const ActivitySource& A, const Eigen::MatrixXd& Y,
+                             SolveInfo& info) const {
   const auto t0 = Clock::now();
   check_problem(name(), A, Y);
   const Eigen::MatrixXd full = materialise(name(), A);
@@ -185,7 +187,7 @@ namespace {
 
 struct Registered {
   const char* name;
-  SolverPtr (*make_default)();        // gives the solver's parameter names and defaults
+  SolverPtr (*make_default)();         // gives the solver's parameter names and defaults
   SolverPtr (*make)(const Params& p);  // p holds every parameter of the solver
 };
 
@@ -218,14 +220,15 @@ SolverPtr make_solver(const std::string& name, const Params& params) {
       if (it == all.end()) {
         std::vector<std::string> known;
         for (const auto& kv : all) known.push_back(kv.first);
-        throw ValidationError(name, key, "unknown parameter '" + key + "'; " + name +
-                                             " takes: " + join(known));
+        throw ValidationError(
+            name, key, "unknown parameter '" + key + "'; " + name + " takes: " + join(known));
       }
       it->second = value;
     }
     return r.make(all);
   }
-  throw ValidationError("solver", "type", "unknown solver '" + name + "'; known: " + join(solver_names()));
+  throw ValidationError("solver", "type",
+                        "unknown solver '" + name + "'; known: " + join(solver_names()));
 }
 
 }  // namespace nefsim

@@ -16,9 +16,11 @@ std::string fmt(double x) {
 
 Synapse checked(Synapse::Kind kind, double tau) {
   if (!(tau > 0))
-    throw ValidationError("synapse", "tau",
-                          "must be > 0 (got " + fmt(tau) + "); use no synapse for a direct connection");
-  if (!std::isfinite(tau)) throw ValidationError("synapse", "tau", "must be finite (got " + fmt(tau) + ")");
+    throw ValidationError(
+        "synapse", "tau",
+        "must be > 0 (got " + fmt(tau) + "); use no synapse for a direct connection");
+  if (!std::isfinite(tau))
+    throw ValidationError("synapse", "tau", "must be finite (got " + fmt(tau) + ")");
   return {kind, tau};
 }
 
@@ -29,15 +31,19 @@ Synapse Synapse::alpha(double tau) { return checked(Kind::alpha, tau); }
 
 std::string Synapse::describe() const {
   switch (kind) {
-    case Kind::lowpass: return "Lowpass(" + fmt(tau) + ")";
-    case Kind::alpha: return "Alpha(" + fmt(tau) + ")";
-    case Kind::none: break;
+    case Kind::lowpass:
+      return "Lowpass(" + fmt(tau) + ")";
+    case Kind::alpha:
+      return "Alpha(" + fmt(tau) + ")";
+    case Kind::none:
+      break;
   }
   return "none";
 }
 
 DiscreteFilter discretize(const Synapse& synapse, double dt) {
-  if (!(std::isfinite(dt) && dt > 0)) throw ValidationError("simulator", "dt", "must be > 0 (got " + fmt(dt) + ")");
+  if (!(std::isfinite(dt) && dt > 0))
+    throw ValidationError("simulator", "dt", "must be > 0 (got " + fmt(dt) + ")");
   if (synapse.is_none()) return {};
   const double r = dt / synapse.tau;
   const double a = std::exp(-r);

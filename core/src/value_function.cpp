@@ -22,14 +22,16 @@ const Named kNamed[] = {
     {"sin", [] { return elementwise_function("sin", [](double x) { return std::sin(x); }); }},
     {"cos", [] { return elementwise_function("cos", [](double x) { return std::cos(x); }); }},
     {"tanh", [] { return elementwise_function("tanh", [](double x) { return std::tanh(x); }); }},
-    {"product", [] {
+    {"product",
+     [] {
        return fixed_size_function("product", 1, [](std::span<const double> x, std::span<double> y) {
          double p = 1.0;
          for (const double v : x) p *= v;
          y[0] = p;
        });
      }},
-    {"sum", [] {
+    {"sum",
+     [] {
        return fixed_size_function("sum", 1, [](std::span<const double> x, std::span<double> y) {
          double s = 0.0;
          for (const double v : x) s += v;
@@ -50,8 +52,9 @@ ValueFunction elementwise_function(std::string name, std::function<double(double
   return vf;
 }
 
-ValueFunction fixed_size_function(std::string name, std::size_t size_out,
-                                  std::function<void(std::span<const double>, std::span<double>)> f) {
+ValueFunction fixed_size_function(
+    std::string name, std::size_t size_out,
+    std::function<void(std::span<const double>, std::span<double>)> f) {
   ValueFunction vf;
   vf.fn = std::move(f);
   vf.size_out = [size_out](std::size_t) { return size_out; };

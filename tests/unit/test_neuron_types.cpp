@@ -111,7 +111,9 @@ ValidationError validation_error(F f) {
   return ValidationError("", "", "");
 }
 
-bool contains(const std::string& s, const std::string& part) { return s.find(part) != std::string::npos; }
+bool contains(const std::string& s, const std::string& part) {
+  return s.find(part) != std::string::npos;
+}
 
 }  // namespace
 
@@ -125,7 +127,8 @@ TEST(Lif, RateMatchesClosedForm) {
       EXPECT_NEAR(lif.rate(J), expected, 1e-9 * expected) << J;
     }
   }
-  EXPECT_NEAR(Lif(0.05, 0.001, 0, 2.5).rate(3.0), 2.5 * lif_rate_closed_form(3.0, 0.05, 0.001), 1e-9);
+  EXPECT_NEAR(Lif(0.05, 0.001, 0, 2.5).rate(3.0), 2.5 * lif_rate_closed_form(3.0, 0.05, 0.001),
+              1e-9);
 
   const std::vector<double> J = {0.5, 1.2, 2, 7, -1};
   std::vector<double> out(J.size());
@@ -144,7 +147,8 @@ TEST(LifRate, RateAndGroupOutput) {
   EXPECT_EQ(g->voltage(), nullptr);
   const Outputs out = step(*g, J);
   EXPECT_EQ(out.active, (std::vector<std::uint32_t>{2, 3, 5}));
-  for (std::size_t f = 0; f < out.active.size(); ++f) EXPECT_EQ(out.value[f], lif.rate(J[out.active[f]]));
+  for (std::size_t f = 0; f < out.active.size(); ++f)
+    EXPECT_EQ(out.value[f], lif.rate(J[out.active[f]]));
 }
 
 TEST(GainBias, PlacesInterceptAndMaxRate) {
@@ -175,25 +179,32 @@ TEST(GainBias, PlacesInterceptAndMaxRate) {
 TEST(GainBias, Errors) {
   const Lif lif;  // 1/tau_ref = 500 Hz
   Eigen::VectorXd gain, bias;
-  auto e = validation_error([&] { lif.gain_bias(Eigen::Vector3d(100, 600, 100), Eigen::Vector3d(0, 0, 0), gain, bias); });
+  auto e = validation_error(
+      [&] { lif.gain_bias(Eigen::Vector3d(100, 600, 100), Eigen::Vector3d(0, 0, 0), gain, bias); });
   EXPECT_EQ(e.object(), "neuron");
   EXPECT_EQ(e.attr(), "max_rates");
-  EXPECT_TRUE(contains(e.message(), "neuron 1: max rate 600 Hz exceeds 1/tau_ref = 500 Hz")) << e.what();
+  EXPECT_TRUE(contains(e.message(), "neuron 1: max rate 600 Hz exceeds 1/tau_ref = 500 Hz"))
+      << e.what();
 
-  e = validation_error([&] { lif.gain_bias(Eigen::Vector2d(100, 100), Eigen::Vector2d(0.5, 1.0), gain, bias); });
+  e = validation_error(
+      [&] { lif.gain_bias(Eigen::Vector2d(100, 100), Eigen::Vector2d(0.5, 1.0), gain, bias); });
   EXPECT_EQ(e.attr(), "intercepts");
   EXPECT_TRUE(contains(e.message(), "neuron 1: intercept 1")) << e.what();
 
-  e = validation_error([&] { lif.gain_bias(Eigen::Vector2d(0, 100), Eigen::Vector2d(0, 0), gain, bias); });
+  e = validation_error(
+      [&] { lif.gain_bias(Eigen::Vector2d(0, 100), Eigen::Vector2d(0, 0), gain, bias); });
   EXPECT_EQ(e.attr(), "max_rates");
   EXPECT_TRUE(contains(e.message(), "neuron 0:")) << e.what();
 
-  e = validation_error([&] { lif.gain_bias(Eigen::Vector2d(500, 100), Eigen::Vector2d(0, 0), gain, bias); });
+  e = validation_error(
+      [&] { lif.gain_bias(Eigen::Vector2d(500, 100), Eigen::Vector2d(0, 0), gain, bias); });
   EXPECT_TRUE(contains(e.message(), "neuron 0:")) << e.what();  // exactly 1/tau_ref: infinite gain
 
-  EXPECT_THROW(RectifiedLinear().gain_bias(Eigen::Vector2d(100, -5), Eigen::Vector2d(0, 0), gain, bias),
+  EXPECT_THROW(
+      RectifiedLinear().gain_bias(Eigen::Vector2d(100, -5), Eigen::Vector2d(0, 0), gain, bias),
+      ValidationError);
+  EXPECT_THROW(lif.gain_bias(Eigen::Vector2d(100, 100), Eigen::Vector3d(0, 0, 0), gain, bias),
                ValidationError);
-  EXPECT_THROW(lif.gain_bias(Eigen::Vector2d(100, 100), Eigen::Vector3d(0, 0, 0), gain, bias), ValidationError);
 
   // Without a refractory period any rate is reachable.
   Lif(0.02, 0.0).gain_bias(Eigen::Vector2d(5000, 1e5), Eigen::Vector2d(0, 0.5), gain, bias);
@@ -212,8 +223,13 @@ TEST(Lif, MatchesNengoStepBitForBit) {
     const Lif lif(c.tau_rc, c.tau_ref, c.min_voltage, c.amplitude);
     Rng rng(11), ref_rng(11), input(12);
     auto g = lif.make_group(n, c.dt, rng);
-    ReferenceLif ref{c.dt, c.tau_rc, c.tau_ref, c.min_voltage, c.amplitude,
-                     std::vector<double>(n), std::vector<double>(n, 0.0)};
+    ReferenceLif ref{c.dt,
+                     c.tau_rc,
+                     c.tau_ref,
+                     c.min_voltage,
+                     c.amplitude,
+                     std::vector<double>(n),
+                     std::vector<double>(n, 0.0)};
     for (auto& v : ref.voltage) v = ref_rng.uniform();  // initial state: U(0, 1) in order
     ASSERT_TRUE(std::equal(ref.voltage.begin(), ref.voltage.end(), g->voltage()));
 
@@ -221,7 +237,8 @@ TEST(Lif, MatchesNengoStepBitForBit) {
     std::vector<double> J(n);
     long total_spikes = 0;
     for (int s = 0; s < 3000; ++s) {
-      for (std::size_t i = 0; i < n; ++i) J[i] = base(static_cast<Eigen::Index>(i), 0) * (1 + 0.5 * std::sin(0.01 * s + i));
+      for (std::size_t i = 0; i < n; ++i)
+        J[i] = base(static_cast<Eigen::Index>(i), 0) * (1 + 0.5 * std::sin(0.01 * s + i));
       const Outputs out = step(*g, J);
       const auto expected = ref.step(J);
       ASSERT_EQ(out.active, expected) << "step " << s;
@@ -273,7 +290,8 @@ TEST(Lif, SpikeCountMatchesAnalyticRate) {
     for (std::size_t i = 0; i < J.size(); ++i) {
       const double rate = lif.rate(J[i]);
       // Nengo's sub-step spike times make the rate exact up to the partial first interval.
-      EXPECT_NEAR(counts[i] / seconds, rate, std::max(0.005 * rate, 0.15)) << "J " << J[i] << " dt " << dt;
+      EXPECT_NEAR(counts[i] / seconds, rate, std::max(0.005 * rate, 0.15))
+          << "J " << J[i] << " dt " << dt;
       EXPECT_NEAR(counts[i], rate * seconds, 1.0) << "J " << J[i] << " dt " << dt;
     }
   }
@@ -330,7 +348,8 @@ TEST(SpikingRectifiedLinear, CountMatchesRate) {
     EXPECT_NEAR(counts[i], type.rate(J[i]) * seconds, 1.0 + 1e-9 * J[i] * seconds) << J[i];
   // Amplitude scales each spike's value, not the spike count.
   const auto scaled = spike_counts(SpikingRectifiedLinear(3.0), J, 0.001, seconds);
-  for (std::size_t i = 0; i < J.size(); ++i) EXPECT_NEAR(scaled[i], 3 * counts[i], 1e-6 * (1 + counts[i]));
+  for (std::size_t i = 0; i < J.size(); ++i)
+    EXPECT_NEAR(scaled[i], 3 * counts[i], 1e-6 * (1 + counts[i]));
 }
 
 TEST(SpikingRectifiedLinear, StepFormula) {
@@ -360,19 +379,21 @@ TEST(NeuronTypes, ConstructorValidation) {
   EXPECT_EQ(e.object(), "lif_rate");
   EXPECT_EQ(e.attr(), "tau_rc");
   EXPECT_EQ(validation_error([] { RectifiedLinear(-2); }).object(), "rectified_linear");
-  EXPECT_EQ(validation_error([] { SpikingRectifiedLinear(0); }).object(), "spiking_rectified_linear");
+  EXPECT_EQ(validation_error([] { SpikingRectifiedLinear(0); }).object(),
+            "spiking_rectified_linear");
   Rng rng(1);
   EXPECT_THROW(Lif().make_group(3, 0.0, rng), ValidationError);
 }
 
 TEST(NeuronTypes, RegistryAndDescribe) {
-  EXPECT_EQ(neuron_type_names(),
-            (std::vector<std::string>{"lif", "lif_rate", "rectified_linear", "spiking_rectified_linear"}));
+  EXPECT_EQ(neuron_type_names(), (std::vector<std::string>{"lif", "lif_rate", "rectified_linear",
+                                                           "spiking_rectified_linear"}));
   const auto lif = make_neuron_type("lif", {{"tau_rc", 0.05}});
   ASSERT_NE(dynamic_cast<const Lif*>(lif.get()), nullptr);
   EXPECT_EQ(lif->params().at("tau_rc"), 0.05);
   EXPECT_EQ(lif->params().at("tau_ref"), 0.002);
-  EXPECT_EQ(make_neuron_type("lif")->describe(), "lif(amplitude=1, min_voltage=0, tau_rc=0.02, tau_ref=0.002)");
+  EXPECT_EQ(make_neuron_type("lif")->describe(),
+            "lif(amplitude=1, min_voltage=0, tau_rc=0.02, tau_ref=0.002)");
   EXPECT_EQ(make_neuron_type("lif_rate", {{"amplitude", 0.5}})->describe(),
             "lif_rate(amplitude=0.5, tau_rc=0.02, tau_ref=0.002)");
   EXPECT_EQ(make_neuron_type("rectified_linear")->describe(), "rectified_linear(amplitude=1)");
@@ -382,7 +403,8 @@ TEST(NeuronTypes, RegistryAndDescribe) {
   EXPECT_EQ(e.object(), "neuron");
   EXPECT_EQ(e.attr(), "type");
   EXPECT_EQ(e.message(),
-            "unknown neuron type 'izhikevich'; known: lif, lif_rate, rectified_linear, spiking_rectified_linear");
+            "unknown neuron type 'izhikevich'; known: lif, lif_rate, rectified_linear, "
+            "spiking_rectified_linear");
   e = validation_error([] { make_neuron_type("lif", {{"tau", 0.1}}); });
   EXPECT_EQ(e.attr(), "tau");
   EXPECT_TRUE(contains(e.message(), "amplitude, min_voltage, tau_rc, tau_ref")) << e.what();

@@ -128,8 +128,14 @@ TEST(DeriveSeed, MatchesReferenceValues) {
 TEST(DeriveSeed, PureAndDistinct) {
   EXPECT_EQ(derive_seed(5, "ensemble/a"), derive_seed(5, "ensemble/a"));
   std::set<std::uint64_t> seen;
-  const std::vector<std::string> keys = {"",  "a",  "b",  "ab", "ba", "ensemble/a/encoders",
-                                         "ensemble/a/intercepts", "ensemble/b/encoders"};
+  const std::vector<std::string> keys = {"",
+                                         "a",
+                                         "b",
+                                         "ab",
+                                         "ba",
+                                         "ensemble/a/encoders",
+                                         "ensemble/a/intercepts",
+                                         "ensemble/b/encoders"};
   for (const std::uint64_t parent : {0ULL, 1ULL, 2ULL, 0xffffffffffffffffULL})
     for (const auto& key : keys) seen.insert(derive_seed(parent, key));
   EXPECT_EQ(seen.size(), 4 * keys.size());
@@ -219,8 +225,9 @@ TEST(LinSpace, MatchesNumpy) {
   Rng rng(9), untouched(9);
   const Eigen::MatrixXd a = LinSpace(0, 1).sample(11, 2, rng);
   // numpy.linspace(0, 1, 11): i * 0.1, so 0.30000000000000004 at i = 3.
-  const double expected[] = {0.0, 0.1, 0.2, 0.30000000000000004, 0.4, 0.5, 0.6000000000000001,
-                             0.7000000000000001, 0.8, 0.9, 1.0};
+  const double expected[] = {
+      0.0, 0.1, 0.2, 0.30000000000000004, 0.4, 0.5, 0.6000000000000001, 0.7000000000000001,
+      0.8, 0.9, 1.0};
   for (int i = 0; i < 11; ++i) {
     EXPECT_EQ(a(i, 0), expected[i]) << i;
     EXPECT_EQ(a(i, 1), expected[i]) << i;

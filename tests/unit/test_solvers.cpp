@@ -37,7 +37,8 @@ struct Ensemble {
   }
 
   // Rows row0 .. row0 + count of the activity matrix.
-  void fill(const Eigen::VectorXd& x, std::size_t row0, std::size_t count, Eigen::MatrixXd& out) const {
+  void fill(const Eigen::VectorXd& x, std::size_t row0, std::size_t count,
+            Eigen::MatrixXd& out) const {
     const auto n = gain.size();
     Eigen::VectorXd J(n), rates(n);
     for (std::size_t r = 0; r < count; ++r) {
@@ -60,7 +61,8 @@ Eigen::VectorXd eval_points(std::size_t m, std::uint64_t seed) {
   return Uniform(-1, 1).sample(m, 1, rng).col(0);
 }
 
-Eigen::VectorXd rms_error(const Eigen::MatrixXd& A, const Eigen::MatrixXd& X, const Eigen::MatrixXd& Y) {
+Eigen::VectorXd rms_error(const Eigen::MatrixXd& A, const Eigen::MatrixXd& X,
+                          const Eigen::MatrixXd& Y) {
   return ((A * X - Y).array().square().colwise().mean()).sqrt().transpose();
 }
 
