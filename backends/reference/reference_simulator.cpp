@@ -78,7 +78,8 @@ struct NodeRun {
 
 struct ProbeRun {
   const BuiltProbe* built;
-  const Conn* conn = nullptr;  // null for a voltage probe
+  const Conn* conn = nullptr;         // for connection-fed probes
+  std::vector<std::int32_t> column;   // spike probes: neuron -> recorded column, or -1
 };
 
 void add_into(double* dst, const double* src, std::size_t n) {
@@ -115,7 +116,15 @@ class ReferenceSimulator final : public Simulator {
                          model_.ensembles[p.ensemble_index].neuron->name() + "' has no voltage to probe");
       ProbeRun& r = probes_.emplace_back();
       r.built = &p;
-      data_.push_back({p.name, p.size, {}, {}});
+      if (p.kind == BuiltProbe::Kind::spikes) {
+        r.column.assign(model_.ensembles[p.ensemble_index].n_neurons, -1);
+        for (std::size_t c = 0; c < p.neuron_slice.size(); ++c)
+          r.column[p.neuron_slice[c]] = static_cast<std::int32_t>(c);
+      }
+      ProbeData& d = data_.emplace_back();
+      d.name = p.name;
+      d.size = p.size;
+      d.sparse = p.kind == BuiltProbe::Kind::spikes;
     }
     for (const Conn& c : conns_)
       if (c.built->sink == SinkKind::probe) probes_[c.built->sink_index].conn = &c;
@@ -160,8 +169,17 @@ class ReferenceSimulator final : public Simulator {
     for (std::size_t p = 0; p < probes_.size(); ++p) {
       const std::size_t period = probes_[p].built->period_steps;
       const std::size_t samples = (steps_ + n) / period;
-      data_[p].t.reserve(samples);
-      data_[p].values.reserve(samples * data_[p].size);
+      ProbeData& d = data_[p];
+      d.t.reserve(samples);
+      if (d.sparse) {
+        d.row_start.reserve(samples + 1);
+        // A guess at the spikes to come (a neuron fires in about 1 step of 8); beyond it the
+        // entries grow geometrically, never once per step.
+        d.index.reserve(d.index.size() + (samples - d.samples()) * d.size / 8);
+        d.nonzero.reserve(d.index.capacity());
+      } else {
+        d.values.reserve(samples * d.size);
+      }
     }
   }
 
@@ -261,13 +279,45 @@ class ReferenceSimulator final : public Simulator {
       if (steps_ % b.period_steps != 0) continue;
       ProbeData& d = data_[p];
       d.t.push_back(static_cast<double>(steps_) * model_.dt);
-      if (const Conn* c = probes_[p].conn) {
-        const double* v = c->visible(k);
-        d.values.insert(d.values.end(), v, v + b.size);
-      } else {
-        const double* v = ens_[b.ensemble_index].group->voltage();
-        for (std::size_t i : b.neuron_slice) d.values.push_back(v[i]);
+      switch (b.kind) {
+        case BuiltProbe::Kind::connection: {
+          const double* v = probes_[p].conn->visible(k);
+          d.values.insert(d.values.end(), v, v + b.size);
+          break;
+        }
+        case BuiltProbe::Kind::voltage: {
+          const double* v = ens_[b.ensemble_index].group->voltage();
+          for (std::size_t i : b.neuron_slice) d.values.push_back(v[i]);
+          break;
+        }
+        case BuiltProbe::Kind::spikes: {
+          // The neurons that fired, in ascending order, so the sample's indices are sorted
+          // whenever the slice is (a reordering slice sorts them below).
+          const EnsembleRun& e = ens_[b.ensemble_index];
+          const std::size_t first = d.index.size();
+          for (std::size_t a = 0; a < e.n_active; ++a) {
+            const std::int32_t col = probes_[p].column[e.active[a]];
+            if (col < 0) continue;
+            d.index.push_back(static_cast<std::uint32_t>(col));
+            d.nonzero.push_back(e.value[a]);
+          }
+          if (!std::is_sorted(d.index.begin() + static_cast<std::ptrdiff_t>(first), d.index.end()))
+            sort_sample(d, first);
+          d.row_start.push_back(d.index.size());
+          break;
+        }
       }
+    }
+  }
+
+  // Sorts one sample's (index, value) pairs by index; only needed for a reordering slice.
+  static void sort_sample(ProbeData& d, std::size_t first) {
+    std::vector<std::pair<std::uint32_t, double>> pairs;
+    for (std::size_t i = first; i < d.index.size(); ++i) pairs.emplace_back(d.index[i], d.nonzero[i]);
+    std::sort(pairs.begin(), pairs.end());
+    for (std::size_t i = 0; i < pairs.size(); ++i) {
+      d.index[first + i] = pairs[i].first;
+      d.nonzero[first + i] = pairs[i].second;
     }
   }
 

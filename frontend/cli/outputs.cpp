@@ -90,15 +90,17 @@ void write_probe_csv(const std::string& dir, const ProbeData& probe) {
   std::string text = "t";
   for (std::size_t i = 0; i < probe.size; ++i) text += "," + probe.name + "[" + std::to_string(i) + "]";
   text += "\n";
-  text.reserve(text.size() + probe.values.size() * 8 + probe.samples() * 8);
+  text.reserve(text.size() + probe.samples() * (probe.size * 2 + 8));
   char buf[32];
+  std::vector<double> row(probe.size);
   for (std::size_t s = 0; s < probe.samples(); ++s) {
+    probe.row(s, row.data());
     // Sample times are k * dt; 12 significant digits drop the rounding noise of that product
     // ("0.009", not "0.009000000000000001") and still resolve a million steps of any dt.
     text.append(buf, std::to_chars(buf, buf + sizeof buf, probe.t[s], std::chars_format::general, 12).ptr);
     for (std::size_t i = 0; i < probe.size; ++i) {
       text += ',';
-      text.append(buf, std::to_chars(buf, buf + sizeof buf, probe.at(s, i)).ptr);
+      text.append(buf, std::to_chars(buf, buf + sizeof buf, row[i]).ptr);
     }
     text += '\n';
   }

@@ -1,8 +1,12 @@
 #include "nefsim/frontend/builder.hpp"
 
+#include <algorithm>
 #include <chrono>
+#include <cstdio>
 #include <cmath>
 #include <string>
+
+#include <unistd.h>
 
 #include "nefsim/core/errors.hpp"
 #include "nefsim/core/rng.hpp"
@@ -21,6 +25,30 @@ Rng stream(std::uint64_t ensemble_seed, const char* what) {
 }
 
 std::string ens_where(const Ensemble& e) { return e.location().prefix() + "ensemble '" + e.name() + "': "; }
+
+double physical_memory_bytes() {
+  return static_cast<double>(sysconf(_SC_PHYS_PAGES)) * static_cast<double>(sysconf(_SC_PAGE_SIZE));
+}
+
+// Refuses work that cannot fit in memory before it is attempted: with Linux's overcommit a
+// too-large allocation often "succeeds" and the process is killed later, without a message.
+void check_fits(double bytes, const std::string& what, const std::string& where) {
+  const double have = physical_memory_bytes();
+  if (have <= 0 || bytes <= 0.8 * have) return;
+  char buf[160];
+  std::snprintf(buf, sizeof buf, " needs at least %.1f GiB, more than this machine's %.1f GiB", bytes / (1 << 30),
+                have / (1 << 30));
+  throw BuildError(where + what + buf);
+}
+
+// Every solver here holds at least a min(m, n)^2 Gram matrix of doubles.
+void check_solve_fits(std::size_t n, std::size_t m, const std::string& where) {
+  const double k = static_cast<double>(std::min(n, m));
+  check_fits(8.0 * k * k,
+             "the decoder solve for " + std::to_string(n) + " neurons and " + std::to_string(m) + " eval points",
+             where);
+}
+
 
 Eigen::MatrixXd sample_or_explain(const Distribution& dist, std::size_t n, std::size_t d, Rng& rng,
                                   const std::string& where, const char* attr) {
@@ -41,6 +69,9 @@ BuiltEnsemble build_ensemble(const Ensemble& e, std::uint64_t network_seed) {
   b.seed = e.seed().value_or(derive_seed(network_seed, "ensemble/" + e.name()));
   const std::string where = ens_where(e);
   const std::size_t n = b.n_neurons, d = b.dimensions;
+  // Encoders, scaled encoders, eval points, and five per-neuron vectors, all doubles.
+  check_fits(8.0 * (2.0 * n * d + static_cast<double>(e.n_eval_points()) * d + 5.0 * n),
+             "sampling " + std::to_string(n) + " neurons in " + std::to_string(d) + " dimensions", where);
 
   Rng enc_rng = stream(b.seed, "encoders");
   b.encoders = sample_or_explain(*e.encoders(), n, d, enc_rng, where, "encoders");
@@ -170,6 +201,7 @@ void build_decoded(BuiltConnection& bc, const BuiltEnsemble& pre, const std::vec
       targets(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(k)) = y[k];
     }
   }
+  check_solve_fits(pre.n_neurons, m, where);
   SolveInfo info;
   Eigen::MatrixXd dec;
   try {
@@ -277,8 +309,9 @@ BuiltModel build(const Network& net, const BuildOptions& options) {
     bp.period_steps = period_steps(probe, options.dt);
     bp.target = probe.target().describe();
     bp.attr = Probe::attr_name(probe.attr());
-    if (probe.attr() == Probe::Attr::voltage) {
-      bp.kind = BuiltProbe::Kind::voltage;
+    const bool raw_spikes = probe.attr() == Probe::Attr::spikes && probe.synapse().is_none();
+    if (probe.attr() == Probe::Attr::voltage || raw_spikes) {
+      bp.kind = raw_spikes ? BuiltProbe::Kind::spikes : BuiltProbe::Kind::voltage;
       bp.ensemble_index = target.index;
       bp.neuron_slice = target.indices;
       m.probes.push_back(std::move(bp));

@@ -57,6 +57,13 @@ TEST(Cli, RunWritesProbesAndSummary) {
   EXPECT_EQ(spikes.rfind("t,a_spikes[0],a_spikes[1],", 0), 0u);
   EXPECT_NE(spikes.find("a_spikes[99]\n"), std::string::npos);
   EXPECT_EQ(std::count(spikes.begin(), spikes.end(), '\n'), 1001);  // header + one row per step
+  // Every spike of 'a' appears in its raster as a 1/dt entry, and nothing else does.
+  std::size_t raster_spikes = 0;
+  for (std::size_t p = spikes.find('\n'); (p = spikes.find(",1000", p)) != std::string::npos; ++p) ++raster_spikes;
+  const std::string summary_text = read(out / "summary.json");
+  const std::size_t at = summary_text.find("\"spikes\": ");
+  ASSERT_NE(at, std::string::npos);
+  EXPECT_EQ(std::to_string(raster_spikes), summary_text.substr(at + 10, summary_text.find(',', at) - at - 10));
   const std::string b = read(out / "probes" / "b.csv");
   EXPECT_EQ(b.rfind("t,b[0]\n0.001,", 0), 0u) << b.substr(0, 40);
 

@@ -219,9 +219,10 @@ TEST(ReferenceSimulator, SameSeedSameBitsOtherSeedOtherData) {
   };
   const auto a = data(1), b = data(1), c = data(2);
   ASSERT_EQ(a.size(), 3u);
-  for (std::size_t p = 0; p < a.size(); ++p) EXPECT_EQ(a[p].values, b[p].values) << a[p].name;
+  for (std::size_t p = 0; p < a.size(); ++p) EXPECT_TRUE(a[p] == b[p]) << a[p].name;
   EXPECT_NE(a[1].values, c[1].values);
-  EXPECT_NE(a[2].values, c[2].values);
+  ASSERT_TRUE(a[2].sparse);  // the unfiltered spike probe
+  EXPECT_NE(a[2].index, c[2].index);
 }
 
 TEST(ReferenceSimulator, RunningInPiecesEqualsRunningAtOnce) {
@@ -233,7 +234,7 @@ TEST(ReferenceSimulator, RunningInPiecesEqualsRunningAtOnce) {
   pieces->run_steps(300);
   pieces->run_steps(700);
   for (std::size_t p = 0; p < whole->probe_data().size(); ++p)
-    EXPECT_EQ(whole->probe_data()[p].values, pieces->probe_data()[p].values);
+    EXPECT_TRUE(whole->probe_data()[p] == pieces->probe_data()[p]) << whole->probe_data()[p].name;
 }
 
 TEST(ReferenceSimulator, UnknownBackendListsTheKnownOnes) {

@@ -2,6 +2,7 @@
 // The interface every backend implements: compile a BuiltModel into a Simulator, then step it
 // and read the probes. Backends are listed in backends/src/registry.cpp.
 
+#include <algorithm>
 #include <cstddef>
 #include <cstdint>
 #include <memory>
@@ -12,14 +13,38 @@
 
 namespace nefsim {
 
-/// One probe's recording: samples x size values, row-major, and the time of each sample.
+/// One probe's recording and the time of each sample. A dense probe keeps samples x size
+/// values, row-major. A sparse probe (spikes without a synapse: almost all zeros) keeps only
+/// each sample's non-zero entries, so a 2048-neuron raster costs its spikes, not 2048 doubles
+/// a step.
 struct ProbeData {
   std::string name;
   std::size_t size = 0;
+  bool sparse = false;
   std::vector<double> t;
-  std::vector<double> values;
+  std::vector<double> values;              // dense: samples x size
+  std::vector<std::size_t> row_start{0};   // sparse: sample s is entries [row_start[s], row_start[s+1])
+  std::vector<std::uint32_t> index;        // sparse: ascending within a sample
+  std::vector<double> nonzero;             // sparse: the values at those indices
+
   std::size_t samples() const { return t.size(); }
-  double at(std::size_t sample, std::size_t i) const { return values[sample * size + i]; }
+  double at(std::size_t sample, std::size_t i) const {
+    if (!sparse) return values[sample * size + i];
+    const auto first = index.begin() + static_cast<std::ptrdiff_t>(row_start[sample]);
+    const auto last = index.begin() + static_cast<std::ptrdiff_t>(row_start[sample + 1]);
+    const auto it = std::lower_bound(first, last, static_cast<std::uint32_t>(i));
+    return it != last && *it == i ? nonzero[static_cast<std::size_t>(it - index.begin())] : 0.0;
+  }
+  /// Sample s as `size` dense values.
+  void row(std::size_t sample, double* out) const {
+    if (!sparse) {
+      std::copy_n(values.begin() + static_cast<std::ptrdiff_t>(sample * size), size, out);
+      return;
+    }
+    std::fill_n(out, size, 0.0);
+    for (std::size_t k = row_start[sample]; k < row_start[sample + 1]; ++k) out[index[k]] = nonzero[k];
+  }
+  bool operator==(const ProbeData&) const = default;
 };
 
 class Simulator {

@@ -82,11 +82,14 @@ struct BuiltConnection {
 
 struct BuiltProbe {
   std::string name;
-  enum class Kind { connection, voltage } kind = Kind::connection;
+  /// connection: fed by a connection into the probe (decoded values, node outputs, filtered
+  /// spikes); voltage: read from the neurons; spikes: unfiltered spikes, recorded sparsely
+  /// straight from the neurons that fired.
+  enum class Kind { connection, voltage, spikes } kind = Kind::connection;
   std::size_t size = 0;                    // values per sample
   std::size_t period_steps = 1;            // sample every this many steps
-  std::size_t ensemble_index = 0;          // voltage probes: the ensemble
-  std::vector<std::size_t> neuron_slice;   // voltage probes: neurons recorded (all if empty)
+  std::size_t ensemble_index = 0;          // voltage and spike probes: the ensemble
+  std::vector<std::size_t> neuron_slice;   // voltage and spike probes: the neurons recorded
   std::string target;                      // "b", "a.neurons", for headers and reports
   std::string attr;                        // "decoded", "spikes", "voltage", "output"
 };
