@@ -4,8 +4,11 @@ add_library(nefsim_core
   src/neuron_types.cpp
   src/synapse.cpp
   src/solvers.cpp
+  src/dense_kernels.cpp
   src/node_model.cpp
   src/value_function.cpp
 )
 target_include_directories(nefsim_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(nefsim_core PUBLIC Eigen3::Eigen)
+# OpenBLAS (Debian's libopenblas-dev) for the decoder solve's Gram update and Cholesky.
+find_library(NEFSIM_OPENBLAS openblas REQUIRED)
+target_link_libraries(nefsim_core PUBLIC Eigen3::Eigen PRIVATE ${NEFSIM_OPENBLAS})

@@ -13,6 +13,7 @@
 #include <cmath>
 #include <limits>
 
+#include "dense_kernels.hpp"
 #include "nefsim/core/errors.hpp"
 
 namespace nefsim {
@@ -21,8 +22,11 @@ namespace {
 using Params = std::map<std::string, double>;
 using Clock = std::chrono::steady_clock;
 
-// Rows of A held at once by the primal solve: 1024 x 10,000 neurons is 82 MB.
-constexpr std::size_t kBlockRows = 1024;
+// Rows of A held at once by the primal solve: 256 x 10,000 neurons is 20 MB. Fewer rows
+// narrow each block's range of active neurons (see nonzero_columns) and need less fresh
+// memory; more rows make each Gram update more efficient. Of 128, 256, 512 and 1024 rows,
+// 256 was as fast as any (1-D LIF: 0.19 s at n = 2048, 11.5-12 s at n = 10,000).
+constexpr std::size_t kBlockRows = 256;
 
 // Shortest text that reads back as the same double ("0.1", not "0.100000").
 std::string fmt(double x) {
@@ -81,15 +85,41 @@ Eigen::VectorXd rmses(const ActivitySource& A, const Eigen::MatrixXd& X, const E
   return (sum_sq / static_cast<double>(A.rows)).sqrt().matrix();
 }
 
-// Solves G Z = B in place of G (lower triangle used), G = the regularised Gram matrix.
-Eigen::MatrixXd cholesky_solve(const std::string& solver, Eigen::MatrixXd& G,
-                               const Eigen::MatrixXd& B) {
-  const Eigen::LLT<Eigen::Ref<Eigen::MatrixXd>, Eigen::Lower> llt(G);
-  if (llt.info() != Eigen::Success)
+// Solves G Z = B, factoring G in place (lower triangle used), G = the regularised Gram matrix.
+Eigen::MatrixXd cholesky_solve(const std::string& solver, Eigen::Ref<Eigen::MatrixXd> G, Eigen::MatrixXd B) {
+  if (!dense::cholesky(G))
     throw BuildError(solver +
                      ": the Cholesky factorisation failed (the regularised Gram matrix is "
                      "not positive definite); increase reg");
-  return llt.solve(B);
+  dense::cholesky_solve(G, B);
+  return B;
+}
+
+// The columns [lo, hi) outside which a block of A is zero. A 1-D ensemble whose eval points
+// are sorted and whose neurons are ordered by encoder sign and intercept (as the builder
+// presents them) has about half its neurons silent in any block, all at the two ends, so
+// the Gram update shrinks to a quarter of the work.
+std::pair<Eigen::Index, Eigen::Index> nonzero_columns(const Eigen::MatrixXd& block) {
+  Eigen::Index lo = 0, hi = block.cols();
+  while (lo < hi && (block.col(lo).array() == 0.0).all()) ++lo;
+  while (hi > lo && (block.col(hi - 1).array() == 0.0).all()) --hi;
+  return {lo, hi};
+}
+
+// The primal solve's RMSEs from what it already holds, instead of a second pass over A:
+// with L L^T = A^T A + lambda I,  |A x - y|^2 = |L^T x|^2 - lambda |x|^2 - 2 x.(A^T y) + |y|^2.
+// Rounding leaves an absolute error of about 1e-16 |y|^2 in the sum, so an RMSE is exact to
+// ~1e-16 |y|^2 / (m RMSE): far below any fit a decoder reaches, ~1e-8 for an exact fit.
+Eigen::VectorXd primal_rmses(const Eigen::Ref<const Eigen::MatrixXd>& L, double lambda, const Eigen::MatrixXd& X,
+                             const Eigen::MatrixXd& AtY, const Eigen::MatrixXd& Y) {
+  const Eigen::MatrixXd LtX = L.triangularView<Eigen::Lower>().transpose() * X;
+  Eigen::VectorXd out(Y.cols());
+  for (Eigen::Index c = 0; c < Y.cols(); ++c) {
+    const double sum_sq = LtX.col(c).squaredNorm() - lambda * X.col(c).squaredNorm() -
+                          2.0 * X.col(c).dot(AtY.col(c)) + Y.col(c).squaredNorm();
+    out[c] = std::sqrt(std::max(sum_sq, 0.0) / static_cast<double>(Y.rows()));
+  }
+  return out;
 }
 
 std::string join(const std::vector<std::string>& names) {
@@ -135,20 +165,22 @@ Eigen::MatrixXd LstsqL2::solve(const ActivitySource& A, const Eigen::MatrixXd& Y
     // One pass accumulates the lower triangle of A^T A, A^T Y and max(A); the regularisation
     // m sigma^2 depends on max(A), so it is added to the diagonal afterwards.
     const Eigen::Index n = idx(A.cols);
-    Eigen::MatrixXd G = Eigen::MatrixXd::Zero(n, n);
+    dense::SquareBuffer gram(n);
+    Eigen::Map<Eigen::MatrixXd>& G = gram.matrix();
     Eigen::MatrixXd AtY = Eigen::MatrixXd::Zero(n, Y.cols());
     double max_a = -std::numeric_limits<double>::infinity();
     for_each_block(A, [&](Eigen::Index row0, const Eigen::MatrixXd& block) {
       check_finite(name(), block);
       max_a = std::max(max_a, block.maxCoeff());
-      G.selfadjointView<Eigen::Lower>().rankUpdate(block.transpose());
-      AtY.noalias() += block.transpose() * Y.middleRows(row0, block.rows());
+      const auto [lo, hi] = nonzero_columns(block);
+      dense::add_gram(G, block, lo, hi - lo);
+      AtY.middleRows(lo, hi - lo).noalias() += block.middleCols(lo, hi - lo).transpose() * Y.middleRows(row0, block.rows());
     });
     const double sigma = reg_ * max_a;
     G.diagonal().array() += m * (sigma * sigma);
     X = cholesky_solve(name(), G, AtY);
     info.method = "cholesky-primal";
-    info.rmses = rmses(A, X, Y);
+    info.rmses = primal_rmses(G, m * sigma * sigma, X, AtY, Y);
   } else {
     const Eigen::MatrixXd full = materialise(name(), A);
     const double sigma = reg_ * full.maxCoeff();

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
+#include <numeric>
 #include <cmath>
 #include <string>
 
@@ -100,17 +101,46 @@ BuiltEnsemble build_ensemble(const Ensemble& e, std::uint64_t network_seed) {
   return b;
 }
 
-// The rates of an ensemble's neurons at eval points, generated in row blocks for the solver.
-ActivitySource activities(const BuiltEnsemble& ens, const Eigen::MatrixXd& eval_points) {
+// The rates of neurons (their scaled encoders and biases) at eval points, generated in row
+// blocks for the solver.
+ActivitySource activities(const NeuronType& neuron, const Eigen::MatrixXd& scaled_encoders,
+                          const Eigen::VectorXd& bias, const Eigen::MatrixXd& eval_points) {
   ActivitySource src;
   src.rows = static_cast<std::size_t>(eval_points.rows());
-  src.cols = ens.n_neurons;
-  src.fill = [&ens, &eval_points](std::size_t row0, std::size_t count, Eigen::MatrixXd& out) {
-    out.noalias() = eval_points.middleRows(row0, count) * ens.scaled_encoders.transpose();
-    out.rowwise() += ens.bias.transpose();
-    ens.neuron->rates(out.data(), out.data(), static_cast<std::size_t>(out.size()));
+  src.cols = static_cast<std::size_t>(scaled_encoders.rows());
+  src.fill = [&](std::size_t row0, std::size_t count, Eigen::MatrixXd& out) {
+    out.noalias() = eval_points.middleRows(static_cast<Eigen::Index>(row0), static_cast<Eigen::Index>(count)) *
+                    scaled_encoders.transpose();
+    out.rowwise() += bias.transpose();
+    neuron.rates(out.data(), out.data(), static_cast<std::size_t>(out.size()));
   };
   return src;
+}
+
+// The order in which the solver sees eval points and neurons. In one dimension, eval points
+// sorted by value and neurons ordered as [encoder +1 by falling intercept, encoder -1 by
+// rising intercept] put every row block's active neurons in one contiguous range, which
+// the solver's Gram update exploits (about a quarter of the dense work). Elsewhere the
+// natural order. The order changes only the summation order, not the problem.
+struct SolveOrder {
+  std::vector<Eigen::Index> rows, cols;
+};
+
+SolveOrder solve_order(const BuiltEnsemble& ens, const Eigen::MatrixXd& eval_points) {
+  SolveOrder o;
+  o.rows.resize(static_cast<std::size_t>(eval_points.rows()));
+  o.cols.resize(ens.n_neurons);
+  std::iota(o.rows.begin(), o.rows.end(), 0);
+  std::iota(o.cols.begin(), o.cols.end(), 0);
+  if (ens.dimensions != 1) return o;
+  std::stable_sort(o.rows.begin(), o.rows.end(),
+                   [&](Eigen::Index a, Eigen::Index b) { return eval_points(a, 0) < eval_points(b, 0); });
+  const auto key = [&](Eigen::Index j) {
+    const bool positive = ens.encoders(j, 0) > 0;
+    return std::make_pair(positive ? 0 : 1, positive ? -ens.intercepts[j] : ens.intercepts[j]);
+  };
+  std::stable_sort(o.cols.begin(), o.cols.end(), [&](Eigen::Index a, Eigen::Index b) { return key(a) < key(b); });
+  return o;
 }
 
 // The transform as a dense post x mid matrix (it is small wherever it follows a decoder).
@@ -202,14 +232,22 @@ void build_decoded(BuiltConnection& bc, const BuiltEnsemble& pre, const std::vec
     }
   }
   check_solve_fits(pre.n_neurons, m, where);
+  const SolveOrder order = solve_order(pre, eval_points);
+  const Eigen::MatrixXd ordered_points = eval_points(order.rows, Eigen::all);
+  const Eigen::MatrixXd ordered_encoders = pre.scaled_encoders(order.cols, Eigen::all);
+  const Eigen::VectorXd ordered_bias = pre.bias(order.cols);
+  const Eigen::MatrixXd ordered_targets = targets(order.rows, Eigen::all);
   SolveInfo info;
-  Eigen::MatrixXd dec;
+  Eigen::MatrixXd ordered_dec;
   try {
-    dec = solver.solve(activities(pre, eval_points), targets, info);  // n x mid
+    ordered_dec = solver.solve(activities(*pre.neuron, ordered_encoders, ordered_bias, ordered_points),
+                               ordered_targets, info);  // n x mid, neurons in order.cols
   } catch (const Error& e) {
     throw BuildError(where + "decoder solve failed: " + e.what());
   }
-  bc.decoders = dec.transpose();
+  bc.decoders.resize(static_cast<Eigen::Index>(mid), static_cast<Eigen::Index>(pre.n_neurons));
+  for (std::size_t i = 0; i < order.cols.size(); ++i)
+    bc.decoders.col(order.cols[i]) = ordered_dec.row(static_cast<Eigen::Index>(i)).transpose();
   bc.solve = SolveReport{info.rmses, info.seconds, m, solver.describe(), info.method};
 
   const Eigen::MatrixXd W = dense_transform(transform, mid) * bc.decoders;  // post slice x n

@@ -86,6 +86,30 @@ TEST(Builder, HundredLifNeuronsDecodeIdentityWithinTwoPercentOfRadius) {
   }
 }
 
+// The builder hands the solver sorted eval points and reordered neurons (1-D) to skip silent
+// neurons; the decoders must still be Nengo's LstsqL2 solution, in the ensemble's order.
+TEST(Builder, DecodersEqualADenseNormalEquationSolveInNeuronOrder) {
+  for (int d : {1, 2}) {
+    Network net(4);
+    net.ensemble("a", 300, d);
+    net.node("sink", passthrough_node(static_cast<std::size_t>(d)));
+    net.connect(*net.find_ensemble("a"), *net.find_node("sink"));
+    const BuiltModel m = build(net, {0.001});
+    const BuiltEnsemble& a = m.ensembles[0];
+    Eigen::MatrixXd A = a.eval_points * a.scaled_encoders.transpose();
+    A.rowwise() += a.bias.transpose();
+    a.neuron->rates(A.data(), A.data(), static_cast<std::size_t>(A.size()));
+    const double sigma = 0.1 * A.maxCoeff();
+    Eigen::MatrixXd G = A.transpose() * A;
+    G.diagonal().array() += static_cast<double>(A.rows()) * sigma * sigma;
+    const Eigen::MatrixXd expected = G.llt().solve(A.transpose() * a.eval_points).transpose();
+    const Eigen::MatrixXd& got = m.connections[0].decoders;
+    EXPECT_LT((got - expected).norm() / expected.norm(), 1e-9) << "d = " << d;
+    const Eigen::VectorXd rmse = ((A * expected.transpose() - a.eval_points).array().square().colwise().mean()).sqrt();
+    EXPECT_LT((m.connections[0].solve->rmses - rmse).cwiseAbs().maxCoeff(), 1e-12) << "d = " << d;
+  }
+}
+
 TEST(Builder, DecodedFunctionIsSolvedForItsTargets) {
   Network net(1);
   net.ensemble("a", 200, 1);
