@@ -8,7 +8,7 @@ set -euo pipefail
 cd "$(dirname "$0")"
 
 packages=(cmake g++ libeigen3-dev libboost-graph-dev libboost-program-options-dev libyaml-cpp-dev
-          libgtest-dev googletest libbenchmark-dev)
+          libopenblas-dev libgtest-dev googletest libbenchmark-dev)
 
 install_missing() {
   local missing=()
