@@ -1,4 +1,5 @@
 add_library(nefsim_core
+  src/format.cpp
   src/rng.cpp
   src/distributions.cpp
   src/neuron_types.cpp

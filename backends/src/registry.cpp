@@ -5,6 +5,7 @@
 
 #include "nefsim/backends/backend.hpp"
 #include "nefsim/core/errors.hpp"
+#include "nefsim/core/format.hpp"
 #include "reference/reference_simulator.hpp"
 
 namespace nefsim {
@@ -24,9 +25,7 @@ const std::vector<std::unique_ptr<Backend>>& registry() {
 const Backend& backend(const std::string& name) {
   for (const auto& b : registry())
     if (b->name() == name) return *b;
-  std::string known;
-  for (const auto& n : backend_names()) known += (known.empty() ? "" : ", ") + n;
-  throw Error("unknown backend '" + name + "' (known: " + known + ")");
+  throw Error("unknown backend '" + name + "' (known: " + join(backend_names()) + ")");
 }
 
 std::vector<std::string> backend_names() {

@@ -4,18 +4,13 @@
 #include <cmath>
 
 #include "nefsim/core/errors.hpp"
+#include "nefsim/core/format.hpp"
 
 namespace nefsim {
 namespace {
 
-// Shortest text that reads back as the same double ("0.02", not "0.0200000").
-std::string fmt(double x) {
-  char buf[32];
-  return std::string(buf, std::to_chars(buf, buf + sizeof buf, x).ptr);
-}
-
 void require_finite(const char* object, const char* attr, double x) {
-  if (!std::isfinite(x)) throw ValidationError(object, attr, "must be finite (got " + fmt(x) + ")");
+  if (!std::isfinite(x)) throw ValidationError(object, attr, "must be finite (got " + format_number(x) + ")");
 }
 
 Eigen::Index idx(std::size_t n) { return static_cast<Eigen::Index>(n); }
@@ -29,7 +24,7 @@ Uniform::Uniform(double low, double high) : low_(low), high_(high) {
   require_finite("Uniform", "high", high);
   if (low > high)
     throw ValidationError("Uniform", "high",
-                          "must be >= low (got low=" + fmt(low) + ", high=" + fmt(high) + ")");
+                          "must be >= low (got low=" + format_number(low) + ", high=" + format_number(high) + ")");
 }
 
 Eigen::MatrixXd Uniform::sample(std::size_t n, std::size_t d, Rng& rng) const {
@@ -39,12 +34,12 @@ Eigen::MatrixXd Uniform::sample(std::size_t n, std::size_t d, Rng& rng) const {
   return out;
 }
 
-std::string Uniform::describe() const { return "Uniform(" + fmt(low_) + ", " + fmt(high_) + ")"; }
+std::string Uniform::describe() const { return "Uniform(" + format_number(low_) + ", " + format_number(high_) + ")"; }
 
 Gaussian::Gaussian(double mean, double std) : mean_(mean), std_(std) {
   require_finite("Gaussian", "mean", mean);
   require_finite("Gaussian", "std", std);
-  if (std < 0) throw ValidationError("Gaussian", "std", "must be >= 0 (got " + fmt(std) + ")");
+  if (std < 0) throw ValidationError("Gaussian", "std", "must be >= 0 (got " + format_number(std) + ")");
 }
 
 Eigen::MatrixXd Gaussian::sample(std::size_t n, std::size_t d, Rng& rng) const {
@@ -54,7 +49,7 @@ Eigen::MatrixXd Gaussian::sample(std::size_t n, std::size_t d, Rng& rng) const {
   return out;
 }
 
-std::string Gaussian::describe() const { return "Gaussian(" + fmt(mean_) + ", " + fmt(std_) + ")"; }
+std::string Gaussian::describe() const { return "Gaussian(" + format_number(mean_) + ", " + format_number(std_) + ")"; }
 
 Choice::Choice(Eigen::MatrixXd options, std::vector<double> weights)
     : options_(std::move(options)) {
@@ -70,7 +65,7 @@ Choice::Choice(Eigen::MatrixXd options, std::vector<double> weights)
   double total = 0;
   for (const double w : weights) {
     if (!std::isfinite(w) || w < 0)
-      throw ValidationError("Choice", "weights", "must be finite and >= 0 (got " + fmt(w) + ")");
+      throw ValidationError("Choice", "weights", "must be finite and >= 0 (got " + format_number(w) + ")");
     total += w;
   }
   if (!(total > 0)) throw ValidationError("Choice", "weights", "must not all be zero");
@@ -127,7 +122,7 @@ Eigen::MatrixXd LinSpace::sample(std::size_t n, std::size_t d, Rng&) const {
   return col.replicate(1, idx(d));
 }
 
-std::string LinSpace::describe() const { return "LinSpace(" + fmt(low_) + ", " + fmt(high_) + ")"; }
+std::string LinSpace::describe() const { return "LinSpace(" + format_number(low_) + ", " + format_number(high_) + ")"; }
 
 UniformHypersphere::UniformHypersphere(bool surface) : surface_(surface) {}
 

@@ -6,21 +6,16 @@
 #include <limits>
 
 #include "nefsim/core/errors.hpp"
+#include "registry.hpp"
+#include "nefsim/core/format.hpp"
 
 namespace nefsim {
 namespace {
 
-using Params = std::map<std::string, double>;
-
-// Shortest text that reads back as the same double ("0.02", not "0.0200000").
-std::string fmt(double x) {
-  char buf[32];
-  return std::string(buf, std::to_chars(buf, buf + sizeof buf, x).ptr);
-}
 
 void require(bool ok, const char* type, const char* attr, const char* what, double value) {
   if (!ok)
-    throw ValidationError(type, attr, std::string("must be ") + what + " (got " + fmt(value) + ")");
+    throw ValidationError(type, attr, std::string("must be ") + what + " (got " + format_number(value) + ")");
 }
 
 void check_lif_params(const char* type, double tau_rc, double tau_ref, double amplitude) {
@@ -31,7 +26,7 @@ void check_lif_params(const char* type, double tau_rc, double tau_ref, double am
 
 void check_group_args(std::size_t n, double dt) {
   if (!(std::isfinite(dt) && dt > 0))
-    throw ValidationError("simulator", "dt", "must be > 0 (got " + fmt(dt) + ")");
+    throw ValidationError("simulator", "dt", "must be > 0 (got " + format_number(dt) + ")");
   if (n > std::numeric_limits<std::uint32_t>::max())
     throw Error("a population of " + std::to_string(n) +
                 " neurons is too large (at most 2^32 - 1)");
@@ -51,20 +46,20 @@ void check_tuning(Eigen::Index i, double max_rate, double intercept) {
   if (!(std::isfinite(max_rate) && max_rate > 0))
     throw ValidationError(
         "neuron", "max_rates",
-        neuron_prefix(i) + "max rate " + fmt(max_rate) + " Hz must be finite and > 0");
+        neuron_prefix(i) + "max rate " + format_number(max_rate) + " Hz must be finite and > 0");
   if (!(std::isfinite(intercept) && intercept < 1))
     throw ValidationError(
         "neuron", "intercepts",
-        neuron_prefix(i) + "intercept " + fmt(intercept) +
+        neuron_prefix(i) + "intercept " + format_number(intercept) +
             " must be finite and < 1 (the neuron must fire somewhere below x = 1)");
 }
 
 void check_gain(Eigen::Index i, double gain, double bias, double max_rate, double intercept) {
   if (!(std::isfinite(gain) && gain > 0 && std::isfinite(bias)))
     throw ValidationError("neuron", "max_rates",
-                          neuron_prefix(i) + "max rate " + fmt(max_rate) + " Hz and intercept " +
-                              fmt(intercept) + " give gain " + fmt(gain) + " and bias " +
-                              fmt(bias) + ", but the gain must be finite and > 0");
+                          neuron_prefix(i) + "max rate " + format_number(max_rate) + " Hz and intercept " +
+                              format_number(intercept) + " give gain " + format_number(gain) + " and bias " +
+                              format_number(bias) + ", but the gain must be finite and > 0");
 }
 
 // Writes the non-zero entries of rate(J[i]) to active/value in ascending order, branch-free.
@@ -260,8 +255,8 @@ void lif_gain_bias(double tau_rc, double tau_ref, const Eigen::VectorXd& max_rat
     check_tuning(i, r, c);
     if (r > inv_tau_ref)  // (at 1/tau_ref exactly the gain is infinite, caught below)
       throw ValidationError("neuron", "max_rates",
-                            neuron_prefix(i) + "max rate " + fmt(r) + " Hz exceeds 1/tau_ref = " +
-                                fmt(inv_tau_ref) + " Hz; lower the max rate or tau_ref");
+                            neuron_prefix(i) + "max rate " + format_number(r) + " Hz exceeds 1/tau_ref = " +
+                                format_number(inv_tau_ref) + " Hz; lower the max rate or tau_ref");
     const double x = 1.0 / (1 - std::exp((tau_ref - 1.0 / r) / tau_rc));
     gain[i] = (1 - x) / (c - 1.0);
     bias[i] = 1 - gain[i] * c;
@@ -291,13 +286,7 @@ void NeuronType::rates(const double* J, double* out, std::size_t n) const {
 }
 
 std::string NeuronType::describe() const {
-  std::string s = name() + "(";
-  const char* sep = "";
-  for (const auto& [key, value] : params()) {
-    s += sep + key + "=" + fmt(value);
-    sep = ", ";
-  }
-  return s + ")";
+  return describe_call(name(), params());
 }
 
 // --- Lif
@@ -410,18 +399,12 @@ std::unique_ptr<NeuronGroup> SpikingRectifiedLinear::make_group(std::size_t n, d
 
 namespace {
 
-struct Registered {
-  const char* name;
-  NeuronTypePtr (*make_default)();         // gives the type's parameter names and defaults
-  NeuronTypePtr (*make)(const Params& p);  // p holds every parameter of the type
-};
-
 template <class T>
 NeuronTypePtr make_default() {
   return std::make_shared<T>();
 }
 
-const Registered kRegistry[] = {
+const RegistryEntry<NeuronTypePtr> kRegistry[] = {
     {"lif", make_default<Lif>,
      [](const Params& p) -> NeuronTypePtr {
        return std::make_shared<Lif>(p.at("tau_rc"), p.at("tau_ref"), p.at("min_voltage"),
@@ -441,38 +424,12 @@ const Registered kRegistry[] = {
      }},
 };
 
-std::string join(const std::vector<std::string>& names) {
-  std::string s;
-  for (const auto& n : names) s += (s.empty() ? "" : ", ") + n;
-  return s;
-}
-
 }  // namespace
 
-std::vector<std::string> neuron_type_names() {
-  std::vector<std::string> names;
-  for (const auto& r : kRegistry) names.emplace_back(r.name);
-  return names;
-}
+std::vector<std::string> neuron_type_names() { return registered_names<NeuronTypePtr>(kRegistry); }
 
 NeuronTypePtr make_neuron_type(const std::string& name, const Params& params) {
-  for (const auto& r : kRegistry) {
-    if (name != r.name) continue;
-    Params all = r.make_default()->params();
-    for (const auto& [key, value] : params) {
-      auto it = all.find(key);
-      if (it == all.end()) {
-        std::vector<std::string> known;
-        for (const auto& kv : all) known.push_back(kv.first);
-        throw ValidationError(
-            name, key, "unknown parameter '" + key + "'; " + name + " takes: " + join(known));
-      }
-      it->second = value;
-    }
-    return r.make(all);
-  }
-  throw ValidationError("neuron", "type",
-                        "unknown neuron type '" + name + "'; known: " + join(neuron_type_names()));
+  return make_registered<NeuronTypePtr>(kRegistry, "neuron", "neuron type", name, params);
 }
 
 }  // namespace nefsim

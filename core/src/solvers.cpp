@@ -1,10 +1,3 @@
-// GCC 12's AVX-512 intrinsics trip false (maybe-)uninitialized warnings inside Eigen's matrix
-// products (GCC bug 105593, fixed in GCC 13); the pragmas must precede the first Eigen include.
-#if defined(__GNUC__) && !defined(__clang__) && __GNUC__ == 12
-#pragma GCC diagnostic ignored "-Wuninitialized"
-#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
-#endif
-
 #include "nefsim/core/solvers.hpp"
 
 #include <algorithm>
@@ -15,11 +8,12 @@
 
 #include "dense_kernels.hpp"
 #include "nefsim/core/errors.hpp"
+#include "registry.hpp"
+#include "nefsim/core/format.hpp"
 
 namespace nefsim {
 namespace {
 
-using Params = std::map<std::string, double>;
 using Clock = std::chrono::steady_clock;
 
 // Rows of A held at once by the primal solve: 256 x 10,000 neurons is 20 MB. Fewer rows
@@ -27,12 +21,6 @@ using Clock = std::chrono::steady_clock;
 // memory; more rows make each Gram update more efficient. Of 128, 256, 512 and 1024 rows,
 // 256 was as fast as any (1-D LIF: 0.19 s at n = 2048, 11.5-12 s at n = 10,000).
 constexpr std::size_t kBlockRows = 256;
-
-// Shortest text that reads back as the same double ("0.1", not "0.100000").
-std::string fmt(double x) {
-  char buf[32];
-  return std::string(buf, std::to_chars(buf, buf + sizeof buf, x).ptr);
-}
 
 Eigen::Index idx(std::size_t n) { return static_cast<Eigen::Index>(n); }
 
@@ -122,12 +110,6 @@ Eigen::VectorXd primal_rmses(const Eigen::Ref<const Eigen::MatrixXd>& L, double 
   return out;
 }
 
-std::string join(const std::vector<std::string>& names) {
-  std::string s;
-  for (const auto& n : names) s += (s.empty() ? "" : ", ") + n;
-  return s;
-}
-
 }  // namespace
 
 ActivitySource activities_from(const Eigen::MatrixXd& A) {
@@ -140,18 +122,12 @@ ActivitySource activities_from(const Eigen::MatrixXd& A) {
 }
 
 std::string Solver::describe() const {
-  std::string s = name() + "(";
-  const char* sep = "";
-  for (const auto& [key, value] : params()) {
-    s += sep + key + "=" + fmt(value);
-    sep = ", ";
-  }
-  return s + ")";
+  return describe_call(name(), params());
 }
 
 LstsqL2::LstsqL2(double reg) : reg_(reg) {
   if (!(std::isfinite(reg) && reg >= 0))
-    throw ValidationError("lstsq_l2", "reg", "must be >= 0 (got " + fmt(reg) + ")");
+    throw ValidationError("lstsq_l2", "reg", "must be >= 0 (got " + format_number(reg) + ")");
 }
 
 // Nengo's LstsqL2 with its Cholesky solver: the primal when m >= n, else the dual.
@@ -197,7 +173,7 @@ Eigen::MatrixXd LstsqL2::solve(const ActivitySource& A, const Eigen::MatrixXd& Y
 
 Lstsq::Lstsq(double rcond) : rcond_(rcond) {
   if (!(std::isfinite(rcond) && rcond >= 0))
-    throw ValidationError("lstsq", "rcond", "must be >= 0 (got " + fmt(rcond) + ")");
+    throw ValidationError("lstsq", "rcond", "must be >= 0 (got " + format_number(rcond) + ")");
 }
 
 Eigen::MatrixXd Lstsq::solve(const ActivitySource& A, const Eigen::MatrixXd& Y,
@@ -217,18 +193,12 @@ Eigen::MatrixXd Lstsq::solve(const ActivitySource& A, const Eigen::MatrixXd& Y,
 
 namespace {
 
-struct Registered {
-  const char* name;
-  SolverPtr (*make_default)();         // gives the solver's parameter names and defaults
-  SolverPtr (*make)(const Params& p);  // p holds every parameter of the solver
-};
-
 template <class T>
 SolverPtr make_default() {
   return std::make_shared<T>();
 }
 
-const Registered kRegistry[] = {
+const RegistryEntry<SolverPtr> kRegistry[] = {
     {"lstsq_l2", make_default<LstsqL2>,
      [](const Params& p) -> SolverPtr { return std::make_shared<LstsqL2>(p.at("reg")); }},
     {"lstsq", make_default<Lstsq>,
@@ -237,30 +207,10 @@ const Registered kRegistry[] = {
 
 }  // namespace
 
-std::vector<std::string> solver_names() {
-  std::vector<std::string> names;
-  for (const auto& r : kRegistry) names.emplace_back(r.name);
-  return names;
-}
+std::vector<std::string> solver_names() { return registered_names<SolverPtr>(kRegistry); }
 
 SolverPtr make_solver(const std::string& name, const Params& params) {
-  for (const auto& r : kRegistry) {
-    if (name != r.name) continue;
-    Params all = r.make_default()->params();
-    for (const auto& [key, value] : params) {
-      auto it = all.find(key);
-      if (it == all.end()) {
-        std::vector<std::string> known;
-        for (const auto& kv : all) known.push_back(kv.first);
-        throw ValidationError(
-            name, key, "unknown parameter '" + key + "'; " + name + " takes: " + join(known));
-      }
-      it->second = value;
-    }
-    return r.make(all);
-  }
-  throw ValidationError("solver", "type",
-                        "unknown solver '" + name + "'; known: " + join(solver_names()));
+  return make_registered<SolverPtr>(kRegistry, "solver", "solver", name, params);
 }
 
 }  // namespace nefsim

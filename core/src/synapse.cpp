@@ -4,23 +4,18 @@
 #include <cmath>
 
 #include "nefsim/core/errors.hpp"
+#include "nefsim/core/format.hpp"
 
 namespace nefsim {
 namespace {
-
-// Shortest text that reads back as the same double ("0.005", not "0.00500000").
-std::string fmt(double x) {
-  char buf[32];
-  return std::string(buf, std::to_chars(buf, buf + sizeof buf, x).ptr);
-}
 
 Synapse checked(Synapse::Kind kind, double tau) {
   if (!(tau > 0))
     throw ValidationError(
         "synapse", "tau",
-        "must be > 0 (got " + fmt(tau) + "); use no synapse for a direct connection");
+        "must be > 0 (got " + format_number(tau) + "); use no synapse for a direct connection");
   if (!std::isfinite(tau))
-    throw ValidationError("synapse", "tau", "must be finite (got " + fmt(tau) + ")");
+    throw ValidationError("synapse", "tau", "must be finite (got " + format_number(tau) + ")");
   return {kind, tau};
 }
 
@@ -32,9 +27,9 @@ Synapse Synapse::alpha(double tau) { return checked(Kind::alpha, tau); }
 std::string Synapse::describe() const {
   switch (kind) {
     case Kind::lowpass:
-      return "Lowpass(" + fmt(tau) + ")";
+      return "Lowpass(" + format_number(tau) + ")";
     case Kind::alpha:
-      return "Alpha(" + fmt(tau) + ")";
+      return "Alpha(" + format_number(tau) + ")";
     case Kind::none:
       break;
   }
@@ -43,7 +38,7 @@ std::string Synapse::describe() const {
 
 DiscreteFilter discretize(const Synapse& synapse, double dt) {
   if (!(std::isfinite(dt) && dt > 0))
-    throw ValidationError("simulator", "dt", "must be > 0 (got " + fmt(dt) + ")");
+    throw ValidationError("simulator", "dt", "must be > 0 (got " + format_number(dt) + ")");
   if (synapse.is_none()) return {};
   const double r = dt / synapse.tau;
   const double a = std::exp(-r);

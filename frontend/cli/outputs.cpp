@@ -12,13 +12,6 @@
 
 namespace nefsim::cli {
 
-std::string format_number(double v) {
-  if (!std::isfinite(v)) return std::isnan(v) ? "nan" : (v > 0 ? "inf" : "-inf");
-  char buf[32];
-  const auto r = std::to_chars(buf, buf + sizeof buf, v);
-  return std::string(buf, r.ptr);
-}
-
 std::string json_string(const std::string& s) {
   std::string out = "\"";
   for (char c : s) {

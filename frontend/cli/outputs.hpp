@@ -8,11 +8,9 @@
 #include <vector>
 
 #include "nefsim/backends/backend.hpp"
+#include "nefsim/core/format.hpp"
 
 namespace nefsim::cli {
-
-/// A number in the shortest form that reads back to the same double ("0.001", "1e-05").
-std::string format_number(double v);
 
 /// A minimal JSON object builder: keys in insertion order, values already encoded.
 class JsonObject {

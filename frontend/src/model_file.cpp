@@ -168,7 +168,7 @@ class Loader {
       for (const auto& en : network_.ensembles()) known.push_back(en.name());
       v.fail("unknown object " + yaml::with_suggestion(name, known) +
              (known.empty() ? " (no nodes or ensembles are declared)"
-                            : " (known: " + yaml::join(known) + ")"));
+                            : " (known: " + join(known) + ")"));
     }
     return e;
   }

@@ -3,18 +3,12 @@
 #include <algorithm>
 #include <cctype>
 #include <cmath>
-#include <sstream>
 
 #include "nefsim/core/errors.hpp"
+#include "nefsim/core/format.hpp"
 
 namespace nefsim::frontend {
 namespace {
-
-std::string num(double v) {
-  std::ostringstream s;
-  s << v;
-  return s.str();
-}
 
 void require(bool ok, const std::string& object, const std::string& attr,
              const std::string& message) {
@@ -102,7 +96,7 @@ std::optional<std::size_t> Transform::size_out() const {
 
 std::string Transform::describe() const {
   switch (kind) {
-    case Kind::scalar: return num(scalar);
+    case Kind::scalar: return format_number(scalar);
     case Kind::diagonal: return "diagonal(" + std::to_string(diagonal.size()) + ")";
     case Kind::dense:
       return "matrix(" + std::to_string(dense.rows()) + "x" + std::to_string(dense.cols()) + ")";
@@ -140,7 +134,7 @@ Ensemble& Ensemble::dimensions(int d) {
 
 Ensemble& Ensemble::radius(double r) {
   require(std::isfinite(r) && r > 0, "ensemble '" + name_ + "'", "radius",
-          "must be > 0 and finite (got " + num(r) + ")");
+          "must be > 0 and finite (got " + format_number(r) + ")");
   radius_ = r;
   return *this;
 }
@@ -222,7 +216,7 @@ Connection& Connection::transform(Transform t) {
   const std::string obj = "connection '" + label() + "'";
   switch (t.kind) {
     case Transform::Kind::scalar:
-      require(std::isfinite(t.scalar), obj, "transform", "must be finite (got " + num(t.scalar) + ")");
+      require(std::isfinite(t.scalar), obj, "transform", "must be finite (got " + format_number(t.scalar) + ")");
       break;
     case Transform::Kind::diagonal:
       require(t.diagonal.size() > 0 && t.diagonal.allFinite(), obj, "transform",
@@ -315,7 +309,7 @@ Probe& Probe::synapse(Synapse s) {
 
 Probe& Probe::sample_every(double seconds) {
   require(std::isfinite(seconds) && seconds > 0, "probe '" + name_ + "'", "sample_every",
-          "must be > 0 (got " + num(seconds) + ")");
+          "must be > 0 (got " + format_number(seconds) + ")");
   sample_every_ = seconds;
   return *this;
 }

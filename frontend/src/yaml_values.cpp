@@ -150,12 +150,6 @@ std::string with_suggestion(std::string_view word, const std::vector<std::string
   return out;
 }
 
-std::string join(const std::vector<std::string>& words) {
-  std::string out;
-  for (const auto& w : words) out += (out.empty() ? "" : ", ") + w;
-  return out;
-}
-
 void check_choice(const Value& v, const std::string& word, const std::vector<std::string>& known,
                   const std::string& what) {
   if (std::find(known.begin(), known.end(), word) == known.end())

@@ -15,6 +15,8 @@
 #include <Eigen/Dense>
 #include <yaml-cpp/yaml.h>
 
+#include "nefsim/core/format.hpp"
+
 #include "nefsim/core/errors.hpp"
 #include "nefsim/frontend/network.hpp"
 
@@ -91,8 +93,6 @@ class Fields {
 std::string describe(const YAML::Node& node);
 /// "'x' (did you mean 'y'?)" or "'x'", for messages about unknown names.
 std::string with_suggestion(std::string_view word, const std::vector<std::string>& candidates);
-/// "a, b, c".
-std::string join(const std::vector<std::string>& words);
 
 /// Fails unless `word` is one of `known` ("unknown <what> 'x' (did you mean 'y'?); known: ...").
 void check_choice(const Value& v, const std::string& word, const std::vector<std::string>& known,

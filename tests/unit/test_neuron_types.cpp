@@ -2,13 +2,6 @@
 // the spiking LIF against a direct transcription of Nengo's LIF.step and against the analytic
 // rate, and the registry's errors.
 
-// GCC 12's AVX-512 intrinsics trip false (maybe-)uninitialized warnings inside Eigen
-// (GCC bug 105593, fixed in GCC 13); the pragmas must precede the first Eigen include.
-#if defined(__GNUC__) && !defined(__clang__) && __GNUC__ == 12
-#pragma GCC diagnostic ignored "-Wuninitialized"
-#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
-#endif
-
 #include <gtest/gtest.h>
 
 #include <algorithm>

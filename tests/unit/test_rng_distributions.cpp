@@ -1,13 +1,6 @@
 // Rng and distributions. Reference values come from an independent Python transcription of
 // the published xoshiro256** / SplitMix64 / FNV-1a definitions and of numpy.linspace.
 
-// GCC 12's AVX-512 intrinsics trip false (maybe-)uninitialized warnings inside Eigen
-// (GCC bug 105593, fixed in GCC 13); the pragmas must precede the first Eigen include.
-#if defined(__GNUC__) && !defined(__clang__) && __GNUC__ == 12
-#pragma GCC diagnostic ignored "-Wuninitialized"
-#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
-#endif
-
 #include <gtest/gtest.h>
 
 #include <cmath>

@@ -1,13 +1,6 @@
 // Decoder solvers: LstsqL2's blocked primal and its dual against dense solves of the same
 // equations, the decoding accuracy Nengo gets for a LIF ensemble, and Lstsq.
 
-// GCC 12's AVX-512 intrinsics trip false (maybe-)uninitialized warnings inside Eigen
-// (GCC bug 105593, fixed in GCC 13); the pragmas must precede the first Eigen include.
-#if defined(__GNUC__) && !defined(__clang__) && __GNUC__ == 12
-#pragma GCC diagnostic ignored "-Wuninitialized"
-#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
-#endif
-
 #include <gtest/gtest.h>
 
 #include <algorithm>
