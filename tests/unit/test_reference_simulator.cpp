@@ -30,28 +30,10 @@ const ProbeData& probe(const Simulator& sim, const std::string& name) {
   throw std::runtime_error("no probe " + name);
 }
 
-const char* kChannel = R"(
-seed: 1
-dt: 0.001
-duration: 10.0
-nodes:
-  - {name: stim, output: {sine: {frequency: 1.0, amplitude: 1.0}}}
-ensembles:
-  - name: a
-    n_neurons: 100
-    dimensions: 1
-    neuron: {type: lif, tau_rc: 0.02, tau_ref: 0.002}
-    max_rates: {uniform: [200, 400]}
-    intercepts: {uniform: [-1, 1]}
-  - {name: b, n_neurons: 100, dimensions: 1}
-connections:
-  - {pre: stim, post: a}
-  - {pre: a, post: b, synapse: 0.005}
-probes:
-  - {name: stim, target: stim}
-  - {name: b, target: b, synapse: 0.01}
-  - {name: a_spikes, target: a.neurons, attr: spikes}
-)";
+// The README's example, as shipped.
+frontend::ModelFile channel() {
+  return frontend::load_model_file(std::string(NEFSIM_SOURCE_DIR) + "/examples/communication_channel.yaml");
+}
 
 TEST(ReferenceSimulator, LifNeuronFiresAtTheAnalyticRate) {
   // One neuron with encoder 1, driven by a constant through no synapse: J = gain * x + bias.
@@ -175,7 +157,7 @@ TEST(ReferenceSimulator, NonFiniteNodeOutputStopsWithDataKept) {
 }
 
 TEST(ReferenceSimulator, CommunicationChannelTracksTheEquallyFilteredInput) {
-  const frontend::ModelFile f = frontend::parse_model_text(kChannel, "channel.yaml");
+  const frontend::ModelFile f = channel();
   auto sim = backend("reference").compile(frontend::build(f.network, {f.run.dt}));
   sim->run_steps(10000);
   const ProbeData& stim = probe(*sim, "stim");
@@ -211,7 +193,7 @@ TEST(ReferenceSimulator, CommunicationChannelTracksTheEquallyFilteredInput) {
 
 TEST(ReferenceSimulator, SameSeedSameBitsOtherSeedOtherData) {
   auto data = [](std::uint64_t seed) {
-    frontend::ModelFile f = frontend::parse_model_text(kChannel, "channel.yaml");
+    frontend::ModelFile f = channel();
     f.network.set_seed(seed);
     auto sim = backend("reference").compile(frontend::build(f.network, {f.run.dt}));
     sim->run_steps(2000);
@@ -226,7 +208,7 @@ TEST(ReferenceSimulator, SameSeedSameBitsOtherSeedOtherData) {
 }
 
 TEST(ReferenceSimulator, RunningInPiecesEqualsRunningAtOnce) {
-  const frontend::ModelFile f = frontend::parse_model_text(kChannel, "channel.yaml");
+  const frontend::ModelFile f = channel();
   const BuiltModel m = frontend::build(f.network, {f.run.dt});
   auto whole = backend("reference").compile(m);
   whole->run_steps(1000);
