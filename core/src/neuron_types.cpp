@@ -1,5 +1,9 @@
 #include "nefsim/core/neuron_types.hpp"
 
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
+
 #include <algorithm>
 #include <charconv>
 #include <cmath>
@@ -89,6 +93,26 @@ std::size_t compact_rates(std::size_t n, const double* J, std::uint32_t* active,
 //      spike time and join the refractory list.
 // The refractory list holds every neuron whose refractory time stays > 0 after this step's
 // decrement (it joins when it spikes), so pass 2 touches only the few neurons near a spike.
+// Writes the indices i < n with flags[i] == 1 (flags are 0 or 1) to out, ascending, and
+// returns how many. Sixteen flags at a time become a bit mask whose set bits are walked, so
+// the cost follows the spikes, not the neurons (a per-neuron store was 14% of a step).
+std::size_t compact_spikes(const std::uint8_t* flags, std::size_t n, std::uint32_t* out) {
+  std::size_t k = 0, i = 0;
+#if defined(__SSE2__)
+  const __m128i zero = _mm_setzero_si128();
+  for (; i + 16 <= n; i += 16) {
+    const __m128i f = _mm_loadu_si128(reinterpret_cast<const __m128i*>(flags + i));
+    for (unsigned mask = static_cast<unsigned>(_mm_movemask_epi8(_mm_cmpgt_epi8(f, zero))); mask; mask &= mask - 1)
+      out[k++] = static_cast<std::uint32_t>(i + static_cast<std::size_t>(__builtin_ctz(mask)));
+  }
+#endif
+  for (; i < n; ++i) {
+    out[k] = static_cast<std::uint32_t>(i);
+    k += flags[i];
+  }
+  return k;
+}
+
 class LifGroup final : public NeuronGroup {
  public:
   LifGroup(const Lif& type, std::size_t n, double dt, Rng& rng)
@@ -141,11 +165,7 @@ class LifGroup final : public NeuronGroup {
     }
 
     // 3. Spikes, in ascending order.
-    std::size_t k = 0;
-    for (std::size_t i = 0; i < n; ++i) {
-      active[k] = static_cast<std::uint32_t>(i);
-      k += spiked[i];
-    }
+    const std::size_t k = compact_spikes(spiked, n, active);
     for (std::size_t f = 0; f < k; ++f) {
       const std::uint32_t i = active[f];
       const double t_spike = dt + tau_rc_ * std::log1p(-(v[i] - 1) / (J[i] - 1));
