@@ -1,0 +1,8 @@
+# Benchmarks (Google Benchmark). Run them with bench/run_benchmarks.sh, which builds Release,
+# takes medians over repetitions and checks each figure against its floor (bench/README.md).
+find_package(benchmark REQUIRED)
+
+add_executable(bench_engine bench_engine.cpp)
+target_link_libraries(bench_engine PRIVATE nefsim_frontend nefsim_backends benchmark::benchmark)
+# The model files the benchmarks load (examples/communication_channel.yaml).
+target_compile_definitions(bench_engine PRIVATE NEFSIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -1,0 +1,206 @@
+// Engine benchmarks: the simulator loop, the neuron update and the decoder solve.
+// See bench/README.md for what each figure means and the floors it is checked against;
+// bench/run_benchmarks.sh runs them with repetitions and prints medians.
+//
+// Every model here uses a fixed seed, so a run measures the same numbers each time.
+
+#include <sys/resource.h>
+
+#include <cmath>
+#include <cstdint>
+#include <filesystem>
+#include <memory>
+#include <numbers>
+#include <string>
+#include <vector>
+
+#include <benchmark/benchmark.h>
+
+#include "nefsim/backends/backend.hpp"
+#include "nefsim/core/distributions.hpp"
+#include "nefsim/core/neuron_types.hpp"
+#include "nefsim/core/node_model.hpp"
+#include "nefsim/core/rng.hpp"
+#include "nefsim/core/solvers.hpp"
+#include "nefsim/core/synapse.hpp"
+#include "nefsim/frontend/builder.hpp"
+#include "nefsim/frontend/model_file.hpp"
+#include "nefsim/frontend/network.hpp"
+
+namespace {
+
+using namespace nefsim;
+using benchmark::Counter;
+
+constexpr std::uint64_t kSeed = 20240611;
+constexpr double kDt = 0.001;
+
+/// Peak resident set size of this process so far, in MiB (Linux reports ru_maxrss in KiB).
+/// Process-wide: it is the maximum over everything this process has run.
+double peak_rss_mib() {
+  rusage usage{};
+  getrusage(RUSAGE_SELF, &usage);
+  return static_cast<double>(usage.ru_maxrss) / 1024.0;
+}
+
+// ---------------------------------------------------------------------------------------
+// 1. The communication channel: stim -> a (100 LIF) -> b (100 LIF), 10 s at dt 1 ms.
+
+/// The README's example, as shipped.
+frontend::Network channel_model() {
+  return frontend::load_model_file(std::string(NEFSIM_SOURCE_DIR) + "/examples/communication_channel.yaml").network;
+}
+
+void BM_CommunicationChannel(benchmark::State& state) {
+  BuiltModel model;
+  try {
+    model = frontend::build(channel_model(), {kDt});
+  } catch (const std::exception& e) {
+    state.SkipWithError(e.what());
+    return;
+  }
+  const double sim_seconds = 10.0;
+  const auto steps = static_cast<std::size_t>(std::llround(sim_seconds / kDt));
+  const Backend& ref = backend("reference");
+  std::uint64_t spikes = 0;
+  for (auto _ : state) {
+    state.PauseTiming();  // compiling the simulator is not part of the run time
+    auto sim = ref.compile(model);
+    state.ResumeTiming();
+    sim->run_steps(steps);
+    state.PauseTiming();
+    spikes = 0;
+    for (auto s : sim->spike_counts()) spikes += s;
+    sim.reset();
+    state.ResumeTiming();
+  }
+  if (spikes == 0) state.SkipWithError("no neuron spiked: the simulator is not running the model");
+  std::size_t neurons = 0;
+  for (const auto& e : model.ensembles) neurons += e.n_neurons;
+  // Rate counters divide by the measured (real) time, summed over iterations.
+  state.counters["real_time_factor"] =
+      Counter(sim_seconds * static_cast<double>(state.iterations()), Counter::kIsRate);
+  state.counters["steps_per_second"] =
+      Counter(static_cast<double>(steps * state.iterations()), Counter::kIsRate);
+  state.counters["neurons"] = static_cast<double>(neurons);
+  state.counters["spikes_per_run"] = static_cast<double>(spikes);
+}
+BENCHMARK(BM_CommunicationChannel)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+// ---------------------------------------------------------------------------------------
+// 2. Neuron updates: one n-neuron 1-D LIF ensemble driven by a sine node.
+
+/// Through the simulator: node output, Lowpass(0.005) synapse, encoding, LIF step, spike
+/// bookkeeping. No outgoing connection and no probe, so this is the per-neuron cost of the
+/// loop itself.
+void BM_NeuronUpdates(benchmark::State& state) {
+  const auto n = static_cast<int>(state.range(0));
+  const std::size_t steps = 1000;
+  frontend::Network net(kSeed);
+  const auto& stim = net.node("stim", sine_node(1.0, 1.0));
+  const auto& ens = net.ensemble("ens", n, 1);
+  net.connect(stim, ens).synapse(Synapse::lowpass(0.005));
+  std::unique_ptr<Simulator> sim;
+  try {
+    sim = backend("reference").compile(frontend::build(net, {kDt}));
+  } catch (const std::exception& e) {
+    state.SkipWithError(e.what());
+    return;
+  }
+  sim->run_steps(100);  // warm up: voltages and filter past their initial transient
+  for (auto _ : state) sim->run_steps(steps);
+  if (sim->spike_counts().at(0) == 0) state.SkipWithError("no neuron spiked");
+  const double updates = static_cast<double>(n) * static_cast<double>(steps) *
+                         static_cast<double>(state.iterations());
+  state.counters["neuron_updates_per_second"] = Counter(updates, Counter::kIsRate);
+  state.counters["spikes_per_neuron_second"] =
+      static_cast<double>(sim->spike_counts()[0]) / (static_cast<double>(n) * sim->time());
+}
+BENCHMARK(BM_NeuronUpdates)->Arg(10000)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+/// NeuronGroup::step alone: Lif::make_group and step on J = bias + gain * e * sin(2 pi t),
+/// with Nengo's default max rates U(200, 400) and intercepts U(-1, 1) and encoders +-1. The
+/// difference from BM_NeuronUpdates is the simulator loop around the neurons.
+void BM_NeuronGroupStep(benchmark::State& state) {
+  const auto n = static_cast<std::size_t>(state.range(0));
+  const std::size_t steps = 1000;
+  const auto n_i = static_cast<Eigen::Index>(n);
+  const Lif lif;
+  Rng rng(kSeed);
+  const Eigen::VectorXd max_rates = Uniform(200, 400).sample(n, 1, rng).col(0);
+  const Eigen::VectorXd intercepts = Uniform(-1, 1).sample(n, 1, rng).col(0);
+  Eigen::VectorXd gain(n_i), bias(n_i);
+  lif.gain_bias(max_rates, intercepts, gain, bias);
+  std::vector<double> scaled(n), b(n), J(n), value(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    const auto ii = static_cast<Eigen::Index>(i);
+    scaled[i] = gain[ii] * (rng.uniform() < 0.5 ? -1.0 : 1.0);
+    b[i] = bias[ii];
+  }
+  std::vector<std::uint32_t> active(n);
+  Rng state_rng(kSeed + 1);
+  auto group = lif.make_group(n, kDt, state_rng);
+  std::uint64_t spikes = 0, k = 0;
+  for (auto _ : state) {
+    for (std::size_t s = 0; s < steps; ++s, ++k) {
+      const double x = std::sin(2.0 * std::numbers::pi * static_cast<double>(k + 1) * kDt);
+      for (std::size_t i = 0; i < n; ++i) J[i] = b[i] + scaled[i] * x;
+      spikes += group->step(J.data(), active.data(), value.data());
+    }
+    benchmark::DoNotOptimize(value.data());
+  }
+  if (spikes == 0) state.SkipWithError("no neuron spiked");
+  const double updates = static_cast<double>(n) * static_cast<double>(steps) *
+                         static_cast<double>(state.iterations());
+  state.counters["neuron_updates_per_second"] = Counter(updates, Counter::kIsRate);
+  state.counters["spikes_per_neuron_second"] =
+      static_cast<double>(spikes) / (static_cast<double>(n) * static_cast<double>(k) * kDt);
+}
+BENCHMARK(BM_NeuronGroupStep)->Arg(10000)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+// ---------------------------------------------------------------------------------------
+// 3. Decoder solve: frontend::build of one n-neuron 1-D LIF ensemble with one decoded
+//    connection (LstsqL2, Nengo's default 2n eval points for n >= 1250) to a node.
+
+void BM_DecoderSolve(benchmark::State& state) {
+  const auto n = static_cast<int>(state.range(0));
+  frontend::Network net(kSeed);
+  const auto& ens = net.ensemble("ens", n, 1);
+  const auto& out = net.node("out", passthrough_node(1));
+  net.connect(ens, out);
+  double solve_seconds = 0.0, rmse = 0.0;
+  std::size_t eval_points = 0;
+  for (auto _ : state) {
+    BuiltModel m;
+    try {
+      m = frontend::build(net, {kDt});
+    } catch (const std::exception& e) {
+      state.SkipWithError(e.what());
+      break;
+    }
+    const auto& solve = m.connections.at(0).solve;
+    if (!solve) {
+      state.SkipWithError("the connection has no decoder solve report");
+      break;
+    }
+    solve_seconds += solve->seconds;
+    rmse = solve->rmses.size() ? solve->rmses.mean() : 0.0;
+    eval_points = solve->n_eval_points;
+    benchmark::DoNotOptimize(m.connections[0].decoders.data());
+  }
+  const double iters = static_cast<double>(state.iterations());
+  // The solver's own wall time (SolveInfo::seconds); the benchmark time adds sampling,
+  // gain/bias and building the weight matrix.
+  state.counters["solve_seconds"] = iters > 0 ? solve_seconds / iters : 0.0;
+  state.counters["rmse"] = rmse;
+  state.counters["eval_points"] = static_cast<double>(eval_points);
+  // Process-wide peak: run this benchmark alone (--benchmark_filter=DecoderSolve/10000) for
+  // the RSS of one solve.
+  state.counters["peak_rss_mib"] = peak_rss_mib();
+}
+BENCHMARK(BM_DecoderSolve)->Arg(2048)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_DecoderSolve)->Arg(10000)->Iterations(1)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+}  // namespace
+
+BENCHMARK_MAIN();
