@@ -5,6 +5,7 @@ add_executable(nefsim_tests
   unit/test_rng_distributions.cpp
   unit/test_neuron_types.cpp
   unit/test_synapse.cpp
+  unit/test_node_models.cpp
   unit/test_solvers.cpp
   unit/test_model_file.cpp
   unit/test_builder.cpp

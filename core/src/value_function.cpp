@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "nefsim/core/errors.hpp"
+#include "nefsim/core/format.hpp"
 
 namespace nefsim {
 namespace {
@@ -65,9 +66,7 @@ ValueFunction fixed_size_function(
 ValueFunction named_function(const std::string& name) {
   for (const auto& n : kNamed)
     if (name == n.name) return n.make();
-  std::string known;
-  for (const auto& n : named_function_names()) known += (known.empty() ? "" : ", ") + n;
-  throw ValidationError("function", "name", "unknown function '" + name + "'; known: " + known);
+  throw ValidationError("function", "name", "unknown function '" + name + "'; known: " + join(named_function_names()));
 }
 
 std::vector<std::string> named_function_names() {
