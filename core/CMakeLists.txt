@@ -1,5 +1,6 @@
 add_library(nefsim_core
   src/format.cpp
+  src/memory.cpp
   src/rng.cpp
   src/distributions.cpp
   src/neuron_types.cpp

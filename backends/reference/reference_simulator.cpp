@@ -7,6 +7,7 @@
 #include <string>
 
 #include "nefsim/core/errors.hpp"
+#include "nefsim/core/memory.hpp"
 
 namespace nefsim::reference {
 namespace {
@@ -166,6 +167,13 @@ class ReferenceSimulator final : public Simulator {
   }
 
   void reserve_probes(std::size_t n) {
+    double bytes = 0;
+    for (std::size_t p = 0; p < probes_.size(); ++p) {
+      const double samples = static_cast<double>((steps_ + n) / probes_[p].built->period_steps);
+      bytes += samples * 8.0 * (1.0 + (data_[p].sparse ? 1.0 + 12.0 / 8.0 * data_[p].size / 8.0 : data_[p].size));
+    }
+    require_memory(bytes, "recording the probes for " + std::to_string(steps_ + n) +
+                              " steps (use sample_every, fewer probes or a shorter run)");
     for (std::size_t p = 0; p < probes_.size(); ++p) {
       const std::size_t period = probes_[p].built->period_steps;
       const std::size_t samples = (steps_ + n) / period;

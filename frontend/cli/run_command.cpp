@@ -25,6 +25,9 @@ std::size_t step_count(double duration, double dt) {
   if (!(duration > 0) || !std::isfinite(duration))
     throw Error("duration must be > 0 seconds (got " + format_number(duration) + ")");
   const double steps = std::round(duration / dt);
+  if (steps > 1e15)
+    throw Error("duration " + format_number(duration) + " s at dt " + format_number(dt) + " s is " +
+                format_number(steps) + " steps, more than any run can take");
   if (std::abs(steps * dt - duration) > 1e-9 * duration)
     throw Error("duration " + format_number(duration) + " s is not a whole number of steps of dt " +
                 format_number(dt) + " s");

@@ -7,9 +7,9 @@
 #include <cmath>
 #include <string>
 
-#include <unistd.h>
 
 #include "nefsim/core/errors.hpp"
+#include "nefsim/core/memory.hpp"
 #include "nefsim/core/rng.hpp"
 #include "nefsim/frontend/graph.hpp"
 
@@ -27,27 +27,11 @@ Rng stream(std::uint64_t ensemble_seed, const char* what) {
 
 std::string ens_where(const Ensemble& e) { return e.location().prefix() + "ensemble '" + e.name() + "': "; }
 
-double physical_memory_bytes() {
-  return static_cast<double>(sysconf(_SC_PHYS_PAGES)) * static_cast<double>(sysconf(_SC_PAGE_SIZE));
-}
-
-// Refuses work that cannot fit in memory before it is attempted: with Linux's overcommit a
-// too-large allocation often "succeeds" and the process is killed later, without a message.
-void check_fits(double bytes, const std::string& what, const std::string& where) {
-  const double have = physical_memory_bytes();
-  if (have <= 0 || bytes <= 0.8 * have) return;
-  char buf[160];
-  std::snprintf(buf, sizeof buf, " needs at least %.1f GiB, more than this machine's %.1f GiB", bytes / (1 << 30),
-                have / (1 << 30));
-  throw BuildError(where + what + buf);
-}
-
 // Every solver here holds at least a min(m, n)^2 Gram matrix of doubles.
 void check_solve_fits(std::size_t n, std::size_t m, const std::string& where) {
   const double k = static_cast<double>(std::min(n, m));
-  check_fits(8.0 * k * k,
-             "the decoder solve for " + std::to_string(n) + " neurons and " + std::to_string(m) + " eval points",
-             where);
+  require_memory(8.0 * k * k, where + "the decoder solve for " + std::to_string(n) + " neurons and " +
+                                  std::to_string(m) + " eval points");
 }
 
 
@@ -71,8 +55,8 @@ BuiltEnsemble build_ensemble(const Ensemble& e, std::uint64_t network_seed) {
   const std::string where = ens_where(e);
   const std::size_t n = b.n_neurons, d = b.dimensions;
   // Encoders, scaled encoders, eval points, and five per-neuron vectors, all doubles.
-  check_fits(8.0 * (2.0 * n * d + static_cast<double>(e.n_eval_points()) * d + 5.0 * n),
-             "sampling " + std::to_string(n) + " neurons in " + std::to_string(d) + " dimensions", where);
+  require_memory(8.0 * (2.0 * n * d + static_cast<double>(e.n_eval_points()) * d + 5.0 * n),
+                 where + "sampling " + std::to_string(n) + " neurons in " + std::to_string(d) + " dimensions");
 
   Rng enc_rng = stream(b.seed, "encoders");
   b.encoders = sample_or_explain(*e.encoders(), n, d, enc_rng, where, "encoders");
@@ -314,6 +298,9 @@ BuiltModel build(const Network& net, const BuildOptions& options) {
     bc.label = conn.label();
     bc.synapse = conn.synapse();
     bc.delay_steps = conn.delay_steps();
+    // A delay keeps one slot of the post's input per step in flight.
+    require_memory(8.0 * (static_cast<double>(bc.delay_steps) + 1) * static_cast<double>(graph.post[c].full_size),
+                   where + "a delay of " + std::to_string(bc.delay_steps) + " steps");
     const SinkSpec sink = sink_of(graph.post[c], m.ensembles);
     bc.sink = sink.kind;
     bc.sink_index = sink.index;

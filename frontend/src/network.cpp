@@ -263,8 +263,10 @@ Connection& Connection::eval_points(DistributionPtr d) {
 }
 
 Connection& Connection::delay_steps(int steps) {
-  require(steps >= 0, "connection '" + label() + "'", "delay_steps",
-          "must be >= 0 (got " + std::to_string(steps) + ")");
+  // A delay line holds every step in flight; ten million steps (hours at dt 1 ms) is more
+  // than any model needs and still fits in memory for a small post.
+  require(steps >= 0 && steps <= 10'000'000, "connection '" + label() + "'", "delay_steps",
+          "must be between 0 and 10000000 (got " + std::to_string(steps) + ")");
   delay_steps_ = static_cast<std::size_t>(steps);
   return *this;
 }

@@ -106,6 +106,13 @@ TEST(Cli, MissingFileAndBadFlagsAreErrors) {
   EXPECT_NE(r.output.find("dt"), std::string::npos) << r.output;
   r = nefsim("run " + kExample + " --duration abc");
   EXPECT_NE(r.code, 0);
+  // Runs too long to take, or to record, are refused before they start.
+  r = nefsim("run " + kExample + " --duration 1e12 --dt 1e-9");
+  EXPECT_NE(r.code, 0);
+  EXPECT_NE(r.output.find("more than any run can take"), std::string::npos) << r.output;
+  r = nefsim("run " + kExample + " --duration 1e5 --dt 1e-4");
+  EXPECT_NE(r.code, 0);
+  EXPECT_NE(r.output.find("recording the probes for 1000000000 steps"), std::string::npos) << r.output;
   r = nefsim("frobnicate");
   EXPECT_NE(r.code, 0);
   EXPECT_NE(r.output.find("unknown command 'frobnicate'"), std::string::npos) << r.output;

@@ -439,7 +439,7 @@ TEST(ModelFileErrors, BadValues) {
   expect_error("ensembles:\n  - {name: a, n_neurons: 99999999999, dimensions: 1}\n", 2, 26,
                "ensembles[0].n_neurons", "integer out of range");
   expect_error(with_objects("connections:\n  - {pre: a, post: b, delay_steps: -1}\n"), 7, 36,
-               "connections[0].delay_steps", "connection 'a -> b': must be >= 0 (got -1)");
+               "connections[0].delay_steps", "connection 'a -> b': must be between 0 and 10000000 (got -1)");
   expect_error(with_objects("probes:\n  - {name: p, target: stim, attr: voltage}\n"), 7, 35, "probes[0].attr",
                "probe 'p': 'voltage' cannot be probed on 'stim'");
   expect_error(with_objects("probes:\n  - {name: p, target: a, attr: volts}\n"), 7, 32, "probes[0].attr",

@@ -156,7 +156,7 @@ class Connection {
   /// Eval points for the decoder solve instead of the pre ensemble's.
   Connection& eval_points(DistributionPtr d);
   /// Whole steps between a value leaving pre and reaching post.
-  Connection& delay_steps(int steps);  // >= 0
+  Connection& delay_steps(int steps);  // 0 to 10,000,000
   Connection& location(SourceLocation loc) { loc_ = std::move(loc); return *this; }
 
   const Endpoint& pre() const { return pre_; }
