@@ -141,9 +141,9 @@ int run_command(const RunOptions& opt) {
     sim->run_steps(steps);
   } catch (const SimulationError& e) {
     failure = e.what();
-    record.status = std::string("failed: ") + e.what();
   }
   record.run_seconds = seconds_since(t_run);
+  if (failure) record.status = "failed: " + *failure;
 
   print_summary(record, opt.model_path);
   if (opt.out_dir) {

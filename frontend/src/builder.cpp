@@ -2,9 +2,8 @@
 
 #include <algorithm>
 #include <chrono>
-#include <cstdio>
-#include <numeric>
 #include <cmath>
+#include <numeric>
 #include <string>
 
 
@@ -187,8 +186,9 @@ SinkSpec sink_of(const ResolvedEnd& post, const std::vector<BuiltEnsemble>& ense
 }
 
 // A decoded connection: decoders for f(x[pre slice]) over eval points, then the transform.
+// `mid` is the function's output size (the graph check computed it), or pre_dims' size.
 void build_decoded(BuiltConnection& bc, const BuiltEnsemble& pre, const std::vector<std::size_t>& pre_dims,
-                   const ValueFunction& function, const DistributionPtr& eval_dist, const Solver& solver,
+                   const ValueFunction& function, std::size_t mid, const DistributionPtr& eval_dist, const Solver& solver,
                    const Transform& transform, const SinkSpec& sink, const std::string& where,
                    std::uint64_t seed) {
   Eigen::MatrixXd eval_points = pre.eval_points;
@@ -198,7 +198,6 @@ void build_decoded(BuiltConnection& bc, const BuiltEnsemble& pre, const std::vec
     if (!dynamic_cast<const Samples*>(eval_dist.get())) eval_points *= pre.radius;
   }
   const std::size_t m = static_cast<std::size_t>(eval_points.rows());
-  const std::size_t mid = function.empty() ? pre_dims.size() : function.size_out(pre_dims.size());
   Eigen::MatrixXd targets(m, mid);
   std::vector<double> x(pre_dims.size()), y(mid);
   for (std::size_t i = 0; i < m; ++i) {
@@ -308,7 +307,7 @@ BuiltModel build(const Network& net, const BuildOptions& options) {
     if (pre.kind == Endpoint::Kind::ensemble) {
       bc.source = SourceKind::neurons;
       const std::uint64_t seed = derive_seed(net.seed(), "connection/" + conn.label() + "/eval_points");
-      build_decoded(bc, m.ensembles[pre.index], pre.indices, conn.function(), conn.eval_points(),
+      build_decoded(bc, m.ensembles[pre.index], pre.indices, conn.function(), graph.mid[c], conn.eval_points(),
                     *conn.solver(), conn.transform(), sink, where, seed);
     } else if (pre.kind == Endpoint::Kind::neurons) {
       bc.source = SourceKind::neurons;
@@ -317,8 +316,7 @@ BuiltModel build(const Network& net, const BuildOptions& options) {
       bc.source = SourceKind::node;
       bc.source_slice = pre.indices;
       bc.function = conn.function();
-      const std::size_t mid = bc.function.empty() ? pre.indices.size() : bc.function.size_out(pre.indices.size());
-      build_direct(bc, mid, iota(mid), mid, conn.transform(), sink);
+      build_direct(bc, graph.mid[c], iota(graph.mid[c]), graph.mid[c], conn.transform(), sink);
     }
     m.connections.push_back(std::move(bc));
   }
@@ -352,7 +350,7 @@ BuiltModel build(const Network& net, const BuildOptions& options) {
     const std::string where = probe.location().prefix() + "probe '" + probe.name() + "': ";
     if (target.kind == Endpoint::Kind::ensemble) {
       bc.source = SourceKind::neurons;
-      build_decoded(bc, m.ensembles[target.index], target.indices, {}, nullptr, *probe.solver(),
+      build_decoded(bc, m.ensembles[target.index], target.indices, {}, bp.size, nullptr, *probe.solver(),
                     Transform::identity(), sink, where, 0);
     } else if (target.kind == Endpoint::Kind::neurons) {
       bc.source = SourceKind::neurons;

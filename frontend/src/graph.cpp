@@ -156,6 +156,7 @@ GraphCheck check_graph(const Network& net) {
                         !(post.kind == Endpoint::Kind::node &&
                           !net.nodes()[post.index].model()->direct_feedthrough());
     if (orders) boost::add_edge(unit_vertex(net, pre), unit_vertex(net, post), c, g);
+    out.mid.push_back(mid);
     out.pre.push_back(std::move(pre));
     out.post.push_back(std::move(post));
   }

@@ -108,6 +108,13 @@ std::string Transform::describe() const {
 
 // ---------------------------------------------------------------------------------- Ensemble
 
+template <class T>
+Ensemble& Ensemble::set(std::shared_ptr<const T>& member, std::shared_ptr<const T> value, const char* attr) {
+  require_set(value, "ensemble '" + name_ + "'", attr);
+  member = std::move(value);
+  return *this;
+}
+
 Ensemble::Ensemble(std::string name, int n_neurons_value, int dimensions_value)
     : name_(std::move(name)),
       neuron_(std::make_shared<Lif>()),
@@ -139,35 +146,15 @@ Ensemble& Ensemble::radius(double r) {
   return *this;
 }
 
-Ensemble& Ensemble::neuron(NeuronTypePtr t) {
-  require_set(t, "ensemble '" + name_ + "'", "neuron");
-  neuron_ = std::move(t);
-  return *this;
-}
+Ensemble& Ensemble::neuron(NeuronTypePtr t) { return set(neuron_, std::move(t), "neuron"); }
 
-Ensemble& Ensemble::encoders(DistributionPtr d) {
-  require_set(d, "ensemble '" + name_ + "'", "encoders");
-  encoders_ = std::move(d);
-  return *this;
-}
+Ensemble& Ensemble::encoders(DistributionPtr d) { return set(encoders_, std::move(d), "encoders"); }
 
-Ensemble& Ensemble::intercepts(DistributionPtr d) {
-  require_set(d, "ensemble '" + name_ + "'", "intercepts");
-  intercepts_ = std::move(d);
-  return *this;
-}
+Ensemble& Ensemble::intercepts(DistributionPtr d) { return set(intercepts_, std::move(d), "intercepts"); }
 
-Ensemble& Ensemble::max_rates(DistributionPtr d) {
-  require_set(d, "ensemble '" + name_ + "'", "max_rates");
-  max_rates_ = std::move(d);
-  return *this;
-}
+Ensemble& Ensemble::max_rates(DistributionPtr d) { return set(max_rates_, std::move(d), "max_rates"); }
 
-Ensemble& Ensemble::eval_points(DistributionPtr d) {
-  require_set(d, "ensemble '" + name_ + "'", "eval_points");
-  eval_points_ = std::move(d);
-  return *this;
-}
+Ensemble& Ensemble::eval_points(DistributionPtr d) { return set(eval_points_, std::move(d), "eval_points"); }
 
 Ensemble& Ensemble::n_eval_points(int n) {
   require(n >= 1, "ensemble '" + name_ + "'", "n_eval_points", "must be >= 1 (got " + std::to_string(n) + ")");

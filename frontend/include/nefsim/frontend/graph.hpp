@@ -23,6 +23,7 @@ struct ResolvedEnd {
 
 struct GraphCheck {
   std::vector<ResolvedEnd> pre, post;  // per connection
+  std::vector<std::size_t> mid;        // per connection: values after the pre slice and function
   std::vector<ResolvedEnd> probe;      // per probe
   std::vector<BuiltModel::Unit> order;
 };

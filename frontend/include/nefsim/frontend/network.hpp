@@ -114,6 +114,10 @@ class Ensemble {
   Endpoint neurons() const { return {Endpoint::Kind::neurons, name_, {}}; }
 
  private:
+  /// Sets a shared-pointer member, refusing null (a ValidationError naming attr).
+  template <class T>
+  Ensemble& set(std::shared_ptr<const T>& member, std::shared_ptr<const T> value, const char* attr);
+
   std::string name_;
   std::size_t n_neurons_ = 1, dimensions_ = 1;
   double radius_ = 1.0;
