@@ -48,6 +48,7 @@ find_package(yaml-cpp REQUIRED)
 find_package(Threads REQUIRED)
 
 add_subdirectory(core)
+add_subdirectory(models)
 add_subdirectory(frontend)
 add_subdirectory(backends)
 

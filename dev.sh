@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # One entry point for developers and CI: installs what is missing, builds, runs.
-#   ./dev.sh example         build and run the flagship example (writes out/communication_channel)
+#   ./dev.sh example         build and run the flagship example, the spiking-LQR cartpole
+#                            (writes out/cartpole_spiking_lqr)
 #   ./dev.sh test            build and run the whole test suite
 #   ./dev.sh test-sanitize   the same under AddressSanitizer and UndefinedBehaviorSanitizer
 #   ./dev.sh bench           build and run the benchmarks (bench/README.md)
@@ -36,7 +37,7 @@ case "${1:-}" in
   example)
     install_missing
     build build
-    build/bin/nefsim run examples/communication_channel.yaml --out out/communication_channel
+    build/bin/nefsim run examples/cartpole_spiking_lqr.yaml --out out/cartpole_spiking_lqr
     ;;
   test)
     install_missing

@@ -9,6 +9,7 @@ add_library(nefsim_core
   src/dense_kernels.cpp
   src/node_model.cpp
   src/value_function.cpp
+  src/parameters.cpp
 )
 target_include_directories(nefsim_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 # OpenBLAS (Debian's libopenblas-dev) for the decoder solve's Gram update and Cholesky.

@@ -5,16 +5,19 @@ add_library(nefsim_frontend
   src/model_file.cpp
   src/model_values.cpp
   src/yaml_values.cpp
+  src/node_params.cpp
 )
 target_include_directories(nefsim_frontend PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_include_directories(nefsim_frontend PRIVATE ${Boost_INCLUDE_DIRS})
-target_link_libraries(nefsim_frontend PUBLIC nefsim_core PRIVATE yaml-cpp)
+target_link_libraries(nefsim_frontend PUBLIC nefsim_core nefsim_models PRIVATE yaml-cpp)
 
 add_executable(nefsim
   cli/main.cpp
   cli/run_command.cpp
   cli/outputs.cpp
   cli/resources.cpp
+  cli/control_report.cpp
+  cli/models_command.cpp
 )
 target_include_directories(nefsim PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/cli)
 target_link_libraries(nefsim PRIVATE nefsim_frontend nefsim_backends Boost::program_options)

@@ -2,6 +2,7 @@ find_package(GTest REQUIRED)
 include(GoogleTest)
 
 add_executable(nefsim_tests
+  unit/allocation_counter.cpp
   unit/test_rng_distributions.cpp
   unit/test_neuron_types.cpp
   unit/test_synapse.cpp
@@ -11,8 +12,13 @@ add_executable(nefsim_tests
   unit/test_builder.cpp
   unit/test_reference_simulator.cpp
   unit/test_cli.cpp
+  unit/test_cart_pendulum.cpp
+  unit/test_lqr.cpp
+  unit/test_control_metrics.cpp
+  unit/test_controllers.cpp
+  unit/test_control_models.cpp
 )
-target_link_libraries(nefsim_tests PRIVATE nefsim_frontend nefsim_backends GTest::gtest_main)
+target_link_libraries(nefsim_tests PRIVATE nefsim_frontend nefsim_models nefsim_backends GTest::gtest_main)
 target_compile_definitions(nefsim_tests PRIVATE
   NEFSIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   NEFSIM_CLI="$<TARGET_FILE:nefsim>")

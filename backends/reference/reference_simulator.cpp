@@ -7,6 +7,7 @@
 #include <string>
 
 #include "nefsim/core/errors.hpp"
+#include "nefsim/core/format.hpp"
 #include "nefsim/core/memory.hpp"
 
 namespace nefsim::reference {
@@ -34,7 +35,7 @@ struct FanOut {
 struct Conn {
   const BuiltConnection* built;
   FanOut fan;
-  std::size_t size, slots, delay;
+  std::size_t size, slots;
   std::vector<double> arrivals;  // slots x size ring of per-step arrivals
   std::unique_ptr<FilterState> filter;
   std::vector<double> filtered;  // the synapse output, read in the step after it is computed
@@ -47,16 +48,22 @@ struct Conn {
         fan(c.weights),
         size(static_cast<std::size_t>(c.weights.rows())),
         slots(c.delay_steps + 1),
-        delay(c.delay_steps),
-        arrivals(slots * size, 0.0) {
+        arrivals(slots * size, 0.0),
+        ahead(c.delay_steps % slots) {
     if (!c.synapse.is_none()) {
       filter = std::make_unique<FilterState>(discretize(c.synapse, dt), size);
       filtered.assign(size, 0.0);
     }
   }
-  double* arrival_slot(std::size_t step) { return arrivals.data() + ((step + delay) % slots) * size; }
-  const double* visible(std::size_t step) const {
-    return filter ? filtered.data() : arrivals.data() + (step % slots) * size;
+  // The ring slots of the current step k (k % slots) and of its arrivals ((k + delay) % slots),
+  // kept as cursors rather than recomputed: a division per use costs more than the delivery.
+  std::size_t now = 0, ahead = 0;
+  double* arrival_slot() { return arrivals.data() + ahead * size; }
+  double* current_slot() { return arrivals.data() + now * size; }
+  const double* visible() const { return filter ? filtered.data() : arrivals.data() + now * size; }
+  void next_step() {
+    if (++now == slots) now = 0;
+    if (++ahead == slots) ahead = 0;
   }
 };
 
@@ -196,29 +203,30 @@ class ReferenceSimulator final : public Simulator {
     const double t = static_cast<double>(k + 1) * model_.dt;
     for (const auto& unit : model_.order) {
       if (unit.kind == BuiltModel::Unit::Kind::ensemble)
-        run_ensemble(ens_[unit.index], k);
+        run_ensemble(ens_[unit.index]);
       else
-        run_node(nodes_[unit.index], k, t);
+        run_node(nodes_[unit.index], t);
     }
     for (NodeRun& n : nodes_) {
-      if (!n.built->direct_feedthrough) gather(n, k);
+      if (!n.built->direct_feedthrough) gather(n);
       call_node(n, t, [&] { n.model->advance(t, n.in); });
     }
     for (Conn& c : conns_)
-      if (c.filter) c.filter->step(c.arrivals.data() + (k % c.slots) * c.size, c.filtered.data());
+      if (c.filter) c.filter->step(c.current_slot(), c.filtered.data());
     ++steps_;
-    record_probes(k);
+    record_probes();
     for (Conn& c : conns_) {
-      double* slot = c.arrivals.data() + (k % c.slots) * c.size;
+      double* slot = c.current_slot();
       std::fill(slot, slot + c.size, 0.0);
+      c.next_step();
     }
   }
 
-  void run_ensemble(EnsembleRun& e, std::size_t k) {
+  void run_ensemble(EnsembleRun& e) {
     const BuiltEnsemble& b = *e.built;
     const std::size_t n = b.n_neurons, d = b.dimensions;
     std::fill(e.x.begin(), e.x.end(), 0.0);
-    for (const Conn* c : e.in_value) add_into(e.x.data(), c->visible(k), d);
+    for (const Conn* c : e.in_value) add_into(e.x.data(), c->visible(), d);
     const double* bias = b.bias.data();
     for (std::size_t i = 0; i < n; ++i) e.J[i] = bias[i];
     for (std::size_t j = 0; j < d; ++j) {
@@ -227,24 +235,27 @@ class ReferenceSimulator final : public Simulator {
       const double* col = b.scaled_encoders.col(static_cast<Eigen::Index>(j)).data();
       for (std::size_t i = 0; i < n; ++i) e.J[i] += col[i] * xj;
     }
-    for (const Conn* c : e.in_current) add_into(e.J.data(), c->visible(k), n);
+    for (const Conn* c : e.in_current) add_into(e.J.data(), c->visible(), n);
     e.n_active = e.group->step(e.J.data(), e.active.data(), e.value.data());
     if (b.neuron->spiking()) e.spikes += e.n_active;
     for (Conn* c : e.out) {
-      double* slot = c->arrival_slot(k);
+      double* slot = c->arrival_slot();
       for (std::size_t a = 0; a < e.n_active; ++a) c->fan.deliver(e.active[a], e.value[a], slot);
     }
   }
 
-  void gather(NodeRun& n, std::size_t k) {
+  void gather(NodeRun& n) {
     std::fill(n.in.begin(), n.in.end(), 0.0);
-    for (const Conn* c : n.inputs) add_into(n.in.data(), c->visible(k), n.in.size());
+    for (const Conn* c : n.inputs) add_into(n.in.data(), c->visible(), n.in.size());
   }
 
   template <class F>
   void call_node(const NodeRun& n, double t, F&& f) {
     try {
       f();
+    } catch (const SimulationError& e) {
+      // A node model (a plant that fell, a controller that failed) says what; this says where.
+      throw SimulationError("node '" + n.built->name + "' at t = " + format_number(t) + " s: " + e.what());
     } catch (const Error&) {
       throw;
     } catch (const std::exception& e) {
@@ -252,10 +263,10 @@ class ReferenceSimulator final : public Simulator {
     }
   }
 
-  void run_node(NodeRun& n, std::size_t k, double t) {
+  void run_node(NodeRun& n, double t) {
     std::span<const double> in;
     if (n.built->direct_feedthrough) {
-      gather(n, k);
+      gather(n);
       in = n.in;
     }
     call_node(n, t, [&] { n.model->output(t, in, n.out); });
@@ -274,14 +285,14 @@ class ReferenceSimulator final : public Simulator {
           src = c->mapped.data();
         }
       }
-      double* slot = c->arrival_slot(k);
+      double* slot = c->arrival_slot();
       const std::size_t cols = c->fan.start.size() - 1;
       for (std::uint32_t j = 0; j < cols; ++j)
         if (src[j] != 0.0) c->fan.deliver(j, src[j], slot);
     }
   }
 
-  void record_probes(std::size_t k) {
+  void record_probes() {
     for (std::size_t p = 0; p < probes_.size(); ++p) {
       const BuiltProbe& b = *probes_[p].built;
       if (steps_ % b.period_steps != 0) continue;
@@ -289,7 +300,7 @@ class ReferenceSimulator final : public Simulator {
       d.t.push_back(static_cast<double>(steps_) * model_.dt);
       switch (b.kind) {
         case BuiltProbe::Kind::connection: {
-          const double* v = probes_[p].conn->visible(k);
+          const double* v = probes_[p].conn->visible();
           d.values.insert(d.values.end(), v, v + b.size);
           break;
         }

@@ -10,6 +10,7 @@
 #include <boost/program_options.hpp>
 
 #include "nefsim/core/errors.hpp"
+#include "models_command.hpp"
 #include "run_command.hpp"
 
 namespace po = boost::program_options;
@@ -23,6 +24,7 @@ constexpr const char* kUsage =
     "\n"
     "commands:\n"
     "  run MODEL.yaml   build and simulate a model file, print a summary, write probes\n"
+    "  models           list the node-model types (plants, controllers) and their parameters\n"
     "\n"
     "options:\n"
     "  -h [ --help ]    show this help (or `nefsim COMMAND --help`)\n"
@@ -77,7 +79,12 @@ int main(int argc, char** argv) {
     const std::string command = args[0];
     args.erase(args.begin());
     if (command == "run") return run_main(args);
-    throw nefsim::Error("unknown command '" + command + "' (commands: run; see `nefsim --help`)");
+    if (command == "models") {
+      if (!args.empty()) throw nefsim::Error("models takes no arguments (got '" + args[0] + "')");
+      std::cout << nefsim::cli::node_model_types_markdown();
+      return 0;
+    }
+    throw nefsim::Error("unknown command '" + command + "' (commands: run, models; see `nefsim --help`)");
   } catch (const po::error& e) {
     std::fprintf(stderr, "nefsim: error: %s\n", e.what());
   } catch (const nefsim::Error& e) {

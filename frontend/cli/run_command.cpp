@@ -9,6 +9,7 @@
 #include "nefsim/core/errors.hpp"
 #include "nefsim/frontend/builder.hpp"
 #include "nefsim/frontend/model_file.hpp"
+#include "control_report.hpp"
 #include "outputs.hpp"
 #include "resources.hpp"
 
@@ -35,10 +36,12 @@ std::size_t step_count(double duration, double dt) {
 }
 
 struct RunRecord {
+  const frontend::ModelFile* file;
   const BuiltModel* model;
   const Simulator* sim;
   double build_seconds, run_seconds;
   std::string status;
+  std::vector<MetricResult> metrics;
 };
 
 std::string summary_json(const RunOptions& opt, const RunRecord& r) {
@@ -82,6 +85,8 @@ std::string summary_json(const RunOptions& opt, const RunRecord& r) {
       .add("peak_rss_mib", peak_rss_mib())
       .add_raw("ensembles", ensembles.str())
       .add_raw("decoders", decoders.str())
+      .add_raw("gains", gains_json(*r.file))
+      .add_raw("metrics", metrics_json(r.metrics))
       .add_raw("probes", probes.str());
   return s.str() + "\n";
 }
@@ -115,6 +120,13 @@ void print_summary(const RunRecord& r, const std::string& model_path) {
     std::printf("  ensemble %s: %llu spikes, %.1f Hz per neuron\n", m.ensembles[i].name.c_str(),
                 static_cast<unsigned long long>(spikes[i]),
                 sim_seconds > 0 ? static_cast<double>(spikes[i]) / static_cast<double>(m.ensembles[i].n_neurons) / sim_seconds : 0.0);
+  for (const auto& [owner, K] : r.file->gains) {
+    std::string row;
+    for (Eigen::Index i = 0; i < K.rows(); ++i)
+      for (Eigen::Index j = 0; j < K.cols(); ++j) row += (j ? ", " : i ? "; " : "") + format_number(K(i, j));
+    std::printf("  gains %s: K = [%s]\n", owner.c_str(), row.c_str());
+  }
+  print_metrics(r.metrics);
   std::printf("  peak RSS %.1f MiB\n", peak_rss_mib());
 }
 
@@ -131,10 +143,11 @@ int run_command(const RunOptions& opt) {
     throw Error(opt.model_path + ": no duration; set 'duration:' in the model file or pass --duration");
   const std::size_t steps = step_count(*duration, dt);
   const BuiltModel model = frontend::build(file.network, {dt});
+  check_metric_indices(file, model);
   const auto sim = backend(opt.backend).compile(model);
   const double build_seconds = seconds_since(t_build);
 
-  RunRecord record{&model, sim.get(), build_seconds, 0.0, "ok"};
+  RunRecord record{&file, &model, sim.get(), build_seconds, 0.0, "ok", {}};
   const auto t_run = Clock::now();
   std::optional<std::string> failure;
   try {
@@ -144,6 +157,7 @@ int run_command(const RunOptions& opt) {
   }
   record.run_seconds = seconds_since(t_run);
   if (failure) record.status = "failed: " + *failure;
+  record.metrics = compute_metrics(file, sim->probe_data());
 
   print_summary(record, opt.model_path);
   if (opt.out_dir) {

@@ -12,10 +12,14 @@
 #include <cstring>
 #include <map>
 #include <optional>
+#include <set>
 #include <span>
 #include <vector>
 
 #include "model_values.hpp"
+#include "nefsim/models/lqr_controller.hpp"
+#include "nefsim/models/node_model_types.hpp"
+#include "node_params.hpp"
 #include "yaml_values.hpp"
 
 namespace nefsim::frontend {
@@ -69,7 +73,7 @@ NodeModelPtr time_function(const std::string& kind, const Value& arg) {
 
 /// What a node computes, from its `output` and `size_in` keys: a constant, a function of
 /// time, a named function of its input, or (output omitted) a passthrough.
-NodeModelPtr node_model(const Fields& f) {
+NodeModelPtr frontend_node_model(const Fields& f) {
   const auto size_in_value = f.get("size_in");
   std::optional<std::size_t> size_in;
   if (size_in_value) {
@@ -130,7 +134,7 @@ class Loader {
 
   ModelFile load(const YAML::Node& root) {
     const Fields f(Value{root, &file_, root.Mark(), "", ""});
-    f.check_known({"seed", "dt", "duration", "nodes", "ensembles", "connections", "probes"});
+    f.check_known({"seed", "dt", "duration", "nodes", "ensembles", "connections", "probes", "metrics"});
     ModelFile out;
     out.path = file_;
     if (const auto v = f.get("seed")) network_.set_seed(yaml::read_uint64(*v));
@@ -138,11 +142,20 @@ class Loader {
     if (const auto v = f.get("duration")) out.run.duration = yaml::read_positive(*v);
     // Connections and probes name nodes and ensembles, so those come first whatever the
     // order of the keys in the file.
-    for (const Value& v : section(f, "nodes")) node(v);
+    // Node models may name other nodes (an LQR names its plant), so every node is declared
+    // before any is made, and each is made when first needed.
+    const std::vector<Value> nodes = section(f, "nodes");
+    for (const Value& v : nodes) declare_node(v);
+    for (const auto& name : node_order_) node_model(name);
+    for (const auto& name : node_order_)
+      network_.node(name, made_.at(name)).location(declared_.at(name).self().location());
     for (const Value& v : section(f, "ensembles")) ensemble(v);
     for (const Value& v : section(f, "connections")) connection(v);
     for (const Value& v : section(f, "probes")) probe(v);
+    for (const Value& v : section(f, "metrics")) metric(v);
     out.network = std::move(network_);
+    out.gains = std::move(gains_);
+    out.metrics = std::move(metrics_);
     return out;
   }
 
@@ -173,12 +186,52 @@ class Loader {
     return e;
   }
 
-  void node(const Value& v) {
+  void declare_node(const Value& v) {
     Fields f(v);
     const std::string name = read_name(f, "node", objects_);
-    f.check_known({"name", "output", "size_in"});
-    const NodeModelPtr model = node_model(f);
-    f.guard([&]() -> Node& { return network_.node(name, model); }).location(v.location());
+    f.check_known({"name", "output", "size_in", "model"});
+    if (f.get("model") && (f.get("output") || f.get("size_in")))
+      f.require("model").fail("a node has either a 'model' or an 'output'/'size_in', not both");
+    node_order_.push_back(name);
+    declared_.emplace(name, std::move(f));
+  }
+
+  /// The model of declared node `name`, made on first use.
+  NodeModelPtr node_model(const std::string& name) {
+    if (const auto it = made_.find(name); it != made_.end()) return it->second;
+    const Fields& f = declared_.at(name);
+    if (!making_.insert(name).second)
+      f.self().fail("node models name each other in a cycle through node '" + name + "'");
+    NodeModelPtr model;
+    if (const auto spec = f.get("model")) {
+      const Fields m(*spec);
+      const std::string type = yaml::read_string(m.require("type"));
+      std::vector<std::string> known;
+      for (const auto& t : models::node_model_types()) known.push_back(t.name);
+      yaml::check_choice(m.require("type"), type, known, "node model type");
+      const models::NodeModelType& t = models::node_model_type(type);
+      const ParamValues params = yaml::read_params(*spec, type, t.schema, {"type"});
+      const models::MadeNode made = yaml::with_params_located(*spec, [&] { return t.make(params, resolver()); });
+      model = made.model;
+      if (made.gains) gains_.emplace_back(name, *made.gains);
+    } else {
+      model = frontend_node_model(f);
+    }
+    making_.erase(name);
+    return made_[name] = model;
+  }
+
+  /// Resolves node names for node-model factories, reporting unknown ones at the parameter.
+  models::NodeResolver resolver() {
+    return [this](const std::string& name, const ParamValues& from, const std::string& param) {
+      if (!declared_.count(name)) {
+        if (network_.find_ensemble(name))
+          from.fail(param, "'" + name + "' is an ensemble; a node is needed");
+        from.fail(param, "unknown node " + yaml::with_suggestion(name, node_order_) +
+                             (node_order_.empty() ? "" : " (nodes: " + join(node_order_) + ")"));
+      }
+      return node_model(name);
+    };
   }
 
   void ensemble(const Value& v) {
@@ -218,13 +271,24 @@ class Loader {
     else
       c.name(name);
     f.guard([&] {
-      if (const auto x = f.get("transform")) c.transform(yaml::read_transform(*x));
+      if (const auto x = f.get("transform")) c.transform(transform(*x, c.label()));
       if (const auto x = f.get("function")) c.function(yaml::read_function(*x));
       if (const auto x = f.get("synapse")) c.synapse(yaml::read_synapse(*x));
       if (const auto x = f.get("solver")) c.solver(yaml::read_solver(*x));
       if (const auto x = f.get("eval_points")) c.eval_points(yaml::read_distribution(*x));
       if (const auto x = f.get("delay_steps")) c.delay_steps(yaml::read_int(*x));
     });
+  }
+
+  /// A transform, or {lqr: {plant, Q, R}}: the gains -K designed on a plant, so that the
+  /// connection's post receives the LQR command u = -K x.
+  Transform transform(const Value& v, const std::string& label) {
+    if (!v.node.IsMap() || !v.node["lqr"]) return yaml::read_transform(v);
+    const auto [kind, arg] = yaml::single_entry(v, {"lqr"}, "computed transform");
+    const ParamValues params = yaml::read_params(arg, "lqr", models::lqr_design_schema());
+    const Eigen::MatrixXd K = yaml::with_params_located(arg, [&] { return models::design_lqr(params, resolver()).K; });
+    gains_.emplace_back(label, K);
+    return Transform::matrix(-K);
   }
 
   void probe(const Value& v) {
@@ -242,11 +306,58 @@ class Loader {
     });
   }
 
+  void metric(const Value& v) {
+    Fields f(v);
+    MetricSpec m;
+    m.name = read_name(f, "metric", metric_names_);
+    m.location = v.location();
+    f.check_known({"name", "type", "signal", "index", "control", "control_index", "reference", "band",
+                   "steady_fraction"});
+    if (const auto x = f.get("type")) yaml::check_choice(*x, yaml::read_string(*x), {"control"}, "metric type");
+    const auto probe_name = [&](const Value& x) {
+      const std::string p = yaml::read_string(x);
+      if (!probe_names_.count(p)) {
+        std::vector<std::string> known;
+        for (const auto& [n, unused] : probe_names_) known.push_back(n);
+        x.fail("unknown probe " + yaml::with_suggestion(p, known) +
+               (known.empty() ? " (no probes are declared)" : " (probes: " + join(known) + ")"));
+      }
+      return p;
+    };
+    const auto index = [&](const char* key) -> std::size_t {
+      const auto x = f.get(key);
+      if (!x) return 0;
+      const int i = yaml::read_int(*x);
+      if (i < 0) x->fail("must be >= 0 (got " + std::to_string(i) + ")");
+      return static_cast<std::size_t>(i);
+    };
+    m.signal = probe_name(f.require("signal"));
+    m.index = index("index");
+    if (const auto x = f.get("control")) m.control = probe_name(*x);
+    m.control_index = index("control_index");
+    if (const auto x = f.get("reference")) m.options.reference = yaml::read_double(*x);
+    if (const auto x = f.get("band")) {
+      m.options.band = yaml::read_double(*x);
+      if (!(m.options.band > 0 && m.options.band < 1)) x->fail("must be in (0, 1), e.g. 0.05 for a 5 % band");
+    }
+    if (const auto x = f.get("steady_fraction")) {
+      m.options.steady_fraction = yaml::read_double(*x);
+      if (!(m.options.steady_fraction > 0 && m.options.steady_fraction <= 1)) x->fail("must be in (0, 1]");
+    }
+    metrics_.push_back(std::move(m));
+  }
+
   const std::string& file_;
   Network network_;
   // Ensembles and nodes share one namespace, since both are connection ends; probes and
   // named connections have their own.
-  Names objects_, connection_names_, probe_names_;
+  Names objects_, connection_names_, probe_names_, metric_names_;
+  std::vector<std::string> node_order_;
+  std::map<std::string, Fields> declared_;
+  std::map<std::string, NodeModelPtr> made_;
+  std::set<std::string> making_;
+  std::vector<std::pair<std::string, Eigen::MatrixXd>> gains_;
+  std::vector<MetricSpec> metrics_;
 };
 
 }  // namespace

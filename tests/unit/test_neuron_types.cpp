@@ -5,38 +5,15 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
-#include <atomic>
 #include <cmath>
-#include <cstdlib>
-#include <new>
 #include <vector>
 
+#include "allocation_counter.hpp"
 #include "nefsim/core/distributions.hpp"
 #include "nefsim/core/errors.hpp"
 #include "nefsim/core/neuron_types.hpp"
 
 using namespace nefsim;
-
-// Counts every allocation made through operator new (plain and nothrow) in this test binary, so that a test can
-// check that a step allocates nothing. Not inlined, so that GCC pairs new with delete rather
-// than with the malloc and free inside them.
-namespace {
-std::atomic<long> g_allocations{0};
-}
-[[gnu::noinline]] void* operator new(std::size_t size) {
-  ++g_allocations;
-  if (void* p = std::malloc(size ? size : 1)) return p;
-  throw std::bad_alloc();
-}
-[[gnu::noinline]] void* operator new(std::size_t size, const std::nothrow_t&) noexcept {
-  ++g_allocations;
-  return std::malloc(size ? size : 1);
-}
-// Every form that can free what the forms above allocate, so that under AddressSanitizer
-// (which supplies its own forms of the rest) no block is freed by a form it was not made by.
-[[gnu::noinline]] void operator delete(void* p) noexcept { std::free(p); }
-[[gnu::noinline]] void operator delete(void* p, std::size_t) noexcept { std::free(p); }
-[[gnu::noinline]] void operator delete(void* p, const std::nothrow_t&) noexcept { std::free(p); }
 
 namespace {
 
@@ -304,10 +281,10 @@ TEST(Lif, StepDoesNotAllocate) {
   std::vector<double> J(n), value(n);
   std::vector<std::uint32_t> active(n);
   for (std::size_t i = 0; i < n; ++i) J[i] = 0.5 + 0.02 * static_cast<double>(i);
-  const long before = g_allocations.load();
+  const long before = test::allocations();
   std::size_t spikes = 0;
   for (int s = 0; s < 200; ++s) spikes += g->step(J.data(), active.data(), value.data());
-  EXPECT_EQ(g_allocations.load(), before);
+  EXPECT_EQ(test::allocations(), before);
   EXPECT_GT(spikes, 0u);
 }
 

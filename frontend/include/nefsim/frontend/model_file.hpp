@@ -3,10 +3,16 @@
 // file, line, column and the field's path ("ensembles[0].n_neurons"). The schema is described
 // in docs/model-files.md.
 
+#include <cstddef>
 #include <optional>
 #include <string>
+#include <utility>
+#include <vector>
+
+#include <Eigen/Dense>
 
 #include "nefsim/frontend/network.hpp"
+#include "nefsim/models/control_metrics.hpp"
 
 namespace nefsim::frontend {
 
@@ -15,10 +21,25 @@ struct RunSettings {
   std::optional<double> duration;  // seconds; required by `nefsim run` from file or flag
 };
 
+/// A control metric over a probed response (`metrics:` in a model file).
+struct MetricSpec {
+  std::string name;
+  std::string signal;                  // the probe holding the regulated response
+  std::size_t index = 0;               // which of its values
+  std::optional<std::string> control;  // the probe holding the control signal, for ISC
+  std::size_t control_index = 0;
+  models::MetricOptions options;
+  SourceLocation location;
+};
+
 struct ModelFile {
   std::string path;
   Network network;
   RunSettings run;
+  /// Feedback gains computed while reading the file (lqr nodes and lqr transforms), by the
+  /// node's name or the connection's label, for the run summary.
+  std::vector<std::pair<std::string, Eigen::MatrixXd>> gains;
+  std::vector<MetricSpec> metrics;
 };
 
 /// Reads and validates a model file. Throws nefsim::ModelFileError (or nefsim::Error when the

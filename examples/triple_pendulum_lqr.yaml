@@ -1,0 +1,23 @@
+# The paper's triple pendulum on a cart (TPC): 3 links of bob mass 0.3333333333333333 kg and length 0.6666666666666666 m (tab:expcontrol),
+# initial angles 0.2, 0.18, 0.16 rad, and a 1 kg cart (the paper does not state the cart mass).
+# LQR weights as in the paper: Q = 1 on x and x_dot, 1e4 on each angle, 1e3 on each angular
+# velocity; R = 20.
+seed: 0
+dt: 0.001
+duration: 20.0
+nodes:
+  - name: plant
+    model: {type: cart_pendulum, cart_mass: 1.0, links: [{mass: 0.3333333333333333, length: 0.6666666666666666}, {mass: 0.3333333333333333, length: 0.6666666666666666}, {mass: 0.3333333333333333, length: 0.6666666666666666}],
+            gravity: 9.81, initial_angles: [0.2, 0.18, 0.16]}
+  - name: lqr
+    model: {type: lqr, plant: plant, Q: [1, 1, 1.0e4, 1.0e3, 1.0e4, 1.0e3, 1.0e4, 1.0e3], R: 20}
+connections:
+  - {pre: plant, post: lqr}
+  - {pre: lqr, post: plant}
+probes:
+  - {name: state, target: plant}
+  - {name: force, target: lqr}
+metrics:
+  - {name: theta1, type: control, signal: state, index: 2, control: force, reference: 0.0, band: 0.05}
+  - {name: theta2, type: control, signal: state, index: 4, control: force, reference: 0.0, band: 0.05}
+  - {name: theta3, type: control, signal: state, index: 6, control: force, reference: 0.0, band: 0.05}

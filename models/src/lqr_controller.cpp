@@ -1,0 +1,99 @@
+#include "nefsim/models/lqr_controller.hpp"
+
+#include "nefsim/core/errors.hpp"
+#include "nefsim/core/format.hpp"
+#include "nefsim/models/plant.hpp"
+
+namespace nefsim::models {
+
+Eigen::MatrixXd weight_matrix(const ParamValues& p, const std::string& name, Eigen::Index n) {
+  Eigen::MatrixXd w = p.matrix(name);
+  if (w.rows() == 1 && w.cols() == 1 && n > 1) w = w(0, 0) * Eigen::MatrixXd::Identity(n, n);
+  if (w.rows() != n || w.cols() != n)
+    p.fail(name, "needs " + std::to_string(n) + " x " + std::to_string(n) + " (or " + std::to_string(n) +
+                     " diagonal values), got " + std::to_string(w.rows()) + " x " + std::to_string(w.cols()));
+  if (!w.allFinite()) p.fail(name, "must be finite");
+  if (!w.isApprox(w.transpose(), 1e-12)) p.fail(name, "must be symmetric");
+  return w;
+}
+
+ParamSchema lqr_design_schema() {
+  using K = ParamKind;
+  return {{"plant", K::text, true, "the plant node whose linearization the gains are designed on"},
+          {"Q", K::weights, true, "state cost: a list (the diagonal) or a matrix"},
+          {"R", K::weights, true, "input cost: a number or a matrix"}};
+}
+
+LqrDesign design_lqr(const ParamValues& p, const NodeResolver& resolve) {
+  const LinearModel model = resolve_plant(p, resolve)->linearize();
+  const Eigen::MatrixXd Q = weight_matrix(p, "Q", model.states());
+  const Eigen::MatrixXd R = weight_matrix(p, "R", model.inputs());
+  try {
+    return design_lqr(model, Q, R);
+  } catch (const ValidationError&) {
+    throw;
+  } catch (const Error& e) {
+    p.fail("plant", std::string("LQR design failed: ") + e.what());
+  }
+}
+
+namespace {
+
+class LqrNode final : public NodeModel {
+ public:
+  LqrNode(Eigen::MatrixXd K, Eigen::VectorXd setpoint) : K_(std::move(K)), setpoint_(std::move(setpoint)), error_(setpoint_.size()) {}
+  std::size_t size_in() const override { return static_cast<std::size_t>(K_.cols()); }
+  std::size_t size_out() const override { return static_cast<std::size_t>(K_.rows()); }
+  bool direct_feedthrough() const override { return true; }
+  void output(double, std::span<const double> in, std::span<double> out) override {
+    for (Eigen::Index i = 0; i < error_.size(); ++i) error_[i] = in[static_cast<std::size_t>(i)] - setpoint_[i];
+    Eigen::Map<Eigen::VectorXd>(out.data(), K_.rows()).noalias() = -K_ * error_;
+  }
+  std::unique_ptr<NodeModel> clone() const override { return std::make_unique<LqrNode>(K_, setpoint_); }
+  std::string describe() const override {
+    std::string s = "lqr(K=[";
+    for (Eigen::Index j = 0; j < K_.size(); ++j) s += (j ? ", " : "") + format_number(K_(j));
+    return s + "])";
+  }
+
+ private:
+  Eigen::MatrixXd K_;
+  Eigen::VectorXd setpoint_, error_;
+};
+
+MadeNode make_lqr(const ParamValues& p, const NodeResolver& resolve) {
+  Eigen::MatrixXd K;
+  if (p.has("K")) {
+    for (const char* design : {"plant", "Q", "R"})
+      if (p.has(design)) p.fail(design, "give either K or plant, Q and R, not both");
+    K = p.matrix("K");
+  } else {
+    K = design_lqr(p, resolve).K;
+  }
+  Eigen::VectorXd setpoint = Eigen::VectorXd::Zero(K.cols());
+  if (const auto s = p.optional_vector("setpoint")) {
+    if (s->size() != K.cols())
+      p.fail("setpoint", "needs " + std::to_string(K.cols()) + " values (one per state), got " + std::to_string(s->size()));
+    setpoint = *s;
+  }
+  return {lqr_node(K, setpoint), K};
+}
+
+}  // namespace
+
+NodeModelPtr lqr_node(Eigen::MatrixXd K, Eigen::VectorXd setpoint) {
+  if (setpoint.size() != K.cols())
+    throw ValidationError("lqr", "setpoint", "needs " + std::to_string(K.cols()) + " values");
+  return std::make_shared<LqrNode>(std::move(K), std::move(setpoint));
+}
+
+NodeModelType lqr_node_type() {
+  ParamSchema schema = lqr_design_schema();
+  for (ParamSpec& s : schema) s.required = false;  // K may be given instead
+  schema.push_back({"K", ParamKind::matrix, false, "the gains themselves instead of plant, Q and R"});
+  schema.push_back({"setpoint", ParamKind::vector, false, "the state to regulate to (default 0)"});
+  return {"lqr", "the linear-quadratic regulator u = -K (x - setpoint), K designed on the plant's linearization",
+          std::move(schema), &make_lqr};
+}
+
+}  // namespace nefsim::models

@@ -1,0 +1,185 @@
+// Plants, controllers and metrics in model files: every example runs and (where it has a
+// plant) balances it; computed transforms and gains; errors land on the offending field; a
+// plant that falls stops the run with the cause and keeps what was recorded.
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "nefsim/backends/backend.hpp"
+#include "nefsim/core/errors.hpp"
+#include "nefsim/frontend/builder.hpp"
+#include "nefsim/frontend/model_file.hpp"
+#include "nefsim/models/cart_pendulum.hpp"
+#include "nefsim/models/lqr.hpp"
+
+namespace nefsim::frontend {
+namespace {
+
+namespace fs = std::filesystem;
+
+struct FinishedRun {
+  ModelFile file;
+  std::unique_ptr<Simulator> sim;
+};
+
+FinishedRun run_file(ModelFile file) {
+  const BuiltModel model = build(file.network, {file.run.dt});
+  FinishedRun r{std::move(file), backend("reference").compile(model)};
+  r.sim->run_steps(static_cast<std::size_t>(std::lround(*r.file.run.duration / r.file.run.dt)));
+  return r;
+}
+
+const ProbeData& probe(const FinishedRun& r, const std::string& name) {
+  for (const auto& p : r.sim->probe_data())
+    if (p.name == name) return p;
+  throw std::runtime_error("no probe " + name);
+}
+
+std::vector<fs::path> examples() {
+  std::vector<fs::path> files;
+  for (const auto& e : fs::directory_iterator(fs::path(NEFSIM_SOURCE_DIR) / "examples"))
+    if (e.path().extension() == ".yaml") files.push_back(e.path());
+  std::sort(files.begin(), files.end());
+  return files;
+}
+
+// Every example runs to its end; one with a cart-pendulum plant ends balanced: every angle
+// within 0.02 rad of upright and at rest, over the last second.
+TEST(ControlExamples, EveryExampleRunsAndBalancesItsPlant) {
+  const auto files = examples();
+  ASSERT_GE(files.size(), 9u);
+  for (const auto& path : files) {
+    SCOPED_TRACE(path.filename().string());
+    FinishedRun r = run_file(load_model_file(path.string()));
+    const auto* plant = [&]() -> const models::CartPendulum* {
+      for (const auto& n : r.file.network.nodes())
+        if (auto p = dynamic_cast<const models::CartPendulum*>(n.model().get())) return p;
+      return nullptr;
+    }();
+    if (!plant) continue;
+    const ProbeData& state = probe(r, "state");
+    const std::size_t links = plant->params().links.size(), last = state.samples() - 1;
+    ASSERT_EQ(state.samples(), r.sim->steps());
+    for (std::size_t s = last - 1000; s <= last; ++s)
+      for (std::size_t j = 1; j <= links; ++j) {
+        ASSERT_LT(std::abs(state.at(s, 2 * j)), 0.02) << "theta" << j << " at t = " << state.t[s];
+        ASSERT_LT(std::abs(state.at(s, 2 * j + 1)), 0.1) << "theta" << j << "_dot at t = " << state.t[s];
+      }
+  }
+}
+
+TEST(ControlExamples, TheSpikingTransformIsMinusTheLqrGainOfTheNodeExample) {
+  const std::string dir = std::string(NEFSIM_SOURCE_DIR) + "/examples/";
+  const ModelFile lqr = load_model_file(dir + "cartpole_lqr.yaml");
+  const ModelFile spiking = load_model_file(dir + "cartpole_spiking_lqr.yaml");
+  ASSERT_EQ(lqr.gains.size(), 1u);
+  ASSERT_EQ(spiking.gains.size(), 1u);
+  EXPECT_EQ(lqr.gains[0].first, "lqr");
+  EXPECT_EQ(spiking.gains[0].first, "plant -> ctrl");
+  const Eigen::MatrixXd& K = lqr.gains[0].second;
+  EXPECT_EQ(K, spiking.gains[0].second);
+  // The cart-position gain of an LQR with Q_x = 1, R = 20 is sqrt(Q_x / R) in magnitude.
+  EXPECT_NEAR(std::abs(K(0, 0)), std::sqrt(1.0 / 20.0), 1e-9);
+  const auto& c = spiking.network.connections()[0];
+  ASSERT_EQ(c.transform().kind, Transform::Kind::dense);
+  EXPECT_EQ(c.transform().dense, -K);
+}
+
+TEST(ControlExamples, ThePlantRecordsItsStateBeforeEachStep) {
+  FinishedRun r = run_file(parse_model_text(R"(
+dt: 0.001
+duration: 0.003
+nodes:
+  - {name: plant, model: {type: cart_pendulum, links: [{mass: 1, length: 1}], initial_angles: [0.1]}}
+probes:
+  - {name: state, target: plant}
+)", "m.yaml"));
+  const ProbeData& s = probe(r, "state");
+  EXPECT_EQ(s.at(0, 2), 0.1);  // the initial angle, recorded in the first step
+  EXPECT_GT(s.at(2, 2), s.at(1, 2));
+}
+
+std::string fails_with(const std::string& text) {
+  try {
+    parse_model_text(text, "m.yaml");
+  } catch (const ModelFileError& e) {
+    return e.what();
+  }
+  return "no error";
+}
+
+TEST(ControlModelErrors, LandOnTheOffendingField) {
+  const std::string plant = "nodes:\n  - name: plant\n    model: {type: cart_pendulum, links: [{mass: 1, length: 2}]}\n";
+  EXPECT_EQ(fails_with("nodes:\n  - {name: p, model: {type: cart_pendulm}}\n"),
+            "m.yaml:2:29: nodes[0].model.type: node 'p': unknown node model type 'cart_pendulm' (did you mean "
+            "'cart_pendulum'?); known: cart_pendulum, lqr, pid, sliding_mode, mpc");
+  EXPECT_NE(fails_with("nodes:\n  - name: plant\n    model: {type: cart_pendulum, links: [{mass: 1, length: 2}, {mass: 0}]}\n")
+                .find("m.yaml:3:71: nodes[0].model.links[1].mass: node 'plant': must be > 0 kg (got 0)"),
+            std::string::npos)
+      << fails_with("nodes:\n  - name: plant\n    model: {type: cart_pendulum, links: [{mass: 1, length: 2}, {mass: 0}]}\n");
+  EXPECT_NE(fails_with(plant + "  - {name: c, model: {type: lqr, plant: plnt, Q: 1, R: 1}}\n")
+                .find("m.yaml:4:41: nodes[1].model.plant: node 'c': unknown node 'plnt' (did you mean 'plant'?)"),
+            std::string::npos)
+      << fails_with(plant + "  - {name: c, model: {type: lqr, plant: plnt, Q: 1, R: 1}}\n");
+  EXPECT_NE(fails_with(plant + "  - {name: k, output: 1}\n  - {name: c, model: {type: lqr, plant: k, Q: 1, R: 1}}\n")
+                .find("nodes[2].model.plant: node 'c': node 'k' is not a plant"),
+            std::string::npos);
+  EXPECT_NE(fails_with(plant + "  - {name: c, model: {type: lqr, plant: plant, Q: [1, 2], R: 1}}\n")
+                .find("nodes[1].model.Q: node 'c': needs 4 x 4 (or 4 diagonal values), got 2 x 2"),
+            std::string::npos)
+      << fails_with(plant + "  - {name: c, model: {type: lqr, plant: plant, Q: [1, 2], R: 1}}\n");
+  EXPECT_NE(fails_with(plant + "  - {name: c, model: {type: lqr, plant: plant, Q: 1, R: 1, Rr: 2}}\n")
+                .find("unknown key 'Rr'"),
+            std::string::npos);
+  EXPECT_NE(fails_with(plant + "  - {name: c, model: {type: lqr, plant: c, Q: 1, R: 1}}\n").find("cycle"), std::string::npos);
+  EXPECT_NE(fails_with(plant + "probes:\n  - {name: s, target: plant}\nmetrics:\n  - {name: m, signal: st}\n")
+                .find("unknown probe 'st' (did you mean 's'?)"),
+            std::string::npos);
+  EXPECT_NE(fails_with(plant + "probes:\n  - {name: s, target: plant}\nmetrics:\n  - {name: m, signal: s, band: 5}\n")
+                .find("metrics[0].band: metric 'm': must be in (0, 1)"),
+            std::string::npos);
+}
+
+TEST(ControlModels, NodesMayNameNodesDeclaredAfterThem) {
+  const ModelFile f = parse_model_text(R"(
+nodes:
+  - {name: lqr, model: {type: lqr, plant: plant, Q: [1, 1, 100, 10], R: 1}}
+  - {name: plant, model: {type: cart_pendulum, links: [{mass: 1, length: 1}]}}
+)", "m.yaml");
+  ASSERT_EQ(f.network.nodes().size(), 2u);
+  EXPECT_EQ(f.network.nodes()[0].name(), "lqr");  // file order is kept
+  EXPECT_EQ(f.network.nodes()[0].size_in(), 4u);
+}
+
+TEST(ControlModels, AFallingPoleStopsTheRunWithTheTimeAndKeepsTheRecord) {
+  ModelFile f = parse_model_text(R"(
+dt: 0.001
+duration: 10
+nodes:
+  - {name: plant, model: {type: cart_pendulum, links: [{mass: 1, length: 1}], initial_angles: [0.2], fall_angle: 1.0}}
+probes:
+  - {name: state, target: plant}
+)", "m.yaml");
+  const BuiltModel model = build(f.network, {f.run.dt});
+  auto sim = backend("reference").compile(model);
+  try {
+    sim->run_steps(10000);
+    FAIL() << "the pole did not fall";
+  } catch (const SimulationError& e) {
+    const std::string what = e.what();
+    EXPECT_EQ(what.rfind("node 'plant' at t = ", 0), 0u) << what;
+    EXPECT_NE(what.find("link 1 fell"), std::string::npos) << what;
+  }
+  const ProbeData& s = sim->probe_data()[0];
+  ASSERT_GT(s.samples(), 100u);
+  EXPECT_EQ(s.samples(), sim->steps());
+  EXPECT_LE(std::abs(s.at(s.samples() - 1, 2)), 1.0);
+  EXPECT_GT(std::abs(s.at(s.samples() - 1, 2)), 0.9);
+}
+
+}  // namespace
+}  // namespace nefsim::frontend
