@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Builds nefsim in Release, runs the engine benchmarks (medians over repetitions), measures
+# Builds nefsim in Release, runs the engine and control benchmarks (medians over repetitions), measures
 # the peak RSS of a 10,000-neuron decoder solve and of `nefsim run` on the communication
 # channel, each in its own process, and prints every figure against its floor.
 #
@@ -21,10 +21,11 @@ die() { echo "run_benchmarks.sh: $*" >&2; exit 2; }
 # --- build ------------------------------------------------------------------------------
 cmake -S "$ROOT" -B "$BUILD" -DCMAKE_BUILD_TYPE=Release -DNEFSIM_BUILD_BENCH=ON >/dev/null ||
   die "cmake configure failed"
-cmake --build "$BUILD" -j2 --target bench_engine nefsim || die "build failed"
+cmake --build "$BUILD" -j2 --target bench_engine bench_control nefsim || die "build failed"
 # Executables go to $BUILD/bin (CMAKE_RUNTIME_OUTPUT_DIRECTORY), else next to their sources.
 find_exe() { for f in "$BUILD/bin/$1" "$BUILD/$2/$1"; do [ -x "$f" ] && { echo "$f"; return; }; done; echo "$BUILD/bin/$1"; }
 BENCH=$(find_exe bench_engine bench)
+CONTROL=$(find_exe bench_control bench)
 NEFSIM=$(find_exe nefsim frontend)
 [ -x "$BENCH" ] || die "no $BENCH after the build"
 [ -x "$NEFSIM" ] || die "no $NEFSIM after the build"
@@ -37,6 +38,11 @@ echo "== engine benchmarks ($REPS repetitions, medians)"
 "$BENCH" $COMMON --benchmark_out="$OUT/engine.json" \
   --benchmark_filter='CommunicationChannel|NeuronUpdates|NeuronGroupStep|DecoderSolve/2048' ||
   die "bench_engine failed"
+
+echo
+echo "== control benchmarks: the shipped cartpole examples, 10 simulated s each"
+# shellcheck disable=SC2086
+"$CONTROL" $COMMON --benchmark_out="$OUT/control.json" || die "bench_control failed"
 
 echo
 echo "== 10,000-neuron decoder solve, alone in its own process (for its peak RSS)"
@@ -87,6 +93,11 @@ updates_group=$(median "$E" BM_NeuronGroupStep/10000 neuron_updates_per_second)
 solve2048_ms=$(median "$E" BM_DecoderSolve/2048 real_time)
 solve10000_ms=$(median "$S" BM_DecoderSolve/10000 real_time)
 solve10000_rss=$(median "$S" BM_DecoderSolve/10000 peak_rss_mib)
+C=$OUT/control.json
+lqr_ms=$(median "$C" BM_Example/cartpole_lqr/ real_time)
+spiking_ms=$(median "$C" BM_Example/cartpole_spiking_lqr real_time)
+spiking_rtf=$(median "$C" BM_Example/cartpole_spiking_lqr real_time_factor)
+mpc_rtf=$(median "$C" BM_Example/cartpole_mpc real_time_factor)
 channel_rss=""
 [ -f "$OUT/channel/summary.json" ] && channel_rss=$(json_number "$OUT/channel/summary.json" peak_rss_mib)
 
@@ -127,5 +138,9 @@ row "decoder solve, 2048 neurons (build)"           "$solve2048_s"    "<"  0.2  
 row "decoder solve, 10,000 neurons (build)"         "$solve10000_s"   "<"  10      s
 row "decoder solve, 10,000 neurons: peak RSS"       "$solve10000_rss" "<"  1907    MiB
 row "nefsim run communication_channel: peak RSS"    "$channel_rss"    "<"  30      MiB
+row "LQR cartpole: run time per 10 simulated s"     "$lqr_ms"         "<"  5       ms
+row "spiking LQR cartpole (100 LIF): per 10 s"      "$spiking_ms"     "<"  10      ms
+row "spiking LQR cartpole: real-time factor"        "$spiking_rtf"    "-"  ""      x
+row "MPC cartpole (horizon 20): real-time factor"   "$mpc_rtf"        ">=" 10      x
 echo "(2 GB = 2e9 bytes = 1907 MiB)"
 exit "$failed"

@@ -88,6 +88,7 @@ struct ProbeRun {
   const BuiltProbe* built;
   const Conn* conn = nullptr;         // for connection-fed probes
   std::vector<std::int32_t> column;   // spike probes: neuron -> recorded column, or -1
+  std::size_t until_sample = 0;       // steps left before the next sample (no modulo per step)
 };
 
 void add_into(double* dst, const double* src, std::size_t n) {
@@ -124,6 +125,7 @@ class ReferenceSimulator final : public Simulator {
                          model_.ensembles[p.ensemble_index].neuron->name() + "' has no voltage to probe");
       ProbeRun& r = probes_.emplace_back();
       r.built = &p;
+      r.until_sample = p.period_steps;
       if (p.kind == BuiltProbe::Kind::spikes) {
         r.column.assign(model_.ensembles[p.ensemble_index].n_neurons, -1);
         for (std::size_t c = 0; c < p.neuron_slice.size(); ++c)
@@ -295,7 +297,8 @@ class ReferenceSimulator final : public Simulator {
   void record_probes() {
     for (std::size_t p = 0; p < probes_.size(); ++p) {
       const BuiltProbe& b = *probes_[p].built;
-      if (steps_ % b.period_steps != 0) continue;
+      if (--probes_[p].until_sample != 0) continue;
+      probes_[p].until_sample = b.period_steps;
       ProbeData& d = data_[p];
       d.t.push_back(static_cast<double>(steps_) * model_.dt);
       switch (b.kind) {

@@ -124,7 +124,7 @@ void print_summary(const RunRecord& r, const std::string& model_path) {
     std::string row;
     for (Eigen::Index i = 0; i < K.rows(); ++i)
       for (Eigen::Index j = 0; j < K.cols(); ++j) row += (j ? ", " : i ? "; " : "") + format_number(K(i, j));
-    std::printf("  gains %s: K = [%s]\n", owner.c_str(), row.c_str());
+    std::printf("  gains %s: [%s]\n", owner.c_str(), row.c_str());
   }
   print_metrics(r.metrics);
   std::printf("  peak RSS %.1f MiB\n", peak_rss_mib());

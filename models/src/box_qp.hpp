@@ -8,7 +8,6 @@
 // the most negative multiplier; with none negative the point satisfies the KKT conditions.
 // Nothing allocates after construction.
 
-#include <algorithm>
 #include <cmath>
 #include <string>
 #include <vector>

@@ -210,7 +210,8 @@ CareSolution solve_care(const MatrixXd& A, const MatrixXd& B, const MatrixXd& Q_
                         const MatrixXd& R_in) {
   validate(A, B, Q_in, R_in);
   const Index n = A.rows();
-  // Exactly symmetric weights keep P exactly symmetric through the iterations.
+  // Q and R pass validation when symmetric within rounding; the CARE is posed with their
+  // symmetric parts.
   const MatrixXd Q = 0.5 * (Q_in + Q_in.transpose()), R = 0.5 * (R_in + R_in.transpose());
   // G = B R^-1 B' = W'W with W = L^-1 B' (R = LL'): symmetric PSD by construction, no inverse.
   const MatrixXd W = R.llt().matrixL().solve(B.transpose());

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -10,6 +11,7 @@
 #include <fstream>
 #include <sstream>
 #include <string>
+#include <vector>
 
 namespace {
 
@@ -128,6 +130,77 @@ TEST(Cli, HelpAndVersion) {
   r = nefsim("--version");
   EXPECT_EQ(r.code, 0);
   EXPECT_EQ(r.output.rfind("nefsim ", 0), 0u);
+}
+
+TEST(Cli, FlagshipBalancesThePoleAndReportsTheSevenMetricsAndTheGains) {
+  const fs::path out = temp_dir("flagship");
+  const Result r = nefsim("run " + std::string(NEFSIM_SOURCE_DIR) + "/examples/cartpole_spiking_lqr.yaml --out " + out.string());
+  ASSERT_EQ(r.code, 0) << r.output;
+  EXPECT_NE(r.output.find("gains plant -> ctrl: ["), std::string::npos) << r.output;
+  for (const char* m : {"rise time", "overshoot", "settling time", "steady-state error", "IAE", "ITAE", "ISC"})
+    EXPECT_NE(r.output.find(m), std::string::npos) << m << "\n" << r.output;
+  const std::string summary = read(out / "summary.json");
+  EXPECT_NE(summary.find("\"status\": \"ok\""), std::string::npos) << summary;
+  EXPECT_NE(summary.find("\"plant -> ctrl\": [["), std::string::npos) << summary;
+  const std::size_t theta = summary.find("\"theta\": {");
+  ASSERT_NE(theta, std::string::npos) << summary;
+  for (const char* key : {"rise_time", "overshoot_percent", "settling_time", "steady_state_error", "iae", "itae", "isc"})
+    EXPECT_NE(summary.find("\"" + std::string(key) + "\": ", theta), std::string::npos) << key;
+  // Balanced: the last recorded angle is within 0.01 rad of upright.
+  const std::string state = read(out / "probes" / "state.csv");
+  const std::string last = state.substr(state.rfind('\n', state.size() - 2) + 1);
+  std::stringstream row(last);
+  std::string cell;
+  std::vector<double> values;
+  while (std::getline(row, cell, ',')) values.push_back(std::stod(cell));
+  ASSERT_EQ(values.size(), 5u) << last;
+  EXPECT_LT(std::abs(values[3]), 0.01) << last;
+}
+
+/// DIR/m.yaml: an uncontrolled 1 m pole from 0.1 rad, its state probed, and metric 'theta' on
+/// state[index]. The metric entry is on line 7.
+fs::path falling_pole(const fs::path& dir, const std::string& duration, int index) {
+  const fs::path model = dir / "m.yaml";
+  std::ofstream(model) << "duration: " << duration << "\nnodes:\n"
+                          "  - {name: plant, model: {type: cart_pendulum, links: [{mass: 1, length: 1}], initial_angles: [0.1]}}\n"
+                          "probes:\n  - {name: state, target: plant}\n"
+                          "metrics:\n  - {name: theta, signal: state, index: " << index << "}\n";
+  return model;
+}
+
+TEST(Cli, AFallingPoleFailsTheRunAndKeepsItsOutputs) {
+  const fs::path out = temp_dir("falls");
+  const fs::path model = falling_pole(out, "10", 2);
+  const Result r = nefsim("run " + model.string() + " --out " + (out / "run").string());
+  EXPECT_NE(r.code, 0);
+  EXPECT_NE(r.output.find("node 'plant' at t = "), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("link 1 fell"), std::string::npos) << r.output;
+  const std::string summary = read(out / "run" / "summary.json");
+  EXPECT_NE(summary.find("\"status\": \"failed: node 'plant' at t = "), std::string::npos) << summary;
+  EXPECT_NE(summary.find("\"theta\": {"), std::string::npos) << summary;
+  EXPECT_TRUE(fs::exists(out / "run" / "probes" / "state.csv"));
+}
+
+TEST(Cli, AMetricIndexOutsideItsProbeIsRefusedBeforeTheRun) {
+  const fs::path model = falling_pole(temp_dir("metric_index"), "1", 4);
+  const Result r = nefsim("run " + model.string());
+  EXPECT_NE(r.code, 0);
+  EXPECT_NE(r.output.find("m.yaml:7:5: metrics[0]: metric 'theta': index 4 is out of range for probe 'state', which records 4 values"),
+            std::string::npos)
+      << r.output;
+}
+
+TEST(Cli, TheModelFileDocsListEveryNodeModelTypeAsTheCliPrintsIt) {
+  const Result r = nefsim("models");
+  ASSERT_EQ(r.code, 0) << r.output;
+  EXPECT_NE(r.output.find("### `cart_pendulum`"), std::string::npos);
+  const std::string docs = read(fs::path(NEFSIM_SOURCE_DIR) / "docs" / "model-files.md");
+  const std::string begin = "<!-- nefsim models -->\n", end = "<!-- end nefsim models -->";
+  const std::size_t b = docs.find(begin), e = docs.find(end);
+  ASSERT_NE(b, std::string::npos);
+  ASSERT_NE(e, std::string::npos);
+  EXPECT_EQ(docs.substr(b + begin.size(), e - b - begin.size()), r.output)
+      << "docs/model-files.md is out of date: paste the output of `nefsim models` between the markers";
 }
 
 }  // namespace

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <functional>
 #include <numbers>
+#include <ostream>
 #include <string>
 #include <vector>
 
@@ -59,6 +60,7 @@ TEST(ControlMetrics, AResponseThatNeverArrivesHasNoRiseOrSettlingTime) {
 struct Decay {
   double e0, reference;
 };
+void PrintTo(const Decay& d, std::ostream* os) { *os << "e0 " << d.e0 << ", r " << d.reference; }
 
 class ControlMetricsFirstOrder : public ::testing::TestWithParam<Decay> {};
 

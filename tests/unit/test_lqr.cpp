@@ -6,6 +6,7 @@
 
 #include <cmath>
 #include <functional>
+#include <ostream>
 #include <random>
 #include <string>
 
@@ -108,6 +109,10 @@ struct RandomPlant {
   unsigned seed;
   bool stable;
 };
+void PrintTo(const RandomPlant& p, std::ostream* os) {
+  *os << p.states << " states, " << p.inputs << " inputs, seed " << p.seed
+      << (p.stable ? ", stable" : ", unstable");
+}
 
 class CareRandom : public ::testing::TestWithParam<RandomPlant> {};
 
