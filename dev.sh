@@ -46,8 +46,10 @@ case "${1:-}" in
     ;;
   test-sanitize)
     install_missing
+    # -O1 with line tables only (-g1): the sanitizers' reports keep file:line, and the
+    # Eigen-heavy tests compile in half the time of -O2 -g.
     build build-sanitize -DNEFSIM_SANITIZE=address,undefined -DNEFSIM_BUILD_BENCH=OFF \
-      -DCMAKE_BUILD_TYPE=RelWithDebInfo
+      -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g1 -DNDEBUG"
     ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1 \
       ctest --test-dir build-sanitize --output-on-failure -j "$jobs"
     ;;

@@ -4,6 +4,8 @@
 #include <benchmark/benchmark.h>
 
 #include <cmath>
+#include <fstream>
+#include <sstream>
 #include <string>
 
 #include "nefsim/backends/backend.hpp"
@@ -15,13 +17,19 @@ namespace {
 using benchmark::Counter;
 using namespace nefsim;
 
-/// 10 simulated seconds of examples/<name>.yaml on the reference backend.
-void BM_Example(benchmark::State& state, const std::string& name) {
-  const std::string path = std::string(NEFSIM_SOURCE_DIR) + "/examples/" + name + ".yaml";
+std::string example_text(const std::string& name) {
+  std::ifstream in(std::string(NEFSIM_SOURCE_DIR) + "/examples/" + name + ".yaml");
+  std::stringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+/// 10 simulated seconds of a model file's text on the reference backend.
+void run_model_text(benchmark::State& state, const std::string& text, const std::string& name) {
   BuiltModel model;
   double dt = 0.001;
   try {
-    const frontend::ModelFile file = frontend::load_model_file(path);
+    const frontend::ModelFile file = frontend::parse_model_text(text, name);
     dt = file.run.dt;
     model = frontend::build(file.network, {dt});
   } catch (const std::exception& e) {
@@ -48,10 +56,27 @@ void BM_Example(benchmark::State& state, const std::string& name) {
   state.counters["real_time_factor"] = Counter(sim_seconds * static_cast<double>(state.iterations()), Counter::kIsRate);
 }
 
+void BM_Example(benchmark::State& state, const std::string& name) { run_model_text(state, example_text(name), name); }
+
+/// examples/cartpole_mpc.yaml re-planning every 1 ms step instead of every 10 ms: one 20-step QP
+/// solve per step, the worst case of the MPC floor.
+void BM_MpcEveryStep(benchmark::State& state) {
+  std::string text = example_text("cartpole_mpc");
+  const std::string from = "sample_time: 0.01", to = "sample_time: 0.001";
+  const auto at = text.find(from);
+  if (at == std::string::npos) {
+    state.SkipWithError("examples/cartpole_mpc.yaml no longer says 'sample_time: 0.01'");
+    return;
+  }
+  text.replace(at, from.size(), to);
+  run_model_text(state, text, "cartpole_mpc (every step)");
+}
+
 BENCHMARK_CAPTURE(BM_Example, cartpole_lqr, std::string("cartpole_lqr"))->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK_CAPTURE(BM_Example, cartpole_spiking_lqr, std::string("cartpole_spiking_lqr"))
     ->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK_CAPTURE(BM_Example, cartpole_mpc, std::string("cartpole_mpc"))->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_MpcEveryStep)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 }  // namespace
 

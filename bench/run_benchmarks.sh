@@ -98,6 +98,7 @@ lqr_ms=$(median "$C" BM_Example/cartpole_lqr/ real_time)
 spiking_ms=$(median "$C" BM_Example/cartpole_spiking_lqr real_time)
 spiking_rtf=$(median "$C" BM_Example/cartpole_spiking_lqr real_time_factor)
 mpc_rtf=$(median "$C" BM_Example/cartpole_mpc real_time_factor)
+mpc_every_rtf=$(median "$C" BM_MpcEveryStep real_time_factor)
 channel_rss=""
 [ -f "$OUT/channel/summary.json" ] && channel_rss=$(json_number "$OUT/channel/summary.json" peak_rss_mib)
 
@@ -142,5 +143,6 @@ row "LQR cartpole: run time per 10 simulated s"     "$lqr_ms"         "<"  5    
 row "spiking LQR cartpole (100 LIF): per 10 s"      "$spiking_ms"     "<"  10      ms
 row "spiking LQR cartpole: real-time factor"        "$spiking_rtf"    "-"  ""      x
 row "MPC cartpole (horizon 20): real-time factor"   "$mpc_rtf"        ">=" 10      x
+row "MPC re-planning every step: real-time factor"  "$mpc_every_rtf"  ">=" 10      x
 echo "(2 GB = 2e9 bytes = 1907 MiB)"
 exit "$failed"

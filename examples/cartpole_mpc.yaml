@@ -1,6 +1,6 @@
 # The cartpole under linear MPC with the LQR's weights: re-planned every 10 ms over a 20-step
 # (0.2 s) horizon with the LQR cost-to-go as terminal cost, and the force bounded to +-10 N,
-# below the 14 N the unconstrained LQR asks for at the start (cartpole_lqr.yaml).
+# below the 11 N the unconstrained LQR asks for at the start (cartpole_lqr.yaml).
 seed: 0
 dt: 0.001
 duration: 10.0

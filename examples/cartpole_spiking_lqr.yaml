@@ -2,7 +2,8 @@
 # The connection into the ensemble applies -K (designed on the plant's linearization), so the
 # ensemble represents the command u = -K x and its decoded, filtered value drives the cart.
 # The radius (15 N) covers the largest command of the run: the non-spiking LQR
-# (cartpole_lqr.yaml) peaks at |u| = 14 N from the initial 0.2 rad.
+# (cartpole_lqr.yaml) peaks at |u| = 11 N from the initial 0.2 rad; the rest is margin for the
+# spiking command, which overshoots a little (11.6 N here).
 seed: 0
 dt: 0.001
 duration: 10.0

@@ -15,7 +15,9 @@ add_executable(nefsim_tests
   unit/test_cart_pendulum.cpp
   unit/test_lqr.cpp
   unit/test_control_metrics.cpp
-  unit/test_controllers.cpp
+  unit/test_pid.cpp
+  unit/test_sliding_mode.cpp
+  unit/test_mpc.cpp
   unit/test_control_models.cpp
 )
 target_link_libraries(nefsim_tests PRIVATE nefsim_frontend nefsim_models nefsim_backends GTest::gtest_main)
