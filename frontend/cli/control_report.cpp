@@ -22,6 +22,13 @@ std::vector<double> column(const ProbeData& p, std::size_t index) {
   return out;
 }
 
+/// Row i of K as "k1, k2, ...".
+std::string row_text(const Eigen::MatrixXd& K, Eigen::Index i) {
+  std::vector<std::string> values;
+  for (Eigen::Index j = 0; j < K.cols(); ++j) values.push_back(format_number(K(i, j)));
+  return join(values);
+}
+
 double or_nan(const std::optional<double>& v) { return v ? *v : std::numeric_limits<double>::quiet_NaN(); }
 
 }  // namespace
@@ -95,15 +102,19 @@ std::string metrics_json(const std::vector<MetricResult>& results) {
 std::string gains_json(const frontend::ModelFile& file) {
   JsonObject all;
   for (const auto& [owner, K] : file.gains) {
-    std::string rows = "[";
-    for (Eigen::Index i = 0; i < K.rows(); ++i) {
-      rows += i ? ", [" : "[";
-      for (Eigen::Index j = 0; j < K.cols(); ++j) rows += (j ? ", " : "") + format_number(K(i, j));
-      rows += "]";
-    }
-    all.add_raw(owner, rows + "]");
+    std::vector<std::string> rows;
+    for (Eigen::Index i = 0; i < K.rows(); ++i) rows.push_back("[" + row_text(K, i) + "]");
+    all.add_raw(owner, "[" + join(rows) + "]");
   }
   return all.str();
+}
+
+void print_gains(const frontend::ModelFile& file) {
+  for (const auto& [owner, K] : file.gains) {
+    std::string rows;
+    for (Eigen::Index i = 0; i < K.rows(); ++i) rows += (i ? "; " : "") + row_text(K, i);
+    std::printf("  gains %s: [%s]\n", owner.c_str(), rows.c_str());
+  }
 }
 
 void print_metrics(const std::vector<MetricResult>& results) {

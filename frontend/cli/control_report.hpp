@@ -26,6 +26,8 @@ std::vector<MetricResult> compute_metrics(const frontend::ModelFile& file, const
 std::string metrics_json(const std::vector<MetricResult>& results);
 /// {"lqr": [[k11, k12, ...]], ...}: each K as a list of rows.
 std::string gains_json(const frontend::ModelFile& file);
+/// "  gains lqr: [k1, k2, ...]" per gain matrix, rows separated by "; ".
+void print_gains(const frontend::ModelFile& file);
 void print_metrics(const std::vector<MetricResult>& results);
 
 }  // namespace nefsim::cli

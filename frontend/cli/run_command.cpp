@@ -120,12 +120,7 @@ void print_summary(const RunRecord& r, const std::string& model_path) {
     std::printf("  ensemble %s: %llu spikes, %.1f Hz per neuron\n", m.ensembles[i].name.c_str(),
                 static_cast<unsigned long long>(spikes[i]),
                 sim_seconds > 0 ? static_cast<double>(spikes[i]) / static_cast<double>(m.ensembles[i].n_neurons) / sim_seconds : 0.0);
-  for (const auto& [owner, K] : r.file->gains) {
-    std::string row;
-    for (Eigen::Index i = 0; i < K.rows(); ++i)
-      for (Eigen::Index j = 0; j < K.cols(); ++j) row += (j ? ", " : i ? "; " : "") + format_number(K(i, j));
-    std::printf("  gains %s: [%s]\n", owner.c_str(), row.c_str());
-  }
+  print_gains(*r.file);
   print_metrics(r.metrics);
   std::printf("  peak RSS %.1f MiB\n", peak_rss_mib());
 }

@@ -15,6 +15,7 @@
 #include <Eigen/Dense>
 
 #include "nefsim/core/errors.hpp"
+#include "small_cholesky.hpp"
 
 namespace nefsim::models::detail {
 
@@ -124,39 +125,9 @@ class BoxQp {
       candidate_[a] = r;
       for (std::size_t b = 0; b <= a; ++b) factor_[a * nf + b] = H_(i, free_[b]);
     }
-    if (!cholesky_solve(nf))
+    if (!cholesky_solve(factor_.data(), candidate_.data(), nf))
       throw SimulationError("the MPC's QP Hessian is not positive definite (check Q and R)");
     return nf;
-  }
-
-  // In-place Cholesky of the N x N row-major lower triangle in factor_, then the two triangular
-  // solves on candidate_. False when a pivot is not positive.
-  bool cholesky_solve(std::size_t N) {
-    double* L = factor_.data();
-    double* x = candidate_.data();
-    for (std::size_t j = 0; j < N; ++j) {
-      double d = L[j * N + j];
-      for (std::size_t k = 0; k < j; ++k) d -= L[j * N + k] * L[j * N + k];
-      if (!(d > 0)) return false;
-      d = std::sqrt(d);
-      L[j * N + j] = d;
-      for (std::size_t i = j + 1; i < N; ++i) {
-        double s = L[i * N + j];
-        for (std::size_t k = 0; k < j; ++k) s -= L[i * N + k] * L[j * N + k];
-        L[i * N + j] = s / d;
-      }
-    }
-    for (std::size_t i = 0; i < N; ++i) {
-      double s = x[i];
-      for (std::size_t k = 0; k < i; ++k) s -= L[i * N + k] * x[k];
-      x[i] = s / L[i * N + i];
-    }
-    for (std::size_t i = N; i-- > 0;) {
-      double s = x[i];
-      for (std::size_t k = i + 1; k < N; ++k) s -= L[k * N + i] * x[k];
-      x[i] = s / L[i * N + i];
-    }
-    return true;
   }
 
   Eigen::MatrixXd H_;

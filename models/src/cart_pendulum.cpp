@@ -17,38 +17,10 @@
 
 #include "nefsim/core/errors.hpp"
 #include "nefsim/core/format.hpp"
+#include "small_cholesky.hpp"
 
 namespace nefsim::models {
 namespace {
-
-// In-place Cholesky solve of the N x N symmetric positive definite row-major `a` for `b`.
-// Written out rather than Eigen's dynamic-size LLT, whose overhead dominates at these sizes;
-// with the size known at compile time (NN > 0) the loops unroll.
-template <std::size_t NN>
-void cholesky_solve(double* a, double* b, std::size_t n_runtime) {
-  const std::size_t N = NN ? NN : n_runtime;
-  for (std::size_t j = 0; j < N; ++j) {
-    double d = a[j * N + j];
-    for (std::size_t k = 0; k < j; ++k) d -= a[j * N + k] * a[j * N + k];
-    d = std::sqrt(d);
-    a[j * N + j] = d;
-    for (std::size_t i = j + 1; i < N; ++i) {
-      double s = a[i * N + j];
-      for (std::size_t k = 0; k < j; ++k) s -= a[i * N + k] * a[j * N + k];
-      a[i * N + j] = s / d;
-    }
-  }
-  for (std::size_t i = 0; i < N; ++i) {
-    double s = b[i];
-    for (std::size_t k = 0; k < i; ++k) s -= a[i * N + k] * b[k];
-    b[i] = s / a[i * N + i];
-  }
-  for (std::size_t i = N; i-- > 0;) {
-    double s = b[i];
-    for (std::size_t k = i + 1; k < N; ++k) s -= a[k * N + i] * b[k];
-    b[i] = s / a[i * N + i];
-  }
-}
 
 void require(bool ok, const std::string& field, const std::string& message) {
   if (!ok) throw ValidationError("cart_pendulum", field, message);
@@ -143,7 +115,8 @@ void CartPendulumDynamics::derivative_n(const double* s, double force, double* d
     r[j + 1] = rj;
   }
   r[0] = r0;
-  cholesky_solve<NL ? NL + 1 : 0>(M, r, N);
+  // M is positive definite for positive masses and lengths (validated), so the solve succeeds.
+  detail::cholesky_solve<NL ? NL + 1 : 0>(M, r, N);
   for (std::size_t i = 0; i < N; ++i) {
     ds[2 * i] = s[2 * i + 1];
     ds[2 * i + 1] = r[i];

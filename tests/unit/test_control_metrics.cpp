@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "error_of.hpp"
 #include "nefsim/core/errors.hpp"
 #include "nefsim/models/control_metrics.hpp"
 
@@ -19,15 +20,7 @@ namespace {
 
 using Samples = std::vector<double>;
 
-std::string error_of(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const Error& e) {
-    return e.what();
-  }
-  ADD_FAILURE() << "no nefsim::Error thrown";
-  return {};
-}
+using test::error_of;
 
 TEST(ControlMetrics, FiveSamplesByHand) {
   const Samples t{0, 1, 2, 3, 4}, y{1, 0.5, -0.2, 0.04, 0.01};

@@ -10,6 +10,7 @@
 #include <random>
 #include <string>
 
+#include "error_of.hpp"
 #include "nefsim/core/errors.hpp"
 #include "nefsim/models/lqr.hpp"
 
@@ -50,16 +51,7 @@ double residual_of(const MatrixXd& A, const MatrixXd& B, const MatrixXd& Q, cons
   return res.norm() / std::max(1.0, Q.norm());
 }
 
-// Runs f and returns the nefsim::Error's message; fails the test when f does not throw one.
-std::string error_of(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const Error& e) {
-    return e.what();
-  }
-  ADD_FAILURE() << "no nefsim::Error thrown";
-  return {};
-}
+using test::error_of;
 
 TEST(CareScalar, MatchesTheClosedFormForStableAndUnstablePlants) {
   const double b = 3, q = 4, r = 5;
