@@ -1,12 +1,14 @@
 #include "nefsim/models/lqr_controller.hpp"
 
+#include <algorithm>
+
 #include "nefsim/core/errors.hpp"
 #include "nefsim/core/format.hpp"
 #include "nefsim/models/plant.hpp"
 
 namespace nefsim::models {
 
-Eigen::MatrixXd weight_matrix(const ParamValues& p, const std::string& name, Eigen::Index n) {
+Eigen::MatrixXd weight_matrix(const ParamValues& p, const std::string& name, Eigen::Index n, Definiteness definiteness) {
   Eigen::MatrixXd w = p.matrix(name);
   if (w.rows() == 1 && w.cols() == 1 && n > 1) w = w(0, 0) * Eigen::MatrixXd::Identity(n, n);
   if (w.rows() != n || w.cols() != n)
@@ -14,6 +16,13 @@ Eigen::MatrixXd weight_matrix(const ParamValues& p, const std::string& name, Eig
                      " diagonal values), got " + std::to_string(w.rows()) + " x " + std::to_string(w.cols()));
   if (!w.allFinite()) p.fail(name, "must be finite");
   if (!w.isApprox(w.transpose(), 1e-12)) p.fail(name, "must be symmetric");
+  // Checked here, at the parameter, rather than left to the Riccati solver, whose error could
+  // only name the design as a whole.
+  const double smallest = Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(w, Eigen::EigenvaluesOnly).eigenvalues().minCoeff();
+  if (definiteness == Definiteness::semi && smallest < -1e-12 * std::max(1.0, w.norm()))
+    p.fail(name, "must be positive semi-definite (smallest eigenvalue " + format_number(smallest) + ")");
+  if (definiteness == Definiteness::positive && Eigen::LLT<Eigen::MatrixXd>(w).info() != Eigen::Success)
+    p.fail(name, "must be positive definite (smallest eigenvalue " + format_number(smallest) + ")");
   return w;
 }
 
@@ -26,8 +35,8 @@ ParamSchema lqr_design_schema() {
 
 LqrDesign design_lqr(const ParamValues& p, const NodeResolver& resolve) {
   const LinearModel model = resolve_plant(p, resolve)->linearize();
-  const Eigen::MatrixXd Q = weight_matrix(p, "Q", model.states());
-  const Eigen::MatrixXd R = weight_matrix(p, "R", model.inputs());
+  const Eigen::MatrixXd Q = weight_matrix(p, "Q", model.states(), Definiteness::semi);
+  const Eigen::MatrixXd R = weight_matrix(p, "R", model.inputs(), Definiteness::positive);
   try {
     return design_lqr(model, Q, R);
   } catch (const ValidationError&) {

@@ -117,12 +117,8 @@ MadeNode make_mpc(const ParamValues& p, const NodeResolver& resolve) {
   const LinearModel model = resolve_plant(p, resolve)->linearize();
   const Eigen::Index n = model.states(), m = model.inputs();
   if (m < 1) p.fail("plant", "has no input to control");
-  const Eigen::MatrixXd Q = weight_matrix(p, "Q", n);
-  const Eigen::MatrixXd R = weight_matrix(p, "R", m);
-  if (Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(Q, Eigen::EigenvaluesOnly).eigenvalues().minCoeff() <
-      -1e-12 * std::max(1.0, Q.norm()))
-    p.fail("Q", "must be positive semi-definite");
-  if (Eigen::LLT<Eigen::MatrixXd>(R).info() != Eigen::Success) p.fail("R", "must be positive definite");
+  const Eigen::MatrixXd Q = weight_matrix(p, "Q", n, Definiteness::semi);
+  const Eigen::MatrixXd R = weight_matrix(p, "R", m, Definiteness::positive);
   const long long horizon = p.integer("horizon", 20);
   if (horizon < 1 || horizon > 1000)
     p.fail("horizon", "must be in 1..1000 samples (got " + std::to_string(horizon) + ")");

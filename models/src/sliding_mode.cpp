@@ -117,10 +117,8 @@ MadeNode make_sliding_mode(const ParamValues& p, const NodeResolver& resolve) {
                         std::to_string(model.inputs()) + " inputs");
   const Controllability c = check_controllability(model.A, model.B);
   if (!c.controllable) p.fail("plant", "the linearization is not controllable (" + c.uncontrollable_mode + ")");
-  const Eigen::MatrixXd Q = p.has("Q") ? weight_matrix(p, "Q", n) : Eigen::MatrixXd::Identity(n, n);
-  if (Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(Q, Eigen::EigenvaluesOnly).eigenvalues().minCoeff() <
-      -1e-12 * std::max(1.0, Q.norm()))
-    p.fail("Q", "must be positive semi-definite");
+  const Eigen::MatrixXd Q =
+      p.has("Q") ? weight_matrix(p, "Q", n, Definiteness::semi) : Eigen::MatrixXd::Identity(n, n);
 
   SlidingModeLaw law;
   law.eta = p.positive("eta", law.eta);

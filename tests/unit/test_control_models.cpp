@@ -132,6 +132,10 @@ TEST(ControlModelErrors, LandOnTheOffendingField) {
                 .find("nodes[1].model.Q: node 'c': needs 4 x 4 (or 4 diagonal values), got 2 x 2"),
             std::string::npos)
       << fails_with(plant + "  - {name: c, model: {type: lqr, plant: plant, Q: [1, 2], R: 1}}\n");
+  EXPECT_NE(fails_with(plant + "  - {name: c, model: {type: lqr, plant: plant, Q: 1, R: -1}}\n")
+                .find("m.yaml:4:57: nodes[1].model.R: node 'c': must be positive definite (smallest eigenvalue -1)"),
+            std::string::npos)
+      << fails_with(plant + "  - {name: c, model: {type: lqr, plant: plant, Q: 1, R: -1}}\n");
   EXPECT_NE(fails_with(plant + "  - {name: c, model: {type: lqr, plant: plant, Q: 1, R: 1, Rr: 2}}\n")
                 .find("unknown key 'Rr'"),
             std::string::npos);

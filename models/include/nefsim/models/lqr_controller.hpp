@@ -10,9 +10,12 @@
 
 namespace nefsim::models {
 
+enum class Definiteness { semi, positive };
 /// A cost-matrix parameter read as an n x n symmetric matrix: a number is that times the
-/// identity, a list its diagonal. Fails at the parameter on a wrong size or asymmetry.
-Eigen::MatrixXd weight_matrix(const ParamValues& p, const std::string& name, Eigen::Index n);
+/// identity, a list its diagonal. Fails at the parameter on a wrong size, asymmetry, or when it
+/// is not positive semi-definite (state costs) or positive definite (input costs).
+Eigen::MatrixXd weight_matrix(const ParamValues& p, const std::string& name, Eigen::Index n,
+                              Definiteness definiteness);
 
 /// The parameters {plant, Q, R} of an LQR design.
 ParamSchema lqr_design_schema();
