@@ -18,6 +18,7 @@ add_executable(nefsim
   cli/resources.cpp
   cli/control_report.cpp
   cli/models_command.cpp
+  cli/map_command.cpp
 )
 target_include_directories(nefsim PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/cli)
 target_link_libraries(nefsim PRIVATE nefsim_frontend nefsim_backends Boost::program_options)

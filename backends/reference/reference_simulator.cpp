@@ -354,7 +354,8 @@ class ReferenceSimulator final : public Simulator {
 
 }  // namespace
 
-std::unique_ptr<Simulator> ReferenceBackend::compile(const BuiltModel& model) const {
+std::unique_ptr<Simulator> ReferenceBackend::compile(const BuiltModel& model, const BackendOptions& options) const {
+  if (!options.chip.empty()) throw Error("--chip applies to the loihi backend only, not 'reference'");
   return std::make_unique<ReferenceSimulator>(model);
 }
 

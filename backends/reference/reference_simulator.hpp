@@ -27,7 +27,8 @@ namespace nefsim::reference {
 class ReferenceBackend final : public Backend {
  public:
   std::string name() const override { return "reference"; }
-  std::unique_ptr<Simulator> compile(const BuiltModel& model) const override;
+  std::unique_ptr<Simulator> compile(const BuiltModel& model, const BackendOptions& options) const override;
+  using Backend::compile;
 };
 
 }  // namespace nefsim::reference

@@ -6,6 +6,7 @@
 #include "nefsim/backends/backend.hpp"
 #include "nefsim/core/errors.hpp"
 #include "nefsim/core/format.hpp"
+#include "loihi/loihi_backend.hpp"
 #include "reference/reference_simulator.hpp"
 
 namespace nefsim {
@@ -15,6 +16,7 @@ const std::vector<std::unique_ptr<Backend>>& registry() {
   static const std::vector<std::unique_ptr<Backend>> backends = [] {
     std::vector<std::unique_ptr<Backend>> b;
     b.push_back(std::make_unique<reference::ReferenceBackend>());
+    b.push_back(std::make_unique<loihi::LoihiBackend>());
     return b;
   }();
   return backends;

@@ -10,6 +10,7 @@
 #include <boost/program_options.hpp>
 
 #include "nefsim/core/errors.hpp"
+#include "map_command.hpp"
 #include "models_command.hpp"
 #include "run_command.hpp"
 
@@ -24,6 +25,7 @@ constexpr const char* kUsage =
     "\n"
     "commands:\n"
     "  run MODEL.yaml   build and simulate a model file, print a summary, write probes\n"
+    "  map MODEL.yaml   compile a model for Loihi: cores, axons, synapse memory, area, quantization\n"
     "  models           list the node-model types (plants, controllers) and their parameters\n"
     "\n"
     "options:\n"
@@ -38,7 +40,8 @@ int run_main(const std::vector<std::string>& args) {
       ("dt", po::value<double>(), "step in seconds (overrides the model file; default 0.001)")
       ("seed", po::value<std::uint64_t>(), "network seed (overrides the model file)")
       ("out", po::value<std::string>(), "write DIR/probes/<probe>.csv and DIR/summary.json")
-      ("backend", po::value<std::string>()->default_value("reference"), "backend to run on");
+      ("backend", po::value<std::string>()->default_value("reference"), "backend to run on: reference or loihi")
+      ("chip", po::value<std::string>(), "loihi backend: chip profile, loihi1 or a profile YAML file (default loihi1)");
   po::options_description hidden;
   hidden.add_options()("model", po::value<std::string>());
   po::options_description all;
@@ -60,7 +63,39 @@ int run_main(const std::vector<std::string>& args) {
   if (vm.count("seed")) o.seed = vm["seed"].as<std::uint64_t>();
   if (vm.count("out")) o.out_dir = vm["out"].as<std::string>();
   o.backend = vm["backend"].as<std::string>();
+  if (vm.count("chip")) o.chip = vm["chip"].as<std::string>();
   return nefsim::cli::run_command(o);
+}
+
+int map_main(const std::vector<std::string>& args) {
+  po::options_description opts("nefsim map MODEL.yaml [options]");
+  opts.add_options()
+      ("help,h", "show this help")
+      ("json", "print one JSON object instead of the table")
+      ("chip", po::value<std::string>()->default_value("loihi1"), "chip profile: loihi1 or a profile YAML file")
+      ("dt", po::value<double>(), "step in seconds (overrides the model file)")
+      ("seed", po::value<std::uint64_t>(), "network seed (overrides the model file)");
+  po::options_description hidden;
+  hidden.add_options()("model", po::value<std::string>());
+  po::options_description all;
+  all.add(opts).add(hidden);
+  po::positional_options_description pos;
+  pos.add("model", 1);
+  po::variables_map vm;
+  po::store(po::command_line_parser(args).options(all).positional(pos).run(), vm);
+  po::notify(vm);
+  if (vm.count("help")) {
+    std::cout << opts;
+    return 0;
+  }
+  if (!vm.count("model")) throw nefsim::Error("map: missing MODEL.yaml (see `nefsim map --help`)");
+  nefsim::cli::MapOptions o;
+  o.model_path = vm["model"].as<std::string>();
+  o.chip = vm["chip"].as<std::string>();
+  o.json = vm.count("json") > 0;
+  if (vm.count("dt")) o.dt = vm["dt"].as<double>();
+  if (vm.count("seed")) o.seed = vm["seed"].as<std::uint64_t>();
+  return nefsim::cli::map_command(o);
 }
 
 }  // namespace
@@ -79,12 +114,13 @@ int main(int argc, char** argv) {
     const std::string command = args[0];
     args.erase(args.begin());
     if (command == "run") return run_main(args);
+    if (command == "map") return map_main(args);
     if (command == "models") {
       if (!args.empty()) throw nefsim::Error("models takes no arguments (got '" + args[0] + "')");
       std::cout << nefsim::cli::node_model_types_markdown();
       return 0;
     }
-    throw nefsim::Error("unknown command '" + command + "' (commands: run, models; see `nefsim --help`)");
+    throw nefsim::Error("unknown command '" + command + "' (commands: run, map, models; see `nefsim --help`)");
   } catch (const po::error& e) {
     std::fprintf(stderr, "nefsim: error: %s\n", e.what());
   } catch (const nefsim::Error& e) {

@@ -71,6 +71,11 @@ std::string summary_json(const RunOptions& opt, const RunRecord& r) {
   }
   JsonObject probes;
   for (const auto& p : r.sim->probe_data()) probes.add(p.name, "probes/" + p.name + ".csv");
+  JsonObject backend_figures;
+  for (const auto& [key, value] : r.sim->backend_metrics()) backend_figures.add(key, value);
+  std::string warnings = "[";
+  for (const auto& w : r.sim->warnings()) warnings += (warnings.size() > 1 ? ", " : "") + json_string(w);
+  warnings += "]";
   JsonObject s;
   s.add("model", opt.model_path)
       .add("status", r.status)
@@ -87,7 +92,9 @@ std::string summary_json(const RunOptions& opt, const RunRecord& r) {
       .add_raw("decoders", decoders.str())
       .add_raw("gains", gains_json(*r.file))
       .add_raw("metrics", metrics_json(r.metrics))
-      .add_raw("probes", probes.str());
+      .add_raw("probes", probes.str())
+      .add_raw("warnings", warnings);
+  if (!r.sim->backend_metrics().empty()) s.add_raw(opt.backend, backend_figures.str());
   return s.str() + "\n";
 }
 
@@ -120,6 +127,14 @@ void print_summary(const RunRecord& r, const std::string& model_path) {
     std::printf("  ensemble %s: %llu spikes, %.1f Hz per neuron\n", m.ensembles[i].name.c_str(),
                 static_cast<unsigned long long>(spikes[i]),
                 sim_seconds > 0 ? static_cast<double>(spikes[i]) / static_cast<double>(m.ensembles[i].n_neurons) / sim_seconds : 0.0);
+  const auto figures = r.sim->backend_metrics();
+  if (!figures.empty()) {
+    std::printf("  backend figures:");
+    for (std::size_t i = 0; i < figures.size(); ++i)
+      std::printf("%s %s %.6g", i % 4 == 0 ? "\n   " : ",", figures[i].first.c_str(), figures[i].second);
+    std::printf("\n");
+  }
+  for (const auto& w : r.sim->warnings()) std::printf("  warning: %s\n", w.c_str());
   print_gains(*r.file);
   print_metrics(r.metrics);
   std::printf("  peak RSS %.1f MiB\n", peak_rss_mib());
@@ -139,7 +154,7 @@ int run_command(const RunOptions& opt) {
   const std::size_t steps = step_count(*duration, dt);
   const BuiltModel model = frontend::build(file.network, {dt});
   check_metric_indices(file, model);
-  const auto sim = backend(opt.backend).compile(model);
+  const auto sim = backend(opt.backend).compile(model, {opt.chip});
   const double build_seconds = seconds_since(t_build);
 
   RunRecord record{&file, &model, sim.get(), build_seconds, 0.0, "ok", {}};

@@ -13,6 +13,7 @@ struct RunOptions {
   std::optional<std::uint64_t> seed;
   std::optional<std::string> out_dir;
   std::string backend = "reference";
+  std::string chip;  // --chip: the loihi backend's chip profile
 };
 
 /// Runs the model and prints a short summary; returns the process exit code. Throws

@@ -188,7 +188,7 @@ SinkSpec sink_of(const ResolvedEnd& post, const std::vector<BuiltEnsemble>& ense
 // A decoded connection: decoders for f(x[pre slice]) over eval points, then the transform.
 // `mid` is the function's output size (the graph check computed it), or pre_dims' size.
 void build_decoded(BuiltConnection& bc, const BuiltEnsemble& pre, const std::vector<std::size_t>& pre_dims,
-                   const ValueFunction& function, std::size_t mid, const DistributionPtr& eval_dist, const Solver& solver,
+                   const ValueFunction& function, std::size_t mid, const DistributionPtr& eval_dist, const SolverPtr& solver,
                    const Transform& transform, const SinkSpec& sink, const std::string& where,
                    std::uint64_t seed) {
   Eigen::MatrixXd eval_points = pre.eval_points;
@@ -223,7 +223,7 @@ void build_decoded(BuiltConnection& bc, const BuiltEnsemble& pre, const std::vec
   SolveInfo info;
   Eigen::MatrixXd ordered_dec;
   try {
-    ordered_dec = solver.solve(activities(*pre.neuron, ordered_encoders, ordered_bias, ordered_points),
+    ordered_dec = solver->solve(activities(*pre.neuron, ordered_encoders, ordered_bias, ordered_points),
                                ordered_targets, info);  // n x mid, neurons in order.cols
   } catch (const Error& e) {
     throw BuildError(where + "decoder solve failed: " + e.what());
@@ -231,19 +231,21 @@ void build_decoded(BuiltConnection& bc, const BuiltEnsemble& pre, const std::vec
   bc.decoders.resize(static_cast<Eigen::Index>(mid), static_cast<Eigen::Index>(pre.n_neurons));
   for (std::size_t i = 0; i < order.cols.size(); ++i)
     bc.decoders.col(order.cols[i]) = ordered_dec.row(static_cast<Eigen::Index>(i)).transpose();
-  bc.solve = SolveReport{info.rmses, info.seconds, m, solver.describe(), info.method};
+  bc.solve = SolveReport{info.rmses, info.seconds, m, solver->describe(), info.method};
 
-  const Eigen::MatrixXd W = dense_transform(transform, mid) * bc.decoders;  // post slice x n
-  Triplets trip;
-  trip.reserve(static_cast<std::size_t>(W.size()));
-  for (Eigen::Index j = 0; j < W.cols(); ++j)
-    for (Eigen::Index r = 0; r < W.rows(); ++r) {
-      const std::size_t row = sink.rows[static_cast<std::size_t>(r)];
-      const double scale = sink.gain ? (*sink.gain)[static_cast<Eigen::Index>(row)] : 1.0;
-      if (W(r, j) != 0.0) trip.emplace_back(static_cast<int>(row), static_cast<int>(j), W(r, j) * scale);
-    }
-  bc.weights.resize(static_cast<Eigen::Index>(sink.size), static_cast<Eigen::Index>(pre.n_neurons));
-  bc.weights.setFromTriplets(trip.begin(), trip.end());
+  // The transform with its rows scattered into the post slice; weights are its product with
+  // the decoders, scaled by the gains of a neuron sink.
+  const Eigen::MatrixXd T = dense_transform(transform, mid);  // post slice x mid
+  Eigen::MatrixXd sink_transform = Eigen::MatrixXd::Zero(static_cast<Eigen::Index>(sink.size), T.cols());
+  for (Eigen::Index r = 0; r < T.rows(); ++r) sink_transform.row(static_cast<Eigen::Index>(sink.rows[static_cast<std::size_t>(r)])) += T.row(r);
+  Eigen::MatrixXd W = sink_transform * bc.decoders;  // sink x n
+  if (sink.gain) {
+    W = sink.gain->asDiagonal() * W;
+    sink_transform = sink.gain->asDiagonal() * sink_transform;
+  }
+  bc.weights = W.sparseView(1.0, 0.0);
+  bc.problem = BuiltConnection::DecodeProblem{std::move(eval_points), std::move(targets), solver,
+                                              std::move(sink_transform)};
 }
 
 // A connection whose source entries feed the transform directly: neurons (sliced) or a node's
@@ -308,7 +310,7 @@ BuiltModel build(const Network& net, const BuildOptions& options) {
       bc.source = SourceKind::neurons;
       const std::uint64_t seed = derive_seed(net.seed(), "connection/" + conn.label() + "/eval_points");
       build_decoded(bc, m.ensembles[pre.index], pre.indices, conn.function(), graph.mid[c], conn.eval_points(),
-                    *conn.solver(), conn.transform(), sink, where, seed);
+                    conn.solver(), conn.transform(), sink, where, seed);
     } else if (pre.kind == Endpoint::Kind::neurons) {
       bc.source = SourceKind::neurons;
       build_direct(bc, pre.full_size, pre.indices, pre.indices.size(), conn.transform(), sink);
@@ -350,7 +352,7 @@ BuiltModel build(const Network& net, const BuildOptions& options) {
     const std::string where = probe.location().prefix() + "probe '" + probe.name() + "': ";
     if (target.kind == Endpoint::Kind::ensemble) {
       bc.source = SourceKind::neurons;
-      build_decoded(bc, m.ensembles[target.index], target.indices, {}, bp.size, nullptr, *probe.solver(),
+      build_decoded(bc, m.ensembles[target.index], target.indices, {}, bp.size, nullptr, probe.solver(),
                     Transform::identity(), sink, where, 0);
     } else if (target.kind == Endpoint::Kind::neurons) {
       bc.source = SourceKind::neurons;

@@ -7,6 +7,7 @@
 #include <cstdint>
 #include <memory>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "nefsim/core/built_model.hpp"
@@ -59,13 +60,25 @@ class Simulator {
   virtual const std::vector<ProbeData>& probe_data() const = 0;
   /// Spikes emitted so far by each ensemble's neurons (in the model's ensemble order).
   virtual std::vector<std::uint64_t> spike_counts() const = 0;
+  /// The backend's own figures so far (the loihi backend's cores, synaptic ops, energy), in
+  /// a fixed order, for the run summary.
+  virtual std::vector<std::pair<std::string, double>> backend_metrics() const { return {}; }
+  /// What the compile or the run lost or changed that a user should know (quantization,
+  /// saturated inputs).
+  virtual std::vector<std::string> warnings() const { return {}; }
+};
+
+/// Settings a backend may take; a backend given one it does not use refuses it.
+struct BackendOptions {
+  std::string chip;  // the loihi backend's chip profile (empty: loihi1)
 };
 
 class Backend {
  public:
   virtual ~Backend() = default;
   virtual std::string name() const = 0;
-  virtual std::unique_ptr<Simulator> compile(const BuiltModel& model) const = 0;
+  virtual std::unique_ptr<Simulator> compile(const BuiltModel& model, const BackendOptions& options) const = 0;
+  std::unique_ptr<Simulator> compile(const BuiltModel& model) const { return compile(model, {}); }
 };
 
 /// The backend registered under `name`; throws nefsim::Error listing the known ones.

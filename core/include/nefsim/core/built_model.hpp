@@ -78,6 +78,16 @@ struct BuiltConnection {
   std::size_t delay_steps = 0;             // whole steps between emission and arrival
   std::optional<SolveReport> solve;        // set for decoded connections
   Eigen::MatrixXd decoders;                // decoded connections: d_function x n, before transform
+  /// Decoded connections: the problem the decoders solve, kept so that a backend whose neurons
+  /// have other tuning curves (Loihi's discretized ones) can solve it again with the same eval
+  /// points, targets and solver. Then weights = transform * decoders.
+  struct DecodeProblem {
+    Eigen::MatrixXd eval_points;  // m x d_pre, in represented units
+    Eigen::MatrixXd targets;      // m x d_function
+    SolverPtr solver;
+    Eigen::MatrixXd transform;    // sink_size x d_function: post rows scattered, neuron sinks' gains applied
+  };
+  std::optional<DecodeProblem> problem;
 };
 
 struct BuiltProbe {

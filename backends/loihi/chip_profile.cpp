@@ -1,0 +1,91 @@
+#include "chip_profile.hpp"
+
+#include <cmath>
+#include <utility>
+#include <vector>
+
+#include <yaml-cpp/yaml.h>
+
+#include "nefsim/core/errors.hpp"
+#include "nefsim/core/format.hpp"
+
+namespace nefsim::loihi {
+namespace {
+
+// Every profile key and the field it sets, in the order of profiles/loihi1.yaml.
+std::vector<std::pair<const char*, double ChipProfile::*>> fields() {
+  return {{"compartments_per_core", &ChipProfile::compartments_per_core},
+          {"input_axons_per_core", &ChipProfile::input_axons_per_core},
+          {"output_axon_slots_per_core", &ChipProfile::output_axon_slots_per_core},
+          {"synapse_bits_per_core", &ChipProfile::synapse_bits_per_core},
+          {"cores_per_chip", &ChipProfile::cores_per_chip},
+          {"cores_per_tile", &ChipProfile::cores_per_tile},
+          {"tiles_x", &ChipProfile::tiles_x},
+          {"tiles_y", &ChipProfile::tiles_y},
+          {"synaptic_op_pj", &ChipProfile::synaptic_op_pj},
+          {"neuron_update_active_pj", &ChipProfile::neuron_update_active_pj},
+          {"neuron_update_idle_pj", &ChipProfile::neuron_update_idle_pj},
+          {"spike_within_tile_pj", &ChipProfile::spike_within_tile_pj},
+          {"hop_east_west_pj", &ChipProfile::hop_east_west_pj},
+          {"hop_north_south_pj", &ChipProfile::hop_north_south_pj},
+          {"neuron_density_per_mm2", &ChipProfile::neuron_density_per_mm2},
+          {"area_per_core_mm2", &ChipProfile::area_per_core_mm2}};
+}
+
+std::vector<std::string> key_names() {
+  std::vector<std::string> names{"name"};
+  for (const auto& [key, field] : fields()) names.emplace_back(key);
+  return names;
+}
+
+}  // namespace
+
+ChipProfile load_chip_profile(const std::string& name_or_path) {
+  const bool is_file = name_or_path.find('/') != std::string::npos || name_or_path.ends_with(".yaml") ||
+                       name_or_path.ends_with(".yml");
+  if (!is_file) {
+    if (name_or_path == "loihi1") return {};
+    throw Error("unknown chip profile '" + name_or_path +
+                "' (built in: loihi1; or give a profile file, e.g. backends/loihi/profiles/loihi1.yaml)");
+  }
+  YAML::Node root;
+  try {
+    root = YAML::LoadFile(name_or_path);
+  } catch (const YAML::BadFile&) {
+    throw Error("cannot read chip profile '" + name_or_path + "'");
+  } catch (const YAML::ParserException& e) {
+    throw ModelFileError(name_or_path, e.mark.line + 1, e.mark.column + 1, "", e.msg);
+  }
+  if (!root.IsMap()) throw ModelFileError(name_or_path, 1, 1, "", "a chip profile is a mapping of keys to numbers");
+  ChipProfile p;
+  p.name = name_or_path;
+  for (const auto& entry : root) {
+    const std::string key = entry.first.as<std::string>();
+    const YAML::Mark mark = entry.second.Mark();
+    const auto fail = [&](const std::string& msg) {
+      throw ModelFileError(name_or_path, mark.line + 1, mark.column + 1, key, msg);
+    };
+    if (key == "name") {
+      if (!entry.second.IsScalar()) fail("must be a name");
+      p.name = entry.second.as<std::string>();
+      continue;
+    }
+    bool known = false;
+    for (const auto& [name, field] : fields()) {
+      if (key != name) continue;
+      known = true;
+      double v = 0;
+      if (!entry.second.IsScalar() || !YAML::convert<double>::decode(entry.second, v)) fail("must be a number");
+      if (!(v > 0) || !std::isfinite(v)) fail("must be > 0 (got " + format_number(v) + ")");
+      p.*field = v;
+    }
+    if (!known) {
+      const YAML::Mark km = entry.first.Mark();
+      throw ModelFileError(name_or_path, km.line + 1, km.column + 1, key,
+                           "unknown chip profile key (known: " + join(key_names()) + ")");
+    }
+  }
+  return p;
+}
+
+}  // namespace nefsim::loihi

@@ -1,0 +1,256 @@
+#include <algorithm>
+#include <cmath>
+#include <memory>
+
+#include "emulator.hpp"
+#include "energy.hpp"
+#include "loihi_backend.hpp"
+#include "mapping.hpp"
+#include "nefsim/core/errors.hpp"
+#include "nefsim/core/format.hpp"
+#include "nefsim/core/memory.hpp"
+
+namespace nefsim::loihi {
+namespace {
+
+// The chip's state between host steps: the emulator, the host's on/off spike encoders,
+// the spike counts and the probes read from compartments.
+class ChipRuntime {
+ public:
+  ChipRuntime(std::shared_ptr<const Mapping> m, const BuiltModel& model)
+      : m_(std::move(m)), emu_(*m_), encoder_v_(2 * m_->chip.host_in_size, 0.0),
+        ensemble_of_(emu_.size(), npos), spikes_(model.ensembles.size(), 0) {
+    const ChipModel& chip = m_->chip;
+    for (std::size_t b = 0; b < chip.blocks.size(); ++b)
+      if (chip.blocks[b].ensemble != npos)
+        for (std::size_t i = 0; i < chip.blocks[b].size(); ++i) ensemble_of_[emu_.compartment(b, i)] = chip.blocks[b].ensemble;
+    for (const StateProbe& sp : chip.state_probes) {
+      const BuiltProbe& bp = model.probes[sp.probe];
+      ProbeData d;
+      d.name = bp.name;
+      d.size = bp.size;
+      d.sparse = bp.kind == BuiltProbe::Kind::spikes;
+      probes_.push_back(std::move(d));
+      until_sample_.push_back(bp.period_steps);
+      period_.push_back(bp.period_steps);
+      column_.emplace_back(emu_.size(), -1);
+      for (std::size_t k = 0; k < sp.compartments.size(); ++k)
+        column_.back()[emu_.compartment(sp.block, sp.compartments[k])] = static_cast<std::int32_t>(k);
+    }
+  }
+
+  void reserve(std::size_t steps) {
+    double bytes = 0;
+    for (std::size_t p = 0; p < probes_.size(); ++p)
+      bytes += static_cast<double>((emu_.counters().steps + steps) / period_[p]) * 8.0 * (1.0 + probes_[p].size);
+    require_memory(bytes, "recording the chip's probes for " + std::to_string(steps) + " more steps");
+    for (std::size_t p = 0; p < probes_.size(); ++p) {
+      ProbeData& d = probes_[p];
+      const std::size_t samples = (emu_.counters().steps + steps) / period_[p];
+      d.t.reserve(samples);
+      if (d.sparse) {
+        d.row_start.reserve(samples + 1);
+        d.index.reserve(d.index.size() + (samples - d.samples()) * d.size / 8);
+        d.nonzero.reserve(d.index.capacity());
+      } else {
+        d.values.reserve(samples * d.size);
+      }
+    }
+  }
+
+  // The chip node's output: each readout from the state of the last chip step.
+  void read(std::span<double> out) const {
+    const ChipModel& chip = m_->chip;
+    for (const Readout& r : chip.readouts) {
+      if (r.kind == Readout::Kind::decoded) {
+        for (std::size_t k = 0; k < r.dims; ++k) {
+          const std::size_t on = emu_.compartment(r.block, 2 * k), off = on + 1;
+          out[r.slot + k] = r.scale * (emu_.voltage(on) / emu_.v_scale(on) - emu_.voltage(off) / emu_.v_scale(off));
+        }
+      } else {
+        std::fill_n(out.begin() + static_cast<std::ptrdiff_t>(r.slot), r.dims, 0.0);
+        const std::size_t first = emu_.compartment(r.block, 0);
+        for (const std::uint32_t c : emu_.spiked())
+          if (c >= first && c < first + r.dims) out[r.slot + (c - first)] = r.scale;
+      }
+    }
+  }
+
+  // The chip node's advance: one chip step, then the host encodes this step's values into
+  // spikes that the next chip step delivers.
+  void advance(std::span<const double> in) {
+    emu_.step();
+    for (const std::uint32_t c : emu_.spiked())
+      if (ensemble_of_[c] != npos) ++spikes_[ensemble_of_[c]];
+    record();
+    // On/off SpikingRectifiedLinear encoders at 1/dt (nengo-loihi's input neurons): each
+    // step the on neuron integrates (1 + x) / 2 and the off neuron (1 - x) / 2, so one value
+    // at the radius (x = 1) gives one spike a step. An axon carries one spike a step, so
+    // beyond the radius the input saturates; those steps are counted.
+    for (std::size_t j = 0; j < in.size(); ++j) {
+      const double x = in[j];
+      if (std::abs(x) > 1.0) ++saturations_;
+      for (int pol = 0; pol < 2; ++pol) {
+        double& v = encoder_v_[2 * j + static_cast<std::size_t>(pol)];
+        v += std::max(0.0, 0.5 * (1.0 + (pol == 0 ? x : -x)));
+        if (v >= 1.0) {
+          v -= std::floor(v);
+          emu_.host_spike(2 * j + static_cast<std::size_t>(pol));
+        }
+      }
+    }
+  }
+
+  const Emulator& emulator() const { return emu_; }
+  const std::vector<ProbeData>& probes() const { return probes_; }
+  const std::vector<std::uint64_t>& spikes() const { return spikes_; }
+  std::uint64_t saturations() const { return saturations_; }
+
+ private:
+  void record() {
+    const ChipModel& chip = m_->chip;
+    const double t = static_cast<double>(emu_.counters().steps) * chip.dt;
+    for (std::size_t p = 0; p < probes_.size(); ++p) {
+      if (--until_sample_[p] != 0) continue;
+      until_sample_[p] = period_[p];
+      ProbeData& d = probes_[p];
+      const StateProbe& sp = chip.state_probes[p];
+      d.t.push_back(t);
+      if (!d.sparse) {
+        for (const std::size_t i : sp.compartments) {
+          const std::size_t c = emu_.compartment(sp.block, i);
+          d.values.push_back(emu_.voltage(c) / emu_.v_scale(c));
+        }
+        continue;
+      }
+      const std::size_t first = d.index.size();
+      for (const std::uint32_t c : emu_.spiked()) {
+        const std::int32_t col = column_[p][c];
+        if (col < 0) continue;
+        d.index.push_back(static_cast<std::uint32_t>(col));
+        d.nonzero.push_back(1.0 / chip.dt);
+      }
+      std::sort(d.index.begin() + static_cast<std::ptrdiff_t>(first), d.index.end());
+      d.row_start.push_back(d.index.size());
+    }
+  }
+
+  std::shared_ptr<const Mapping> m_;
+  Emulator emu_;
+  std::vector<double> encoder_v_;
+  std::vector<std::size_t> ensemble_of_;
+  std::vector<std::uint64_t> spikes_;
+  std::vector<ProbeData> probes_;
+  std::vector<std::size_t> until_sample_, period_;
+  std::vector<std::vector<std::int32_t>> column_;
+  std::uint64_t saturations_ = 0;
+};
+
+// The chip as a host node. Its clones share the runtime: the host model holding it is
+// private to one LoihiSimulator and compiled exactly once.
+class ChipNode final : public NodeModel {
+ public:
+  ChipNode(std::shared_ptr<ChipRuntime> rt, std::size_t in, std::size_t out) : rt_(std::move(rt)), in_(in), out_(out) {}
+  std::size_t size_in() const override { return in_; }
+  std::size_t size_out() const override { return out_; }
+  bool direct_feedthrough() const override { return false; }
+  void output(double, std::span<const double>, std::span<double> out) override { rt_->read(out); }
+  void advance(double, std::span<const double> in) override { rt_->advance(in); }
+  std::unique_ptr<NodeModel> clone() const override { return std::make_unique<ChipNode>(*this); }
+  std::string describe() const override { return "loihi chip"; }
+
+ private:
+  std::shared_ptr<ChipRuntime> rt_;
+  std::size_t in_, out_;
+};
+
+class LoihiSimulator final : public Simulator {
+ public:
+  LoihiSimulator(const BuiltModel& model, const ChipProfile& profile)
+      : mapping_(std::make_shared<const Mapping>(map_model(model, profile))),
+        runtime_(std::make_shared<ChipRuntime>(mapping_, model)), dt_(model.dt) {
+    const ChipModel& chip = mapping_->chip;
+    BuiltModel host = chip.host;
+    host.nodes[chip.chip_node].model = std::make_shared<ChipNode>(runtime_, chip.host_in_size, chip.host_out_size);
+    host_ = backend("reference").compile(host);
+    merged_.resize(model.probes.size());
+    for (std::size_t p = 0; p < model.probes.size(); ++p) merged_[p].name = model.probes[p].name;
+    merge();
+  }
+
+  void run_steps(std::size_t n) override {
+    runtime_->reserve(n);
+    try {
+      host_->run_steps(n);
+    } catch (const Error&) {
+      merge();
+      throw;
+    }
+    merge();
+  }
+  std::size_t steps() const override { return host_->steps(); }
+  double dt() const override { return dt_; }
+  const std::vector<ProbeData>& probe_data() const override { return merged_; }
+  std::vector<std::uint64_t> spike_counts() const override { return runtime_->spikes(); }
+
+  std::vector<std::pair<std::string, double>> backend_metrics() const override {
+    const Mapping& m = *mapping_;
+    const ChipCounters& c = runtime_->emulator().counters();
+    const EnergyEstimate e = estimate_energy(m.profile, c);
+    const auto d = [](std::uint64_t v) { return static_cast<double>(v); };
+    const double steps = std::max<double>(1.0, d(c.steps));
+    return {{"cores", d(m.cores)},
+            {"chips", d(m.chips)},
+            {"compartments", d(m.compartments())},
+            {"utilization", m.utilization()},
+            {"synaptic_ops", d(c.synaptic_ops)},
+            {"neuron_updates", d(c.active_updates + c.idle_updates)},
+            {"active_updates", d(c.active_updates)},
+            {"idle_updates", d(c.idle_updates)},
+            {"spikes", d(c.spikes)},
+            {"host_spikes", d(c.host_spikes)},
+            {"routes_within_tile", d(c.routes_within_tile)},
+            {"tile_hops", d(c.hops_east_west + c.hops_north_south)},
+            {"routes_between_chips", d(c.routes_between_chips)},
+            {"energy_total_uj", e.total_pj() * 1e-6},
+            {"energy_per_inference_uj", e.total_pj() * 1e-6 / steps},
+            {"area_theoretical_mm2", m.area_theoretical_mm2()},
+            {"area_experimental_mm2", m.area_experimental_mm2()},
+            {"host_input_saturations", d(runtime_->saturations())},
+            {"map_seconds", m.map_seconds}};
+  }
+
+  std::vector<std::string> warnings() const override {
+    std::vector<std::string> w = mapping_->warnings;
+    if (runtime_->saturations() > 0)
+      w.push_back(std::to_string(runtime_->saturations()) +
+                  " host input values beyond the post ensemble's radius saturated the on/off spike encoders "
+                  "(one spike per step at most); raise that ensemble's radius");
+    return w;
+  }
+
+ private:
+  // The probes in the model's order: host-recorded ones from the host simulator, state
+  // probes from the chip.
+  void merge() {
+    const ChipModel& chip = mapping_->chip;
+    const auto& host = host_->probe_data();
+    for (std::size_t p = 0; p < merged_.size(); ++p)
+      if (chip.host_probe_of[p] != npos) merged_[p] = host[chip.host_probe_of[p]];
+    for (std::size_t s = 0; s < chip.state_probes.size(); ++s) merged_[chip.state_probes[s].probe] = runtime_->probes()[s];
+  }
+
+  std::shared_ptr<const Mapping> mapping_;
+  std::shared_ptr<ChipRuntime> runtime_;
+  std::unique_ptr<Simulator> host_;
+  std::vector<ProbeData> merged_;
+  double dt_;
+};
+
+}  // namespace
+
+std::unique_ptr<Simulator> LoihiBackend::compile(const BuiltModel& model, const BackendOptions& options) const {
+  return std::make_unique<LoihiSimulator>(model, load_chip_profile(options.chip.empty() ? "loihi1" : options.chip));
+}
+
+}  // namespace nefsim::loihi

@@ -1,0 +1,115 @@
+#include "map_command.hpp"
+
+#include <cstdio>
+#include <string>
+
+#include "nefsim/backends/loihi_report.hpp"
+#include "nefsim/core/errors.hpp"
+#include "nefsim/core/format.hpp"
+#include "nefsim/frontend/builder.hpp"
+#include "nefsim/frontend/model_file.hpp"
+#include "outputs.hpp"
+
+namespace nefsim::cli {
+namespace {
+
+std::string fraction(std::size_t used, double limit) {
+  return std::to_string(used) + "/" + std::to_string(static_cast<std::size_t>(limit));
+}
+
+std::string percent(double f) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.3g%%", 100.0 * f);
+  return buf;
+}
+
+std::string block_name(const loihi::BlockReport& b) {
+  return b.pieces > 1 ? b.name + " " + std::to_string(b.piece) + "/" + std::to_string(b.pieces) : b.name;
+}
+
+void print_text(const std::string& model, const loihi::MapReport& r) {
+  std::printf("nefsim map %s on %s (mapped in %.3f s)\n", model.c_str(), r.chip.c_str(), r.map_seconds);
+  std::printf("  %-40s %-10s %5s %14s %12s %13s %20s\n", "block", "object", "core", "compartments", "input axons",
+              "output slots", "synapse bits");
+  for (const auto& b : r.blocks)
+    std::printf("  %-40s %-10s %5zu %14s %12s %13s %20s\n", block_name(b).c_str(), b.object.c_str(), b.core,
+                fraction(b.compartments, r.compartments_per_core).c_str(),
+                fraction(b.input_axons, r.input_axons_per_core).c_str(),
+                fraction(b.output_axons, r.output_axon_slots_per_core).c_str(),
+                fraction(b.synapse_bits, r.synapse_bits_per_core).c_str());
+  std::printf("  totals: %zu cores on %zu chip%s (%g cores each), %zu compartments, utilization %s (mean over cores)\n",
+              r.cores, r.chips, r.chips == 1 ? "" : "s", r.cores_per_chip, r.compartments, percent(r.utilization).c_str());
+  std::printf("  area: theoretical %.4g mm^2 (%zu compartments / %g per mm^2), experimental %.4g mm^2 "
+              "(%g mm^2 per core x %s x %zu cores)\n",
+              r.area_theoretical_mm2, r.compartments, r.neuron_density_per_mm2, r.area_experimental_mm2,
+              r.area_per_core_mm2, percent(r.utilization).c_str(), r.cores);
+  std::printf("  weights (8-bit mantissa, per-synapse exponent):\n");
+  for (const auto& s : r.synapses)
+    std::printf("    %s on %s: exponent %d, quantization rmse %.3g (%s of the largest weight %.4g)%s\n", s.label.c_str(),
+                s.block.c_str(), s.weight_exponent, s.rmse, percent(s.max_abs > 0 ? s.rmse / s.max_abs : 0).c_str(),
+                s.max_abs, s.zeroed ? (", " + std::to_string(s.zeroed) + " round to 0").c_str() : "");
+  if (!r.decoder_rmse.empty()) std::printf("  decoders solved against the chip's tuning curves:\n");
+  for (const auto& [label, rmse] : r.decoder_rmse) std::printf("    %s: rmse %.4g\n", label.c_str(), rmse);
+  for (const auto& w : r.warnings) std::printf("  warning: %s\n", w.c_str());
+}
+
+std::string json_array(const std::vector<std::string>& items) {
+  std::string s = "[";
+  for (std::size_t i = 0; i < items.size(); ++i) s += (i ? ", " : "") + items[i];
+  return s + "]";
+}
+
+void print_json(const std::string& model, const loihi::MapReport& r) {
+  std::vector<std::string> blocks, synapses, decoders, warnings;
+  for (const auto& b : r.blocks) {
+    JsonObject o;
+    o.add("name", block_name(b)).add("object", b.object)
+        .add("piece", static_cast<std::uint64_t>(b.piece)).add("pieces", static_cast<std::uint64_t>(b.pieces))
+        .add("compartments", static_cast<std::uint64_t>(b.compartments))
+        .add("input_axons", static_cast<std::uint64_t>(b.input_axons))
+        .add("output_axons", static_cast<std::uint64_t>(b.output_axons))
+        .add("synapse_bits", static_cast<std::uint64_t>(b.synapse_bits))
+        .add("core", static_cast<std::uint64_t>(b.core));
+    blocks.push_back(o.str());
+  }
+  for (const auto& s : r.synapses) {
+    JsonObject o;
+    o.add("name", s.label).add("block", s.block).add("weight_exponent", static_cast<double>(s.weight_exponent))
+        .add("quantization_rmse", s.rmse).add("max_weight", s.max_abs)
+        .add("zeroed_weights", static_cast<std::uint64_t>(s.zeroed));
+    synapses.push_back(o.str());
+  }
+  for (const auto& [label, rmse] : r.decoder_rmse) {
+    JsonObject o;
+    o.add("name", label).add("rmse", rmse);
+    decoders.push_back(o.str());
+  }
+  for (const auto& w : r.warnings) warnings.push_back(json_string(w));
+  JsonObject o;
+  o.add("model", model).add("chip", r.chip)
+      .add("cores", static_cast<std::uint64_t>(r.cores)).add("chips", static_cast<std::uint64_t>(r.chips))
+      .add("compartments", static_cast<std::uint64_t>(r.compartments)).add("utilization", r.utilization)
+      .add("area_theoretical_mm2", r.area_theoretical_mm2).add("area_experimental_mm2", r.area_experimental_mm2)
+      .add("map_seconds", r.map_seconds)
+      .add_raw("blocks", json_array(blocks)).add_raw("connections", json_array(synapses))
+      .add_raw("decoders", json_array(decoders)).add_raw("warnings", json_array(warnings));
+  std::printf("%s\n", o.str().c_str());
+}
+
+}  // namespace
+
+int map_command(const MapOptions& opt) {
+  frontend::ModelFile file = frontend::load_model_file(opt.model_path);
+  if (opt.seed) file.network.set_seed(*opt.seed);
+  const double dt = opt.dt.value_or(file.run.dt);
+  if (!(dt > 0) || !std::isfinite(dt)) throw Error("--dt must be > 0 seconds (got " + format_number(dt) + ")");
+  const BuiltModel model = frontend::build(file.network, {dt});
+  const loihi::MapReport report = loihi::map_report(model, opt.chip);
+  if (opt.json)
+    print_json(opt.model_path, report);
+  else
+    print_text(opt.model_path, report);
+  return 0;
+}
+
+}  // namespace nefsim::cli

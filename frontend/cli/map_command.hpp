@@ -1,0 +1,20 @@
+#pragma once
+// `nefsim map MODEL.yaml`: compile a model for a Loihi chip profile and show how it fits.
+
+#include <cstdint>
+#include <optional>
+#include <string>
+
+namespace nefsim::cli {
+
+struct MapOptions {
+  std::string model_path;
+  std::string chip = "loihi1";
+  bool json = false;
+  std::optional<double> dt;
+  std::optional<std::uint64_t> seed;
+};
+
+int map_command(const MapOptions& options);
+
+}  // namespace nefsim::cli
