@@ -9,6 +9,7 @@ add_library(nefsim_backends
   loihi/discretize.cpp
   loihi/allocate.cpp
   loihi/mapping.cpp
+  loihi/routes.cpp
   loihi/emulator.cpp
   loihi/energy.cpp
   loihi/loihi_simulator.cpp

@@ -9,6 +9,7 @@
 #include <string>
 
 #include "nefsim/backends/backend.hpp"
+#include "nefsim/backends/loihi_report.hpp"
 #include "nefsim/frontend/builder.hpp"
 #include "nefsim/frontend/model_file.hpp"
 
@@ -24,8 +25,9 @@ std::string example_text(const std::string& name) {
   return text.str();
 }
 
-/// 10 simulated seconds of a model file's text on the reference backend.
-void run_model_text(benchmark::State& state, const std::string& text, const std::string& name) {
+/// 10 simulated seconds of a model file's text on a backend.
+void run_model_text(benchmark::State& state, const std::string& text, const std::string& name,
+                    const std::string& backend_name = "reference") {
   BuiltModel model;
   double dt = 0.001;
   try {
@@ -38,7 +40,7 @@ void run_model_text(benchmark::State& state, const std::string& text, const std:
   }
   const double sim_seconds = 10.0;
   const auto steps = static_cast<std::size_t>(std::llround(sim_seconds / dt));
-  const Backend& ref = backend("reference");
+  const Backend& ref = backend(backend_name);
   for (auto _ : state) {
     state.PauseTiming();  // compiling the simulator is not part of the run time
     auto sim = ref.compile(model);
@@ -72,6 +74,33 @@ void BM_MpcEveryStep(benchmark::State& state) {
   run_model_text(state, text, "cartpole_mpc (every step)");
 }
 
+/// The flagship on the loihi backend: the integer emulator for the chip, the reference
+/// simulator for the plant.
+void BM_LoihiExample(benchmark::State& state, const std::string& name) {
+  run_model_text(state, example_text(name), name, "loihi");
+}
+
+/// `nefsim map` of the flagship with 2048 neurons: parse, build (decoders for the reference
+/// curves), lower (decoders again, for the chip's), split, discretize, validate, allocate.
+void BM_LoihiMap2048(benchmark::State& state) {
+  std::string text = example_text("cartpole_spiking_lqr");
+  const std::string from = "n_neurons: 100", to = "n_neurons: 2048";
+  const auto at = text.find(from);
+  if (at == std::string::npos) {
+    state.SkipWithError("examples/cartpole_spiking_lqr.yaml no longer says 'n_neurons: 100'");
+    return;
+  }
+  text.replace(at, from.size(), to);
+  for (auto _ : state) {
+    const frontend::ModelFile file = frontend::parse_model_text(text, "cartpole_spiking_lqr (2048)");
+    const loihi::MapReport report = loihi::map_report(frontend::build(file.network, {file.run.dt}), "");
+    benchmark::DoNotOptimize(report.cores);
+  }
+}
+
+BENCHMARK_CAPTURE(BM_LoihiExample, cartpole_spiking_lqr, std::string("cartpole_spiking_lqr"))
+    ->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_LoihiMap2048)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK_CAPTURE(BM_Example, cartpole_lqr, std::string("cartpole_lqr"))->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK_CAPTURE(BM_Example, cartpole_spiking_lqr, std::string("cartpole_spiking_lqr"))
     ->Unit(benchmark::kMillisecond)->UseRealTime();

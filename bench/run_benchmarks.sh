@@ -99,12 +99,16 @@ spiking_ms=$(median "$C" BM_Example/cartpole_spiking_lqr real_time)
 spiking_rtf=$(median "$C" BM_Example/cartpole_spiking_lqr real_time_factor)
 mpc_rtf=$(median "$C" BM_Example/cartpole_mpc real_time_factor)
 mpc_every_rtf=$(median "$C" BM_MpcEveryStep real_time_factor)
+loihi_ms=$(median "$C" BM_LoihiExample/cartpole_spiking_lqr real_time)
+loihi_rtf=$(median "$C" BM_LoihiExample/cartpole_spiking_lqr real_time_factor)
+map2048_ms=$(median "$C" BM_LoihiMap2048 real_time)
 channel_rss=""
 [ -f "$OUT/channel/summary.json" ] && channel_rss=$(json_number "$OUT/channel/summary.json" peak_rss_mib)
 
 ms_to_s() { [ -n "$1" ] && awk -v v="$1" 'BEGIN { printf "%.4g", v / 1000 }'; }
 solve2048_s=$(ms_to_s "$solve2048_ms" || true)
 solve10000_s=$(ms_to_s "$solve10000_ms" || true)
+map2048_s=$(ms_to_s "$map2048_ms" || true)
 
 # --- table ------------------------------------------------------------------------------
 failed=0
@@ -144,5 +148,8 @@ row "spiking LQR cartpole (100 LIF): per 10 s"      "$spiking_ms"     "<"  10   
 row "spiking LQR cartpole: real-time factor"        "$spiking_rtf"    "-"  ""      x
 row "MPC cartpole (horizon 20): real-time factor"   "$mpc_rtf"        ">=" 10      x
 row "MPC re-planning every step: real-time factor"  "$mpc_every_rtf"  ">=" 10      x
+row "loihi backend, spiking cartpole: per 10 s"     "$loihi_ms"       "<"  100     ms
+row "loihi backend, spiking cartpole: real-time f." "$loihi_rtf"      ">=" 100     x
+row "nefsim map, 2048-neuron cartpole"              "$map2048_s"      "<"  1       s
 echo "(2 GB = 2e9 bytes = 1907 MiB)"
 exit "$failed"

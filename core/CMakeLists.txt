@@ -6,6 +6,7 @@ add_library(nefsim_core
   src/neuron_types.cpp
   src/synapse.cpp
   src/solvers.cpp
+  src/decoder_solve.cpp
   src/dense_kernels.cpp
   src/node_model.cpp
   src/value_function.cpp

@@ -19,8 +19,14 @@ add_executable(nefsim_tests
   unit/test_sliding_mode.cpp
   unit/test_mpc.cpp
   unit/test_control_models.cpp
+  unit/test_loihi_backend.cpp
+  unit/test_loihi_discretize.cpp
+  unit/test_loihi_emulator.cpp
+  unit/test_loihi_mapping.cpp
 )
 target_link_libraries(nefsim_tests PRIVATE nefsim_frontend nefsim_models nefsim_backends GTest::gtest_main)
+# The Loihi backend's private headers (loihi/discretize.hpp, ...), for its unit tests.
+target_include_directories(nefsim_tests PRIVATE ${PROJECT_SOURCE_DIR}/backends)
 target_compile_definitions(nefsim_tests PRIVATE
   NEFSIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   NEFSIM_CLI="$<TARGET_FILE:nefsim>")

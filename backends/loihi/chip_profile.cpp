@@ -12,29 +12,35 @@
 namespace nefsim::loihi {
 namespace {
 
+struct Field {
+  const char* key;
+  double ChipProfile::*field;
+  bool count;  // a whole number >= 1 (limits and mesh sizes), else any positive number
+};
+
 // Every profile key and the field it sets, in the order of profiles/loihi1.yaml.
-std::vector<std::pair<const char*, double ChipProfile::*>> fields() {
-  return {{"compartments_per_core", &ChipProfile::compartments_per_core},
-          {"input_axons_per_core", &ChipProfile::input_axons_per_core},
-          {"output_axon_slots_per_core", &ChipProfile::output_axon_slots_per_core},
-          {"synapse_bits_per_core", &ChipProfile::synapse_bits_per_core},
-          {"cores_per_chip", &ChipProfile::cores_per_chip},
-          {"cores_per_tile", &ChipProfile::cores_per_tile},
-          {"tiles_x", &ChipProfile::tiles_x},
-          {"tiles_y", &ChipProfile::tiles_y},
-          {"synaptic_op_pj", &ChipProfile::synaptic_op_pj},
-          {"neuron_update_active_pj", &ChipProfile::neuron_update_active_pj},
-          {"neuron_update_idle_pj", &ChipProfile::neuron_update_idle_pj},
-          {"spike_within_tile_pj", &ChipProfile::spike_within_tile_pj},
-          {"hop_east_west_pj", &ChipProfile::hop_east_west_pj},
-          {"hop_north_south_pj", &ChipProfile::hop_north_south_pj},
-          {"neuron_density_per_mm2", &ChipProfile::neuron_density_per_mm2},
-          {"area_per_core_mm2", &ChipProfile::area_per_core_mm2}};
+std::vector<Field> fields() {
+  return {{"compartments_per_core", &ChipProfile::compartments_per_core, true},
+          {"input_axons_per_core", &ChipProfile::input_axons_per_core, true},
+          {"output_axon_slots_per_core", &ChipProfile::output_axon_slots_per_core, true},
+          {"synapse_bits_per_core", &ChipProfile::synapse_bits_per_core, true},
+          {"cores_per_chip", &ChipProfile::cores_per_chip, true},
+          {"cores_per_tile", &ChipProfile::cores_per_tile, true},
+          {"tiles_x", &ChipProfile::tiles_x, true},
+          {"tiles_y", &ChipProfile::tiles_y, true},
+          {"synaptic_op_pj", &ChipProfile::synaptic_op_pj, false},
+          {"neuron_update_active_pj", &ChipProfile::neuron_update_active_pj, false},
+          {"neuron_update_idle_pj", &ChipProfile::neuron_update_idle_pj, false},
+          {"spike_within_tile_pj", &ChipProfile::spike_within_tile_pj, false},
+          {"hop_east_west_pj", &ChipProfile::hop_east_west_pj, false},
+          {"hop_north_south_pj", &ChipProfile::hop_north_south_pj, false},
+          {"neuron_density_per_mm2", &ChipProfile::neuron_density_per_mm2, false},
+          {"area_per_core_mm2", &ChipProfile::area_per_core_mm2, false}};
 }
 
 std::vector<std::string> key_names() {
   std::vector<std::string> names{"name"};
-  for (const auto& [key, field] : fields()) names.emplace_back(key);
+  for (const Field& f : fields()) names.emplace_back(f.key);
   return names;
 }
 
@@ -71,13 +77,15 @@ ChipProfile load_chip_profile(const std::string& name_or_path) {
       continue;
     }
     bool known = false;
-    for (const auto& [name, field] : fields()) {
-      if (key != name) continue;
+    for (const Field& f : fields()) {
+      if (key != f.key) continue;
       known = true;
       double v = 0;
       if (!entry.second.IsScalar() || !YAML::convert<double>::decode(entry.second, v)) fail("must be a number");
       if (!(v > 0) || !std::isfinite(v)) fail("must be > 0 (got " + format_number(v) + ")");
-      p.*field = v;
+      if (f.count && (v < 1 || v != std::floor(v) || v > 1e12))
+        fail("must be a whole number >= 1 (got " + format_number(v) + ")");
+      p.*(f.field) = v;
     }
     if (!known) {
       const YAML::Mark km = entry.first.Mark();

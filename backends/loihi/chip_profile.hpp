@@ -36,8 +36,8 @@ struct ChipProfile {
 };
 
 /// `loihi1` (built in), or a YAML file (a name ending in .yaml/.yml or containing '/'):
-/// its keys override loihi1's; an unknown key, a non-number or a value <= 0 is a
-/// ModelFileError at its line and column.
+/// its keys override loihi1's; an unknown key, a non-number, a value <= 0 or a limit or
+/// mesh size that is not a whole number >= 1 is a ModelFileError at its line and column.
 ChipProfile load_chip_profile(const std::string& name_or_path);
 
 }  // namespace nefsim::loihi

@@ -1,6 +1,6 @@
 #pragma once
-// The integer emulator: one chip step in the update order of loihi.md §2 (nengo-loihi
-// emulator/interface.py), bit for bit:
+// The emulators of a mapped model. Emulator is integer-exact, in the update order of
+// loihi.md §2 (nengo-loihi emulator/interface.py), bit for bit:
 //   1. spikes of the previous step (and host spikes queued then) add their weight rows
 //      into the input accumulators q;
 //   4. q <- wrap21(q);
@@ -11,13 +11,17 @@
 //  11. the refractory counter is set to refract_delay on a spike, then every counter
 //      counts down to 0.
 // floor_decay(x, d, o) = sign(x) floor(|x| (4096 - o - d) / 4096), a floor toward zero.
-// It counts what costs energy: synaptic events (a delivered spike touching one stored
+// FloatEmulator runs the same blocks, routes and order on the float model of
+// chip_model.hpp, without quantization (exact exponential decays, float weights), so that
+// a run's difference between the two is what discretization costs.
+// Both count what costs energy: synaptic events (a delivered spike touching one stored
 // weight), active and idle compartment updates, and spike routes by distance.
 
 #include <cstdint>
 #include <vector>
 
 #include "mapping.hpp"
+#include "routes.hpp"
 
 namespace nefsim::loihi {
 
@@ -32,51 +36,66 @@ struct ChipCounters {
   std::uint64_t host_spikes = 0;                        // host -> chip spikes delivered
 };
 
-class Emulator {
+/// What both emulators share: routes, spike lists, host spikes and counters.
+class EmulatorBase {
  public:
-  explicit Emulator(const Mapping& m);
+  explicit EmulatorBase(const Mapping& m);
   /// Queues a host spike on host axon 2 value + (0 on, 1 off), delivered at the next step.
   void host_spike(std::size_t axon) { host_pending_.push_back(static_cast<std::uint32_t>(axon)); }
-  /// One chip step. Allocation-free.
-  void step();
   /// The compartments that fired in the last step, ascending.
   const std::vector<std::uint32_t>& spiked() const { return spiked_; }
-  std::int32_t voltage(std::size_t c) const { return v_[c]; }
-  std::int32_t current(std::size_t c) const { return u_[c]; }
   /// The global index of compartment i of block b.
-  std::size_t compartment(std::size_t block, std::size_t i) const { return block_base_[block] + i; }
-  /// Integer V per float v of a compartment's piece.
-  double v_scale(std::size_t c) const { return v_scale_[c]; }
-  std::size_t size() const { return u_.size(); }
+  std::size_t compartment(std::size_t block, std::size_t i) const { return routes_.block_base[block] + i; }
+  std::size_t size() const { return routes_.compartments(); }
   const ChipCounters& counters() const { return counters_; }
 
+ protected:
+  void begin_step();  // moves the pending host spikes to this step's
+  void end_step(std::uint64_t active);
+
+  RouteTable routes_;
+  std::vector<std::uint32_t> spiked_, spiked_next_, host_pending_, host_now_;
+  ChipCounters counters_;
+};
+
+class Emulator final : public EmulatorBase {
+ public:
+  explicit Emulator(const Mapping& m);
+  /// One chip step. Allocation-free.
+  void step();
+  std::int32_t voltage(std::size_t c) const { return v_[c]; }
+  std::int32_t current(std::size_t c) const { return u_[c]; }
+  /// The voltage in float units (threshold 1 for a neuron).
+  double voltage_value(std::size_t c) const { return v_[c] / v_scale_[c]; }
+
  private:
-  struct Route {
-    std::uint32_t q_start, count, weights;  // target compartments and their weight row
-    std::uint16_t hops_ew, hops_ns;
-    std::uint8_t kind;                      // 0 within tile, 1 across the mesh, 2 between chips
-  };
   struct PieceParams {
     std::uint32_t begin, end;
     std::int64_t retain_u, retain_v;        // 4096 - offset - decay
     std::int32_t vth, vmin, vmax, refract_delay;
   };
-  void add_routes(const Mapping& m, std::vector<std::vector<Route>>& out, std::size_t block,
-                  std::size_t synapse, std::size_t row, std::size_t source_core, std::size_t source_slot);
-
-  std::vector<std::size_t> block_base_;
   std::vector<PieceParams> pieces_;
-  std::vector<std::int32_t> weights_;       // every piece's synapse rows
-  std::vector<std::vector<std::size_t>> synapse_offset_;  // per piece and synapse, into weights_
-  std::vector<Route> routes_;
-  std::vector<std::uint32_t> route_start_;  // per compartment, and one past the end
-  std::vector<Route> host_routes_;
-  std::vector<std::uint32_t> host_route_start_;
+  std::vector<std::int32_t> weights_;       // the pool of routes_
   std::vector<std::int32_t> u_, v_, bias_, refract_;
   std::vector<std::int64_t> q_;
   std::vector<double> v_scale_;
-  std::vector<std::uint32_t> spiked_, spiked_next_, host_pending_, host_now_;
-  ChipCounters counters_;
+};
+
+class FloatEmulator final : public EmulatorBase {
+ public:
+  explicit FloatEmulator(const Mapping& m);
+  void step();
+  double voltage_value(std::size_t c) const { return v_[c]; }
+
+ private:
+  struct PieceParams {
+    std::uint32_t begin, end;
+    double retain_u, gain_u, retain_v, gain_v, vth;
+    std::int32_t refract_delay;
+  };
+  std::vector<PieceParams> pieces_;
+  std::vector<double> weights_, u_, v_, bias_, q_;
+  std::vector<std::int32_t> refract_;
 };
 
 }  // namespace nefsim::loihi

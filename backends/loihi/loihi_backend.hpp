@@ -14,11 +14,17 @@
 
 namespace nefsim::loihi {
 
+/// `loihi`: the integer emulator. `loihi_float`: the same mapping on the float model, with
+/// no quantization, to tell what discretization costs from what the mapping costs.
 class LoihiBackend final : public Backend {
  public:
-  std::string name() const override { return "loihi"; }
+  explicit LoihiBackend(bool float_model = false) : float_model_(float_model) {}
+  std::string name() const override { return float_model_ ? "loihi_float" : "loihi"; }
   std::unique_ptr<Simulator> compile(const BuiltModel& model, const BackendOptions& options) const override;
   using Backend::compile;
+
+ private:
+  bool float_model_;
 };
 
 }  // namespace nefsim::loihi

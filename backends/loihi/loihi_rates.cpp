@@ -14,7 +14,7 @@ double ChipNeuron::rate(double J) const {
   }
   // From v = 0, v_k = J (1 - retention^k); the spike is the first k with v_k > 1.
   if (!(J > 1)) return 0.0;
-  const double k = std::floor(std::log1p(-1.0 / J) / std::log(retention)) + 1.0;
+  const double k = std::floor(std::log1p(-1.0 / J) * inv_log_retention) + 1.0;
   return 1.0 / (dt * (held_steps + k));
 }
 
@@ -23,6 +23,7 @@ ChipNeuron chip_lif(double tau_rc, double tau_ref, double dt, const std::string&
   n.kind = CompartmentKind::lif;
   n.retention = (4096.0 - voltage_decay(tau_rc, dt, what)) / 4096.0;
   n.held_steps = refract_delay(tau_ref, dt, what) - 1;
+  n.inv_log_retention = 1.0 / std::log(n.retention);
   n.dt = dt;
   return n;
 }

@@ -10,13 +10,18 @@
 
 namespace nefsim::loihi {
 
+/// Made by chip_lif or chip_integrate_and_fire, which set the derived fields consistently.
 struct ChipNeuron {
   CompartmentKind kind = CompartmentKind::lif;
   double retention = 1.0;   // lif: (4096 - decay_v) / 4096 per step
   int held_steps = 0;       // lif: steps v is held at 0 after a spike (refract_delay - 1)
   double dt = 0.001;
+  double inv_log_retention = 0.0;  // 1 / ln(retention), precomputed
   /// Spikes per second for input current J (threshold 1).
   double rate(double J) const;
+  void rates(const double* J, double* out, std::size_t n) const {
+    for (std::size_t i = 0; i < n; ++i) out[i] = rate(J[i]);
+  }
 };
 
 /// The chip's version of an LIF (tau_rc, tau_ref) or integrate-and-fire neuron at dt.

@@ -15,6 +15,7 @@ namespace {
 
 // The chip's state between host steps: the emulator, the host's on/off spike encoders,
 // the spike counts and the probes read from compartments.
+template <class Emu>
 class ChipRuntime {
  public:
   ChipRuntime(std::shared_ptr<const Mapping> m, const BuiltModel& model)
@@ -65,7 +66,7 @@ class ChipRuntime {
       if (r.kind == Readout::Kind::decoded) {
         for (std::size_t k = 0; k < r.dims; ++k) {
           const std::size_t on = emu_.compartment(r.block, 2 * k), off = on + 1;
-          out[r.slot + k] = r.scale * (emu_.voltage(on) / emu_.v_scale(on) - emu_.voltage(off) / emu_.v_scale(off));
+          out[r.slot + k] = r.scale * (emu_.voltage_value(on) - emu_.voltage_value(off));
         }
       } else {
         std::fill_n(out.begin() + static_cast<std::ptrdiff_t>(r.slot), r.dims, 0.0);
@@ -101,7 +102,7 @@ class ChipRuntime {
     }
   }
 
-  const Emulator& emulator() const { return emu_; }
+  const Emu& emulator() const { return emu_; }
   const std::vector<ProbeData>& probes() const { return probes_; }
   const std::vector<std::uint64_t>& spikes() const { return spikes_; }
   std::uint64_t saturations() const { return saturations_; }
@@ -119,7 +120,7 @@ class ChipRuntime {
       if (!d.sparse) {
         for (const std::size_t i : sp.compartments) {
           const std::size_t c = emu_.compartment(sp.block, i);
-          d.values.push_back(emu_.voltage(c) / emu_.v_scale(c));
+          d.values.push_back(emu_.voltage_value(c));
         }
         continue;
       }
@@ -136,7 +137,7 @@ class ChipRuntime {
   }
 
   std::shared_ptr<const Mapping> m_;
-  Emulator emu_;
+  Emu emu_;
   std::vector<double> encoder_v_;
   std::vector<std::size_t> ensemble_of_;
   std::vector<std::uint64_t> spikes_;
@@ -148,9 +149,10 @@ class ChipRuntime {
 
 // The chip as a host node. Its clones share the runtime: the host model holding it is
 // private to one LoihiSimulator and compiled exactly once.
+template <class Emu>
 class ChipNode final : public NodeModel {
  public:
-  ChipNode(std::shared_ptr<ChipRuntime> rt, std::size_t in, std::size_t out) : rt_(std::move(rt)), in_(in), out_(out) {}
+  ChipNode(std::shared_ptr<ChipRuntime<Emu>> rt, std::size_t in, std::size_t out) : rt_(std::move(rt)), in_(in), out_(out) {}
   std::size_t size_in() const override { return in_; }
   std::size_t size_out() const override { return out_; }
   bool direct_feedthrough() const override { return false; }
@@ -160,18 +162,19 @@ class ChipNode final : public NodeModel {
   std::string describe() const override { return "loihi chip"; }
 
  private:
-  std::shared_ptr<ChipRuntime> rt_;
+  std::shared_ptr<ChipRuntime<Emu>> rt_;
   std::size_t in_, out_;
 };
 
+template <class Emu>
 class LoihiSimulator final : public Simulator {
  public:
   LoihiSimulator(const BuiltModel& model, const ChipProfile& profile)
       : mapping_(std::make_shared<const Mapping>(map_model(model, profile))),
-        runtime_(std::make_shared<ChipRuntime>(mapping_, model)), dt_(model.dt) {
+        runtime_(std::make_shared<ChipRuntime<Emu>>(mapping_, model)), dt_(model.dt) {
     const ChipModel& chip = mapping_->chip;
     BuiltModel host = chip.host;
-    host.nodes[chip.chip_node].model = std::make_shared<ChipNode>(runtime_, chip.host_in_size, chip.host_out_size);
+    host.nodes[chip.chip_node].model = std::make_shared<ChipNode<Emu>>(runtime_, chip.host_in_size, chip.host_out_size);
     host_ = backend("reference").compile(host);
     merged_.resize(model.probes.size());
     for (std::size_t p = 0; p < model.probes.size(); ++p) merged_[p].name = model.probes[p].name;
@@ -216,9 +219,10 @@ class LoihiSimulator final : public Simulator {
             {"energy_per_inference_uj", e.total_pj() * 1e-6 / steps},
             {"area_theoretical_mm2", m.area_theoretical_mm2()},
             {"area_experimental_mm2", m.area_experimental_mm2()},
-            {"host_input_saturations", d(runtime_->saturations())},
-            {"map_seconds", m.map_seconds}};
+            {"host_input_saturations", d(runtime_->saturations())}};
   }
+
+  const std::vector<std::optional<SolveReport>>* decoder_solves() const override { return &mapping_->chip.solves; }
 
   std::vector<std::string> warnings() const override {
     std::vector<std::string> w = mapping_->warnings;
@@ -241,7 +245,7 @@ class LoihiSimulator final : public Simulator {
   }
 
   std::shared_ptr<const Mapping> mapping_;
-  std::shared_ptr<ChipRuntime> runtime_;
+  std::shared_ptr<ChipRuntime<Emu>> runtime_;
   std::unique_ptr<Simulator> host_;
   std::vector<ProbeData> merged_;
   double dt_;
@@ -250,7 +254,9 @@ class LoihiSimulator final : public Simulator {
 }  // namespace
 
 std::unique_ptr<Simulator> LoihiBackend::compile(const BuiltModel& model, const BackendOptions& options) const {
-  return std::make_unique<LoihiSimulator>(model, load_chip_profile(options.chip.empty() ? "loihi1" : options.chip));
+  const ChipProfile profile = load_chip_profile(options.chip.empty() ? "loihi1" : options.chip);
+  if (float_model_) return std::make_unique<LoihiSimulator<FloatEmulator>>(model, profile);
+  return std::make_unique<LoihiSimulator<Emulator>>(model, profile);
 }
 
 }  // namespace nefsim::loihi

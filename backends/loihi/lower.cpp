@@ -9,6 +9,7 @@
 
 #include "chip_model.hpp"
 #include "loihi_rates.hpp"
+#include "nefsim/core/decoder_solve.hpp"
 #include "nefsim/core/errors.hpp"
 #include "nefsim/core/format.hpp"
 
@@ -230,24 +231,20 @@ class Lowering {
     const BuiltConnection& c = m_.connections[ci];
     const ChipEnsemble& pre = ens_[c.source_index];
     const auto& prob = *c.problem;
-    ActivitySource A;
-    A.rows = static_cast<std::size_t>(prob.eval_points.rows());
-    A.cols = static_cast<std::size_t>(pre.gain.size());
-    A.fill = [&](std::size_t row0, std::size_t count, Eigen::MatrixXd& out) {
-      out.noalias() = prob.eval_points.middleRows(static_cast<Eigen::Index>(row0), static_cast<Eigen::Index>(count)) *
-                      pre.scaled_encoders.transpose();
-      out.rowwise() += pre.bias.transpose();
-      for (Eigen::Index i = 0; i < out.size(); ++i) out.data()[i] = pre.neuron.rate(out.data()[i]);
-    };
+    const BuiltEnsemble& b = m_.ensembles[c.source_index];
+    const Eigen::VectorXd intercepts = b.intercepts.cwiseMin(kInterceptLimit);
+    const TuningCurves tuning{b.encoders, intercepts, pre.scaled_encoders, pre.bias,
+                              [&](const double* J, double* out, std::size_t k) { pre.neuron.rates(J, out, k); }};
     SolveInfo info;
-    Eigen::MatrixXd X;
+    Eigen::MatrixXd D;
     try {
-      X = prob.solver->solve(A, prob.targets, info);
+      D = cache_.solve(c.source_index, *prob.solver, tuning, prob.eval_points, prob.targets, info);
     } catch (const Error& e) {
       throw BuildError("loihi: " + conn_name(c) + ": decoder solve against the chip's tuning curves failed: " + e.what());
     }
-    chip_.solves[ci] = SolveReport{info.rmses, info.seconds, A.rows, prob.solver->describe(), info.method};
-    return X.transpose();
+    chip_.solves[ci] = SolveReport{info.rmses, info.seconds, static_cast<std::size_t>(prob.eval_points.rows()),
+                                   prob.solver->describe(), info.method};
+    return D;
   }
 
   // Node -> ensemble: the host applies transform, function, synapse and 1/radius, then
@@ -430,6 +427,7 @@ class Lowering {
   const BuiltModel& m_;
   ChipModel chip_;
   std::vector<ChipEnsemble> ens_;
+  DecoderCache cache_;
   double dn_gain_[kDecodePairs], dn_bias_[kDecodePairs], dn_scale_ = 1.0;
 };
 

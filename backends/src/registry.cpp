@@ -17,6 +17,7 @@ const std::vector<std::unique_ptr<Backend>>& registry() {
     std::vector<std::unique_ptr<Backend>> b;
     b.push_back(std::make_unique<reference::ReferenceBackend>());
     b.push_back(std::make_unique<loihi::LoihiBackend>());
+    b.push_back(std::make_unique<loihi::LoihiBackend>(/*float_model=*/true));
     return b;
   }();
   return backends;

@@ -44,6 +44,16 @@ struct RunRecord {
   std::vector<MetricResult> metrics;
 };
 
+// The decoders a connection runs with: the backend's own solve if it made one.
+const SolveReport* solve_of(const RunRecord& r, std::size_t connection) {
+  if (const auto* solves = r.sim->decoder_solves()) {
+    const auto& s = (*solves)[connection];
+    return s ? &*s : nullptr;
+  }
+  const auto& s = r.model->connections[connection].solve;
+  return s ? &*s : nullptr;
+}
+
 std::string summary_json(const RunOptions& opt, const RunRecord& r) {
   const BuiltModel& m = *r.model;
   const double sim_seconds = r.sim->time();
@@ -60,14 +70,15 @@ std::string summary_json(const RunOptions& opt, const RunRecord& r) {
     ensembles.add_raw(e.name, o.str());
   }
   JsonObject decoders;
-  for (const auto& c : m.connections) {
-    if (!c.solve) continue;
+  for (std::size_t i = 0; i < m.connections.size(); ++i) {
+    const SolveReport* solve = solve_of(r, i);
+    if (!solve) continue;
     JsonObject o;
-    o.add("solver", c.solve->solver).add("method", c.solve->method)
-        .add("n_eval_points", static_cast<std::uint64_t>(c.solve->n_eval_points))
-        .add("rmse", c.solve->rmses.size() ? c.solve->rmses.mean() : 0.0)
-        .add("seconds", c.solve->seconds);
-    decoders.add_raw(c.label, o.str());
+    o.add("solver", solve->solver).add("method", solve->method)
+        .add("n_eval_points", static_cast<std::uint64_t>(solve->n_eval_points))
+        .add("rmse", solve->rmses.size() ? solve->rmses.mean() : 0.0)
+        .add("seconds", solve->seconds);
+    decoders.add_raw(m.connections[i].label, o.str());
   }
   JsonObject probes;
   for (const auto& p : r.sim->probe_data()) probes.add(p.name, "probes/" + p.name + ".csv");
@@ -114,11 +125,13 @@ void print_summary(const RunRecord& r, const std::string& model_path) {
   };
   std::printf("  built in %.3f s: %s, %s, %s\n", r.build_seconds, count(m.ensembles.size(), "ensemble").c_str(),
               count(m.nodes.size(), "node").c_str(), count(m.probes.size(), "probe").c_str());
-  for (const auto& c : m.connections)
-    if (c.solve && c.sink != SinkKind::probe)
-      std::printf("  decoders %s: rmse %.4g over %zu eval points (%.3f s)\n", c.label.c_str(),
-                  c.solve->rmses.size() ? c.solve->rmses.mean() : 0.0, c.solve->n_eval_points,
-                  c.solve->seconds);
+  for (std::size_t i = 0; i < m.connections.size(); ++i) {
+    const SolveReport* solve = solve_of(r, i);
+    if (solve && m.connections[i].sink != SinkKind::probe)
+      std::printf("  decoders %s: rmse %.4g over %zu eval points (%.3f s)%s\n", m.connections[i].label.c_str(),
+                  solve->rmses.size() ? solve->rmses.mean() : 0.0, solve->n_eval_points, solve->seconds,
+                  r.sim->decoder_solves() ? ", solved for the backend's tuning curves" : "");
+  }
   const double sim_seconds = r.sim->time();
   std::printf("  ran %zu steps (%.4g s simulated at dt %g) in %.4f s: %.0fx real time\n", r.sim->steps(),
               sim_seconds, m.dt, r.run_seconds, r.run_seconds > 0 ? sim_seconds / r.run_seconds : 0.0);

@@ -7,6 +7,7 @@
 #include <string>
 
 
+#include "nefsim/core/decoder_solve.hpp"
 #include "nefsim/core/errors.hpp"
 #include "nefsim/core/memory.hpp"
 #include "nefsim/core/rng.hpp"
@@ -84,48 +85,6 @@ BuiltEnsemble build_ensemble(const Ensemble& e, std::uint64_t network_seed) {
   return b;
 }
 
-// The rates of neurons (their scaled encoders and biases) at eval points, generated in row
-// blocks for the solver.
-ActivitySource activities(const NeuronType& neuron, const Eigen::MatrixXd& scaled_encoders,
-                          const Eigen::VectorXd& bias, const Eigen::MatrixXd& eval_points) {
-  ActivitySource src;
-  src.rows = static_cast<std::size_t>(eval_points.rows());
-  src.cols = static_cast<std::size_t>(scaled_encoders.rows());
-  src.fill = [&](std::size_t row0, std::size_t count, Eigen::MatrixXd& out) {
-    out.noalias() = eval_points.middleRows(static_cast<Eigen::Index>(row0), static_cast<Eigen::Index>(count)) *
-                    scaled_encoders.transpose();
-    out.rowwise() += bias.transpose();
-    neuron.rates(out.data(), out.data(), static_cast<std::size_t>(out.size()));
-  };
-  return src;
-}
-
-// The order in which the solver sees eval points and neurons. In one dimension, eval points
-// sorted by value and neurons ordered as [encoder +1 by falling intercept, encoder -1 by
-// rising intercept] put every row block's active neurons in one contiguous range, which
-// the solver's Gram update exploits (about a quarter of the dense work). Elsewhere the
-// natural order. The order changes only the summation order, not the problem.
-struct SolveOrder {
-  std::vector<Eigen::Index> rows, cols;
-};
-
-SolveOrder solve_order(const BuiltEnsemble& ens, const Eigen::MatrixXd& eval_points) {
-  SolveOrder o;
-  o.rows.resize(static_cast<std::size_t>(eval_points.rows()));
-  o.cols.resize(ens.n_neurons);
-  std::iota(o.rows.begin(), o.rows.end(), 0);
-  std::iota(o.cols.begin(), o.cols.end(), 0);
-  if (ens.dimensions != 1) return o;
-  std::stable_sort(o.rows.begin(), o.rows.end(),
-                   [&](Eigen::Index a, Eigen::Index b) { return eval_points(a, 0) < eval_points(b, 0); });
-  const auto key = [&](Eigen::Index j) {
-    const bool positive = ens.encoders(j, 0) > 0;
-    return std::make_pair(positive ? 0 : 1, positive ? -ens.intercepts[j] : ens.intercepts[j]);
-  };
-  std::stable_sort(o.cols.begin(), o.cols.end(), [&](Eigen::Index a, Eigen::Index b) { return key(a) < key(b); });
-  return o;
-}
-
 // The transform as a dense post x mid matrix (it is small wherever it follows a decoder).
 Eigen::MatrixXd dense_transform(const Transform& t, std::size_t mid) {
   switch (t.kind) {
@@ -187,7 +146,8 @@ SinkSpec sink_of(const ResolvedEnd& post, const std::vector<BuiltEnsemble>& ense
 
 // A decoded connection: decoders for f(x[pre slice]) over eval points, then the transform.
 // `mid` is the function's output size (the graph check computed it), or pre_dims' size.
-void build_decoded(BuiltConnection& bc, const BuiltEnsemble& pre, const std::vector<std::size_t>& pre_dims,
+void build_decoded(BuiltConnection& bc, DecoderCache& cache, std::size_t pre_index, const BuiltEnsemble& pre,
+                   const std::vector<std::size_t>& pre_dims,
                    const ValueFunction& function, std::size_t mid, const DistributionPtr& eval_dist, const SolverPtr& solver,
                    const Transform& transform, const SinkSpec& sink, const std::string& where,
                    std::uint64_t seed) {
@@ -215,22 +175,15 @@ void build_decoded(BuiltConnection& bc, const BuiltEnsemble& pre, const std::vec
     }
   }
   check_solve_fits(pre.n_neurons, m, where);
-  const SolveOrder order = solve_order(pre, eval_points);
-  const Eigen::MatrixXd ordered_points = eval_points(order.rows, Eigen::all);
-  const Eigen::MatrixXd ordered_encoders = pre.scaled_encoders(order.cols, Eigen::all);
-  const Eigen::VectorXd ordered_bias = pre.bias(order.cols);
-  const Eigen::MatrixXd ordered_targets = targets(order.rows, Eigen::all);
   SolveInfo info;
-  Eigen::MatrixXd ordered_dec;
+  const NeuronType& neuron = *pre.neuron;
+  const TuningCurves tuning{pre.encoders, pre.intercepts, pre.scaled_encoders, pre.bias,
+                            [&](const double* J, double* out, std::size_t k) { neuron.rates(J, out, k); }};
   try {
-    ordered_dec = solver->solve(activities(*pre.neuron, ordered_encoders, ordered_bias, ordered_points),
-                               ordered_targets, info);  // n x mid, neurons in order.cols
+    bc.decoders = cache.solve(pre_index, *solver, tuning, eval_points, targets, info);
   } catch (const Error& e) {
     throw BuildError(where + "decoder solve failed: " + e.what());
   }
-  bc.decoders.resize(static_cast<Eigen::Index>(mid), static_cast<Eigen::Index>(pre.n_neurons));
-  for (std::size_t i = 0; i < order.cols.size(); ++i)
-    bc.decoders.col(order.cols[i]) = ordered_dec.row(static_cast<Eigen::Index>(i)).transpose();
   bc.solve = SolveReport{info.rmses, info.seconds, m, solver->describe(), info.method};
 
   // The transform with its rows scattered into the post slice; weights are its product with
@@ -291,6 +244,7 @@ BuiltModel build(const Network& net, const BuildOptions& options) {
   for (const Node& n : net.nodes())
     m.nodes.push_back({n.name(), n.size_in(), n.size_out(), n.model()->direct_feedthrough(), n.model()});
 
+  DecoderCache cache;
   for (std::size_t c = 0; c < net.connections().size(); ++c) {
     const Connection& conn = net.connections()[c];
     const ResolvedEnd& pre = graph.pre[c];
@@ -309,7 +263,7 @@ BuiltModel build(const Network& net, const BuildOptions& options) {
     if (pre.kind == Endpoint::Kind::ensemble) {
       bc.source = SourceKind::neurons;
       const std::uint64_t seed = derive_seed(net.seed(), "connection/" + conn.label() + "/eval_points");
-      build_decoded(bc, m.ensembles[pre.index], pre.indices, conn.function(), graph.mid[c], conn.eval_points(),
+      build_decoded(bc, cache, pre.index, m.ensembles[pre.index], pre.indices, conn.function(), graph.mid[c], conn.eval_points(),
                     conn.solver(), conn.transform(), sink, where, seed);
     } else if (pre.kind == Endpoint::Kind::neurons) {
       bc.source = SourceKind::neurons;
@@ -352,7 +306,7 @@ BuiltModel build(const Network& net, const BuildOptions& options) {
     const std::string where = probe.location().prefix() + "probe '" + probe.name() + "': ";
     if (target.kind == Endpoint::Kind::ensemble) {
       bc.source = SourceKind::neurons;
-      build_decoded(bc, m.ensembles[target.index], target.indices, {}, bp.size, nullptr, probe.solver(),
+      build_decoded(bc, cache, target.index, m.ensembles[target.index], target.indices, {}, bp.size, nullptr, probe.solver(),
                     Transform::identity(), sink, where, 0);
     } else if (target.kind == Endpoint::Kind::neurons) {
       bc.source = SourceKind::neurons;

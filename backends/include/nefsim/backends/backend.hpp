@@ -6,6 +6,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <memory>
+#include <optional>
 #include <string>
 #include <utility>
 #include <vector>
@@ -66,6 +67,9 @@ class Simulator {
   /// What the compile or the run lost or changed that a user should know (quantization,
   /// saturated inputs).
   virtual std::vector<std::string> warnings() const { return {}; }
+  /// Per model connection, the decoders this backend runs when it solved them again (the
+  /// loihi backend solves against the chip's tuning curves); nullptr: the model's own.
+  virtual const std::vector<std::optional<SolveReport>>* decoder_solves() const { return nullptr; }
 };
 
 /// Settings a backend may take; a backend given one it does not use refuses it.
