@@ -42,6 +42,15 @@ if(NEFSIM_SANITIZE)
   add_link_options(-fsanitize=${NEFSIM_SANITIZE})
 endif()
 
+# Precompiled Eigen (and GoogleTest for the tests): parsing Eigen costs about 2.5 s in every
+# translation unit, most of a clean build's time on two cores.
+option(NEFSIM_PCH "Precompile the Eigen and GoogleTest headers" ON)
+function(nefsim_precompile target)
+  if(NEFSIM_PCH)
+    target_precompile_headers(${target} PRIVATE <Eigen/Dense> <Eigen/SparseCore> <string> <vector> ${ARGN})
+  endif()
+endfunction()
+
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(Boost 1.74 REQUIRED COMPONENTS program_options)
 find_package(yaml-cpp REQUIRED)

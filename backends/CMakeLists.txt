@@ -18,3 +18,4 @@ add_library(nefsim_backends
 target_include_directories(nefsim_backends PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
                                            PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(nefsim_backends PUBLIC nefsim_core PRIVATE yaml-cpp)
+nefsim_precompile(nefsim_backends)

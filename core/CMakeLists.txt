@@ -16,3 +16,4 @@ target_include_directories(nefsim_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/includ
 # OpenBLAS (Debian's libopenblas-dev) for the decoder solve's Gram update and Cholesky.
 find_library(NEFSIM_OPENBLAS openblas REQUIRED)
 target_link_libraries(nefsim_core PUBLIC Eigen3::Eigen PRIVATE ${NEFSIM_OPENBLAS})
+nefsim_precompile(nefsim_core)

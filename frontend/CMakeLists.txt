@@ -23,3 +23,4 @@ add_executable(nefsim
 target_include_directories(nefsim PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/cli)
 target_link_libraries(nefsim PRIVATE nefsim_frontend nefsim_backends Boost::program_options)
 target_compile_definitions(nefsim PRIVATE NEFSIM_VERSION="${PROJECT_VERSION}")
+nefsim_precompile(nefsim_frontend)

@@ -11,3 +11,4 @@ add_library(nefsim_models
 )
 target_include_directories(nefsim_models PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(nefsim_models PUBLIC nefsim_core)
+nefsim_precompile(nefsim_models)

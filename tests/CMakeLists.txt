@@ -31,4 +31,8 @@ target_compile_definitions(nefsim_tests PRIVATE
   NEFSIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   NEFSIM_CLI="$<TARGET_FILE:nefsim>")
 add_dependencies(nefsim_tests nefsim)
+nefsim_precompile(nefsim_tests <gtest/gtest.h>)
+# The tests' own code at -O1 (the libraries they test keep the build's optimisation): it
+# compiles in about two thirds of the time and the suite still runs in seconds.
+target_compile_options(nefsim_tests PRIVATE -O1)
 gtest_discover_tests(nefsim_tests DISCOVERY_TIMEOUT 60)

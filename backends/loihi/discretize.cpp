@@ -167,6 +167,10 @@ void discretize_pieces(Mapping& m) {
     const Block& b = m.chip.blocks[m.pieces[p].block];
     m.discrete.push_back(discretize_piece(b, m.pieces[p], m.chip.dt));
     const DiscretePiece& d = m.discrete.back();
+    if (d.weight_exp < 0)
+      m.warnings.push_back(m.describe_piece(p) + ": the weight exponent is lowered to " + std::to_string(d.weight_exp) +
+                           " so that threshold and biases fit, so the voltage scale (and the threshold's resolution) loses " +
+                           std::to_string(-d.weight_exp) + " bits");
     if (d.bias_exp > 0)
       m.warnings.push_back(m.describe_piece(p) + ": biases need a 12-bit mantissa with exponent " + std::to_string(d.bias_exp) +
                            ", losing up to " + std::to_string(d.bias_exp) + " low bits");

@@ -285,7 +285,7 @@ Probe& Probe::attr(Attr a) {
                   (target_.kind == Endpoint::Kind::neurons && (a == Attr::spikes || a == Attr::voltage)) ||
                   (target_.kind == Endpoint::Kind::node && a == Attr::output);
   require(ok, "probe '" + name_ + "'", "attr",
-          "'" + attr_name(a) + "' cannot be probed on '" + target_.describe() +
+          std::string("'") + attr_name(a) + "' cannot be probed on '" + target_.describe() +
               "' (an ensemble has 'decoded', its .neurons 'spikes' and 'voltage', a node 'output')");
   attr_ = a;
   return *this;

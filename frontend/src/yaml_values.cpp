@@ -145,7 +145,7 @@ std::string describe(const YAML::Node& node) {
 }
 
 std::string with_suggestion(std::string_view word, const std::vector<std::string>& candidates) {
-  std::string out = "'" + std::string(word) + "'";
+  std::string out = std::string("'").append(word) + "'";
   if (auto c = closest(word, candidates)) out += " (did you mean '" + *c + "'?)";
   return out;
 }
