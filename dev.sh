@@ -52,7 +52,7 @@ case "${1:-}" in
     # accesses itself; instrumenting every Eigen member access for them costs 40 % of the
     # build. UBSan keeps its arithmetic checks (signed overflow, shifts, float casts, bounds).
     build build-sanitize -DNEFSIM_SANITIZE=address,undefined -DNEFSIM_BUILD_BENCH=OFF \
-      -DCMAKE_BUILD_TYPE=RelWithDebInfo -DNEFSIM_TEST_OPT=-O0 \
+      -DCMAKE_BUILD_TYPE=RelWithDebInfo \
       -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g1 -DNDEBUG -fno-sanitize=null,alignment,object-size,vptr"
     ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1 \
       ctest --test-dir build-sanitize --output-on-failure -j "$jobs"

@@ -33,8 +33,6 @@ target_compile_definitions(nefsim_tests PRIVATE
 add_dependencies(nefsim_tests nefsim)
 nefsim_precompile(nefsim_tests <gtest/gtest.h>)
 # The tests' own code at -O1 (the libraries they test keep the build's optimisation): it
-# compiles in about two thirds of the time and the suite still runs in seconds. The
-# sanitizer build uses -O0 here, where instrumenting inlined Eigen code is what costs.
-set(NEFSIM_TEST_OPT "-O1" CACHE STRING "Optimisation flag for the tests' own code")
-target_compile_options(nefsim_tests PRIVATE ${NEFSIM_TEST_OPT})
+# compiles in about two thirds of the time and the suite still runs in seconds.
+target_compile_options(nefsim_tests PRIVATE -O1)
 gtest_discover_tests(nefsim_tests DISCOVERY_TIMEOUT 60)

@@ -87,6 +87,7 @@ struct StateProbe {
   std::size_t probe = 0;            // the model's probe index
   std::size_t block = 0;
   std::vector<std::size_t> compartments;
+  double spike_value = 1000.0;      // spike probes: amplitude / dt, Nengo's spike height
 };
 
 struct ChipModel {

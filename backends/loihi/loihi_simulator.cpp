@@ -129,7 +129,7 @@ class ChipRuntime {
         const std::int32_t col = column_[p][c];
         if (col < 0) continue;
         d.index.push_back(static_cast<std::uint32_t>(col));
-        d.nonzero.push_back(1.0 / chip.dt);
+        d.nonzero.push_back(sp.spike_value);
       }
       std::sort(d.index.begin() + static_cast<std::ptrdiff_t>(first), d.index.end());
       d.row_start.push_back(d.index.size());

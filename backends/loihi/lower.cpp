@@ -178,7 +178,8 @@ class Lowering {
         continue;
       }
       std::vector<std::size_t> comps(bp.neuron_slice.begin(), bp.neuron_slice.end());
-      chip_.state_probes.push_back({p, ens_[bp.ensemble_index].block, std::move(comps)});
+      const ChipEnsemble& ce = ens_[bp.ensemble_index];
+      chip_.state_probes.push_back({p, ce.block, std::move(comps), ce.amplitude / m_.dt});
     }
   }
 
