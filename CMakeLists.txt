@@ -44,10 +44,17 @@ endif()
 
 # Precompiled Eigen (and GoogleTest for the tests): parsing Eigen costs about 2.5 s in every
 # translation unit, most of a clean build's time on two cores.
+# The libraries share nefsim_core's precompiled header (their flags are the same), so a
+# clean build compiles it once instead of once per library.
 option(NEFSIM_PCH "Precompile the Eigen and GoogleTest headers" ON)
 function(nefsim_precompile target)
-  if(NEFSIM_PCH)
+  if(NOT NEFSIM_PCH)
+    return()
+  endif()
+  if(ARGN OR target STREQUAL "nefsim_core")
     target_precompile_headers(${target} PRIVATE <Eigen/Dense> <Eigen/SparseCore> <string> <vector> ${ARGN})
+  else()
+    target_precompile_headers(${target} REUSE_FROM nefsim_core)
   endif()
 endfunction()
 
