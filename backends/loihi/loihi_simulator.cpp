@@ -45,18 +45,7 @@ class ChipRuntime {
     for (std::size_t p = 0; p < probes_.size(); ++p)
       bytes += static_cast<double>((emu_.counters().steps + steps) / period_[p]) * 8.0 * (1.0 + probes_[p].size);
     require_memory(bytes, "recording the chip's probes for " + std::to_string(steps) + " more steps");
-    for (std::size_t p = 0; p < probes_.size(); ++p) {
-      ProbeData& d = probes_[p];
-      const std::size_t samples = (emu_.counters().steps + steps) / period_[p];
-      d.t.reserve(samples);
-      if (d.sparse) {
-        d.row_start.reserve(samples + 1);
-        d.index.reserve(d.index.size() + (samples - d.samples()) * d.size / 8);
-        d.nonzero.reserve(d.index.capacity());
-      } else {
-        d.values.reserve(samples * d.size);
-      }
-    }
+    for (std::size_t p = 0; p < probes_.size(); ++p) probes_[p].reserve((emu_.counters().steps + steps) / period_[p]);
   }
 
   // The chip node's output: each readout from the state of the last chip step.

@@ -31,7 +31,7 @@ struct ChipEnsemble {
   std::size_t block = 0;
   ChipNeuron neuron;
   double amplitude = 1.0;
-  Eigen::VectorXd gain, bias;       // after the intercept limit
+  Eigen::VectorXd intercepts, gain, bias;  // after the intercept limit
   Eigen::MatrixXd scaled_encoders;  // encoders * gain / radius, with these gains
   Eigen::VectorXd gain_ratio;       // chip gain / reference gain, for neuron-sink weights
   std::size_t decode_synapse = npos;  // the shared decode-neuron encoder synapse, once made
@@ -105,10 +105,10 @@ class Lowering {
                        "' cannot run on the chip (it runs lif and spiking_rectified_linear)");
     }
     // nengo-loihi limits intercepts to 0.95 so that gains stay within the weights' range.
-    Eigen::VectorXd intercepts = b.intercepts.cwiseMin(kInterceptLimit);
+    ce.intercepts = b.intercepts.cwiseMin(kInterceptLimit);
     const auto clipped = (b.intercepts.array() > kInterceptLimit).count();
     if (clipped > 0) {
-      b.neuron->gain_bias(b.max_rates, intercepts, ce.gain, ce.bias);
+      b.neuron->gain_bias(b.max_rates, ce.intercepts, ce.gain, ce.bias);
       chip_.warnings.push_back(where + ": " + std::to_string(clipped) + " intercepts above " +
                                format_number(kInterceptLimit) + " limited to it (as nengo-loihi does), changing their gains");
     } else {
@@ -232,9 +232,7 @@ class Lowering {
     const BuiltConnection& c = m_.connections[ci];
     const ChipEnsemble& pre = ens_[c.source_index];
     const auto& prob = *c.problem;
-    const BuiltEnsemble& b = m_.ensembles[c.source_index];
-    const Eigen::VectorXd intercepts = b.intercepts.cwiseMin(kInterceptLimit);
-    const TuningCurves tuning{b.encoders, intercepts, pre.scaled_encoders, pre.bias,
+    const TuningCurves tuning{m_.ensembles[c.source_index].encoders, pre.intercepts, pre.scaled_encoders, pre.bias,
                               [&](const double* J, double* out, std::size_t k) { pre.neuron.rates(J, out, k); }};
     SolveInfo info;
     Eigen::MatrixXd D;

@@ -183,21 +183,7 @@ class ReferenceSimulator final : public Simulator {
     }
     require_memory(bytes, "recording the probes for " + std::to_string(steps_ + n) +
                               " steps (use sample_every, fewer probes or a shorter run)");
-    for (std::size_t p = 0; p < probes_.size(); ++p) {
-      const std::size_t period = probes_[p].built->period_steps;
-      const std::size_t samples = (steps_ + n) / period;
-      ProbeData& d = data_[p];
-      d.t.reserve(samples);
-      if (d.sparse) {
-        d.row_start.reserve(samples + 1);
-        // A guess at the spikes to come (a neuron fires in about 1 step of 8); beyond it the
-        // entries grow geometrically, never once per step.
-        d.index.reserve(d.index.size() + (samples - d.samples()) * d.size / 8);
-        d.nonzero.reserve(d.index.capacity());
-      } else {
-        d.values.reserve(samples * d.size);
-      }
-    }
+    for (std::size_t p = 0; p < probes_.size(); ++p) data_[p].reserve((steps_ + n) / probes_[p].built->period_steps);
   }
 
   void step() {

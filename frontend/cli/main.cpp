@@ -9,7 +9,9 @@
 
 #include <boost/program_options.hpp>
 
+#include "nefsim/backends/backend.hpp"
 #include "nefsim/core/errors.hpp"
+#include "nefsim/core/format.hpp"
 #include "map_command.hpp"
 #include "models_command.hpp"
 #include "run_command.hpp"
@@ -32,7 +34,29 @@ constexpr const char* kUsage =
     "  -h [ --help ]    show this help (or `nefsim COMMAND --help`)\n"
     "  --version        print the version\n";
 
+// Parses a command's options and its one positional MODEL.yaml into vm; prints the help and
+// returns false for --help.
+bool parse_model_command(const std::string& command, const std::vector<std::string>& args,
+                         const po::options_description& opts, po::variables_map& vm) {
+  po::options_description hidden;
+  hidden.add_options()("model", po::value<std::string>());
+  po::options_description all;
+  all.add(opts).add(hidden);
+  po::positional_options_description pos;
+  pos.add("model", 1);
+  po::store(po::command_line_parser(args).options(all).positional(pos).run(), vm);
+  po::notify(vm);
+  if (vm.count("help")) {
+    std::cout << opts;
+    return false;
+  }
+  if (!vm.count("model"))
+    throw nefsim::Error(command + ": missing MODEL.yaml (see `nefsim " + command + " --help`)");
+  return true;
+}
+
 int run_main(const std::vector<std::string>& args) {
+  const std::string backends = "backend to run on: " + nefsim::join(nefsim::backend_names());
   po::options_description opts("nefsim run MODEL.yaml [options]");
   opts.add_options()
       ("help,h", "show this help")
@@ -40,22 +64,10 @@ int run_main(const std::vector<std::string>& args) {
       ("dt", po::value<double>(), "step in seconds (overrides the model file; default 0.001)")
       ("seed", po::value<std::uint64_t>(), "network seed (overrides the model file)")
       ("out", po::value<std::string>(), "write DIR/probes/<probe>.csv and DIR/summary.json")
-      ("backend", po::value<std::string>()->default_value("reference"), "backend to run on: reference or loihi")
+      ("backend", po::value<std::string>()->default_value("reference"), backends.c_str())
       ("chip", po::value<std::string>(), "loihi backend: chip profile, loihi1 or a profile YAML file (default loihi1)");
-  po::options_description hidden;
-  hidden.add_options()("model", po::value<std::string>());
-  po::options_description all;
-  all.add(opts).add(hidden);
-  po::positional_options_description pos;
-  pos.add("model", 1);
   po::variables_map vm;
-  po::store(po::command_line_parser(args).options(all).positional(pos).run(), vm);
-  po::notify(vm);
-  if (vm.count("help")) {
-    std::cout << opts;
-    return 0;
-  }
-  if (!vm.count("model")) throw nefsim::Error("run: missing MODEL.yaml (see `nefsim run --help`)");
+  if (!parse_model_command("run", args, opts, vm)) return 0;
   nefsim::cli::RunOptions o;
   o.model_path = vm["model"].as<std::string>();
   if (vm.count("duration")) o.duration = vm["duration"].as<double>();
@@ -75,20 +87,8 @@ int map_main(const std::vector<std::string>& args) {
       ("chip", po::value<std::string>()->default_value("loihi1"), "chip profile: loihi1 or a profile YAML file")
       ("dt", po::value<double>(), "step in seconds (overrides the model file)")
       ("seed", po::value<std::uint64_t>(), "network seed (overrides the model file)");
-  po::options_description hidden;
-  hidden.add_options()("model", po::value<std::string>());
-  po::options_description all;
-  all.add(opts).add(hidden);
-  po::positional_options_description pos;
-  pos.add("model", 1);
   po::variables_map vm;
-  po::store(po::command_line_parser(args).options(all).positional(pos).run(), vm);
-  po::notify(vm);
-  if (vm.count("help")) {
-    std::cout << opts;
-    return 0;
-  }
-  if (!vm.count("model")) throw nefsim::Error("map: missing MODEL.yaml (see `nefsim map --help`)");
+  if (!parse_model_command("map", args, opts, vm)) return 0;
   nefsim::cli::MapOptions o;
   o.model_path = vm["model"].as<std::string>();
   o.chip = vm["chip"].as<std::string>();

@@ -9,6 +9,7 @@
 #include "nefsim/frontend/builder.hpp"
 #include "nefsim/frontend/model_file.hpp"
 #include "outputs.hpp"
+#include "run_command.hpp"
 
 namespace nefsim::cli {
 namespace {
@@ -53,12 +54,6 @@ void print_text(const std::string& model, const loihi::MapReport& r) {
   for (const auto& w : r.warnings) std::printf("  warning: %s\n", w.c_str());
 }
 
-std::string json_array(const std::vector<std::string>& items) {
-  std::string s = "[";
-  for (std::size_t i = 0; i < items.size(); ++i) s += (i ? ", " : "") + items[i];
-  return s + "]";
-}
-
 void print_json(const std::string& model, const loihi::MapReport& r) {
   std::vector<std::string> blocks, synapses, decoders, warnings;
   for (const auto& b : r.blocks) {
@@ -99,10 +94,7 @@ void print_json(const std::string& model, const loihi::MapReport& r) {
 }  // namespace
 
 int map_command(const MapOptions& opt) {
-  frontend::ModelFile file = frontend::load_model_file(opt.model_path);
-  if (opt.seed) file.network.set_seed(*opt.seed);
-  const double dt = opt.dt.value_or(file.run.dt);
-  if (!(dt > 0) || !std::isfinite(dt)) throw Error("--dt must be > 0 seconds (got " + format_number(dt) + ")");
+  const auto [file, dt] = load_model(opt.model_path, opt.seed, opt.dt);
   const BuiltModel model = frontend::build(file.network, {dt});
   const loihi::MapReport report = loihi::map_report(model, opt.chip);
   if (opt.json)

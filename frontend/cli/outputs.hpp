@@ -26,6 +26,8 @@ class JsonObject {
   std::vector<std::pair<std::string, std::string>> fields_;
 };
 std::string json_string(const std::string& s);
+/// "[a, b, ...]" from items that are already JSON.
+std::string json_array(const std::vector<std::string>& items);
 
 /// Writes `text` to `path` through a temporary file and a rename; throws nefsim::Error.
 void write_file_atomically(const std::string& path, const std::string& text);

@@ -84,9 +84,8 @@ std::string summary_json(const RunOptions& opt, const RunRecord& r) {
   for (const auto& p : r.sim->probe_data()) probes.add(p.name, "probes/" + p.name + ".csv");
   JsonObject backend_figures;
   for (const auto& [key, value] : r.sim->backend_metrics()) backend_figures.add(key, value);
-  std::string warnings = "[";
-  for (const auto& w : r.sim->warnings()) warnings += (warnings.size() > 1 ? ", " : "") + json_string(w);
-  warnings += "]";
+  std::vector<std::string> warnings;
+  for (const auto& w : r.sim->warnings()) warnings.push_back(json_string(w));
   JsonObject s;
   s.add("model", opt.model_path)
       .add("status", r.status)
@@ -104,7 +103,7 @@ std::string summary_json(const RunOptions& opt, const RunRecord& r) {
       .add_raw("gains", gains_json(*r.file))
       .add_raw("metrics", metrics_json(r.metrics))
       .add_raw("probes", probes.str())
-      .add_raw("warnings", warnings);
+      .add_raw("warnings", json_array(warnings));
   if (!r.sim->backend_metrics().empty()) s.add_raw(opt.backend, backend_figures.str());
   return s.str() + "\n";
 }
@@ -155,12 +154,18 @@ void print_summary(const RunRecord& r, const std::string& model_path) {
 
 }  // namespace
 
+std::pair<frontend::ModelFile, double> load_model(const std::string& path, std::optional<std::uint64_t> seed,
+                                                  std::optional<double> dt_flag) {
+  frontend::ModelFile file = frontend::load_model_file(path);
+  if (seed) file.network.set_seed(*seed);
+  const double dt = dt_flag.value_or(file.run.dt);
+  if (!(dt > 0) || !std::isfinite(dt)) throw Error("--dt must be > 0 seconds (got " + format_number(dt) + ")");
+  return {std::move(file), dt};
+}
+
 int run_command(const RunOptions& opt) {
   const auto t_build = Clock::now();
-  frontend::ModelFile file = frontend::load_model_file(opt.model_path);
-  if (opt.seed) file.network.set_seed(*opt.seed);
-  const double dt = opt.dt.value_or(file.run.dt);
-  if (!(dt > 0) || !std::isfinite(dt)) throw Error("--dt must be > 0 seconds (got " + format_number(dt) + ")");
+  const auto [file, dt] = load_model(opt.model_path, opt.seed, opt.dt);
   const std::optional<double> duration = opt.duration ? opt.duration : file.run.duration;
   if (!duration)
     throw Error(opt.model_path + ": no duration; set 'duration:' in the model file or pass --duration");

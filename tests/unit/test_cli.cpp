@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include "cli_runner.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -17,21 +19,8 @@ namespace {
 
 namespace fs = std::filesystem;
 
-struct Result {
-  int code;
-  std::string output;  // stdout and stderr
-};
-
-Result nefsim(const std::string& args) {
-  const std::string cmd = std::string(NEFSIM_CLI) + " " + args + " 2>&1";
-  Result r{0, {}};
-  FILE* p = popen(cmd.c_str(), "r");
-  char buf[4096];
-  while (std::size_t n = std::fread(buf, 1, sizeof buf, p)) r.output.append(buf, n);
-  const int status = pclose(p);
-  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return r;
-}
+using Result = nefsim::test::CliResult;
+Result nefsim(const std::string& args) { return nefsim::test::run_cli(args); }
 
 std::string read(const fs::path& p) {
   std::ifstream f(p);

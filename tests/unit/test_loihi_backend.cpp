@@ -5,14 +5,13 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
-#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <map>
 #include <string>
-#include <sys/wait.h>
 #include <unistd.h>
 
+#include "cli_runner.hpp"
 #include "nefsim/backends/backend.hpp"
 #include "nefsim/backends/loihi_report.hpp"
 #include "nefsim/core/errors.hpp"
@@ -25,10 +24,7 @@ namespace fs = std::filesystem;
 using namespace nefsim;
 
 BuiltModel build_yaml(const std::string& name, const std::string& yaml) {
-  const fs::path p = fs::temp_directory_path() / ("nefsim_loihi_" + name + "_" + std::to_string(::getpid()) + ".yaml");
-  std::ofstream(p) << yaml;
-  const frontend::ModelFile f = frontend::load_model_file(p.string());
-  fs::remove(p);
+  const frontend::ModelFile f = frontend::parse_model_text(yaml, name + ".yaml");
   return frontend::build(f.network, {f.run.dt});
 }
 
@@ -233,11 +229,9 @@ TEST(LoihiBackend, MapReportOfTheFlagship) {
 TEST(LoihiBackend, CliMapJsonAndRunSummary) {
   const std::string model = std::string(NEFSIM_SOURCE_DIR) + "/examples/cartpole_spiking_lqr.yaml";
   const auto run = [](const std::string& args, std::string& out) {
-    FILE* p = popen((std::string(NEFSIM_CLI) + " " + args + " 2>&1").c_str(), "r");
-    char buf[4096];
-    while (std::size_t n = std::fread(buf, 1, sizeof buf, p)) out.append(buf, n);
-    const int status = pclose(p);
-    return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+    const test::CliResult r = test::run_cli(args);
+    out = r.output;
+    return r.code;
   };
   std::string json;
   ASSERT_EQ(run("map " + model + " --json", json), 0) << json;

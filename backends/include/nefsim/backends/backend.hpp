@@ -46,6 +46,19 @@ struct ProbeData {
     std::fill_n(out, size, 0.0);
     for (std::size_t k = row_start[sample]; k < row_start[sample + 1]; ++k) out[index[k]] = nonzero[k];
   }
+  /// Reserves room for `samples` samples in all, so recording them does not allocate. A
+  /// sparse probe guesses that a neuron fires about 1 step in 8; beyond that its entries grow
+  /// geometrically, never once per step.
+  void reserve(std::size_t samples) {
+    t.reserve(samples);
+    if (sparse) {
+      row_start.reserve(samples + 1);
+      index.reserve(index.size() + (samples - this->samples()) * size / 8);
+      nonzero.reserve(index.capacity());
+    } else {
+      values.reserve(samples * size);
+    }
+  }
   bool operator==(const ProbeData&) const = default;
 };
 
