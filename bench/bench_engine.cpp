@@ -9,8 +9,10 @@
 #include <cmath>
 #include <cstdint>
 #include <filesystem>
+#include <fstream>
 #include <memory>
 #include <numbers>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -86,6 +88,61 @@ void BM_CommunicationChannel(benchmark::State& state) {
   state.counters["spikes_per_run"] = static_cast<double>(spikes);
 }
 BENCHMARK(BM_CommunicationChannel)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+// ---------------------------------------------------------------------------------------
+// 1b. PES: examples/learn_communication_channel.yaml (pre and post of 100 LIF, the pre -> post
+// connection learned from zero, error = post - stim), 10 s, against the same model without learning:
+// no learning_rule, no error connection into it, and the solved identity decoders, which is
+// what learning converges to (zero decoders would deliver no spikes at all and flatter the
+// baseline). Arg 1 learns, arg 0 does not; run_benchmarks.sh reports the ratio of their medians.
+
+// The example file, or (learn false) the same text without the learning rule, its error
+// connection and its weights probe (100 samples, a negligible cost); empty if the file no
+// longer has the lines this edits.
+std::string pes_model(bool learn) {
+  std::ifstream in(std::string(NEFSIM_SOURCE_DIR) + "/examples/learn_communication_channel.yaml");
+  std::stringstream buffer;
+  buffer << in.rdbuf();
+  std::string text = buffer.str();
+  if (learn) return text;
+  for (const std::string& cut : {std::string(", function: zero, learning_rule: {pes: {learning_rate: 1.0e-4}}"),
+                                std::string("  - {pre: error, post: learned.learning_rule}\n"),
+                                std::string("  - {name: weights, target: learned, sample_every: 0.1}\n")}) {
+    const std::size_t at = text.find(cut);
+    if (at == std::string::npos) return {};
+    text.erase(at, cut.size());
+  }
+  return text;
+}
+
+void BM_PesChannel(benchmark::State& state) {
+  const bool learn = state.range(0) != 0;
+  BuiltModel model;
+  const std::string text = pes_model(learn);
+  if (text.empty()) {
+    state.SkipWithError("examples/learn_communication_channel.yaml changed; update pes_model()");
+    return;
+  }
+  try {
+    model = frontend::build(frontend::parse_model_text(text, "pes.yaml").network, {kDt});
+  } catch (const std::exception& e) {
+    state.SkipWithError(e.what());
+    return;
+  }
+  const auto steps = static_cast<std::size_t>(std::llround(10.0 / kDt));
+  const Backend& ref = backend("reference");
+  for (auto _ : state) {
+    state.PauseTiming();
+    auto sim = ref.compile(model);
+    state.ResumeTiming();
+    sim->run_steps(steps);
+    state.PauseTiming();
+    sim.reset();
+    state.ResumeTiming();
+  }
+  state.counters["real_time_factor"] = Counter(10.0 * static_cast<double>(state.iterations()), Counter::kIsRate);
+}
+BENCHMARK(BM_PesChannel)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 // ---------------------------------------------------------------------------------------
 // 2. Neuron updates: one n-neuron 1-D LIF ensemble driven by a sine node.

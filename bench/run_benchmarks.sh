@@ -35,8 +35,9 @@ COMMON="--benchmark_repetitions=$REPS --benchmark_report_aggregates_only=true --
 
 echo "== engine benchmarks ($REPS repetitions, medians)"
 # shellcheck disable=SC2086
-"$BENCH" $COMMON --benchmark_out="$OUT/engine.json" \
-  --benchmark_filter='CommunicationChannel|NeuronUpdates|NeuronGroupStep|DecoderSolve/2048' ||
+# Interleaved repetitions, so a ratio such as PES's compares runs made side by side.
+"$BENCH" $COMMON --benchmark_enable_random_interleaving=true --benchmark_out="$OUT/engine.json" \
+  --benchmark_filter='CommunicationChannel|PesChannel|NeuronUpdates|NeuronGroupStep|DecoderSolve/2048' ||
   die "bench_engine failed"
 
 echo
@@ -88,6 +89,11 @@ E=$OUT/engine.json
 S=$OUT/solve.json
 channel_ms=$(median "$E" BM_CommunicationChannel real_time)
 channel_rtf=$(median "$E" BM_CommunicationChannel real_time_factor)
+pes_plain_ms=$(median "$E" BM_PesChannel/0 real_time)
+pes_learn_ms=$(median "$E" BM_PesChannel/1 real_time)
+pes_ratio=""
+[ -n "$pes_plain_ms" ] && [ -n "$pes_learn_ms" ] &&
+  pes_ratio=$(awk -v a="$pes_learn_ms" -v b="$pes_plain_ms" 'BEGIN { printf "%.4g", a / b }')
 updates_sim=$(median "$E" BM_NeuronUpdates/10000 neuron_updates_per_second)
 updates_group=$(median "$E" BM_NeuronGroupStep/10000 neuron_updates_per_second)
 solve2048_ms=$(median "$E" BM_DecoderSolve/2048 real_time)
@@ -137,6 +143,7 @@ echo "== figures (medians of $REPS repetitions)"
 printf '%-46s %12s %-8s %12s  %s\n' figure value unit floor verdict
 row "channel: run time per 10 simulated s"          "$channel_ms"     "<"  10      ms
 row "channel: real-time factor"                     "$channel_rtf"    "-"  ""      x
+row "PES channel: run time with learning / without" "$pes_ratio"      "<"  1.30    x
 row "neuron updates/s, simulator (10,000 LIF)"      "$updates_sim"    ">=" 5e8     1/s
 row "neuron updates/s, NeuronGroup::step alone"     "$updates_group"  "-"  ""      1/s
 row "decoder solve, 2048 neurons (build)"           "$solve2048_s"    "<"  0.2     s

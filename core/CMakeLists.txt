@@ -5,6 +5,7 @@ add_library(nefsim_core
   src/distributions.cpp
   src/neuron_types.cpp
   src/synapse.cpp
+  src/learning_rule.cpp
   src/solvers.cpp
   src/decoder_solve.cpp
   src/dense_kernels.cpp

@@ -7,6 +7,7 @@ add_library(nefsim_models
   src/pid.cpp
   src/sliding_mode.cpp
   src/mpc.cpp
+  src/gate.cpp
   src/node_model_types.cpp
 )
 target_include_directories(nefsim_models PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

@@ -23,6 +23,7 @@ add_executable(nefsim_tests
   unit/test_loihi_discretize.cpp
   unit/test_loihi_emulator.cpp
   unit/test_loihi_mapping.cpp
+  unit/test_learning.cpp
 )
 target_link_libraries(nefsim_tests PRIVATE nefsim_frontend nefsim_models nefsim_backends GTest::gtest_main)
 # The Loihi backend's private headers (loihi/discretize.hpp, ...), for its unit tests.

@@ -47,6 +47,7 @@ class Lowering {
   }
 
   ChipModel run() {
+    refuse_learning();
     for (std::size_t e = 0; e < m_.ensembles.size(); ++e) ensemble(e);
     host_probes();
     for (std::size_t c = 0; c < m_.connections.size(); ++c) connection(c);
@@ -189,6 +190,18 @@ class Lowering {
     h.problem.reset();
     if (h.sink == SinkKind::probe) h.sink_index = chip_.host_probe_of[c.sink_index];
     return h;
+  }
+
+  // On Loihi, PES runs on the cores' learning engines: pre traces every 2 steps, weight
+  // updates every 4, the error sent from the host rounded to +-127 after x100 (loihi.md 1d,
+  // step 2). This emulator does not model that engine, so it refuses rather than run the
+  // connection with frozen weights.
+  void refuse_learning() const {
+    for (const BuiltConnection& c : m_.connections)
+      if (c.learning)
+        throw BuildError("loihi: " + conn_name(c) + " learns with " + c.learning->rule.describe() +
+                         "; the loihi backend does not run learning rules (its emulator has no model of the "
+                         "chip's learning engine); run this model with --backend reference");
   }
 
   void connection(std::size_t ci) {

@@ -32,6 +32,33 @@ struct FanOut {
   }
 };
 
+struct EnsembleRun;
+struct Conn;
+
+// A connection that learns with PES: its matrix L (learned rows x n), the pre neurons'
+// outputs filtered by the rule's pre synapse, and the error connections into it. L is
+// row-major: the update, which touches every weight every step, runs along contiguous rows
+// and vectorizes; a spike reads one weight per row (few rows: the post's dimensions).
+struct Learner {
+  const BuiltConnection::Learning* spec;
+  Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> L;
+  double alpha;                     // -learning_rate * dt / n
+  const EnsembleRun* pre = nullptr;
+  FilterState activity_filter;
+  std::vector<double> spikes, activity;  // this step's pre outputs (dense), and filtered
+  std::vector<const Conn*> errors;
+  std::vector<double> error;
+
+  Learner(const BuiltConnection::Learning& l, double dt)
+      : spec(&l),
+        L(l.initial),
+        alpha(-l.rule.learning_rate * dt / static_cast<double>(l.initial.cols())),
+        activity_filter(discretize(l.rule.pre_synapse, dt), static_cast<std::size_t>(l.initial.cols())),
+        spikes(static_cast<std::size_t>(l.initial.cols()), 0.0),
+        activity(spikes.size(), 0.0),
+        error(static_cast<std::size_t>(l.initial.rows()), 0.0) {}
+};
+
 struct Conn {
   const BuiltConnection* built;
   FanOut fan;
@@ -42,6 +69,7 @@ struct Conn {
   // Node sources: the sliced output and the function's result, when not the output itself.
   bool node_identity = true;
   std::vector<double> gathered, mapped;
+  std::unique_ptr<Learner> learner;
 
   Conn(const BuiltConnection& c, double dt)
       : built(&c),
@@ -54,6 +82,7 @@ struct Conn {
       filter = std::make_unique<FilterState>(discretize(c.synapse, dt), size);
       filtered.assign(size, 0.0);
     }
+    if (c.learning) learner = std::make_unique<Learner>(*c.learning, dt);
   }
   // The ring slots of the current step k (k % slots) and of its arrivals ((k + delay) % slots),
   // kept as cursors rather than recomputed: a division per use costs more than the delivery.
@@ -119,6 +148,11 @@ class ReferenceSimulator final : public Simulator {
       r.out.assign(n.size_out, 0.0);
     }
     for (Conn& c : conns_) wire(c);
+    for (Conn& c : conns_)
+      if (c.learner) {
+        c.learner->pre = &ens_[c.built->source_index];
+        learners_.push_back(c.learner.get());
+      }
     for (const auto& p : model_.probes) {
       if (p.kind == BuiltProbe::Kind::voltage && !ens_[p.ensemble_index].group->voltage())
         throw BuildError("probe '" + p.name + "': neuron type '" +
@@ -172,6 +206,7 @@ class ReferenceSimulator final : public Simulator {
       case SinkKind::neurons: ens_[b.sink_index].in_current.push_back(&c); break;
       case SinkKind::node: nodes_[b.sink_index].inputs.push_back(&c); break;
       case SinkKind::probe: break;
+      case SinkKind::learning_rule: conns_[b.sink_index].learner->errors.push_back(&c); break;
     }
   }
 
@@ -201,6 +236,7 @@ class ReferenceSimulator final : public Simulator {
     }
     for (Conn& c : conns_)
       if (c.filter) c.filter->step(c.current_slot(), c.filtered.data());
+    for (Learner* l : learners_) filter_activity(*l);
     ++steps_;
     record_probes();
     for (Conn& c : conns_) {
@@ -228,8 +264,51 @@ class ReferenceSimulator final : public Simulator {
     if (b.neuron->spiking()) e.spikes += e.n_active;
     for (Conn* c : e.out) {
       double* slot = c->arrival_slot();
+      if (c->learner) {
+        learn(*c->learner);
+        deliver_learned(*c->learner, e, slot);
+        continue;
+      }
       for (std::size_t a = 0; a < e.n_active; ++a) c->fan.deliver(e.active[a], e.value[a], slot);
     }
+  }
+
+  // PES, before this step's spikes are delivered: L += alpha * e (x) a, with the error and the
+  // filtered activities both as of the previous step (Nengo reads them before its synapses
+  // update). A zero error, or learning rate 0, leaves L untouched.
+  static void learn(Learner& l) {
+    std::fill(l.error.begin(), l.error.end(), 0.0);
+    for (const Conn* c : l.errors) add_into(l.error.data(), c->visible(), l.error.size());
+    if (l.alpha == 0.0) return;
+    const std::size_t n = l.activity.size();
+    const double* a = l.activity.data();
+    for (Eigen::Index r = 0; r < l.L.rows(); ++r) {
+      const double c = l.alpha * l.error[static_cast<std::size_t>(r)];
+      if (c == 0.0) continue;
+      double* row = l.L.row(r).data();
+      for (std::size_t j = 0; j < n; ++j) row[j] += c * a[j];
+    }
+  }
+
+  static void deliver_learned(const Learner& l, const EnsembleRun& e, double* slot) {
+    const auto& rows = l.spec->rows;
+    const double* scale = l.spec->row_scale.data();
+    const double* L = l.L.data();
+    const std::size_t n = static_cast<std::size_t>(l.L.cols());
+    for (std::size_t a = 0; a < e.n_active; ++a) {
+      const double* w = L + e.active[a];
+      const double v = e.value[a];
+      for (std::size_t r = 0; r < rows.size(); ++r) slot[rows[r]] += scale[r] * w[r * n] * v;
+    }
+  }
+
+  // The rule's pre synapse over this step's pre outputs, scattered densely for the filter and
+  // cleared again, so the cost is the filter's n plus the spikes.
+  static void filter_activity(Learner& l) {
+    const EnsembleRun& e = *l.pre;
+    for (std::size_t a = 0; a < e.n_active; ++a) l.spikes[e.active[a]] = e.value[a];
+    l.activity_filter.step(l.spikes.data(), l.activity.data());
+    for (std::size_t a = 0; a < e.n_active; ++a) l.spikes[e.active[a]] = 0.0;
   }
 
   void gather(NodeRun& n) {
@@ -298,6 +377,11 @@ class ReferenceSimulator final : public Simulator {
           for (std::size_t i : b.neuron_slice) d.values.push_back(v[i]);
           break;
         }
+        case BuiltProbe::Kind::weights: {
+          const auto& L = conns_[b.connection_index].learner->L;  // row-major, as recorded
+          d.values.insert(d.values.end(), L.data(), L.data() + L.size());
+          break;
+        }
         case BuiltProbe::Kind::spikes: {
           // The neurons that fired, in ascending order, so the sample's indices are sorted
           // whenever the slice is (a reordering slice sorts them below).
@@ -334,6 +418,7 @@ class ReferenceSimulator final : public Simulator {
   std::deque<EnsembleRun> ens_;
   std::deque<NodeRun> nodes_;
   std::vector<ProbeRun> probes_;
+  std::vector<Learner*> learners_;
   std::vector<ProbeData> data_;
   std::size_t steps_ = 0;
 };

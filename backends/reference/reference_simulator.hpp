@@ -11,10 +11,13 @@
 //   2. Each unit delivers its output as events: a fired neuron adds its output times its
 //      fan-out column (precomputed, column-major weights) into the connection's arrival slot
 //      for step k + delay, so delivery costs spikes x fan-out, not neurons x targets. A node
-//      delivers its whole output the same way.
+//      delivers its whole output the same way. A connection that learns (PES) first updates
+//      its weights from the error visible this step and the pre activities filtered up to the
+//      previous step, then delivers with the new weights.
 //   3. Nodes advance their state with this step's input (a node without direct feedthrough,
 //      such as a plant, reads its input only here).
-//   4. Synapses filter this step's arrivals; probes record; arrival slots are cleared.
+//   4. Synapses filter this step's arrivals, learning rules their pre activities; probes
+//      record; arrival slots are cleared.
 // Nothing in a step allocates: buffers are sized at compile and probe storage is reserved
 // before each run.
 

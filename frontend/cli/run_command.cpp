@@ -78,6 +78,8 @@ std::string summary_json(const RunOptions& opt, const RunRecord& r) {
         .add("n_eval_points", static_cast<std::uint64_t>(solve->n_eval_points))
         .add("rmse", solve->rmses.size() ? solve->rmses.mean() : 0.0)
         .add("seconds", solve->seconds);
+    // A learning connection's decoders are where learning starts; its weights probe shows the rest.
+    if (m.connections[i].learning) o.add("learning_rule", m.connections[i].learning->rule.describe());
     decoders.add_raw(m.connections[i].label, o.str());
   }
   JsonObject probes;
@@ -127,9 +129,10 @@ void print_summary(const RunRecord& r, const std::string& model_path) {
   for (std::size_t i = 0; i < m.connections.size(); ++i) {
     const SolveReport* solve = solve_of(r, i);
     if (solve && m.connections[i].sink != SinkKind::probe)
-      std::printf("  decoders %s: rmse %.4g over %zu eval points (%.3f s)%s\n", m.connections[i].label.c_str(),
+      std::printf("  decoders %s: rmse %.4g over %zu eval points (%.3f s)%s%s\n", m.connections[i].label.c_str(),
                   solve->rmses.size() ? solve->rmses.mean() : 0.0, solve->n_eval_points, solve->seconds,
-                  r.sim->decoder_solves() ? ", solved for the backend's tuning curves" : "");
+                  r.sim->decoder_solves() ? ", solved for the backend's tuning curves" : "",
+                  m.connections[i].learning ? (", then learned by " + m.connections[i].learning->rule.describe()).c_str() : "");
   }
   const double sim_seconds = r.sim->time();
   std::printf("  ran %zu steps (%.4g s simulated at dt %g) in %.4f s: %.0fx real time\n", r.sim->steps(),

@@ -137,6 +137,7 @@ struct SinkSpec {
 SinkSpec sink_of(const ResolvedEnd& post, const std::vector<BuiltEnsemble>& ensembles) {
   SinkSpec s{SinkKind::node, post.index, post.full_size, post.indices, nullptr};
   if (post.kind == Endpoint::Kind::ensemble) s.kind = SinkKind::ensemble;
+  if (post.kind == Endpoint::Kind::learning_rule) s.kind = SinkKind::learning_rule;
   if (post.kind == Endpoint::Kind::neurons) {
     s.kind = SinkKind::neurons;
     s.gain = &ensembles[post.index].gain;
@@ -265,6 +266,13 @@ BuiltModel build(const Network& net, const BuildOptions& options) {
       const std::uint64_t seed = derive_seed(net.seed(), "connection/" + conn.label() + "/eval_points");
       build_decoded(bc, cache, pre.index, m.ensembles[pre.index], pre.indices, conn.function(), graph.mid[c], conn.eval_points(),
                     conn.solver(), conn.transform(), sink, where, seed);
+      if (conn.learning_rule()) {
+        Eigen::VectorXd scale = Eigen::VectorXd::Ones(static_cast<Eigen::Index>(sink.rows.size()));
+        for (std::size_t r = 0; sink.gain && r < sink.rows.size(); ++r)
+          scale[static_cast<Eigen::Index>(r)] = (*sink.gain)[static_cast<Eigen::Index>(sink.rows[r])];
+        bc.learning = BuiltConnection::Learning{*conn.learning_rule(), sink.rows, std::move(scale),
+                                                dense_transform(conn.transform(), graph.mid[c]) * bc.decoders};
+      }
     } else if (pre.kind == Endpoint::Kind::neurons) {
       bc.source = SourceKind::neurons;
       build_direct(bc, pre.full_size, pre.indices, pre.indices.size(), conn.transform(), sink);
@@ -288,6 +296,15 @@ BuiltModel build(const Network& net, const BuildOptions& options) {
     bp.period_steps = period_steps(probe, options.dt);
     bp.target = probe.target().describe();
     bp.attr = Probe::attr_name(probe.attr());
+    if (target.kind == Endpoint::Kind::connection) {
+      if (!probe.synapse().is_none())
+        throw BuildError(probe.location().prefix() + "probe '" + probe.name() + "': a weights probe records the "
+                         "weights themselves; remove its synapse");
+      bp.kind = BuiltProbe::Kind::weights;
+      bp.connection_index = target.index;
+      m.probes.push_back(std::move(bp));
+      continue;
+    }
     const bool raw_spikes = probe.attr() == Probe::Attr::spikes && probe.synapse().is_none();
     if (probe.attr() == Probe::Attr::voltage || raw_spikes) {
       bp.kind = raw_spikes ? BuiltProbe::Kind::spikes : BuiltProbe::Kind::voltage;

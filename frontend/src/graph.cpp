@@ -50,10 +50,54 @@ std::string known_names(const Network& net, const std::string& wanted) {
   return (best.empty() ? "" : "did you mean '" + best + "'? ") + "known: " + list;
 }
 
+// The connection named `name` that learns (a learning rule's error input or a weights probe).
+std::size_t learning_connection(const Network& net, const Endpoint& end, const std::string& where) {
+  std::vector<std::size_t> matches;
+  std::string learning;
+  for (std::size_t c = 0; c < net.connections().size(); ++c) {
+    const Connection& conn = net.connections()[c];
+    if (conn.learning_rule()) learning += (learning.empty() ? "" : ", ") + conn.name();
+    if (!conn.name().empty() && conn.name() == end.name) matches.push_back(c);
+  }
+  if (matches.size() > 1)
+    throw BuildError(where + "'" + end.describe() + "': " + std::to_string(matches.size()) +
+                     " connections are named '" + end.name + "'; give them distinct names");
+  const std::string known = learning.empty() ? "no connection has a learning rule" : "learning connections: " + learning;
+  if (matches.empty()) throw BuildError(where + "'" + end.describe() + "': no connection is named '" + end.name + "' (" + known + ")");
+  if (!net.connections()[matches[0]].learning_rule())
+    throw BuildError(where + "'" + end.describe() + "': connection '" + end.name +
+                     "' has no learning rule (give it learning_rule: {pes: {...}}; " + known + ")");
+  return matches[0];
+}
+
 ResolvedEnd resolve(const Network& net, const Endpoint& end, bool as_post, const std::string& where) {
   ResolvedEnd r;
   r.kind = end.kind;
   bool found = false;
+  if (end.kind == Endpoint::Kind::learning_rule || end.kind == Endpoint::Kind::connection) {
+    if (end.kind == Endpoint::Kind::learning_rule && !as_post)
+      throw BuildError(where + "'" + end.describe() + "' is an error input; it can only be a connection's post");
+    if (end.kind == Endpoint::Kind::connection && as_post)
+      throw BuildError(where + "'" + end.describe() + "' is a connection; to send it an error, connect to '" +
+                       end.name + ".learning_rule'");
+    r.index = learning_connection(net, end, where);
+    const Connection& learned = net.connections()[r.index];
+    const std::string at = learned.location().prefix() + "connection '" + learned.label() + "': ";
+    const ResolvedEnd pre = resolve(net, learned.pre(), false, at + "pre ");
+    const ResolvedEnd post = resolve(net, learned.post(), true, at + "post ");
+    if (pre.kind != Endpoint::Kind::ensemble)
+      throw BuildError(at + "PES learns decoders, so pre must be an ensemble's decoded value (got '" +
+                       learned.pre().describe() + "')");
+    if (post.kind == Endpoint::Kind::learning_rule)
+      throw BuildError(at + "a learning connection cannot itself feed a learning rule");
+    // The error has the learned output's size; a weights probe records post x pre neurons.
+    r.full_size = post.indices.size();
+    if (end.kind == Endpoint::Kind::connection) {
+      if (!end.slice.all()) throw BuildError(where + "a weights probe records the whole matrix; remove the slice");
+      r.full_size *= net.ensembles()[pre.index].n_neurons();
+    }
+    found = true;
+  }
   for (std::size_t i = 0; i < net.ensembles().size() && !found; ++i) {
     const Ensemble& e = net.ensembles()[i];
     if (e.name() != end.name) continue;
@@ -90,6 +134,15 @@ ResolvedEnd resolve(const Network& net, const Endpoint& end, bool as_post, const
 
 std::size_t unit_vertex(const Network& net, const ResolvedEnd& r) {
   return r.kind == Endpoint::Kind::node ? net.ensembles().size() + r.index : r.index;
+}
+
+// The unit that reads a connection's value: its post's, or for an error into a learning rule
+// the learning connection's pre ensemble, which applies the rule before it delivers spikes.
+std::size_t reader_vertex(const Network& net, const ResolvedEnd& post, const std::vector<ResolvedEnd>& pre_of) {
+  if (post.kind != Endpoint::Kind::learning_rule) return unit_vertex(net, post);
+  const Connection& learned = net.connections()[post.index];
+  if (post.index < pre_of.size()) return unit_vertex(net, pre_of[post.index]);
+  return unit_vertex(net, resolve(net, learned.pre(), false, ""));
 }
 
 std::string unit_name(const Network& net, std::size_t v) {
@@ -152,10 +205,16 @@ GraphCheck check_graph(const Network& net) {
                        " (set a transform of shape " + std::to_string(post.indices.size()) + "x" +
                        std::to_string(mid) + ", or slice pre or post)");
 
+    if (pre.kind == Endpoint::Kind::learning_rule || pre.kind == Endpoint::Kind::connection)
+      throw BuildError(where + "pre '" + conn.pre().describe() + "' is not a value a connection can read");
+    if (conn.learning_rule() && pre.kind != Endpoint::Kind::ensemble)
+      throw BuildError(where + "PES learns decoders, so pre must be an ensemble's decoded value (got '" +
+                       conn.pre().describe() + "')");
+
     const bool orders = conn.synapse().is_none() && conn.delay_steps() == 0 &&
                         !(post.kind == Endpoint::Kind::node &&
                           !net.nodes()[post.index].model()->direct_feedthrough());
-    if (orders) boost::add_edge(unit_vertex(net, pre), unit_vertex(net, post), c, g);
+    if (orders) boost::add_edge(unit_vertex(net, pre), reader_vertex(net, post, out.pre), c, g);
     out.mid.push_back(mid);
     out.pre.push_back(std::move(pre));
     out.post.push_back(std::move(post));
@@ -196,7 +255,7 @@ GraphCheck check_graph(const Network& net) {
     std::string cycle = unit_name(net, to), conns;
     for (std::size_t e : edges) {
       const Connection& c = net.connections()[e];
-      cycle += " -> " + unit_name(net, unit_vertex(net, out.post[e]));
+      cycle += " -> " + unit_name(net, reader_vertex(net, out.post[e], out.pre));
       conns += (conns.empty() ? "'" : ", '") + c.label() + "'";
     }
     const Connection& first = net.connections()[edges.front()];

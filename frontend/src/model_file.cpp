@@ -117,9 +117,22 @@ NodeModelPtr frontend_node_model(const Fields& f) {
   });
 }
 
+/// {pes: {learning_rate: 1.0e-4, pre_synapse: 0.005}}, both optional (Nengo's defaults).
+Pes read_learning_rule(const Value& v) {
+  const auto [kind, arg] = yaml::single_entry(v, {"pes"}, "learning rule");
+  Pes rule;
+  if (yaml::is_null(arg)) return rule;
+  const Fields p(arg);
+  p.check_known({"learning_rate", "pre_synapse"});
+  double rate = rule.learning_rate;
+  if (const auto x = p.get("learning_rate")) rate = yaml::read_double(*x);
+  if (const auto x = p.get("pre_synapse")) rule.pre_synapse = yaml::read_synapse(*x);
+  return p.guard([&] { return Pes::make(rate, rule.pre_synapse); });
+}
+
 Probe::Attr read_attr(const Value& v) {
-  const std::vector<Probe::Attr> attrs{Probe::Attr::decoded, Probe::Attr::spikes,
-                                       Probe::Attr::voltage, Probe::Attr::output};
+  const std::vector<Probe::Attr> attrs{Probe::Attr::decoded, Probe::Attr::spikes, Probe::Attr::voltage,
+                                       Probe::Attr::output, Probe::Attr::weights};
   std::vector<std::string> names;
   for (const auto a : attrs) names.push_back(Probe::attr_name(a));
   const std::string text = yaml::read_string(v);
@@ -151,6 +164,7 @@ class Loader {
       network_.node(name, made_.at(name)).location(declared_.at(name).self().location());
     for (const Value& v : section(f, "ensembles")) ensemble(v);
     for (const Value& v : section(f, "connections")) connection(v);
+    check_learning_rule_posts();
     for (const Value& v : section(f, "probes")) probe(v);
     for (const Value& v : section(f, "metrics")) metric(v);
     out.network = std::move(network_);
@@ -160,16 +174,29 @@ class Loader {
   }
 
  private:
-  /// "a", "a.neurons", "stim[0]", "a[0:2]", "a.neurons[1:10:2]". The kind comes from the
-  /// declared nodes and ensembles, so an unknown name fails here, where it is written.
-  Endpoint read_endpoint(const Value& v) const {
+  /// "a", "a.neurons", "stim[0]", "a[0:2]", "a.neurons[1:10:2]", "learned.learning_rule"
+  /// (a connection's error input) and, for probes, "learned" (a connection's weights). The
+  /// kind comes from the declared nodes and ensembles, so an unknown name fails here, where it
+  /// is written; learning rules are checked once every connection is read.
+  Endpoint read_endpoint(const Value& v, bool probe_target = false) {
     const std::string text = yaml::read_string(v);
     const std::size_t bracket = std::min(text.find('['), text.size());
     std::string name = text.substr(0, bracket);
-    const std::string suffix = ".neurons";
+    const std::string suffix = ".neurons", rule_suffix = ".learning_rule";
+    if (name.size() > rule_suffix.size() && name.ends_with(rule_suffix)) {
+      if (bracket != text.size()) v.fail("a learning rule takes the whole error; remove the slice");
+      name.resize(name.size() - rule_suffix.size());
+      rule_posts_.emplace_back(v, name);
+      return {Endpoint::Kind::learning_rule, name, {}};
+    }
     const bool neurons = name.size() > suffix.size() && name.ends_with(suffix);
     if (neurons) name.resize(name.size() - suffix.size());
     Endpoint e{Endpoint::Kind::ensemble, name, yaml::read_slice(v, text.substr(bracket))};
+    if (probe_target && !neurons && !network_.find_node(name) && !network_.find_ensemble(name) &&
+        connection_names_.count(name)) {
+      if (bracket != text.size()) v.fail("a weights probe records the whole matrix; remove the slice");
+      return {Endpoint::Kind::connection, name, {}};
+    }
     if (network_.find_node(name)) {
       if (neurons) v.fail("'" + name + "' is a node; only ensembles have .neurons");
       e.kind = Endpoint::Kind::node;
@@ -179,6 +206,9 @@ class Loader {
       std::vector<std::string> known;
       for (const auto& n : network_.nodes()) known.push_back(n.name());
       for (const auto& en : network_.ensembles()) known.push_back(en.name());
+      if (connection_names_.count(name))
+        v.fail("'" + name + "' is a connection; connect an error to '" + name +
+               ".learning_rule', or probe its weights with a probe target '" + name + "'");
       v.fail("unknown object " + yaml::with_suggestion(name, known) +
              (known.empty() ? " (no nodes or ensembles are declared)"
                             : " (known: " + join(known) + ")"));
@@ -261,8 +291,10 @@ class Loader {
     const std::string name = f.get("name") ? read_name(f, "connection", connection_names_) : "";
     if (name.empty()) f.set_owner("connection");
     f.check_known({"pre", "post", "name", "transform", "function", "synapse", "solver",
-                   "eval_points", "delay_steps"});
+                   "eval_points", "delay_steps", "learning_rule"});
     const Endpoint pre = read_endpoint(f.require("pre"));
+    if (pre.kind == Endpoint::Kind::learning_rule)
+      f.require("pre").fail("a learning rule is an error input; it can only be a post");
     const Endpoint post = read_endpoint(f.require("post"));
     Connection& c = network_.connect(pre, post);
     c.location(v.location());
@@ -277,7 +309,26 @@ class Loader {
       if (const auto x = f.get("solver")) c.solver(yaml::read_solver(*x));
       if (const auto x = f.get("eval_points")) c.eval_points(yaml::read_distribution(*x));
       if (const auto x = f.get("delay_steps")) c.delay_steps(yaml::read_int(*x));
+      if (const auto x = f.get("learning_rule")) c.learning_rule(read_learning_rule(*x));
     });
+  }
+
+  /// Every "<name>.learning_rule" post names a connection that learns (in any order).
+  void check_learning_rule_posts() const {
+    std::vector<std::string> learning;
+    for (const Connection& c : network_.connections())
+      if (c.learning_rule()) learning.push_back(c.name());
+    const std::string known =
+        learning.empty() ? " (no connection has a learning_rule)" : " (learning connections: " + join(learning) + ")";
+    for (const auto& [v, name] : rule_posts_) {
+      if (!connection_names_.count(name)) {
+        std::vector<std::string> names;
+        for (const auto& [n, unused] : connection_names_) names.push_back(n);
+        v.fail("unknown connection " + yaml::with_suggestion(name, names) + known);
+      }
+      if (std::find(learning.begin(), learning.end(), name) == learning.end())
+        v.fail("connection '" + name + "' has no learning_rule" + known);
+    }
   }
 
   /// A transform, or {lqr: {plant, Q, R}}: the gains -K designed on a plant, so that the
@@ -295,7 +346,7 @@ class Loader {
     Fields f(v);
     const std::string name = read_name(f, "probe", probe_names_);
     f.check_known({"name", "target", "attr", "synapse", "sample_every", "solver"});
-    const Endpoint target = read_endpoint(f.require("target"));
+    const Endpoint target = read_endpoint(f.require("target"), true);
     f.guard([&] {
       Probe& p = network_.probe(name, target);
       p.location(v.location());
@@ -353,6 +404,7 @@ class Loader {
   // named connections have their own.
   Names objects_, connection_names_, probe_names_, metric_names_;
   std::vector<std::string> node_order_;
+  std::vector<std::pair<Value, std::string>> rule_posts_;  // "<name>.learning_rule" posts, checked at the end
   std::map<std::string, Fields> declared_;
   std::map<std::string, NodeModelPtr> made_;
   std::set<std::string> making_;

@@ -208,6 +208,15 @@ NeuronTypePtr read_neuron(const Value& v) {
 }
 
 ValueFunction read_function(const Value& v) {
+  if (v.node.IsMap()) {
+    // {zero: n}: n zeros whatever the input, the usual start of a learned connection whose
+    // output size differs from its pre's (Nengo's function=lambda x: [0] * n).
+    const auto [kind, arg] = single_entry(v, {"zero"}, "sized function");
+    const int n = read_int(arg);
+    if (n < 1) arg.fail("must be >= 1 (got " + std::to_string(n) + ")");
+    return fixed_size_function("zero", static_cast<std::size_t>(n),
+                               [](std::span<const double>, std::span<double> y) { std::fill(y.begin(), y.end(), 0.0); });
+  }
   const std::string name = read_string(v);
   check_choice(v, name, named_function_names(), "function");
   return v.guard([&] { return named_function(name); });

@@ -25,7 +25,7 @@ Synapse read_synapse(const Value& v);
 SolverPtr read_solver(const Value& v);
 /// A neuron type name, or {type: name, parameter: value, ...}.
 NeuronTypePtr read_neuron(const Value& v);
-/// One of the named functions of value_function.hpp.
+/// One of the named functions of value_function.hpp, or {zero: n} (n zeros).
 ValueFunction read_function(const Value& v);
 /// A number (scalar), a list (diagonal), a list of rows (post x pre) or {sparse: ...}.
 Transform read_transform(const Value& v);

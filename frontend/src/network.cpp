@@ -50,7 +50,8 @@ std::string Slice::describe() const {
 }
 
 std::string Endpoint::describe() const {
-  return name + (kind == Kind::neurons ? ".neurons" : "") + slice.describe();
+  const char* suffix = kind == Kind::neurons ? ".neurons" : kind == Kind::learning_rule ? ".learning_rule" : "";
+  return name + suffix + slice.describe();
 }
 
 Transform Transform::diag(Eigen::VectorXd d) {
@@ -258,6 +259,16 @@ Connection& Connection::delay_steps(int steps) {
   return *this;
 }
 
+Connection& Connection::learning_rule(Pes rule) {
+  const std::string obj = "connection '" + label() + "'";
+  // The error connection names the rule as "<name>.learning_rule", so the connection needs one.
+  require(!name_.empty(), obj, "learning_rule", "a learning connection needs a name (its error arrives at '<name>.learning_rule')");
+  require(pre_.kind == Endpoint::Kind::ensemble, obj, "learning_rule",
+          "PES learns decoders, so pre must be an ensemble's decoded value (got '" + pre_.describe() + "')");
+  learning_rule_ = rule;
+  return *this;
+}
+
 // ------------------------------------------------------------------------------------- Probe
 
 Probe::Probe(std::string name, Endpoint target) : name_(std::move(name)), target_(std::move(target)) {
@@ -266,6 +277,10 @@ Probe::Probe(std::string name, Endpoint target) : name_(std::move(name)), target
     case Endpoint::Kind::ensemble: attr_ = Attr::decoded; break;
     case Endpoint::Kind::neurons: attr_ = Attr::spikes; break;
     case Endpoint::Kind::node: attr_ = Attr::output; break;
+    case Endpoint::Kind::connection: attr_ = Attr::weights; break;
+    case Endpoint::Kind::learning_rule:
+      throw ValidationError("probe '" + name_ + "'", "target",
+                            "'" + target_.describe() + "' is an error input; probe the error's source instead");
   }
   solver_ = std::make_shared<LstsqL2>(0.1);
 }
@@ -276,6 +291,7 @@ std::string Probe::attr_name(Attr a) {
     case Attr::spikes: return "spikes";
     case Attr::voltage: return "voltage";
     case Attr::output: return "output";
+    case Attr::weights: return "weights";
   }
   return {};
 }
@@ -283,10 +299,12 @@ std::string Probe::attr_name(Attr a) {
 Probe& Probe::attr(Attr a) {
   const bool ok = (target_.kind == Endpoint::Kind::ensemble && a == Attr::decoded) ||
                   (target_.kind == Endpoint::Kind::neurons && (a == Attr::spikes || a == Attr::voltage)) ||
-                  (target_.kind == Endpoint::Kind::node && a == Attr::output);
+                  (target_.kind == Endpoint::Kind::node && a == Attr::output) ||
+                  (target_.kind == Endpoint::Kind::connection && a == Attr::weights);
   require(ok, "probe '" + name_ + "'", "attr",
           std::string("'") + attr_name(a) + "' cannot be probed on '" + target_.describe() +
-              "' (an ensemble has 'decoded', its .neurons 'spikes' and 'voltage', a node 'output')");
+              "' (an ensemble has 'decoded', its .neurons 'spikes' and 'voltage', a node 'output', "
+              "a learning connection 'weights')");
   attr_ = a;
   return *this;
 }

@@ -14,6 +14,7 @@
 #include "nefsim/frontend/builder.hpp"
 #include "nefsim/frontend/model_file.hpp"
 #include "nefsim/models/cart_pendulum.hpp"
+#include "nefsim/models/gate.hpp"
 #include "nefsim/models/lqr.hpp"
 
 namespace nefsim::frontend {
@@ -62,13 +63,15 @@ TEST(ControlExamples, EveryExampleRunsAndBalancesItsPlant) {
     }();
     if (!plant) continue;
     const ProbeData& state = probe(r, "state");
-    const std::size_t links = plant->params().links.size(), last = state.samples() - 1;
-    ASSERT_EQ(state.samples(), r.sim->steps());
-    for (std::size_t s = last - 1000; s <= last; ++s)
+    const std::size_t links = plant->params().links.size();
+    ASSERT_NEAR(state.t.back(), r.sim->time(), 1e-9);
+    for (std::size_t s = 0; s < state.samples(); ++s) {
+      if (state.t[s] < state.t.back() - 1.0) continue;
       for (std::size_t j = 1; j <= links; ++j) {
         ASSERT_LT(std::abs(state.at(s, 2 * j)), 0.02) << "theta" << j << " at t = " << state.t[s];
         ASSERT_LT(std::abs(state.at(s, 2 * j + 1)), 0.1) << "theta" << j << "_dot at t = " << state.t[s];
       }
+    }
   }
 }
 
@@ -112,11 +115,28 @@ std::string fails_with(const std::string& text) {
   return "no error";
 }
 
+// A gate passes its input on [open_at, close_at) and zeros elsewhere; a window that closes
+// before it opens is refused at the field.
+TEST(ControlModels, AGatePassesItsInputOnlyWhileOpen) {
+  const NodeModelPtr gate = models::gate_node(2, 1.0, 2.0);
+  auto g = gate->clone();
+  const double in[2] = {3.0, -4.0};
+  double out[2];
+  for (const auto& [t, open] : std::vector<std::pair<double, bool>>{{0.999, false}, {1.0, true}, {1.999, true}, {2.0, false}}) {
+    g->output(t, in, out);
+    EXPECT_EQ(out[0], open ? 3.0 : 0.0) << "t = " << t;
+    EXPECT_EQ(out[1], open ? -4.0 : 0.0) << "t = " << t;
+  }
+  EXPECT_NE(fails_with("nodes:\n  - {name: g, model: {type: gate, open_at: 2, close_at: 1}}\n").find("nodes[0].model.close_at"),
+            std::string::npos)
+      << fails_with("nodes:\n  - {name: g, model: {type: gate, open_at: 2, close_at: 1}}\n");
+}
+
 TEST(ControlModelErrors, LandOnTheOffendingField) {
   const std::string plant = "nodes:\n  - name: plant\n    model: {type: cart_pendulum, links: [{mass: 1, length: 2}]}\n";
   EXPECT_EQ(fails_with("nodes:\n  - {name: p, model: {type: cart_pendulm}}\n"),
             "m.yaml:2:29: nodes[0].model.type: node 'p': unknown node model type 'cart_pendulm' (did you mean "
-            "'cart_pendulum'?); known: cart_pendulum, lqr, pid, sliding_mode, mpc");
+            "'cart_pendulum'?); known: cart_pendulum, lqr, pid, sliding_mode, mpc, gate");
   EXPECT_NE(fails_with("nodes:\n  - name: plant\n    model: {type: cart_pendulum, links: [{mass: 1, length: 2}, {mass: 0}]}\n")
                 .find("m.yaml:3:71: nodes[0].model.links[1].mass: node 'plant': must be > 0 kg (got 0)"),
             std::string::npos)

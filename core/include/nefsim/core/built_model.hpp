@@ -12,6 +12,7 @@
 #include <Eigen/Dense>
 #include <Eigen/SparseCore>
 
+#include "nefsim/core/learning_rule.hpp"
 #include "nefsim/core/neuron_types.hpp"
 #include "nefsim/core/node_model.hpp"
 #include "nefsim/core/solvers.hpp"
@@ -51,6 +52,7 @@ enum class SinkKind {
   neurons,   // the input currents of an ensemble's neurons (n), already scaled by gain
   node,      // a node's input (size_in)
   probe,     // a probe's recorded value
+  learning_rule,  // the error input of connection sink_index's learning rule (its post size)
 };
 
 struct SolveReport {
@@ -88,20 +90,33 @@ struct BuiltConnection {
     Eigen::MatrixXd transform;    // sink_size x d_function: post rows scattered, neuron sinks' gains applied
   };
   std::optional<DecodeProblem> problem;
+  /// Decoded connections that learn: the rule and the weights it starts from. The learned
+  /// matrix L (post slice x n) is the transform times the decoders; row r reaches sink entry
+  /// rows[r] scaled by row_scale[r] (the gain of a neuron sink, else 1). `weights` holds the
+  /// same initial values, for backends that only read them.
+  struct Learning {
+    Pes rule;
+    std::vector<std::size_t> rows;
+    Eigen::VectorXd row_scale;
+    Eigen::MatrixXd initial;
+  };
+  std::optional<Learning> learning;
 };
 
 struct BuiltProbe {
   std::string name;
   /// connection: fed by a connection into the probe (decoded values, node outputs, filtered
   /// spikes); voltage: read from the neurons; spikes: unfiltered spikes, recorded sparsely
-  /// straight from the neurons that fired.
-  enum class Kind { connection, voltage, spikes } kind = Kind::connection;
+  /// straight from the neurons that fired; weights: a learning connection's matrix L,
+  /// row-major (sample value r * n + j is post row r, pre neuron j).
+  enum class Kind { connection, voltage, spikes, weights } kind = Kind::connection;
   std::size_t size = 0;                    // values per sample
   std::size_t period_steps = 1;            // sample every this many steps
   std::size_t ensemble_index = 0;          // voltage and spike probes: the ensemble
   std::vector<std::size_t> neuron_slice;   // voltage and spike probes: the neurons recorded
+  std::size_t connection_index = 0;        // weights probes: the learning connection
   std::string target;                      // "b", "a.neurons", for headers and reports
-  std::string attr;                        // "decoded", "spikes", "voltage", "output"
+  std::string attr;                        // "decoded", "spikes", "voltage", "output", "weights"
 };
 
 struct BuiltModel {

@@ -17,6 +17,7 @@
 #include <Eigen/SparseCore>
 
 #include "nefsim/core/distributions.hpp"
+#include "nefsim/core/learning_rule.hpp"
 #include "nefsim/core/neuron_types.hpp"
 #include "nefsim/core/node_model.hpp"
 #include "nefsim/core/solvers.hpp"
@@ -45,13 +46,14 @@ struct Slice {
   std::string describe() const;
 };
 
-/// What a connection end or a probe refers to, by name.
+/// What a connection end or a probe refers to, by name. A connection's learning rule is a
+/// post (the error input); a connection itself is a probe target (its learned weights).
 struct Endpoint {
-  enum class Kind { ensemble, neurons, node };
+  enum class Kind { ensemble, neurons, node, learning_rule, connection };
   Kind kind = Kind::node;
   std::string name;
   Slice slice;
-  /// "a", "a.neurons", "stim[1]".
+  /// "a", "a.neurons", "stim[1]", "learned.learning_rule".
   std::string describe() const;
   /// The same endpoint restricted to some indices.
   Endpoint operator[](Slice s) const { Endpoint e = *this; e.slice = std::move(s); return e; }
@@ -161,6 +163,9 @@ class Connection {
   Connection& eval_points(DistributionPtr d);
   /// Whole steps between a value leaving pre and reaching post.
   Connection& delay_steps(int steps);  // 0 to 10,000,000
+  /// Learn the decoders online with PES; the error arrives through connections whose post is
+  /// learning_rule_input(). Needs a name and an ensemble (decoded) pre.
+  Connection& learning_rule(Pes rule);
   Connection& location(SourceLocation loc) { loc_ = std::move(loc); return *this; }
 
   const Endpoint& pre() const { return pre_; }
@@ -174,7 +179,11 @@ class Connection {
   const SolverPtr& solver() const { return solver_; }
   const DistributionPtr& eval_points() const { return eval_points_; }
   std::size_t delay_steps() const { return delay_steps_; }
+  const std::optional<Pes>& learning_rule() const { return learning_rule_; }
   const SourceLocation& location() const { return loc_; }
+  /// The post for this connection's error signal, and the probe target for its weights.
+  Endpoint learning_rule_input() const { return {Endpoint::Kind::learning_rule, name_, {}}; }
+  operator Endpoint() const { return {Endpoint::Kind::connection, name_, {}}; }
 
  private:
   Endpoint pre_, post_;
@@ -185,14 +194,15 @@ class Connection {
   SolverPtr solver_;
   DistributionPtr eval_points_;
   std::size_t delay_steps_ = 0;
+  std::optional<Pes> learning_rule_;
   SourceLocation loc_;
 };
 
 class Probe {
  public:
-  enum class Attr { decoded, spikes, voltage, output };
+  enum class Attr { decoded, spikes, voltage, output, weights };
   /// The default attribute follows the target: decoded for an ensemble, spikes for neurons,
-  /// output for a node.
+  /// output for a node, weights for a (learning) connection.
   Probe(std::string name, Endpoint target);
   const std::string& name() const { return name_; }
   Probe& attr(Attr a);

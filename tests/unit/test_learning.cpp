@@ -1,0 +1,253 @@
+// PES learning: the update against a hand computation with analytic LIF rates, learning a
+// communication channel from zero decoders (the issue's model as written), determinism,
+// learning rate 0, the weights probe, the model-file errors, the loihi backend's refusal, and
+// the two learning controllers of examples/.
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+#include "error_of.hpp"
+#include "nefsim/backends/backend.hpp"
+#include "nefsim/core/node_model.hpp"
+#include "nefsim/frontend/builder.hpp"
+#include "nefsim/frontend/model_file.hpp"
+#include "nefsim/models/control_metrics.hpp"
+
+namespace nefsim::frontend {
+namespace {
+
+using test::error_of;
+
+struct LearningRun {
+  BuiltModel model;
+  std::unique_ptr<Simulator> sim;
+};
+
+LearningRun run_text(const std::string& text, double seconds, const std::string& backend_name = "reference") {
+  const ModelFile file = parse_model_text(text, "model.yaml");
+  LearningRun r{build(file.network, {file.run.dt}), nullptr};
+  r.sim = backend(backend_name).compile(r.model);
+  r.sim->run_steps(static_cast<std::size_t>(std::lround(seconds / file.run.dt)));
+  return r;
+}
+
+const ProbeData& probe(const LearningRun& r, const std::string& name) {
+  for (const auto& p : r.sim->probe_data())
+    if (p.name == name) return p;
+  throw std::runtime_error("no probe " + name);
+}
+
+std::string read_example(const std::string& name) {
+  std::ifstream in(std::string(NEFSIM_SOURCE_DIR) + "/examples/" + name);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+std::string replaced(std::string text, const std::string& from, const std::string& to) {
+  const std::size_t at = text.find(from);
+  EXPECT_NE(at, std::string::npos) << from;
+  if (at != std::string::npos) text.replace(at, from.size(), to);
+  return text;
+}
+
+double rms(const ProbeData& p, std::size_t column, double from, double to) {
+  double sum = 0;
+  std::size_t n = 0;
+  for (std::size_t s = 0; s < p.samples(); ++s)
+    if (p.t[s] >= from && p.t[s] < to) sum += p.at(s, column) * p.at(s, column), ++n;
+  return std::sqrt(sum / static_cast<double>(n));
+}
+
+// The issue's model, as written, plus probes.
+const std::string kChannel = read_example("learn_communication_channel.yaml");
+
+// Without learning (rate 0) the output stays 0 and the error is the target itself, RMS
+// 0.8 / sqrt(2) over whole periods. PES brings it under 15 % of that within 8 s (a 0.5 Hz
+// sine: four periods).
+TEST(Pes, LearnsACommunicationChannelFromZeroDecoders) {
+  const double target_rms = 0.8 / std::sqrt(2.0);
+  const LearningRun frozen = run_text(replaced(kChannel, "learning_rate: 1.0e-4", "learning_rate: 0"), 10.0);
+  EXPECT_NEAR(rms(probe(frozen, "error"), 0, 8.0, 10.0), target_rms, 0.01 * target_rms);
+  const LearningRun r = run_text(kChannel, 10.0);
+  const ProbeData& error = probe(r, "error");
+  EXPECT_LT(rms(error, 0, 8.0, 10.0), 0.15 * target_rms);
+  // The decoders started at zero and moved: the first weights sample is (almost) zero.
+  const ProbeData& w = probe(r, "weights");
+  ASSERT_EQ(w.size, 100u);
+  double first = 0, last = 0;
+  for (std::size_t j = 0; j < w.size; ++j) first += std::abs(w.at(0, j)), last += std::abs(w.at(w.samples() - 1, j));
+  EXPECT_LT(first, 0.05 * last);
+}
+
+TEST(Pes, IsDeterministicForASeed) {
+  const LearningRun a = run_text(kChannel, 2.0), b = run_text(kChannel, 2.0);
+  EXPECT_EQ(probe(a, "weights").values, probe(b, "weights").values);
+  EXPECT_EQ(probe(a, "error").values, probe(b, "error").values);
+}
+
+// Learning rate 0: the weights probe shows the solved decoders (identity function, transform 1)
+// at every sample.
+TEST(Pes, LearningRateZeroLeavesTheDecodersUnchanged) {
+  std::string text = replaced(kChannel, "function: zero, learning_rule: {pes: {learning_rate: 1.0e-4}}",
+                              "learning_rule: {pes: {learning_rate: 0}}");
+  const LearningRun r = run_text(text, 1.0);
+  const ProbeData& w = probe(r, "weights");
+  const Eigen::MatrixXd& decoders = r.model.connections[1].decoders;
+  ASSERT_EQ(decoders.cols(), 100);
+  ASSERT_GT(decoders.norm(), 0.0);
+  for (std::size_t s = 0; s < w.samples(); ++s)
+    for (std::size_t j = 0; j < 100; ++j) ASSERT_EQ(w.at(s, j), decoders(0, static_cast<Eigen::Index>(j)));
+}
+
+// The update by hand: LIF rate neurons on a constant input fire at the analytic rate
+// r_j = 1 / (tau_ref - tau_rc ln(1 - 1/J_j)), J_j = gain_j e_j x + bias_j. With no pre synapse,
+// step k's update uses step k-1's rates, so after K steps with a constant error e0 every
+// weight is L_j = -(kappa dt / n) e0 r_j (K - 1), from zero.
+TEST(Pes, TheUpdateIsMinusKappaDtOverNTimesErrorTimesActivity) {
+  const std::string text = R"(
+dt: 0.001
+nodes:
+  - {name: x, output: 0.3}
+  - {name: e, output: [0.5, -2.0]}
+ensembles:
+  - {name: pre, n_neurons: 7, dimensions: 1, neuron: {type: lif_rate, tau_rc: 0.02, tau_ref: 0.002}}
+  - {name: post, n_neurons: 5, dimensions: 2}
+connections:
+  - {pre: x, post: pre, synapse: null}
+  - {name: learned, pre: pre, post: post, function: {zero: 2}, learning_rule: {pes: {learning_rate: 0.01, pre_synapse: null}}}
+  - {pre: e, post: learned.learning_rule, synapse: null}
+probes:
+  - {name: w, target: learned}
+)";
+  const std::size_t K = 50;
+  const LearningRun r = run_text(text, 0.001 * K);
+  const BuiltEnsemble& pre = r.model.ensembles[0];
+  const ProbeData& w = probe(r, "w");
+  ASSERT_EQ(w.size, 14u);
+  const double kappa = 0.01, dt = 0.001, n = 7, e0[2] = {0.5, -2.0};
+  int active = 0;
+  for (Eigen::Index j = 0; j < 7; ++j) {
+    const double J = pre.gain[j] * pre.encoders(j, 0) * 0.3 + pre.bias[j];
+    const double rate = J > 1 ? 1.0 / (0.002 - 0.02 * std::log1p(-1.0 / J)) : 0.0;
+    active += rate > 0;
+    for (std::size_t d = 0; d < 2; ++d) {
+      const double expected = -(kappa * dt / n) * e0[d] * rate * static_cast<double>(K - 1);
+      EXPECT_NEAR(w.at(K - 1, d * 7 + static_cast<std::size_t>(j)), expected, 1e-12 + 1e-9 * std::abs(expected))
+          << "row " << d << ", neuron " << j;
+    }
+  }
+  EXPECT_GT(active, 0);
+}
+
+TEST(Pes, ModelFileErrorsNameTheField) {
+  const auto error = [](const std::string& text) {
+    return error_of([&] { parse_model_text(text, "m.yaml"); });
+  };
+  const std::string head = R"(
+nodes:
+  - {name: stim, output: 1.0}
+ensembles:
+  - {name: a, n_neurons: 10, dimensions: 1}
+  - {name: b, n_neurons: 10, dimensions: 1}
+connections:
+)";
+  EXPECT_NE(error(head + "  - {name: c, pre: a, post: b}\n  - {pre: stim, post: c.learning_rule}\n")
+                .find("m.yaml:9:23: connections[1].post: connection: connection 'c' has no learning_rule"),
+            std::string::npos);
+  EXPECT_NE(error(head + "  - {pre: stim, post: d.learning_rule}\n").find("unknown connection 'd'"), std::string::npos);
+  EXPECT_NE(error(head + "  - {name: c, pre: stim, post: b, learning_rule: {pes: {}}}\n")
+                .find("connections[0].learning_rule: connection 'c': PES learns decoders, so pre must be an ensemble's decoded value"),
+            std::string::npos);
+  EXPECT_NE(error(head + "  - {name: c, pre: a, post: b, learning_rule: {pes: {learning_rate: -1}}}\n")
+                .find("connections[0].learning_rule.pes.learning_rate: connection 'c': must be >= 0"),
+            std::string::npos);
+  EXPECT_NE(error(head + "  - {name: c, pre: a, post: b, learning_rule: {bcm: {}}}\n").find("unknown learning rule 'bcm'"),
+            std::string::npos);
+  EXPECT_NE(error(head + "  - {pre: a, post: b, learning_rule: {pes: {}}}\n").find("needs a name"), std::string::npos);
+  EXPECT_NE(error(head + "  - {name: c, pre: a, post: b, learning_rule: {pes: {}}}\n  - {pre: stim, post: \"c.learning_rule[0]\"}\n")
+                .find("remove the slice"),
+            std::string::npos);
+  // A weights probe on a connection that does not learn fails at build, naming it.
+  const ModelFile f = parse_model_text(head + "  - {name: c, pre: a, post: b}\nprobes:\n  - {name: w, target: c}\n", "m.yaml");
+  EXPECT_NE(error_of([&] { build(f.network, {0.001}); }).find("connection 'c' has no learning rule"), std::string::npos);
+}
+
+// The C++ API: the same channel built without a model file learns the same way, and an error
+// loop without any synapse is an algebraic loop through the learning connection's pre.
+TEST(Pes, TheCppApiBuildsLearningConnectionsAndChecksTheirLoops) {
+  const auto channel = [](bool synapses) {
+    Network net(0);
+    Node& stim = net.node("stim", sine_node(0.5, 0.8));
+    Node& error = net.node("error", passthrough_node(1));
+    Ensemble& pre = net.ensemble("pre", 100, 1);
+    Ensemble& post = net.ensemble("post", 100, 1);
+    net.connect(stim, pre);
+    Connection& learned = net.connect(pre, post).name("learned").function(named_function("zero")).learning_rule(Pes{});
+    if (!synapses) learned.synapse(Synapse::none());
+    net.connect(post, error).synapse(Synapse::none());
+    net.connect(stim, error).transform(Transform::of(-1));
+    Connection& to_rule = net.connect(error, learned.learning_rule_input());
+    if (!synapses) to_rule.synapse(Synapse::none());
+    net.probe("w", learned).sample_every(0.5);
+    return net;
+  };
+  const BuiltModel model = build(channel(true), {0.001});
+  ASSERT_TRUE(model.connections[1].learning);
+  EXPECT_EQ(model.connections[4].sink, SinkKind::learning_rule);
+  EXPECT_EQ(model.connections[4].sink_index, 1u);
+  auto sim = backend("reference").compile(model);
+  sim->run_steps(2000);
+  ASSERT_EQ(sim->probe_data()[0].samples(), 4u);
+  EXPECT_NE(sim->probe_data()[0].at(3, 0), 0.0);
+  EXPECT_NE(error_of([&] { build(channel(false), {0.001}); }).find("algebraic loop pre -> post -> error -> pre"),
+            std::string::npos);
+}
+
+// The loihi backend does not model the chip's learning engine, and says so instead of running
+// the connection with frozen weights.
+TEST(Pes, TheLoihiBackendRefusesLearningNamingTheConnection) {
+  const ModelFile file = parse_model_text(kChannel, "model.yaml");
+  const BuiltModel model = build(file.network, {file.run.dt});
+  const std::string message = error_of([&] { backend("loihi").compile(model); });
+  EXPECT_NE(message.find("connection 'learned' learns with pes(learning_rate=1e-04"), std::string::npos) << message;
+  EXPECT_NE(message.find("--backend reference"), std::string::npos);
+}
+
+double theta_iae(const LearningRun& r) {
+  const ProbeData& state = probe(r, "state");
+  std::vector<double> theta(state.samples());
+  for (std::size_t s = 0; s < state.samples(); ++s) theta[s] = state.at(s, 2);
+  return models::control_metrics(state.t, theta, {}, {}).iae;
+}
+
+// On the pole 50 % heavier than the design plant, learning lowers theta's IAE over the first
+// 3 s; learning rate 0 is the plain spiking LQR (the correction stays zero).
+TEST(LearningControllers, TheAdaptiveLqrBeatsTheFixedOneOnAMismatchedPlant) {
+  const std::string adaptive = read_example("cartpole_adaptive_lqr.yaml");
+  const std::string fixed = replaced(adaptive, "learning_rate: 1.0e-4", "learning_rate: 0");
+  const double iae_adaptive = theta_iae(run_text(adaptive, 3.0)), iae_fixed = theta_iae(run_text(fixed, 3.0));
+  EXPECT_LT(iae_adaptive, 0.85 * iae_fixed) << "adaptive " << iae_adaptive << ", fixed " << iae_fixed;
+}
+
+// After 290 s of learning and 10 s frozen, the imitator alone keeps the pole within 0.05 rad
+// and the cart within 1 m for the last 60 s.
+TEST(LearningControllers, TheNeuralImitatorKeepsThePoleUpAfterTheTeacherIsOff) {
+  const LearningRun r = run_text(read_example("cartpole_neural_imitator.yaml"), 360.0);
+  const ProbeData& state = probe(r, "state");
+  std::size_t checked = 0;
+  for (std::size_t s = 0; s < state.samples(); ++s) {
+    if (state.t[s] < 300.0) continue;
+    ++checked;
+    ASSERT_LT(std::abs(state.at(s, 2)), 0.05) << "theta at t = " << state.t[s];
+    ASSERT_LT(std::abs(state.at(s, 0)), 1.0) << "x at t = " << state.t[s];
+  }
+  EXPECT_GE(checked, 5999u);
+}
+
+}  // namespace
+}  // namespace nefsim::frontend
