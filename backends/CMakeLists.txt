@@ -10,6 +10,7 @@ add_library(nefsim_backends
   loihi/allocate.cpp
   loihi/mapping.cpp
   loihi/routes.cpp
+  loihi/learning.cpp
   loihi/emulator.cpp
   loihi/energy.cpp
   loihi/loihi_simulator.cpp

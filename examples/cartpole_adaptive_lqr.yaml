@@ -12,9 +12,11 @@
 # the mismatched gains lack.
 #
 # The comparison is this file with learning_rate 0, which is the plain spiking LQR (u_a stays 0).
-# Seed 0, 10 s: theta IAE falls from 0.228 (fixed) to 0.164 (adaptive). The nominal plant with
-# the fixed controller scores 0.200.
-# tests/unit/test_learning.cpp runs the comparison over 3 s.
+# Seed 0, 10 s, theta IAE, fixed -> adaptive:
+#   reference    0.228 -> 0.164  (the nominal plant with the fixed controller: 0.200)
+#   loihi_float  0.225 -> 0.163
+#   loihi        0.225 -> 0.171  (7-bit traces, 8-bit weights, errors in steps of 0.01)
+# tests/unit/test_learning.cpp runs the comparison over 3 s on reference and loihi.
 seed: 0
 dt: 0.001
 duration: 10.0
@@ -35,8 +37,10 @@ connections:
   # x, x_dot, theta, theta_dot over the ranges of this run: about 2 m, 1.3 m/s, 0.2 rad, 0.3 rad/s.
   - {pre: plant, post: adapt, transform: [0.25, 0.4, 2.5, 1.6]}
   - {name: correction, pre: adapt, post: force, function: {zero: 1},
-     learning_rule: {pes: {learning_rate: 1.0e-4}}}
-  - {pre: ctrl, post: correction.learning_rule, transform: -1}
+     learning_rule: {pes: {learning_rate: 1.0e-3}}}
+  # The error is -u / 10 and the rate 10x, which learns exactly as (-u, 1e-4) does. It keeps
+  # the error within the +-1.27 a Loihi chip can receive, so the file runs unchanged there.
+  - {pre: ctrl, post: correction.learning_rule, transform: -0.1}
 probes:
   - {name: state, target: plant}
   - {name: force, target: force}

@@ -38,6 +38,10 @@ struct BlockSynapse {
   std::string label;                // what it carries, e.g. "plant -> ctrl (host input)"
   std::size_t connection = npos;    // the model connection it comes from (npos: shared)
   Eigen::MatrixXd weights;          // axons x compartments, current per delivered spike
+  /// The largest |weight| the synapse must represent: a learning synapse grows beyond its
+  /// initial weights, so discretization sizes its mantissa for this instead (0: the weights').
+  double weight_limit = 0.0;
+  bool learning = false;            // a learning synapse takes 2 axon slots per input axon
 };
 
 struct Block {
@@ -82,6 +86,29 @@ struct Readout {
   double scale = 1.0;
 };
 
+/// PES on the chip (learning.hpp): synapse `synapse` of the readout block `block` (2 dims
+/// compartments, on 2k and off 2k+1) learns from the spikes of `pre_block` (axon r is its
+/// compartment r) and the error values the host sends every step.
+struct LearningSynapse {
+  std::string label;
+  std::size_t connection = 0;       // the model connection that learns
+  std::size_t block = 0, synapse = 0, pre_block = 0;
+  std::size_t dims = 0;
+  std::size_t error_slot = 0;       // its errors in the chip node's input, after the host inputs
+  /// Every 4 steps, the on weight of row j and dimension k moves by -rate trace_j e_k (the
+  /// off weight by the opposite), trace_j being pre neuron j's filtered rate in Hz.
+  double rate = 0.0;
+  double trace_tau_steps = 0.0;     // the rule's pre_synapse tau / dt
+  /// Readout value k = scale (v_2k - v_2k+1); weights are decoders x (amplitude / dt) / scale.
+  double scale = 1.0, per_spike = 1000.0;
+};
+
+/// A weights probe of a learning connection, read from the chip's learning synapse.
+struct WeightProbe {
+  std::size_t probe = 0;            // the model's probe index
+  std::size_t learning = 0;         // into ChipModel::learning
+};
+
 /// A spike or voltage probe read straight from a block's compartments.
 struct StateProbe {
   std::size_t probe = 0;            // the model's probe index
@@ -97,7 +124,10 @@ struct ChipModel {
   std::vector<HostInput> inputs;
   std::vector<Readout> readouts;
   std::vector<StateProbe> state_probes;
-  std::size_t host_in_size = 0, host_out_size = 0;
+  std::vector<LearningSynapse> learning;
+  std::vector<WeightProbe> weight_probes;
+  /// The chip node's input: host_in_size spike-encoded values, then error_in_size PES errors.
+  std::size_t host_in_size = 0, host_out_size = 0, error_in_size = 0;
   /// The host's share: the model's nodes, the chip as one more node (index chip_node, to be
   /// set by the simulator), and every connection and probe that is not on the chip.
   BuiltModel host;

@@ -87,9 +87,12 @@ DiscretePiece discretize_piece(const Block& block, const Piece& piece, double dt
   const auto cols = [&](const BlockSynapse& s) {
     return s.weights.middleCols(static_cast<Eigen::Index>(piece.first), static_cast<Eigen::Index>(piece.count));
   };
+  // A learning synapse's limit stands in for its weights, which will grow.
+  const auto largest = [&](const BlockSynapse& s) {
+    return std::max(s.weight_limit, s.weights.size() ? cols(s).cwiseAbs().maxCoeff() : 0.0);
+  };
   double w_max = 0.0;
-  for (const BlockSynapse& s : block.synapses)
-    if (s.weights.size()) w_max = std::max(w_max, cols(s).cwiseAbs().maxCoeff());
+  for (const BlockSynapse& s : block.synapses) w_max = std::max(w_max, largest(s));
   const Eigen::VectorXd bias = block.bias.segment(static_cast<Eigen::Index>(piece.first), static_cast<Eigen::Index>(piece.count));
   const double b_max = bias.size() ? bias.cwiseAbs().maxCoeff() : 0.0;
   const double vth_limit = static_cast<double>(kVthMantissaMax) * 64.0;
@@ -138,10 +141,13 @@ DiscretePiece discretize_piece(const Block& block, const Piece& piece, double dt
     DiscreteSynapse ds;
     const auto W = cols(s);
     ds.max_abs = W.size() ? W.cwiseAbs().maxCoeff() : 0.0;
+    const double covered = largest(s);
     int dw = 0;
-    if (ds.max_abs > 0) dw = static_cast<int>(std::floor(std::log2(w_max / ds.max_abs)));
+    if (covered > 0) dw = static_cast<int>(std::floor(std::log2(w_max / covered)));
     ds.weight_exp = std::max(d.weight_exp - dw, kWeightExponentMin);
     const double unit = std::ldexp(1.0, kWeightShift + ds.weight_exp + 6);
+    ds.q_per_weight = q_per_w;
+    ds.unit = static_cast<std::int32_t>(unit);
     ds.weights.resize(static_cast<std::size_t>(W.size()));
     double err2 = 0.0;
     for (Eigen::Index r = 0; r < W.rows(); ++r)

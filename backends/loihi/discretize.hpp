@@ -46,6 +46,8 @@ struct DiscreteSynapse {
   double rmse = 0.0;                  // of the weights the chip applies, in float units
   double max_abs = 0.0;               // the largest float weight, for relative figures
   std::size_t zeroed = 0;             // non-zero weights that round to zero
+  double q_per_weight = 1.0;          // q per unit float weight (the piece's u_gain v_gain v_scale)
+  std::int32_t unit = 1;              // q per mantissa unit: 2^(shift + weight_exp + 6)
 };
 
 /// One piece of a block: compartments [first, first + count).

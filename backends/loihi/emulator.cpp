@@ -23,7 +23,8 @@ inline std::int64_t decay(std::int64_t x, std::int64_t retain) {
 
 }  // namespace
 
-EmulatorBase::EmulatorBase(const Mapping& m) : routes_(build_routes(m)) {
+EmulatorBase::EmulatorBase(const Mapping& m, bool integer)
+    : routes_(build_routes(m)), learning_(m, routes_, integer) {
   spiked_.reserve(size());
   spiked_next_.reserve(size());
   host_pending_.reserve(2 * m.chip.host_in_size);
@@ -45,7 +46,7 @@ void EmulatorBase::end_step(std::uint64_t active) {
   ++counters_.steps;
 }
 
-Emulator::Emulator(const Mapping& m) : EmulatorBase(m) {
+Emulator::Emulator(const Mapping& m) : EmulatorBase(m, true) {
   const std::size_t n = size();
   u_.assign(n, 0);
   v_.assign(n, 0);
@@ -81,6 +82,7 @@ void Emulator::step() {
   begin_step();
   std::fill(q_.begin(), q_.end(), 0);
   deliver_spikes(routes_, spiked_, host_now_, weights_.data(), q_.data(), counters_);
+  if (!learning_.empty()) learning_.step(counters_.steps + 1, spiked_, weights_.data());
   std::uint64_t active = 0;
   for (const PieceParams& p : pieces_) {
     for (std::uint32_t i = p.begin; i < p.end; ++i) {
@@ -104,7 +106,7 @@ void Emulator::step() {
   end_step(active);
 }
 
-FloatEmulator::FloatEmulator(const Mapping& m) : EmulatorBase(m) {
+FloatEmulator::FloatEmulator(const Mapping& m) : EmulatorBase(m, false) {
   const std::size_t n = size();
   u_.assign(n, 0.0);
   v_.assign(n, 0.0);
@@ -144,6 +146,7 @@ void FloatEmulator::step() {
   begin_step();
   std::fill(q_.begin(), q_.end(), 0.0);
   deliver_spikes(routes_, spiked_, host_now_, weights_.data(), q_.data(), counters_);
+  if (!learning_.empty()) learning_.step(counters_.steps + 1, spiked_, weights_.data());
   std::uint64_t active = 0;
   for (const PieceParams& p : pieces_) {
     for (std::uint32_t i = p.begin; i < p.end; ++i) {

@@ -14,12 +14,13 @@
 // FloatEmulator runs the same blocks, routes and order on the float model of
 // chip_model.hpp, without quantization (exact exponential decays, float weights), so that
 // a run's difference between the two is what discretization costs.
-// Both count what costs energy: synaptic events (a delivered spike touching one stored
+// Both run PES on learning synapses (learning.hpp) between steps 1 and 4. Both count what costs energy: synaptic events (a delivered spike touching one stored
 // weight), active and idle compartment updates, and spike routes by distance.
 
 #include <cstdint>
 #include <vector>
 
+#include "learning.hpp"
 #include "mapping.hpp"
 #include "routes.hpp"
 
@@ -39,7 +40,7 @@ struct ChipCounters {
 /// What both emulators share: routes, spike lists, host spikes and counters.
 class EmulatorBase {
  public:
-  explicit EmulatorBase(const Mapping& m);
+  EmulatorBase(const Mapping& m, bool integer);
   /// Queues a host spike on host axon 2 value + (0 on, 1 off), delivered at the next step.
   void host_spike(std::size_t axon) { host_pending_.push_back(static_cast<std::uint32_t>(axon)); }
   /// The compartments that fired in the last step, ascending.
@@ -48,12 +49,16 @@ class EmulatorBase {
   std::size_t compartment(std::size_t block, std::size_t i) const { return routes_.block_base[block] + i; }
   std::size_t size() const { return routes_.compartments(); }
   const ChipCounters& counters() const { return counters_; }
+  /// The PES errors the next step learns from (ChipModel::error_in_size values).
+  void set_errors(const double* errors) { learning_.set_errors(errors); }
+  const PesLearning& learning() const { return learning_; }
 
  protected:
   void begin_step();  // moves the pending host spikes to this step's
   void end_step(std::uint64_t active);
 
   RouteTable routes_;
+  PesLearning learning_;
   std::vector<std::uint32_t> spiked_, spiked_next_, host_pending_, host_now_;
   ChipCounters counters_;
 };
@@ -67,6 +72,8 @@ class Emulator final : public EmulatorBase {
   std::int32_t current(std::size_t c) const { return u_[c]; }
   /// The voltage in float units (threshold 1 for a neuron).
   double voltage_value(std::size_t c) const { return v_[c] / v_scale_[c]; }
+  /// Learning synapse k's learned matrix (dims x pre neurons, row-major), decoder units.
+  void learned(std::size_t k, double* out) const { learning_.learned(k, weights_.data(), out); }
 
  private:
   struct PieceParams {
@@ -86,6 +93,7 @@ class FloatEmulator final : public EmulatorBase {
   explicit FloatEmulator(const Mapping& m);
   void step();
   double voltage_value(std::size_t c) const { return v_[c]; }
+  void learned(std::size_t k, double* out) const { learning_.learned(k, weights_.data(), out); }
 
  private:
   struct PieceParams {

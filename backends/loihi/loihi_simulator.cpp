@@ -38,14 +38,27 @@ class ChipRuntime {
       for (std::size_t k = 0; k < sp.compartments.size(); ++k)
         column_.back()[emu_.compartment(sp.block, sp.compartments[k])] = static_cast<std::int32_t>(k);
     }
+    for (const WeightProbe& wp : chip.weight_probes) {
+      const BuiltProbe& bp = model.probes[wp.probe];
+      ProbeData d;
+      d.name = bp.name;
+      d.size = bp.size;
+      weight_probes_.push_back(std::move(d));
+      weight_until_.push_back(bp.period_steps);
+      weight_period_.push_back(bp.period_steps);
+    }
   }
 
   void reserve(std::size_t steps) {
     double bytes = 0;
     for (std::size_t p = 0; p < probes_.size(); ++p)
       bytes += static_cast<double>((emu_.counters().steps + steps) / period_[p]) * 8.0 * (1.0 + probes_[p].size);
+    for (std::size_t p = 0; p < weight_probes_.size(); ++p)
+      bytes += static_cast<double>((emu_.counters().steps + steps) / weight_period_[p]) * 8.0 * (1.0 + weight_probes_[p].size);
     require_memory(bytes, "recording the chip's probes for " + std::to_string(steps) + " more steps");
     for (std::size_t p = 0; p < probes_.size(); ++p) probes_[p].reserve((emu_.counters().steps + steps) / period_[p]);
+    for (std::size_t p = 0; p < weight_probes_.size(); ++p)
+      weight_probes_[p].reserve((emu_.counters().steps + steps) / weight_period_[p]);
   }
 
   // The chip node's output: each readout from the state of the last chip step.
@@ -66,9 +79,12 @@ class ChipRuntime {
     }
   }
 
-  // The chip node's advance: one chip step, then the host encodes this step's values into
+  // The chip node's advance: the errors of this host step (after the host inputs) go to the
+  // learning synapses, one chip step runs, then the host encodes this step's values into
   // spikes that the next chip step delivers.
   void advance(std::span<const double> in) {
+    const std::size_t n_in = m_->chip.host_in_size;
+    if (m_->chip.error_in_size > 0) emu_.set_errors(in.data() + n_in);
     emu_.step();
     for (const std::uint32_t c : emu_.spiked())
       if (ensemble_of_[c] != npos) ++spikes_[ensemble_of_[c]];
@@ -77,7 +93,7 @@ class ChipRuntime {
     // step the on neuron integrates (1 + x) / 2 and the off neuron (1 - x) / 2, so one value
     // at the radius (x = 1) gives one spike a step. An axon carries one spike a step, so
     // beyond the radius the input saturates; those steps are counted.
-    for (std::size_t j = 0; j < in.size(); ++j) {
+    for (std::size_t j = 0; j < n_in; ++j) {
       const double x = in[j];
       if (std::abs(x) > 1.0) ++saturations_;
       for (int pol = 0; pol < 2; ++pol) {
@@ -93,6 +109,7 @@ class ChipRuntime {
 
   const Emu& emulator() const { return emu_; }
   const std::vector<ProbeData>& probes() const { return probes_; }
+  const std::vector<ProbeData>& weight_probes() const { return weight_probes_; }
   const std::vector<std::uint64_t>& spikes() const { return spikes_; }
   std::uint64_t saturations() const { return saturations_; }
 
@@ -100,6 +117,15 @@ class ChipRuntime {
   void record() {
     const ChipModel& chip = m_->chip;
     const double t = static_cast<double>(emu_.counters().steps) * chip.dt;
+    for (std::size_t p = 0; p < weight_probes_.size(); ++p) {
+      if (--weight_until_[p] != 0) continue;
+      weight_until_[p] = weight_period_[p];
+      ProbeData& d = weight_probes_[p];
+      d.t.push_back(t);
+      const std::size_t at = d.values.size();
+      d.values.resize(at + d.size);  // reserved: no allocation
+      emu_.learned(chip.weight_probes[p].learning, d.values.data() + at);
+    }
     for (std::size_t p = 0; p < probes_.size(); ++p) {
       if (--until_sample_[p] != 0) continue;
       until_sample_[p] = period_[p];
@@ -133,6 +159,8 @@ class ChipRuntime {
   std::vector<ProbeData> probes_;
   std::vector<std::size_t> until_sample_, period_;
   std::vector<std::vector<std::int32_t>> column_;
+  std::vector<ProbeData> weight_probes_;
+  std::vector<std::size_t> weight_until_, weight_period_;
   std::uint64_t saturations_ = 0;
 };
 
@@ -163,7 +191,8 @@ class LoihiSimulator final : public Simulator {
         runtime_(std::make_shared<ChipRuntime<Emu>>(mapping_, model)), dt_(model.dt) {
     const ChipModel& chip = mapping_->chip;
     BuiltModel host = chip.host;
-    host.nodes[chip.chip_node].model = std::make_shared<ChipNode<Emu>>(runtime_, chip.host_in_size, chip.host_out_size);
+    host.nodes[chip.chip_node].model =
+        std::make_shared<ChipNode<Emu>>(runtime_, chip.host_in_size + chip.error_in_size, chip.host_out_size);
     host_ = backend("reference").compile(host);
     merged_.resize(model.probes.size());
     for (std::size_t p = 0; p < model.probes.size(); ++p) merged_[p].name = model.probes[p].name;
@@ -191,7 +220,7 @@ class LoihiSimulator final : public Simulator {
     const EnergyEstimate e = estimate_energy(m.profile, c);
     const auto d = [](std::uint64_t v) { return static_cast<double>(v); };
     const double steps = std::max<double>(1.0, d(c.steps));
-    return {{"cores", d(m.cores)},
+    std::vector<std::pair<std::string, double>> figures{{"cores", d(m.cores)},
             {"chips", d(m.chips)},
             {"compartments", d(m.compartments())},
             {"utilization", m.utilization()},
@@ -209,12 +238,26 @@ class LoihiSimulator final : public Simulator {
             {"area_theoretical_mm2", m.area_theoretical_mm2()},
             {"area_experimental_mm2", m.area_experimental_mm2()},
             {"host_input_saturations", d(runtime_->saturations())}};
+    const PesLearning& learning = runtime_->emulator().learning();
+    if (!learning.empty()) {
+      figures.emplace_back("pes_error_clips", d(learning.error_clips()));
+      figures.emplace_back("pes_trace_clips", d(learning.trace_clips()));
+    }
+    return figures;
   }
 
   const std::vector<std::optional<SolveReport>>* decoder_solves() const override { return &mapping_->chip.solves; }
 
   std::vector<std::string> warnings() const override {
     std::vector<std::string> w = mapping_->warnings;
+    const auto& emu = runtime_->emulator();
+    if (emu.learning().error_clips() > 0)
+      w.push_back(std::to_string(emu.learning().error_clips()) +
+                  " PES error values beyond +-1.27 were clipped (the chip sends round(100 e) in 8 bits); scale the "
+                  "error connection down and the learning rate up by the same factor");
+    if (emu.learning().trace_clips() > 0)
+      w.push_back(std::to_string(emu.learning().trace_clips()) +
+                  " PES traces hit the chip's 7-bit limit (127); lower the learning rate");
     if (runtime_->saturations() > 0)
       w.push_back(std::to_string(runtime_->saturations()) +
                   " host input values beyond the post ensemble's radius saturated the on/off spike encoders "
@@ -231,6 +274,8 @@ class LoihiSimulator final : public Simulator {
     for (std::size_t p = 0; p < merged_.size(); ++p)
       if (chip.host_probe_of[p] != npos) merged_[p] = host[chip.host_probe_of[p]];
     for (std::size_t s = 0; s < chip.state_probes.size(); ++s) merged_[chip.state_probes[s].probe] = runtime_->probes()[s];
+    for (std::size_t s = 0; s < chip.weight_probes.size(); ++s)
+      merged_[chip.weight_probes[s].probe] = runtime_->weight_probes()[s];
   }
 
   std::shared_ptr<const Mapping> mapping_;

@@ -1,7 +1,8 @@
 // Lowering (loihi.md §4, after nengo-loihi builder/connection.py): ensembles become blocks
 // of LIF compartments; decoded ensemble -> ensemble connections pass through on/off decode
 // neurons; host -> chip values are on/off spike-encoded on the host; chip -> host values are
-// read from non-spiking readout compartments (or as spikes); nodes stay on the host.
+// read from non-spiking readout compartments (or as spikes); nodes stay on the host; a
+// learning (PES) connection reads a readout whose synapse learns from errors the host sends.
 
 #include <algorithm>
 #include <cmath>
@@ -47,7 +48,7 @@ class Lowering {
   }
 
   ChipModel run() {
-    refuse_learning();
+    plan_learning();
     for (std::size_t e = 0; e < m_.ensembles.size(); ++e) ensemble(e);
     host_probes();
     for (std::size_t c = 0; c < m_.connections.size(); ++c) connection(c);
@@ -173,6 +174,10 @@ class Lowering {
     chip_.host_probe_of.assign(m_.probes.size(), npos);
     for (std::size_t p = 0; p < m_.probes.size(); ++p) {
       const BuiltProbe& bp = m_.probes[p];
+      if (bp.kind == BuiltProbe::Kind::weights) {
+        chip_.weight_probes.push_back({p, learning_of_[bp.connection_index]});
+        continue;
+      }
       if (bp.kind == BuiltProbe::Kind::connection) {
         chip_.host_probe_of[p] = chip_.host.probes.size();
         chip_.host.probes.push_back(bp);
@@ -188,24 +193,45 @@ class Lowering {
   BuiltConnection host_copy(const BuiltConnection& c) const {
     BuiltConnection h = c;
     h.problem.reset();
+    h.learning.reset();  // the chip learns; the host only carries values
     if (h.sink == SinkKind::probe) h.sink_index = chip_.host_probe_of[c.sink_index];
     return h;
   }
 
-  // On Loihi, PES runs on the cores' learning engines: pre traces every 2 steps, weight
-  // updates every 4, the error sent from the host rounded to +-127 after x100 (loihi.md 1d,
-  // step 2). This emulator does not model that engine, so it refuses rather than run the
-  // connection with frozen weights.
-  void refuse_learning() const {
-    for (const BuiltConnection& c : m_.connections)
-      if (c.learning)
-        throw BuildError("loihi: " + conn_name(c) + " learns with " + c.learning->rule.describe() +
-                         "; the loihi backend does not run learning rules (its emulator has no model of the "
-                         "chip's learning engine); run this model with --backend reference");
+  // Learning connections (PES) get a learning synapse each and their errors slots in the
+  // chip node's input, assigned before any connection is lowered, since an error connection
+  // may come before the connection it teaches. What the chip cannot learn is refused here.
+  void plan_learning() {
+    learning_of_.assign(m_.connections.size(), npos);
+    for (std::size_t ci = 0; ci < m_.connections.size(); ++ci) {
+      const BuiltConnection& c = m_.connections[ci];
+      if (!c.learning) continue;
+      const Synapse& pre_synapse = c.learning->rule.pre_synapse;
+      if (pre_synapse.kind != Synapse::Kind::lowpass)
+        throw BuildError("loihi: " + conn_name(c) + ": PES on the chip needs a Lowpass pre_synapse (the chip's trace is a "
+                         "first-order filter), got " + pre_synapse.describe());
+      if (pre_synapse.tau < m_.dt)
+        throw BuildError("loihi: " + conn_name(c) + ": the pre_synapse tau " + format_number(pre_synapse.tau) +
+                         " s is below the step " + format_number(m_.dt) + " s, too short for the chip's trace");
+      if (c.sink == SinkKind::neurons)
+        throw BuildError("loihi: " + conn_name(c) + ": PES into an ensemble's neurons cannot run on the chip (nengo-loihi "
+                         "refuses it too); learn into the ensemble or a node");
+      LearningSynapse ls;
+      ls.label = conn_name(c);
+      ls.connection = ci;
+      ls.dims = c.learning->rows.size();
+      ls.error_slot = chip_.error_in_size;
+      chip_.error_in_size += ls.dims;
+      ls.trace_tau_steps = pre_synapse.tau / m_.dt;
+      learning_of_[ci] = chip_.learning.size();
+      chip_.learning.push_back(std::move(ls));
+    }
   }
 
   void connection(std::size_t ci) {
     const BuiltConnection& c = m_.connections[ci];
+    if (c.sink == SinkKind::learning_rule) return error_input(ci);
+    if (c.learning) return learned_connection(ci);
     const bool chip_sink = c.sink == SinkKind::ensemble || c.sink == SinkKind::neurons;
     if (c.source == SourceKind::node) {
       if (!chip_sink) {
@@ -243,26 +269,124 @@ class Lowering {
   // Decoders for the chip: the connection's own problem solved against the chip's rates.
   Eigen::MatrixXd resolve(std::size_t ci) {
     const BuiltConnection& c = m_.connections[ci];
-    const ChipEnsemble& pre = ens_[c.source_index];
     const auto& prob = *c.problem;
-    const TuningCurves tuning{m_.ensembles[c.source_index].encoders, pre.intercepts, pre.scaled_encoders, pre.bias,
-                              [&](const double* J, double* out, std::size_t k) { pre.neuron.rates(J, out, k); }};
     SolveInfo info;
-    Eigen::MatrixXd D;
-    try {
-      D = cache_.solve(c.source_index, *prob.solver, tuning, prob.eval_points, prob.targets, info);
-    } catch (const Error& e) {
-      throw BuildError("loihi: " + conn_name(c) + ": decoder solve against the chip's tuning curves failed: " + e.what());
-    }
+    const Eigen::MatrixXd D = chip_decoders(c, prob.targets, info);
     chip_.solves[ci] = SolveReport{info.rmses, info.seconds, static_cast<std::size_t>(prob.eval_points.rows()),
                                    prob.solver->describe(), info.method};
     return D;
   }
 
+  // Decoders of connection c's pre for `targets` at its eval points, on the chip's curves.
+  Eigen::MatrixXd chip_decoders(const BuiltConnection& c, const Eigen::MatrixXd& targets, SolveInfo& info) {
+    const ChipEnsemble& pre = ens_[c.source_index];
+    const auto& prob = *c.problem;
+    const TuningCurves tuning{m_.ensembles[c.source_index].encoders, pre.intercepts, pre.scaled_encoders, pre.bias,
+                              [&](const double* J, double* out, std::size_t k) { pre.neuron.rates(J, out, k); }};
+    try {
+      return cache_.solve(c.source_index, *prob.solver, tuning, prob.eval_points, targets, info);
+    } catch (const Error& e) {
+      throw BuildError("loihi: " + conn_name(c) + ": decoder solve against the chip's tuning curves failed: " + e.what());
+    }
+  }
+
+  // A learning connection (PES): a non-spiking readout like decoded_readout's, whose synapse
+  // from the pre neurons learns (nengo-loihi builds the same block); the host takes its value
+  // to the post through the connection's synapse. A post ensemble receives it back as on/off
+  // spikes (nengo-loihi moves such a post to the host instead; here it stays on the chip, a
+  // relay that adds the host input's delay and decode filter).
+  void learned_connection(std::size_t ci) {
+    const BuiltConnection& c = m_.connections[ci];
+    const BuiltConnection::Learning& learn = *c.learning;
+    const BuiltEnsemble& pre = m_.ensembles[c.source_index];
+    const double per_spike = ens_[c.source_index].amplitude / m_.dt;
+    const std::size_t d = learn.rows.size(), n = pre.n_neurons;
+    Eigen::MatrixXd T(static_cast<Eigen::Index>(d), c.problem->transform.cols());
+    for (std::size_t r = 0; r < d; ++r)
+      T.row(static_cast<Eigen::Index>(r)) = c.problem->transform.row(static_cast<Eigen::Index>(learn.rows[r]));
+    const Eigen::MatrixXd initial = T * resolve(ci);  // L at t = 0, on the chip's curves
+    // The readout's scale: the largest target, the pre's radius or a post ensemble's, so that
+    // learned values within it keep the readout well below its threshold.
+    double scale = pre.radius;
+    if (c.problem->targets.size()) scale = std::max(scale, (c.problem->targets * T.transpose()).cwiseAbs().maxCoeff());
+    if (c.sink == SinkKind::ensemble) scale = std::max(scale, m_.ensembles[c.sink_index].radius);
+    // Learned weights must fit the 8-bit mantissa: it covers twice the weights that decode
+    // the pre's value at full scale (its identity decoders), or the initial ones if larger.
+    SolveInfo info;
+    const Eigen::MatrixXd unit = chip_decoders(c, c.problem->eval_points / pre.radius, info);
+    const double limit = std::max(2.0 * unit.cwiseAbs().maxCoeff(), initial.cwiseAbs().maxCoeff() / scale) * per_spike;
+
+    Block blk;
+    blk.name = c.label + ": learning readout";
+    blk.object = pre.name;
+    blk.kind = CompartmentKind::nonspiking;
+    blk.bias = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(2 * d));
+    blk.vth = kReadoutVth;
+    blk.tau_s_source = "its readout";
+    Eigen::MatrixXd w(static_cast<Eigen::Index>(n), static_cast<Eigen::Index>(2 * d));
+    for (std::size_t k = 0; k < d; ++k) {
+      w.col(static_cast<Eigen::Index>(2 * k)) = initial.row(static_cast<Eigen::Index>(k)).transpose() * (per_spike / scale);
+      w.col(static_cast<Eigen::Index>(2 * k + 1)) = -w.col(static_cast<Eigen::Index>(2 * k));
+    }
+    BlockSynapse syn{c.label + " (learning decoders)", ci, std::move(w)};
+    syn.weight_limit = limit;
+    syn.learning = true;
+    blk.synapses.push_back(std::move(syn));
+    const std::size_t b = add_block(std::move(blk));
+    add_axon(ens_[c.source_index].block, b, 0, identity_rows(n));
+    const std::size_t slot = chip_.host_out_size;
+    chip_.host_out_size += d;
+    chip_.readouts.push_back({Readout::Kind::decoded, chip_.blocks[b].name, b, slot, d, scale});
+
+    LearningSynapse& ls = chip_.learning[learning_of_[ci]];
+    ls.block = b;
+    ls.synapse = 0;
+    ls.pre_block = ens_[c.source_index].block;
+    ls.scale = scale;
+    ls.per_spike = per_spike;
+    // Nengo's step: delta L = -(learning_rate dt / n) e a; in readout weights (L x per_spike /
+    // scale) and over the 4 steps of a learning epoch.
+    ls.rate = 4.0 * learn.rule.learning_rate * m_.dt / static_cast<double>(n) * per_spike / scale;
+
+    // On the host: readout slot r goes to the post's row rows[r].
+    BuiltConnection h = host_copy(c);
+    h.source = SourceKind::node;
+    h.source_index = npos;
+    h.source_slice.resize(d);
+    for (std::size_t r = 0; r < d; ++r) h.source_slice[r] = slot + r;
+    const std::size_t sink_size = static_cast<std::size_t>(c.weights.rows());
+    std::vector<Eigen::Triplet<double>> trip;
+    for (std::size_t r = 0; r < d; ++r) trip.emplace_back(static_cast<int>(learn.rows[r]), static_cast<int>(r), learn.row_scale[static_cast<Eigen::Index>(r)]);
+    h.weights.resize(static_cast<Eigen::Index>(sink_size), static_cast<Eigen::Index>(d));
+    h.weights.setFromTriplets(trip.begin(), trip.end());
+    h.decoders.resize(0, 0);
+    if (c.sink == SinkKind::ensemble)
+      host_input(h, ci);
+    else
+      chip_.host.connections.push_back(std::move(h));
+  }
+
+  // An error into a learning rule: computed on the host (from a node, or from an ensemble
+  // through a readout) and sent into the rule's error slots of the chip node's input.
+  void error_input(std::size_t ci) {
+    const BuiltConnection& c = m_.connections[ci];
+    if (c.source == SourceKind::node)
+      chip_.host.connections.push_back(host_copy(c));
+    else if (c.problem)
+      decoded_readout(c, resolve(ci), ens_[c.source_index].amplitude / m_.dt);
+    else
+      spike_readout(c);
+    BuiltConnection& h = chip_.host.connections.back();
+    h.sink = SinkKind::node;
+    h.sink_index = npos;
+    error_hosts_.push_back({chip_.host.connections.size() - 1, chip_.learning[learning_of_[c.sink_index]].error_slot});
+  }
+
   // Node -> ensemble: the host applies transform, function, synapse and 1/radius, then
   // on/off-encodes each value into spikes; on the chip the pairs drive +-encoders (their
   // net spike count per step is the value, so the scale is 1), filtered by decode_tau.
-  void host_input(const BuiltConnection& c) {
+  void host_input(const BuiltConnection& c) { host_input(c, connection_index(c)); }
+  void host_input(const BuiltConnection& c, std::size_t index) {
     if (c.sink == SinkKind::neurons)
       throw BuildError("loihi: " + conn_name(c) + ": a node cannot drive an ensemble's neurons on the chip; connect it "
                        "to the ensemble (its value is spike-encoded on the host)");
@@ -289,7 +413,7 @@ class Lowering {
       rows.row(static_cast<Eigen::Index>(2 * k)) = enc.transpose();
       rows.row(static_cast<Eigen::Index>(2 * k + 1)) = -enc.transpose();
     }
-    const std::size_t syn = add_synapse(ce.block, {c.label + " (host input)", connection_index(c), std::move(rows)});
+    const std::size_t syn = add_synapse(ce.block, {c.label + " (host input)", index, std::move(rows)});
     set_filter(ce.block, kDecodeTau, "the host input " + conn_name(c));
     chip_.inputs.push_back({c.label, slot, d, ce.block, syn});
   }
@@ -423,15 +547,26 @@ class Lowering {
     h.seed = m_.seed;
     h.nodes = m_.nodes;
     chip_.chip_node = h.nodes.size();
-    h.nodes.push_back({"loihi", chip_.host_in_size, chip_.host_out_size, false, nullptr});
+    const std::size_t in_size = chip_.host_in_size + chip_.error_in_size;
+    h.nodes.push_back({"loihi", in_size, chip_.host_out_size, false, nullptr});
     h.order.push_back({BuiltModel::Unit::Kind::node, chip_.chip_node});
     for (const auto& u : m_.order)
       if (u.kind == BuiltModel::Unit::Kind::node) h.order.push_back(u);
+    // Errors go after the host inputs, whose count is known only now.
+    for (const auto& [index, slot] : error_hosts_) {
+      Eigen::SparseMatrix<double>& W = h.connections[index].weights;
+      std::vector<Eigen::Triplet<double>> trip;
+      for (int col = 0; col < W.outerSize(); ++col)
+        for (Eigen::SparseMatrix<double>::InnerIterator it(W, col); it; ++it)
+          trip.emplace_back(static_cast<int>(chip_.host_in_size + slot) + static_cast<int>(it.row()), col, it.value());
+      W.resize(static_cast<Eigen::Index>(in_size), W.cols());
+      W.setFromTriplets(trip.begin(), trip.end());
+    }
     for (BuiltConnection& c : h.connections) {
       if (c.source_index == npos) c.source_index = chip_.chip_node;
       if (c.sink_index == npos) {
         c.sink_index = chip_.chip_node;
-        c.weights.conservativeResize(static_cast<Eigen::Index>(chip_.host_in_size), c.weights.cols());
+        c.weights.conservativeResize(static_cast<Eigen::Index>(in_size), c.weights.cols());
       }
     }
   }
@@ -440,6 +575,8 @@ class Lowering {
   ChipModel chip_;
   std::vector<ChipEnsemble> ens_;
   DecoderCache cache_;
+  std::vector<std::size_t> learning_of_;  // per model connection: its ChipModel::learning entry
+  std::vector<std::pair<std::size_t, std::size_t>> error_hosts_;  // host connection, error slot
   double dn_gain_[kDecodePairs], dn_bias_[kDecodePairs], dn_scale_ = 1.0;
 };
 

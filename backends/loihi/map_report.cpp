@@ -1,5 +1,6 @@
 #include "nefsim/backends/loihi_report.hpp"
 
+#include "learning.hpp"
 #include "mapping.hpp"
 
 namespace nefsim::loihi {
@@ -38,6 +39,14 @@ MapReport map_report(const BuiltModel& model, const std::string& chip) {
   for (std::size_t c = 0; c < model.connections.size(); ++c)
     if (m.chip.solves[c] && m.chip.solves[c]->rmses.size())
       r.decoder_rmse.emplace_back(model.connections[c].label, m.chip.solves[c]->rmses.mean());
+  const std::vector<double> mags = pes_trace_increments(m);
+  for (std::size_t k = 0; k < m.chip.learning.size(); ++k) {
+    const LearningSynapse& ls = m.chip.learning[k];
+    const DiscreteSynapse& ds = m.discrete[m.block_first_piece[ls.block]].synapses[ls.synapse];
+    const double step = ds.unit / ds.q_per_weight;
+    r.learning.push_back({ls.label, model.connections[ls.connection].learning->rule.describe(), ls.scale, step,
+                          127.0 * step, mags[k]});
+  }
   r.warnings = m.warnings;
   return r;
 }

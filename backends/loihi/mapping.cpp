@@ -1,5 +1,7 @@
 #include "mapping.hpp"
 
+#include "learning.hpp"
+
 #include <chrono>
 
 namespace nefsim::loihi {
@@ -40,6 +42,7 @@ Mapping map_model(const BuiltModel& model, const ChipProfile& profile) {
   split_blocks(m);
   validate_mapping(m);
   discretize_pieces(m);
+  check_learning(m);
   allocate_cores(m);
   m.map_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return m;

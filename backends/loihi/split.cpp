@@ -7,6 +7,7 @@
 #include <cmath>
 
 #include "mapping.hpp"
+#include "nefsim/core/errors.hpp"
 
 namespace nefsim::loihi {
 namespace {
@@ -39,7 +40,7 @@ static void count_resources(Mapping& m) {
     r.compartments = pc.count;
     for (const BlockSynapse& s : chip.blocks[pc.block].synapses) {
       const auto rows = static_cast<std::size_t>(s.weights.rows());
-      r.input_axons += rows;
+      r.input_axons += rows * (s.learning ? 2 : 1);  // nengo-loihi idxs_per_synapse
       r.synapse_bits += rows * synapse_bits_per_axon(pc.count);
     }
   }
@@ -91,6 +92,14 @@ void split_blocks(Mapping& m) {
         changed = true;
       }
     }
+  }
+  // A learning synapse learns on one core (nengo-loihi's split drops learning altogether).
+  for (const LearningSynapse& ls : m.chip.learning) {
+    const std::size_t pieces = m.block_first_piece[ls.block + 1] - m.block_first_piece[ls.block];
+    if (pieces > 1)
+      throw BuildError("loihi: " + ls.label + ": its learning readout needs " + std::to_string(pieces) +
+                       " cores (synapse memory for " + std::to_string(m.chip.blocks[ls.block].synapses[ls.synapse].weights.rows()) +
+                       " pre neurons), but a learning synapse must fit one; use fewer pre neurons or split the output");
   }
 }
 

@@ -49,6 +49,10 @@ void print_text(const std::string& model, const loihi::MapReport& r) {
     std::printf("    %s on %s: exponent %d, quantization rmse %.3g (%s of the largest weight %.4g)%s\n", s.label.c_str(),
                 s.block.c_str(), s.weight_exponent, s.rmse, percent(s.max_abs > 0 ? s.rmse / s.max_abs : 0).c_str(),
                 s.max_abs, s.zeroed ? (", " + std::to_string(s.zeroed) + " round to 0").c_str() : "");
+  for (const auto& l : r.learning)
+    std::printf("  learning %s: %s on the chip's learning engine; readout scale %.4g, weight step %.3g (covers +-%.3g), "
+                "trace increment %.4g per spike\n",
+                l.label.c_str(), l.rule.c_str(), l.readout_scale, l.weight_step, l.weight_limit, l.trace_increment);
   if (!r.decoder_rmse.empty()) std::printf("  decoders solved against the chip's tuning curves:\n");
   for (const auto& [label, rmse] : r.decoder_rmse) std::printf("    %s: rmse %.4g\n", label.c_str(), rmse);
   for (const auto& w : r.warnings) std::printf("  warning: %s\n", w.c_str());
@@ -79,6 +83,13 @@ void print_json(const std::string& model, const loihi::MapReport& r) {
     o.add("name", label).add("rmse", rmse);
     decoders.push_back(o.str());
   }
+  std::vector<std::string> learning;
+  for (const auto& l : r.learning) {
+    JsonObject o;
+    o.add("name", l.label).add("rule", l.rule).add("readout_scale", l.readout_scale).add("weight_step", l.weight_step)
+        .add("weight_limit", l.weight_limit).add("trace_increment", l.trace_increment);
+    learning.push_back(o.str());
+  }
   for (const auto& w : r.warnings) warnings.push_back(json_string(w));
   JsonObject o;
   o.add("model", model).add("chip", r.chip)
@@ -87,7 +98,8 @@ void print_json(const std::string& model, const loihi::MapReport& r) {
       .add("area_theoretical_mm2", r.area_theoretical_mm2).add("area_experimental_mm2", r.area_experimental_mm2)
       .add("map_seconds", r.map_seconds)
       .add_raw("blocks", json_array(blocks)).add_raw("connections", json_array(synapses))
-      .add_raw("decoders", json_array(decoders)).add_raw("warnings", json_array(warnings));
+      .add_raw("decoders", json_array(decoders)).add_raw("learning", json_array(learning))
+      .add_raw("warnings", json_array(warnings));
   std::printf("%s\n", o.str().c_str());
 }
 

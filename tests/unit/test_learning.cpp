@@ -1,7 +1,8 @@
 // PES learning: the update against a hand computation with analytic LIF rates, learning a
-// communication channel from zero decoders (the issue's model as written), determinism,
-// learning rate 0, the weights probe, the model-file errors, the loihi backend's refusal, and
-// the two learning controllers of examples/.
+// communication channel from zero decoders (the issue's model as written) on every backend,
+// the chip's update against Nengo's rule by hand, determinism, learning rate 0, the weights
+// probe, the model-file errors, what the chip refuses, and the two learning controllers of
+// examples/.
 
 #include <gtest/gtest.h>
 
@@ -9,6 +10,7 @@
 #include <fstream>
 #include <sstream>
 #include <string>
+#include <tuple>
 
 #include "error_of.hpp"
 #include "nefsim/backends/backend.hpp"
@@ -208,14 +210,82 @@ TEST(Pes, TheCppApiBuildsLearningConnectionsAndChecksTheirLoops) {
             std::string::npos);
 }
 
-// The loihi backend does not model the chip's learning engine, and says so instead of running
-// the connection with frozen weights.
-TEST(Pes, TheLoihiBackendRefusesLearningNamingTheConnection) {
-  const ModelFile file = parse_model_text(kChannel, "model.yaml");
-  const BuiltModel model = build(file.network, {file.run.dt});
-  const std::string message = error_of([&] { backend("loihi").compile(model); });
-  EXPECT_NE(message.find("connection 'learned' learns with pes(learning_rate=1e-04"), std::string::npos) << message;
-  EXPECT_NE(message.find("--backend reference"), std::string::npos);
+// On both loihi backends the learning synapse runs on the chip, so the channel learns there
+// too; the learned value reaches post through the host (two more steps and the host input's
+// 5 ms filter), which leaves a larger error than the reference's.
+TEST(Pes, LearnsTheChannelOnTheLoihiBackends) {
+  const double target_rms = 0.8 / std::sqrt(2.0);
+  for (const char* name : {"loihi_float", "loihi"}) {
+    SCOPED_TRACE(name);
+    const LearningRun frozen = run_text(replaced(kChannel, "learning_rate: 1.0e-4", "learning_rate: 0"), 10.0, name);
+    EXPECT_NEAR(rms(probe(frozen, "error"), 0, 8.0, 10.0), target_rms, 0.05 * target_rms);
+    const LearningRun r = run_text(kChannel, 10.0, name);
+    EXPECT_LT(rms(probe(r, "error"), 0, 8.0, 10.0), 0.2 * target_rms);
+    EXPECT_EQ(probe(r, "weights").size, 100u);
+  }
+}
+
+// The chip's rule against Nengo's by hand: with a constant error e0, L_j moves by
+// -(kappa dt / n) e0 a_j per step, and the filtered activity a_j sums to neuron j's spike
+// count over the run, so after it L_j = -(kappa / n) e0 count_j (less the last spikes' filter
+// tail: under 2 % at 100 spikes). The reference matches it that closely. The chip samples its trace every 4 steps, which
+// aliases with regular firing (+-20 % per neuron at a constant input), so the input varies
+// (a 1 Hz sine) and the float emulator must match within 15 % per neuron and 3 % summed;
+// the integer one (7-bit traces, 8-bit weights, stochastic rounding at this small rate)
+// within 10 % summed.
+TEST(Pes, TheChipsUpdateMatchesNengosRuleByHand) {
+  const std::string text = R"(
+dt: 0.001
+nodes:
+  - {name: x, output: {sine: {frequency: 1.0, amplitude: 0.8}}}
+  - {name: e, output: 0.5}
+  - {name: out, size_in: 1}
+ensembles:
+  - {name: pre, n_neurons: 20, dimensions: 1}
+connections:
+  - {pre: x, post: pre}
+  - {name: learned, pre: pre, post: out, function: {zero: 1}, learning_rule: {pes: {learning_rate: 1.0e-5}}}
+  - {pre: e, post: learned.learning_rule, synapse: null}
+probes:
+  - {name: w, target: learned, sample_every: 4.0}
+  - {name: spikes, target: pre.neurons}
+)";
+  const double T = 4.0, kappa = 1e-5, e0 = 0.5, n = 20;
+  for (const auto& [name, per_neuron, summed] :
+       std::vector<std::tuple<std::string, double, double>>{{"reference", 0.02, 0.005}, {"loihi_float", 0.15, 0.03}, {"loihi", 10.0, 0.1}}) {
+    SCOPED_TRACE(name);
+    const LearningRun r = run_text(text, T, name);
+    const ProbeData& w = probe(r, "w");
+    const ProbeData& spikes = probe(r, "spikes");
+    double learned = 0, expected = 0;
+    for (std::size_t j = 0; j < 20; ++j) {
+      double count = 0;
+      for (std::size_t s = 0; s < spikes.samples(); ++s) count += spikes.at(s, j) != 0.0;
+      const double predicted = -(kappa / n) * e0 * count;
+      learned += w.at(0, j);
+      expected += predicted;
+      if (count >= 100) {
+        EXPECT_NEAR(w.at(0, j), predicted, per_neuron * std::abs(predicted)) << "neuron " << j << ", " << count << " spikes";
+      }
+    }
+    ASSERT_LT(expected, 0.0);
+    EXPECT_NEAR(learned, expected, summed * std::abs(expected));
+  }
+}
+
+// What the chip cannot learn is refused, naming the connection and the fix.
+TEST(Pes, TheLoihiBackendRefusesWhatTheChipCannotLearn) {
+  const auto refusal = [](const std::string& replace_from, const std::string& replace_to) {
+    const ModelFile file = parse_model_text(replaced(kChannel, replace_from, replace_to), "model.yaml");
+    const BuiltModel model = build(file.network, {file.run.dt});
+    return error_of([&] { backend("loihi").compile(model); });
+  };
+  EXPECT_NE(refusal("learning_rate: 1.0e-4}", "learning_rate: 1.0e-4, pre_synapse: {alpha: 0.005}}")
+                .find("connection 'learned': PES on the chip needs a Lowpass pre_synapse"),
+            std::string::npos);
+  EXPECT_NE(refusal("post: post, function: zero", "post: \"post.neurons[0]\", function: zero")
+                .find("PES into an ensemble's neurons cannot run on the chip"),
+            std::string::npos);
 }
 
 double theta_iae(const LearningRun& r) {
@@ -226,12 +296,16 @@ double theta_iae(const LearningRun& r) {
 }
 
 // On the pole 50 % heavier than the design plant, learning lowers theta's IAE over the first
-// 3 s; learning rate 0 is the plain spiking LQR (the correction stays zero).
+// 3 s, on the reference backend and on the chip; learning rate 0 is the plain spiking LQR
+// (the correction stays zero).
 TEST(LearningControllers, TheAdaptiveLqrBeatsTheFixedOneOnAMismatchedPlant) {
   const std::string adaptive = read_example("cartpole_adaptive_lqr.yaml");
-  const std::string fixed = replaced(adaptive, "learning_rate: 1.0e-4", "learning_rate: 0");
-  const double iae_adaptive = theta_iae(run_text(adaptive, 3.0)), iae_fixed = theta_iae(run_text(fixed, 3.0));
-  EXPECT_LT(iae_adaptive, 0.85 * iae_fixed) << "adaptive " << iae_adaptive << ", fixed " << iae_fixed;
+  const std::string fixed = replaced(adaptive, "learning_rate: 1.0e-3", "learning_rate: 0");
+  for (const char* name : {"reference", "loihi"}) {
+    SCOPED_TRACE(name);
+    const double iae_adaptive = theta_iae(run_text(adaptive, 3.0, name)), iae_fixed = theta_iae(run_text(fixed, 3.0, name));
+    EXPECT_LT(iae_adaptive, 0.85 * iae_fixed) << "adaptive " << iae_adaptive << ", fixed " << iae_fixed;
+  }
 }
 
 // After 290 s of learning and 10 s frozen, the imitator alone keeps the pole within 0.05 rad

@@ -26,6 +26,16 @@ struct SynapseReport {
   std::size_t zeroed = 0;
 };
 
+/// A learning (PES) synapse and how the chip represents its rule.
+struct LearningReport {
+  std::string label;         // the connection
+  std::string rule;          // "pes(learning_rate=..., pre_synapse=...)"
+  double readout_scale = 1;  // decoded value per unit of readout
+  double weight_step = 0;    // float weight of one mantissa unit
+  double weight_limit = 0;   // the float weight the mantissa covers (127 steps)
+  double trace_increment = 0;  // per counted spike, 7.7 fixed point (the whole learning rate)
+};
+
 struct MapReport {
   std::string chip;
   double compartments_per_core = 0, input_axons_per_core = 0, output_axon_slots_per_core = 0,
@@ -35,6 +45,7 @@ struct MapReport {
   std::vector<BlockReport> blocks;
   std::vector<SynapseReport> synapses;
   std::vector<std::pair<std::string, double>> decoder_rmse;  // per decoded connection, against the chip's curves
+  std::vector<LearningReport> learning;
   std::vector<std::string> warnings;
 };
 
