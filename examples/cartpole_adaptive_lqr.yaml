@@ -7,15 +7,15 @@
 #
 # `adapt` represents the state error (the state, since the setpoint is 0), scaled into its unit
 # ball. Its learned connection adds a force u_a to the cart. The learned connection starts at
-# zero ({zero: 1}). Its error is minus the LQR command (feedback-error learning): PES moves u_a
-# towards whatever the LQR is still asking for, so u_a grows to supply the part of the command
-# the mismatched gains lack.
+# zero ({zero: 1}). Its error is minus the LQR command, scaled by 1/10 (feedback-error
+# learning): PES moves u_a towards whatever the LQR is still asking for, so u_a grows to supply
+# the part of the command the mismatched gains lack.
 #
 # The comparison is this file with learning_rate 0, which is the plain spiking LQR (u_a stays 0).
 # Seed 0, 10 s, theta IAE, fixed -> adaptive:
 #   reference    0.228 -> 0.164  (the nominal plant with the fixed controller: 0.200)
-#   loihi_float  0.225 -> 0.163
-#   loihi        0.225 -> 0.171  (7-bit traces, 8-bit weights, errors in steps of 0.01)
+#   loihi_float  0.224 -> 0.163
+#   loihi        0.225 -> 0.167  (7-bit traces, 8-bit weights, errors in steps of 0.01)
 # tests/unit/test_learning.cpp runs the comparison over 3 s on reference and loihi.
 seed: 0
 dt: 0.001

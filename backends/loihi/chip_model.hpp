@@ -26,6 +26,9 @@
 namespace nefsim::loihi {
 
 constexpr std::size_t npos = std::numeric_limits<std::size_t>::max();
+/// A readout compartment's threshold in float units (nengo-loihi's vth_nonspiking): its
+/// values stay within about +-1, so it does not fire; if it does, it resets and reads 0.
+constexpr double kReadoutThreshold = 10.0;
 
 enum class CompartmentKind {
   lif,                 // leaky integrate-and-fire with refractory period

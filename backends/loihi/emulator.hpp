@@ -14,7 +14,8 @@
 // FloatEmulator runs the same blocks, routes and order on the float model of
 // chip_model.hpp, without quantization (exact exponential decays, float weights), so that
 // a run's difference between the two is what discretization costs.
-// Both run PES on learning synapses (learning.hpp) between steps 1 and 4. Both count what costs energy: synaptic events (a delivered spike touching one stored
+// Both run PES on learning synapses (learning.hpp) between steps 1 and 4.
+// Both count what costs energy: synaptic events (a delivered spike touching one stored
 // weight), active and idle compartment updates, and spike routes by distance.
 
 #include <cstdint>

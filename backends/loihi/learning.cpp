@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <utility>
 
 #include "nefsim/core/errors.hpp"
 #include "nefsim/core/format.hpp"
@@ -20,17 +21,20 @@ double rate_increment(const LearningSynapse& ls, double dt) {
   return -std::expm1(-2.0 / ls.trace_tau_steps) / (2.0 * dt);
 }
 
+// The increment before the chip's 1/128 resolution. With e_int = 100 e, a mantissa moves by
+// trace e_int / 1024 per update, which is rate x Hz x e mantissas when the trace is
+// Hz x rate x mantissas-per-weight x 1024 / 100.
+double exact_increment(const Mapping& m, const LearningSynapse& ls) {
+  const DiscreteSynapse& ds = m.discrete[m.block_first_piece[ls.block]].synapses[ls.synapse];
+  const double per_hz = ls.rate * (ds.q_per_weight / static_cast<double>(ds.unit)) * 1024.0 / kErrorScale;
+  return rate_increment(ls, m.chip.dt) * per_hz;
+}
+
 }  // namespace
 
 std::vector<double> pes_trace_increments(const Mapping& m) {
   std::vector<double> out;
-  for (const LearningSynapse& ls : m.chip.learning) {
-    const DiscreteSynapse& ds = m.discrete[m.block_first_piece[ls.block]].synapses[ls.synapse];
-    // With e_int = 100 e, a mantissa moves by trace e_int / 1024 per update, which is
-    // rate x Hz x e mantissas when the trace is Hz x rate x mantissas-per-weight x 1024 / 100.
-    const double per_hz = ls.rate * (ds.q_per_weight / static_cast<double>(ds.unit)) * 1024.0 / kErrorScale;
-    out.push_back(std::floor(rate_increment(ls, m.chip.dt) * per_hz * 128.0) / 128.0);
-  }
+  for (const LearningSynapse& ls : m.chip.learning) out.push_back(std::floor(exact_increment(m, ls) * 128.0) / 128.0);
   return out;
 }
 
@@ -38,6 +42,8 @@ void check_learning(Mapping& m) {
   const std::vector<double> mags = pes_trace_increments(m);
   for (std::size_t k = 0; k < mags.size(); ++k) {
     const LearningSynapse& ls = m.chip.learning[k];
+    if (ls.rate == 0.0) continue;  // learning rate 0: learning is off on purpose
+    const double exact = exact_increment(m, ls);
     if (mags[k] > kMagMax)
       m.warnings.push_back(ls.label + ": the learning rate needs a trace increment of " + format_number(mags[k]) +
                            ", above the chip's 7-bit " + format_number(kMagMax) + "; it is clipped, so on the loihi "
@@ -45,6 +51,10 @@ void check_learning(Mapping& m) {
     else if (mags[k] == 0.0)
       m.warnings.push_back(ls.label + ": the learning rate is below the chip's trace resolution (1/128); on the loihi "
                            "backend the weights will not change");
+    else if (mags[k] < 0.95 * exact)
+      m.warnings.push_back(ls.label + ": the chip's trace resolution (1/128) lowers the learning rate by " +
+                           format_number(100.0 * (1.0 - mags[k] / exact)) + " % on the loihi backend (increment " +
+                           format_number(exact) + " -> " + format_number(mags[k]) + ")");
   }
 }
 
@@ -54,6 +64,7 @@ PesLearning::PesLearning(const Mapping& m, const RouteTable& routes, bool intege
   const double dt = m.chip.dt;
   for (const LearningSynapse& ls : m.chip.learning) {
     Rule r;
+    r.label = ls.label;
     r.pre_base = routes.block_base[ls.pre_block];
     r.n_pre = routes.block_base[ls.pre_block + 1] - r.pre_base;
     r.dims = ls.dims;
@@ -81,6 +92,8 @@ void PesLearning::set_errors(const double* errors) {
   for (Rule& r : rules_)
     for (std::size_t k = 0; k < r.dims; ++k) {
       const double e = errors[r.error_slot + k];
+      if (!std::isfinite(e))
+        throw SimulationError("the PES error of " + r.label + " (dimension " + std::to_string(k) + ") is not finite");
       if (!integer_) {
         r.error[k] = e;
         continue;
@@ -139,32 +152,43 @@ void PesLearning::step(std::uint64_t t, const std::vector<std::uint32_t>& delive
     const std::size_t width = 2 * r.dims;
     for (std::size_t j = 0; j < r.n_pre; ++j) {
       std::int32_t* w = pool + r.offset + j * width;
-      for (std::size_t c = 0; c < width; ++c) {
-        const double e2 = (c % 2 == 0 ? -1.0 : 1.0) * r.error[c / 2];
-        // floor(trace e / 4): the chip's product, shifted right by its 2 overflow bits. A zero
-        // product leaves the integer mantissa as it is, so it draws no random number.
-        const double product = std::floor(r.trace[j] * e2 / 4.0);
-        if (product == 0.0) continue;
-        const double m = static_cast<double>(w[c] / r.unit);
-        const double moved = m + product / 256.0;
-        const double next = std::clamp(stochastic_round(moved), -kSevenBits, kSevenBits);
-        w[c] = static_cast<std::int32_t>(next) * static_cast<std::int32_t>(r.unit);
+      for (std::size_t k = 0; k < r.dims; ++k) {
+        // The chip's product trace |e| 2^-7, shifted right by its 2 overflow bits; the sign is
+        // applied after, as the hardware does with its two learning profiles (nengo-loihi
+        // writes |e| into the post trace), so on and off move by equal and opposite steps.
+        // A zero product leaves the mantissas as they are and draws no random numbers.
+        const double step = std::floor(r.trace[j] * std::abs(r.error[k]) / 4.0) / 256.0;
+        if (step == 0.0) continue;
+        const double on_step = r.error[k] > 0 ? -step : step;
+        for (const auto& [c, delta] : {std::pair{2 * k, on_step}, std::pair{2 * k + 1, -on_step}}) {
+          const double moved = static_cast<double>(w[c] / r.unit) + delta;
+          double next = stochastic_round(moved);
+          if (std::abs(next) > kSevenBits) ++weight_clips_, next = std::clamp(next, -kSevenBits, kSevenBits);
+          w[c] = static_cast<std::int32_t>(next) * static_cast<std::int32_t>(r.unit);
+        }
       }
     }
   }
 }
 
+// L is (on - off) / 2 of each pair: the readout's value is scale (v_on - v_off), and the
+// integer emulator's stochastic rounding lets the two drift apart a little.
 void PesLearning::learned(std::size_t k, const double* pool, double* out) const {
   const Rule& r = rules_[k];
   for (std::size_t d = 0; d < r.dims; ++d)
-    for (std::size_t j = 0; j < r.n_pre; ++j) out[d * r.n_pre + j] = pool[r.offset + j * 2 * r.dims + 2 * d] * r.to_decoder;
+    for (std::size_t j = 0; j < r.n_pre; ++j) {
+      const double* w = pool + r.offset + j * 2 * r.dims + 2 * d;
+      out[d * r.n_pre + j] = 0.5 * (w[0] - w[1]) * r.to_decoder;
+    }
 }
 
 void PesLearning::learned(std::size_t k, const std::int32_t* pool, double* out) const {
   const Rule& r = rules_[k];
   for (std::size_t d = 0; d < r.dims; ++d)
-    for (std::size_t j = 0; j < r.n_pre; ++j)
-      out[d * r.n_pre + j] = pool[r.offset + j * 2 * r.dims + 2 * d] / r.q_per_weight * r.to_decoder;
+    for (std::size_t j = 0; j < r.n_pre; ++j) {
+      const std::int32_t* w = pool + r.offset + j * 2 * r.dims + 2 * d;
+      out[d * r.n_pre + j] = 0.5 * (static_cast<double>(w[0]) - static_cast<double>(w[1])) / r.q_per_weight * r.to_decoder;
+    }
 }
 
 }  // namespace nefsim::loihi

@@ -15,11 +15,13 @@
 //
 // The integer emulator quantizes as the chip does: the error is round(100 e) clipped to
 // +-127 (nengo-loihi's pes_error_scale); the trace is a 7-bit integer (stochastic rounding,
-// clipped at 127) whose increment carries the whole learning rate; a weight's 8-bit
-// mantissa m becomes clip(sround(m + floor(trace e_int / 4) / 256), +-127), the chip's
-// learning-rate 2^-7 product with 2 overflow bits (nengo-loihi discretize.py). Stochastic
-// rounding draws from a stream seeded by the model seed, so a run is repeatable. The float
-// emulator keeps the same schedule with exact error, trace and weights.
+// clipped at 127) whose increment (7.7 fixed point) carries the whole learning rate; a
+// weight's 8-bit mantissa m becomes clip(sround(m -+ floor(trace |e_int| / 4) / 256), +-127),
+// the chip's learning-rate 2^-7 product with 2 overflow bits (nengo-loihi discretize.py), its
+// sign applied after the product as the hardware's two learning profiles do. The error is
+// rounded to nearest, the product and the increment floored, and the trace and the weights
+// rounded stochastically from a stream seeded by the model seed, so a run is repeatable. The
+// float emulator keeps the same schedule with exact error, trace and weights.
 
 #include <cstdint>
 #include <string>
@@ -47,15 +49,19 @@ class PesLearning {
   /// whose spikes this step delivered (those of step t - 1).
   void step(std::uint64_t t, const std::vector<std::uint32_t>& delivered, std::int32_t* pool);
   void step(std::uint64_t t, const std::vector<std::uint32_t>& delivered, double* pool);
-  /// Learning synapse k's matrix L (dims x pre neurons, row-major), in decoder units.
+  /// Learning synapse k's matrix L (dims x pre neurons, row-major), in decoder units: half
+  /// the difference of each on/off weight pair.
   void learned(std::size_t k, const std::int32_t* pool, double* out) const;
   void learned(std::size_t k, const double* pool, double* out) const;
   /// Times a trace or an error hit its 7-bit limit (integer emulator).
   std::uint64_t trace_clips() const { return trace_clips_; }
   std::uint64_t error_clips() const { return error_clips_; }
+  /// Times a learned weight hit the 8-bit mantissa's limit (integer emulator).
+  std::uint64_t weight_clips() const { return weight_clips_; }
 
  private:
   struct Rule {
+    std::string label;
     std::size_t pre_base, n_pre, dims, error_slot;
     double decay2, mag;                // trace: x <- decay2 x + mag per marked window
     double rate;                       // float: weight per (Hz x error) every 4 steps
@@ -76,7 +82,7 @@ class PesLearning {
   bool integer_;
   std::vector<Rule> rules_;
   Rng rng_;
-  std::uint64_t trace_clips_ = 0, error_clips_ = 0;
+  std::uint64_t trace_clips_ = 0, error_clips_ = 0, weight_clips_ = 0;
 };
 
 }  // namespace nefsim::loihi

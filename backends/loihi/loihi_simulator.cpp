@@ -20,11 +20,15 @@ class ChipRuntime {
  public:
   ChipRuntime(std::shared_ptr<const Mapping> m, const BuiltModel& model)
       : m_(std::move(m)), emu_(*m_), encoder_v_(2 * m_->chip.host_in_size, 0.0),
-        ensemble_of_(emu_.size(), npos), spikes_(model.ensembles.size(), 0) {
+        ensemble_of_(emu_.size(), npos), readout_of_(emu_.size(), npos), spikes_(model.ensembles.size(), 0),
+        readout_overflows_(m_->chip.readouts.size(), 0) {
     const ChipModel& chip = m_->chip;
     for (std::size_t b = 0; b < chip.blocks.size(); ++b)
       if (chip.blocks[b].ensemble != npos)
         for (std::size_t i = 0; i < chip.blocks[b].size(); ++i) ensemble_of_[emu_.compartment(b, i)] = chip.blocks[b].ensemble;
+    for (std::size_t r = 0; r < chip.readouts.size(); ++r)
+      if (chip.readouts[r].kind == Readout::Kind::decoded)
+        for (std::size_t i = 0; i < 2 * chip.readouts[r].dims; ++i) readout_of_[emu_.compartment(chip.readouts[r].block, i)] = r;
     for (const StateProbe& sp : chip.state_probes) {
       const BuiltProbe& bp = model.probes[sp.probe];
       ProbeData d;
@@ -86,8 +90,11 @@ class ChipRuntime {
     const std::size_t n_in = m_->chip.host_in_size;
     if (m_->chip.error_in_size > 0) emu_.set_errors(in.data() + n_in);
     emu_.step();
-    for (const std::uint32_t c : emu_.spiked())
+    // A readout compartment that reaches its threshold resets and reads 0 for that step.
+    for (const std::uint32_t c : emu_.spiked()) {
       if (ensemble_of_[c] != npos) ++spikes_[ensemble_of_[c]];
+      if (readout_of_[c] != npos) ++readout_overflows_[readout_of_[c]];
+    }
     record();
     // On/off SpikingRectifiedLinear encoders at 1/dt (nengo-loihi's input neurons): each
     // step the on neuron integrates (1 + x) / 2 and the off neuron (1 - x) / 2, so one value
@@ -111,6 +118,8 @@ class ChipRuntime {
   const std::vector<ProbeData>& probes() const { return probes_; }
   const std::vector<ProbeData>& weight_probes() const { return weight_probes_; }
   const std::vector<std::uint64_t>& spikes() const { return spikes_; }
+  /// Per readout: steps on which one of its compartments crossed its threshold.
+  const std::vector<std::uint64_t>& readout_overflows() const { return readout_overflows_; }
   std::uint64_t saturations() const { return saturations_; }
 
  private:
@@ -154,8 +163,8 @@ class ChipRuntime {
   std::shared_ptr<const Mapping> m_;
   Emu emu_;
   std::vector<double> encoder_v_;
-  std::vector<std::size_t> ensemble_of_;
-  std::vector<std::uint64_t> spikes_;
+  std::vector<std::size_t> ensemble_of_, readout_of_;
+  std::vector<std::uint64_t> spikes_, readout_overflows_;
   std::vector<ProbeData> probes_;
   std::vector<std::size_t> until_sample_, period_;
   std::vector<std::vector<std::int32_t>> column_;
@@ -258,6 +267,18 @@ class LoihiSimulator final : public Simulator {
     if (emu.learning().trace_clips() > 0)
       w.push_back(std::to_string(emu.learning().trace_clips()) +
                   " PES traces hit the chip's 7-bit limit (127); lower the learning rate");
+    if (emu.learning().weight_clips() > 0)
+      w.push_back(std::to_string(emu.learning().weight_clips()) +
+                  " learned weights hit the 8-bit mantissa's limit, so the learned value cannot grow further; "
+                  "`nefsim map` shows each learning synapse's range (keep the learned value within about twice "
+                  "its readout scale)");
+    const ChipModel& chip = mapping_->chip;
+    for (std::size_t r = 0; r < chip.readouts.size(); ++r)
+      if (runtime_->readout_overflows()[r] > 0)
+        w.push_back(chip.readouts[r].label + ": on " + std::to_string(runtime_->readout_overflows()[r]) +
+                    " steps a compartment crossed its threshold and read 0 (a step's value beyond " +
+                    format_number(kReadoutThreshold * chip.readouts[r].scale) + "); the decoded value exceeds its "
+                    "readout scale " + format_number(chip.readouts[r].scale) + " by far");
     if (runtime_->saturations() > 0)
       w.push_back(std::to_string(runtime_->saturations()) +
                   " host input values beyond the post ensemble's radius saturated the on/off spike encoders "

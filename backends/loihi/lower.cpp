@@ -24,9 +24,6 @@ constexpr double kInterceptLimit = 0.95;
 constexpr int kDecodePairs = 10;
 constexpr double kDecodeInterceptLow = -1.171, kDecodeInterceptHigh = 0.484;
 constexpr double kDecodeRateLow = 171.2, kDecodeRateHigh = 74.6;
-// A readout compartment's threshold in float units: values stay within about +-1, so it
-// never fires (nengo-loihi's vth_nonspiking).
-constexpr double kReadoutVth = 10.0;
 
 struct ChipEnsemble {
   std::size_t block = 0;
@@ -321,7 +318,7 @@ class Lowering {
     blk.object = pre.name;
     blk.kind = CompartmentKind::nonspiking;
     blk.bias = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(2 * d));
-    blk.vth = kReadoutVth;
+    blk.vth = kReadoutThreshold;
     blk.tau_s_source = "its readout";
     Eigen::MatrixXd w(static_cast<Eigen::Index>(n), static_cast<Eigen::Index>(2 * d));
     for (std::size_t k = 0; k < d; ++k) {
@@ -437,7 +434,7 @@ class Lowering {
     blk.object = m_.ensembles[c.source_index].name;
     blk.kind = CompartmentKind::nonspiking;
     blk.bias = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(2 * mid));
-    blk.vth = kReadoutVth;
+    blk.vth = kReadoutThreshold;
     blk.tau_s_source = "its readout";
     Eigen::MatrixXd w(n, 2 * mid);
     for (std::size_t k = 0; k < mid; ++k) {

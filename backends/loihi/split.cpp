@@ -97,9 +97,10 @@ void split_blocks(Mapping& m) {
   for (const LearningSynapse& ls : m.chip.learning) {
     const std::size_t pieces = m.block_first_piece[ls.block + 1] - m.block_first_piece[ls.block];
     if (pieces > 1)
-      throw BuildError("loihi: " + ls.label + ": its learning readout needs " + std::to_string(pieces) +
-                       " cores (synapse memory for " + std::to_string(m.chip.blocks[ls.block].synapses[ls.synapse].weights.rows()) +
-                       " pre neurons), but a learning synapse must fit one; use fewer pre neurons or split the output");
+      throw BuildError("loihi: " + ls.label + ": its learning readout (" +
+                       std::to_string(m.chip.blocks[ls.block].synapses[ls.synapse].weights.rows()) + " pre neurons x " +
+                       std::to_string(m.chip.blocks[ls.block].size()) + " compartments) needs " + std::to_string(pieces) +
+                       " cores, but a learning synapse must fit one; use fewer pre neurons or fewer learned dimensions");
   }
 }
 

@@ -273,9 +273,10 @@ class ReferenceSimulator final : public Simulator {
     }
   }
 
-  // PES, before this step's spikes are delivered: L += alpha * e (x) a, with the error and the
-  // filtered activities both as of the previous step (Nengo reads them before its synapses
-  // update). A zero error, or learning rate 0, leaves L untouched.
+  // PES, before this step's spikes are delivered: L += alpha * e (x) a, with the error visible
+  // this step (filtered at the end of the previous step, or this step's arrivals without a
+  // synapse) and the activities filtered up to the previous step, as Nengo reads them before
+  // its synapses update. A zero error, or learning rate 0, leaves L untouched.
   static void learn(Learner& l) {
     std::fill(l.error.begin(), l.error.end(), 0.0);
     for (const Conn* c : l.errors) add_into(l.error.data(), c->visible(), l.error.size());

@@ -207,6 +207,8 @@ GraphCheck check_graph(const Network& net) {
 
     if (pre.kind == Endpoint::Kind::learning_rule || pre.kind == Endpoint::Kind::connection)
       throw BuildError(where + "pre '" + conn.pre().describe() + "' is not a value a connection can read");
+    if (conn.learning_rule() && conn.name().empty())
+      throw BuildError(where + "a learning connection needs a name (its error arrives at '<name>.learning_rule')");
     if (conn.learning_rule() && pre.kind != Endpoint::Kind::ensemble)
       throw BuildError(where + "PES learns decoders, so pre must be an ensemble's decoded value (got '" +
                        conn.pre().describe() + "')");

@@ -309,7 +309,11 @@ class Loader {
       if (const auto x = f.get("solver")) c.solver(yaml::read_solver(*x));
       if (const auto x = f.get("eval_points")) c.eval_points(yaml::read_distribution(*x));
       if (const auto x = f.get("delay_steps")) c.delay_steps(yaml::read_int(*x));
-      if (const auto x = f.get("learning_rule")) c.learning_rule(read_learning_rule(*x));
+      if (const auto x = f.get("learning_rule")) {
+        // The error connection names the rule as "<name>.learning_rule".
+        if (name.empty()) x->fail("a learning connection needs a name (its error arrives at '<name>.learning_rule')");
+        c.learning_rule(read_learning_rule(*x));
+      }
     });
   }
 

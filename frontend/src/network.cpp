@@ -261,11 +261,13 @@ Connection& Connection::delay_steps(int steps) {
 
 Connection& Connection::learning_rule(Pes rule) {
   const std::string obj = "connection '" + label() + "'";
-  // The error connection names the rule as "<name>.learning_rule", so the connection needs one.
-  require(!name_.empty(), obj, "learning_rule", "a learning connection needs a name (its error arrives at '<name>.learning_rule')");
   require(pre_.kind == Endpoint::Kind::ensemble, obj, "learning_rule",
           "PES learns decoders, so pre must be an ensemble's decoded value (got '" + pre_.describe() + "')");
-  learning_rule_ = rule;
+  try {
+    learning_rule_ = Pes::make(rule.learning_rate, rule.pre_synapse);
+  } catch (const ValidationError& e) {
+    throw ValidationError(obj, "learning_rule." + e.attr(), e.message());
+  }
   return *this;
 }
 

@@ -86,10 +86,14 @@ TEST(Pes, LearnsACommunicationChannelFromZeroDecoders) {
   EXPECT_LT(first, 0.05 * last);
 }
 
+// Same seed, same bits, also through the chip's seeded stochastic rounding.
 TEST(Pes, IsDeterministicForASeed) {
-  const LearningRun a = run_text(kChannel, 2.0), b = run_text(kChannel, 2.0);
-  EXPECT_EQ(probe(a, "weights").values, probe(b, "weights").values);
-  EXPECT_EQ(probe(a, "error").values, probe(b, "error").values);
+  for (const char* name : {"reference", "loihi"}) {
+    SCOPED_TRACE(name);
+    const LearningRun a = run_text(kChannel, 2.0, name), b = run_text(kChannel, 2.0, name);
+    EXPECT_EQ(probe(a, "weights").values, probe(b, "weights").values);
+    EXPECT_EQ(probe(a, "error").values, probe(b, "error").values);
+  }
 }
 
 // Learning rate 0: the weights probe shows the solved decoders (identity function, transform 1)
@@ -208,6 +212,16 @@ TEST(Pes, TheCppApiBuildsLearningConnectionsAndChecksTheirLoops) {
   EXPECT_NE(sim->probe_data()[0].at(3, 0), 0.0);
   EXPECT_NE(error_of([&] { build(channel(false), {0.001}); }).find("algebraic loop pre -> post -> error -> pre"),
             std::string::npos);
+  // The rule is checked where it is set, whatever way the Pes was made; the name at build.
+  Network net(0);
+  Ensemble& a = net.ensemble("a", 10, 1);
+  Ensemble& b = net.ensemble("b", 10, 1);
+  EXPECT_NE(error_of([&] { net.connect(a, b).learning_rule(Pes{-1.0, Synapse::lowpass(0.005)}); })
+                .find("connection 'a -> b'.learning_rule.learning_rate: must be >= 0"),
+            std::string::npos);
+  net.connections().clear();
+  net.connect(a, b).learning_rule(Pes{});
+  EXPECT_NE(error_of([&] { build(net, {0.001}); }).find("a learning connection needs a name"), std::string::npos);
 }
 
 // On both loihi backends the learning synapse runs on the chip, so the channel learns there
@@ -230,9 +244,9 @@ TEST(Pes, LearnsTheChannelOnTheLoihiBackends) {
 // count over the run, so after it L_j = -(kappa / n) e0 count_j (less the last spikes' filter
 // tail: under 2 % at 100 spikes). The reference matches it that closely. The chip samples its trace every 4 steps, which
 // aliases with regular firing (+-20 % per neuron at a constant input), so the input varies
-// (a 1 Hz sine) and the float emulator must match within 15 % per neuron and 3 % summed;
-// the integer one (7-bit traces, 8-bit weights, stochastic rounding at this small rate)
-// within 10 % summed.
+// (a 1 Hz sine) and the float emulator must match within 15 % per neuron and 3 % summed.
+// The integer one (7-bit traces, 8-bit weights, stochastic rounding at this small rate) is
+// noisy per neuron (+-50 %), so only its sum is held, within 10 %.
 TEST(Pes, TheChipsUpdateMatchesNengosRuleByHand) {
   const std::string text = R"(
 dt: 0.001
@@ -252,7 +266,7 @@ probes:
 )";
   const double T = 4.0, kappa = 1e-5, e0 = 0.5, n = 20;
   for (const auto& [name, per_neuron, summed] :
-       std::vector<std::tuple<std::string, double, double>>{{"reference", 0.02, 0.005}, {"loihi_float", 0.15, 0.03}, {"loihi", 10.0, 0.1}}) {
+       std::vector<std::tuple<std::string, double, double>>{{"reference", 0.02, 0.005}, {"loihi_float", 0.15, 0.03}, {"loihi", 0.0, 0.1}}) {
     SCOPED_TRACE(name);
     const LearningRun r = run_text(text, T, name);
     const ProbeData& w = probe(r, "w");
@@ -264,7 +278,7 @@ probes:
       const double predicted = -(kappa / n) * e0 * count;
       learned += w.at(0, j);
       expected += predicted;
-      if (count >= 100) {
+      if (per_neuron > 0 && count >= 100) {
         EXPECT_NEAR(w.at(0, j), predicted, per_neuron * std::abs(predicted)) << "neuron " << j << ", " << count << " spikes";
       }
     }
@@ -285,6 +299,9 @@ TEST(Pes, TheLoihiBackendRefusesWhatTheChipCannotLearn) {
             std::string::npos);
   EXPECT_NE(refusal("post: post, function: zero", "post: \"post.neurons[0]\", function: zero")
                 .find("PES into an ensemble's neurons cannot run on the chip"),
+            std::string::npos);
+  EXPECT_NE(refusal("learning_rate: 1.0e-4}", "learning_rate: 1.0e-4, pre_synapse: 0.0005}")
+                .find("s is below the step 0.001 s, too short for the chip's trace"),
             std::string::npos);
 }
 
@@ -308,8 +325,8 @@ TEST(LearningControllers, TheAdaptiveLqrBeatsTheFixedOneOnAMismatchedPlant) {
   }
 }
 
-// After 290 s of learning and 10 s frozen, the imitator alone keeps the pole within 0.05 rad
-// and the cart within 1 m for the last 60 s.
+// After 290 s of learning and 10 s frozen, the imitator alone keeps the pole within 0.02 rad
+// and the cart within 0.4 m for the last 60 s (the file's header: 0.014 rad and 0.31 m).
 TEST(LearningControllers, TheNeuralImitatorKeepsThePoleUpAfterTheTeacherIsOff) {
   const LearningRun r = run_text(read_example("cartpole_neural_imitator.yaml"), 360.0);
   const ProbeData& state = probe(r, "state");
@@ -317,8 +334,8 @@ TEST(LearningControllers, TheNeuralImitatorKeepsThePoleUpAfterTheTeacherIsOff) {
   for (std::size_t s = 0; s < state.samples(); ++s) {
     if (state.t[s] < 300.0) continue;
     ++checked;
-    ASSERT_LT(std::abs(state.at(s, 2)), 0.05) << "theta at t = " << state.t[s];
-    ASSERT_LT(std::abs(state.at(s, 0)), 1.0) << "x at t = " << state.t[s];
+    ASSERT_LT(std::abs(state.at(s, 2)), 0.02) << "theta at t = " << state.t[s];
+    ASSERT_LT(std::abs(state.at(s, 0)), 0.4) << "x at t = " << state.t[s];
   }
   EXPECT_GE(checked, 5999u);
 }

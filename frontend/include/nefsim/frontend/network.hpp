@@ -164,7 +164,7 @@ class Connection {
   /// Whole steps between a value leaving pre and reaching post.
   Connection& delay_steps(int steps);  // 0 to 10,000,000
   /// Learn the decoders online with PES; the error arrives through connections whose post is
-  /// learning_rule_input(). Needs a name and an ensemble (decoded) pre.
+  /// learning_rule_input(). Needs an ensemble (decoded) pre, and (checked at build) a name.
   Connection& learning_rule(Pes rule);
   Connection& location(SourceLocation loc) { loc_ = std::move(loc); return *this; }
 
