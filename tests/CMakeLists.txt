@@ -24,8 +24,9 @@ add_executable(nefsim_tests
   unit/test_loihi_emulator.cpp
   unit/test_loihi_mapping.cpp
   unit/test_learning.cpp
+  unit/test_sweep.cpp
 )
-target_link_libraries(nefsim_tests PRIVATE nefsim_frontend nefsim_models nefsim_backends GTest::gtest_main)
+target_link_libraries(nefsim_tests PRIVATE nefsim_frontend nefsim_models nefsim_backends yaml-cpp GTest::gtest_main)
 # The Loihi backend's private headers (loihi/discretize.hpp, ...), for its unit tests.
 target_include_directories(nefsim_tests PRIVATE ${PROJECT_SOURCE_DIR}/backends)
 target_compile_definitions(nefsim_tests PRIVATE

@@ -2,9 +2,11 @@
 // with Boost.program_options. Every error ends the process with one line on stderr and a
 // non-zero exit code.
 
+#include <algorithm>
 #include <cstdio>
 #include <iostream>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include <boost/program_options.hpp>
@@ -15,6 +17,7 @@
 #include "map_command.hpp"
 #include "models_command.hpp"
 #include "run_command.hpp"
+#include "sweep_command.hpp"
 
 namespace po = boost::program_options;
 
@@ -28,6 +31,7 @@ constexpr const char* kUsage =
     "commands:\n"
     "  run MODEL.yaml   build and simulate a model file, print a summary, write probes\n"
     "  map MODEL.yaml   compile a model for Loihi: cores, axons, synapse memory, area, quantization\n"
+    "  sweep SPEC.yaml  run a model over axes of values, seeds and backends; write a results table\n"
     "  models           list the node-model types (plants, controllers) and their parameters\n"
     "\n"
     "options:\n"
@@ -51,8 +55,16 @@ bool parse_model_command(const std::string& command, const std::vector<std::stri
     return false;
   }
   if (!vm.count("model"))
-    throw nefsim::Error(command + ": missing MODEL.yaml (see `nefsim " + command + " --help`)");
+    throw nefsim::Error(command + ": missing " + (command == "sweep" ? "SPEC" : "MODEL") + ".yaml (see `nefsim " + command + " --help`)");
   return true;
+}
+
+// The --set options, in the order given.
+std::vector<nefsim::frontend::Override> overrides(const po::variables_map& vm) {
+  std::vector<nefsim::frontend::Override> out;
+  if (vm.count("set"))
+    for (const auto& text : vm["set"].as<std::vector<std::string>>()) out.push_back(nefsim::frontend::parse_override(text));
+  return out;
 }
 
 int run_main(const std::vector<std::string>& args) {
@@ -65,7 +77,11 @@ int run_main(const std::vector<std::string>& args) {
       ("seed", po::value<std::uint64_t>(), "network seed (overrides the model file)")
       ("out", po::value<std::string>(), "write DIR/probes/<probe>.csv and DIR/summary.json")
       ("backend", po::value<std::string>()->default_value("reference"), backends.c_str())
-      ("chip", po::value<std::string>(), "loihi backend: chip profile, loihi1 or a profile YAML file (default loihi1)");
+      ("chip", po::value<std::string>(), "loihi backend: chip profile, loihi1 or a profile YAML file (default loihi1)")
+      ("set", po::value<std::vector<std::string>>()->composing(),
+       "KEY.PATH=VALUE: override a model value, e.g. ensembles.ctrl.n_neurons=16 (repeatable)")
+      ("tdp", po::value<double>()->default_value(65.0), "CPU thermal design power in watts, for the CPU energy estimate")
+      ("decoder-cache", po::value<std::string>(), "DIR: reuse decoders that earlier runs solved into DIR (a sweep passes one)");
   po::variables_map vm;
   if (!parse_model_command("run", args, opts, vm)) return 0;
   nefsim::cli::RunOptions o;
@@ -76,6 +92,9 @@ int run_main(const std::vector<std::string>& args) {
   if (vm.count("out")) o.out_dir = vm["out"].as<std::string>();
   o.backend = vm["backend"].as<std::string>();
   if (vm.count("chip")) o.chip = vm["chip"].as<std::string>();
+  o.overrides = overrides(vm);
+  o.tdp_watts = vm["tdp"].as<double>();
+  if (vm.count("decoder-cache")) o.decoder_cache = vm["decoder-cache"].as<std::string>();
   return nefsim::cli::run_command(o);
 }
 
@@ -86,7 +105,9 @@ int map_main(const std::vector<std::string>& args) {
       ("json", "print one JSON object instead of the table")
       ("chip", po::value<std::string>()->default_value("loihi1"), "chip profile: loihi1 or a profile YAML file")
       ("dt", po::value<double>(), "step in seconds (overrides the model file)")
-      ("seed", po::value<std::uint64_t>(), "network seed (overrides the model file)");
+      ("seed", po::value<std::uint64_t>(), "network seed (overrides the model file)")
+      ("set", po::value<std::vector<std::string>>()->composing(),
+       "KEY.PATH=VALUE: override a model value, e.g. ensembles.ctrl.n_neurons=16 (repeatable)");
   po::variables_map vm;
   if (!parse_model_command("map", args, opts, vm)) return 0;
   nefsim::cli::MapOptions o;
@@ -95,7 +116,28 @@ int map_main(const std::vector<std::string>& args) {
   o.json = vm.count("json") > 0;
   if (vm.count("dt")) o.dt = vm["dt"].as<double>();
   if (vm.count("seed")) o.seed = vm["seed"].as<std::uint64_t>();
+  o.overrides = overrides(vm);
   return nefsim::cli::map_command(o);
+}
+
+int sweep_main(const std::vector<std::string>& args) {
+  po::options_description opts("nefsim sweep SPEC.yaml [options]");
+  opts.add_options()
+      ("help,h", "show this help")
+      ("jobs,j", po::value<std::size_t>()->default_value(std::max(1u, std::thread::hardware_concurrency())),
+       "rows run at once (each its own process; the numbers do not depend on it)")
+      ("out", po::value<std::string>(), "write DIR/results.csv, results.md, results.json (default out/<spec name>)")
+      ("list", "print the rows the spec expands to and run nothing")
+      ("keep-runs", "keep each row's run folder, DIR/runs/<row>/ (summary.json, probes, log.txt)");
+  po::variables_map vm;
+  if (!parse_model_command("sweep", args, opts, vm)) return 0;
+  nefsim::cli::SweepOptions o;
+  o.spec_path = vm["model"].as<std::string>();
+  o.jobs = vm["jobs"].as<std::size_t>();
+  if (vm.count("out")) o.out_dir = vm["out"].as<std::string>();
+  o.list = vm.count("list") > 0;
+  o.keep_runs = vm.count("keep-runs") > 0;
+  return nefsim::cli::sweep_command(o);
 }
 
 }  // namespace
@@ -115,12 +157,13 @@ int main(int argc, char** argv) {
     args.erase(args.begin());
     if (command == "run") return run_main(args);
     if (command == "map") return map_main(args);
+    if (command == "sweep") return sweep_main(args);
     if (command == "models") {
       if (!args.empty()) throw nefsim::Error("models takes no arguments (got '" + args[0] + "')");
       std::cout << nefsim::cli::node_model_types_markdown();
       return 0;
     }
-    throw nefsim::Error("unknown command '" + command + "' (commands: run, map, models; see `nefsim --help`)");
+    throw nefsim::Error("unknown command '" + command + "' (commands: run, map, sweep, models; see `nefsim --help`)");
   } catch (const po::error& e) {
     std::fprintf(stderr, "nefsim: error: %s\n", e.what());
   } catch (const nefsim::Error& e) {

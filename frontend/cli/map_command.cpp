@@ -106,7 +106,7 @@ void print_json(const std::string& model, const loihi::MapReport& r) {
 }  // namespace
 
 int map_command(const MapOptions& opt) {
-  const auto [file, dt] = load_model(opt.model_path, opt.seed, opt.dt);
+  const auto [file, dt] = load_model(opt.model_path, opt.overrides, opt.seed, opt.dt);
   const BuiltModel model = frontend::build(file.network, {dt});
   const loihi::MapReport report = loihi::map_report(model, opt.chip);
   if (opt.json)

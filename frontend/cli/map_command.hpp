@@ -4,6 +4,9 @@
 #include <cstdint>
 #include <optional>
 #include <string>
+#include <vector>
+
+#include "nefsim/frontend/overrides.hpp"
 
 namespace nefsim::cli {
 
@@ -13,6 +16,7 @@ struct MapOptions {
   bool json = false;
   std::optional<double> dt;
   std::optional<std::uint64_t> seed;
+  std::vector<frontend::Override> overrides;  // --set KEY.PATH=VALUE
 };
 
 int map_command(const MapOptions& options);

@@ -4,11 +4,13 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <thread>
 
 #include "nefsim/backends/backend.hpp"
 #include "nefsim/core/errors.hpp"
 #include "nefsim/frontend/builder.hpp"
 #include "nefsim/frontend/model_file.hpp"
+#include "allocation_meter.hpp"
 #include "control_report.hpp"
 #include "outputs.hpp"
 #include "resources.hpp"
@@ -42,7 +44,27 @@ struct RunRecord {
   double build_seconds, run_seconds;
   std::string status;
   std::vector<MetricResult> metrics;
+  double wall_seconds = 0, cpu_seconds = 0;  // the whole command, up to the outputs
 };
+
+// The paper's CPU figures: utilization is the process's CPU time over wall time and over the
+// machine's cores, so the energy wall x utilization x TDP is the process's share of the
+// package's power.
+struct CpuFigures {
+  double utilization, energy_j, spikes_per_neuron;
+};
+
+CpuFigures cpu_figures(const RunOptions& opt, const RunRecord& r) {
+  const double cores = std::max(1u, std::thread::hardware_concurrency());
+  const double utilization = r.wall_seconds > 0 ? r.cpu_seconds / (r.wall_seconds * cores) : 0.0;
+  double spikes = 0, neurons = 0;
+  const auto counts = r.sim->spike_counts();
+  for (std::size_t i = 0; i < r.model->ensembles.size(); ++i) {
+    spikes += static_cast<double>(counts[i]);
+    neurons += static_cast<double>(r.model->ensembles[i].n_neurons);
+  }
+  return {utilization, r.wall_seconds * utilization * opt.tdp_watts, neurons > 0 ? spikes / neurons : 0.0};
+}
 
 // The decoders a connection runs with: the backend's own solve if it made one.
 const SolveReport* solve_of(const RunRecord& r, std::size_t connection) {
@@ -88,6 +110,19 @@ std::string summary_json(const RunOptions& opt, const RunRecord& r) {
   for (const auto& [key, value] : r.sim->backend_metrics()) backend_figures.add(key, value);
   std::vector<std::string> warnings;
   for (const auto& w : r.sim->warnings()) warnings.push_back(json_string(w));
+  const CpuFigures cpu = cpu_figures(opt, r);
+  JsonObject cpu_json;
+  cpu_json.add("wall_seconds", r.wall_seconds)
+      .add("cpu_seconds", r.cpu_seconds)
+      .add("cpu_utilization", cpu.utilization)
+      .add("tdp_watts", opt.tdp_watts)
+      .add("cpu_energy_j", cpu.energy_j)
+      .add("peak_rss_mib", peak_rss_mib())
+      .add("peak_allocated_mib", static_cast<double>(peak_heap_bytes()) / (1024.0 * 1024.0))
+      .add("peak_allocated_method", heap_meter_method())
+      .add("spikes_per_neuron", cpu.spikes_per_neuron);
+  std::vector<std::string> overrides;
+  for (const auto& o : opt.overrides) overrides.push_back(json_string(o.path + "=" + o.value));
   JsonObject s;
   s.add("model", opt.model_path)
       .add("status", r.status)
@@ -100,6 +135,8 @@ std::string summary_json(const RunOptions& opt, const RunRecord& r) {
       .add("run_seconds", r.run_seconds)
       .add("real_time_factor", r.run_seconds > 0 ? sim_seconds / r.run_seconds : 0.0)
       .add("peak_rss_mib", peak_rss_mib())
+      .add_raw("cpu", cpu_json.str())
+      .add_raw("overrides", json_array(overrides))
       .add_raw("ensembles", ensembles.str())
       .add_raw("decoders", decoders.str())
       .add_raw("gains", gains_json(*r.file))
@@ -118,7 +155,7 @@ void write_outputs(const std::string& dir, const RunOptions& opt, const RunRecor
   write_file_atomically(dir + "/summary.json", summary_json(opt, r));
 }
 
-void print_summary(const RunRecord& r, const std::string& model_path) {
+void print_summary(const RunOptions& opt, const RunRecord& r, const std::string& model_path) {
   const BuiltModel& m = *r.model;
   std::printf("nefsim run %s\n", model_path.c_str());
   const auto count = [](std::size_t n, const char* what) {
@@ -152,14 +189,18 @@ void print_summary(const RunRecord& r, const std::string& model_path) {
   for (const auto& w : r.sim->warnings()) std::printf("  warning: %s\n", w.c_str());
   print_gains(*r.file);
   print_metrics(r.metrics);
-  std::printf("  peak RSS %.1f MiB\n", peak_rss_mib());
+  const CpuFigures cpu = cpu_figures(opt, r);
+  std::printf("  peak RSS %.1f MiB, peak allocated %.1f MiB; wall %.3f s, CPU %.3f s (utilization %.1f %%), "
+              "CPU energy %.3g J at %g W TDP\n",
+              peak_rss_mib(), static_cast<double>(peak_heap_bytes()) / (1024.0 * 1024.0), r.wall_seconds,
+              r.cpu_seconds, 100.0 * cpu.utilization, cpu.energy_j, opt.tdp_watts);
 }
 
 }  // namespace
 
-std::pair<frontend::ModelFile, double> load_model(const std::string& path, std::optional<std::uint64_t> seed,
-                                                  std::optional<double> dt_flag) {
-  frontend::ModelFile file = frontend::load_model_file(path);
+std::pair<frontend::ModelFile, double> load_model(const std::string& path, const std::vector<frontend::Override>& overrides,
+                                                  std::optional<std::uint64_t> seed, std::optional<double> dt_flag) {
+  frontend::ModelFile file = frontend::load_model_file(path, overrides);
   if (seed) file.network.set_seed(*seed);
   const double dt = dt_flag.value_or(file.run.dt);
   if (!(dt > 0) || !std::isfinite(dt)) throw Error("--dt must be > 0 seconds (got " + format_number(dt) + ")");
@@ -167,13 +208,16 @@ std::pair<frontend::ModelFile, double> load_model(const std::string& path, std::
 }
 
 int run_command(const RunOptions& opt) {
+  if (!(opt.tdp_watts > 0) || !std::isfinite(opt.tdp_watts))
+    throw Error("--tdp must be > 0 watts (got " + format_number(opt.tdp_watts) + ")");
   const auto t_build = Clock::now();
-  const auto [file, dt] = load_model(opt.model_path, opt.seed, opt.dt);
+  const double cpu_start = process_cpu_seconds();
+  const auto [file, dt] = load_model(opt.model_path, opt.overrides, opt.seed, opt.dt);
   const std::optional<double> duration = opt.duration ? opt.duration : file.run.duration;
   if (!duration)
     throw Error(opt.model_path + ": no duration; set 'duration:' in the model file or pass --duration");
   const std::size_t steps = step_count(*duration, dt);
-  const BuiltModel model = frontend::build(file.network, {dt});
+  const BuiltModel model = frontend::build(file.network, {dt, opt.decoder_cache});
   check_metric_indices(file, model);
   const auto sim = backend(opt.backend).compile(model, {opt.chip});
   const double build_seconds = seconds_since(t_build);
@@ -189,8 +233,10 @@ int run_command(const RunOptions& opt) {
   record.run_seconds = seconds_since(t_run);
   if (failure) record.status = "failed: " + *failure;
   record.metrics = compute_metrics(file, sim->probe_data());
+  record.wall_seconds = seconds_since(t_build);
+  record.cpu_seconds = process_cpu_seconds() - cpu_start;
 
-  print_summary(record, opt.model_path);
+  print_summary(opt, record, opt.model_path);
   if (opt.out_dir) {
     write_outputs(*opt.out_dir, opt, record);
     std::printf("  wrote %s/summary.json and %zu probe files in %s/probes\n", opt.out_dir->c_str(),

@@ -5,6 +5,7 @@
 #include <optional>
 #include <string>
 #include <utility>
+#include <vector>
 
 #include "nefsim/frontend/model_file.hpp"
 
@@ -17,11 +18,17 @@ struct RunOptions {
   std::optional<std::string> out_dir;
   std::string backend = "reference";
   std::string chip;  // --chip: the loihi backend's chip profile
+  std::vector<frontend::Override> overrides;  // --set KEY.PATH=VALUE, in order
+  /// --tdp: the CPU's thermal design power in watts, for the CPU energy estimate. The
+  /// default, 65 W, is a desktop processor's; pass your CPU's.
+  double tdp_watts = 65.0;
+  std::string decoder_cache;  // --decoder-cache DIR: reuse decoders solved by earlier runs
 };
 
-/// The model file at `path` with --seed applied, and its step: --dt, else the file's (> 0).
-std::pair<frontend::ModelFile, double> load_model(const std::string& path, std::optional<std::uint64_t> seed,
-                                                  std::optional<double> dt);
+/// The model file at `path` with the overrides and --seed applied, and its step: --dt, else
+/// the file's (> 0).
+std::pair<frontend::ModelFile, double> load_model(const std::string& path, const std::vector<frontend::Override>& overrides,
+                                                  std::optional<std::uint64_t> seed, std::optional<double> dt);
 
 /// Runs the model and prints a short summary; returns the process exit code. Throws
 /// nefsim::Error for anything the user must fix.

@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cmath>
 #include <numeric>
+#include <optional>
 #include <string>
 
 
@@ -12,6 +13,7 @@
 #include "nefsim/core/memory.hpp"
 #include "nefsim/core/rng.hpp"
 #include "nefsim/frontend/graph.hpp"
+#include "decoder_store.hpp"
 
 namespace nefsim::frontend {
 namespace {
@@ -147,7 +149,7 @@ SinkSpec sink_of(const ResolvedEnd& post, const std::vector<BuiltEnsemble>& ense
 
 // A decoded connection: decoders for f(x[pre slice]) over eval points, then the transform.
 // `mid` is the function's output size (the graph check computed it), or pre_dims' size.
-void build_decoded(BuiltConnection& bc, DecoderCache& cache, std::size_t pre_index, const BuiltEnsemble& pre,
+void build_decoded(BuiltConnection& bc, DecoderCache& cache, const DecoderStore* store, std::size_t pre_index, const BuiltEnsemble& pre,
                    const std::vector<std::size_t>& pre_dims,
                    const ValueFunction& function, std::size_t mid, const DistributionPtr& eval_dist, const SolverPtr& solver,
                    const Transform& transform, const SinkSpec& sink, const std::string& where,
@@ -180,10 +182,17 @@ void build_decoded(BuiltConnection& bc, DecoderCache& cache, std::size_t pre_ind
   const NeuronType& neuron = *pre.neuron;
   const TuningCurves tuning{pre.encoders, pre.intercepts, pre.scaled_encoders, pre.bias,
                             [&](const double* J, double* out, std::size_t k) { neuron.rates(J, out, k); }};
-  try {
-    bc.decoders = cache.solve(pre_index, *solver, tuning, eval_points, targets, info);
-  } catch (const Error& e) {
-    throw BuildError(where + "decoder solve failed: " + e.what());
+  const std::string key = store ? DecoderStore::key(pre, *solver, eval_points, targets) : std::string();
+  std::optional<Eigen::MatrixXd> stored = store ? store->load(key, info) : std::nullopt;
+  if (stored) {
+    bc.decoders = std::move(*stored);
+  } else {
+    try {
+      bc.decoders = cache.solve(pre_index, *solver, tuning, eval_points, targets, info);
+    } catch (const Error& e) {
+      throw BuildError(where + "decoder solve failed: " + e.what());
+    }
+    if (store) store->save(key, bc.decoders, info);
   }
   bc.solve = SolveReport{info.rmses, info.seconds, m, solver->describe(), info.method};
 
@@ -246,6 +255,8 @@ BuiltModel build(const Network& net, const BuildOptions& options) {
     m.nodes.push_back({n.name(), n.size_in(), n.size_out(), n.model()->direct_feedthrough(), n.model()});
 
   DecoderCache cache;
+  std::optional<DecoderStore> store;
+  if (!options.decoder_cache.empty()) store.emplace(options.decoder_cache);
   for (std::size_t c = 0; c < net.connections().size(); ++c) {
     const Connection& conn = net.connections()[c];
     const ResolvedEnd& pre = graph.pre[c];
@@ -264,7 +275,7 @@ BuiltModel build(const Network& net, const BuildOptions& options) {
     if (pre.kind == Endpoint::Kind::ensemble) {
       bc.source = SourceKind::neurons;
       const std::uint64_t seed = derive_seed(net.seed(), "connection/" + conn.label() + "/eval_points");
-      build_decoded(bc, cache, pre.index, m.ensembles[pre.index], pre.indices, conn.function(), graph.mid[c], conn.eval_points(),
+      build_decoded(bc, cache, store ? &*store : nullptr, pre.index, m.ensembles[pre.index], pre.indices, conn.function(), graph.mid[c], conn.eval_points(),
                     conn.solver(), conn.transform(), sink, where, seed);
       if (conn.learning_rule()) {
         Eigen::VectorXd scale = Eigen::VectorXd::Ones(static_cast<Eigen::Index>(sink.rows.size()));
@@ -323,7 +334,7 @@ BuiltModel build(const Network& net, const BuildOptions& options) {
     const std::string where = probe.location().prefix() + "probe '" + probe.name() + "': ";
     if (target.kind == Endpoint::Kind::ensemble) {
       bc.source = SourceKind::neurons;
-      build_decoded(bc, cache, target.index, m.ensembles[target.index], target.indices, {}, bp.size, nullptr, probe.solver(),
+      build_decoded(bc, cache, store ? &*store : nullptr, target.index, m.ensembles[target.index], target.indices, {}, bp.size, nullptr, probe.solver(),
                     Transform::identity(), sink, where, 0);
     } else if (target.kind == Endpoint::Kind::neurons) {
       bc.source = SourceKind::neurons;

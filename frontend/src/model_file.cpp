@@ -20,6 +20,7 @@
 #include "nefsim/models/lqr_controller.hpp"
 #include "nefsim/models/node_model_types.hpp"
 #include "node_params.hpp"
+#include "yaml_overrides.hpp"
 #include "yaml_values.hpp"
 
 namespace nefsim::frontend {
@@ -418,7 +419,7 @@ class Loader {
 
 }  // namespace
 
-ModelFile parse_model_text(const std::string& text, const std::string& file_name) {
+ModelFile parse_model_text(const std::string& text, const std::string& file_name, const std::vector<Override>& overrides) {
   std::vector<YAML::Node> documents;
   try {
     documents = YAML::LoadAll(text);
@@ -437,10 +438,12 @@ ModelFile parse_model_text(const std::string& text, const std::string& file_name
     throw ModelFileError(file_name, m.line + 1, m.column + 1, "",
                          "a model file holds one YAML document, but a second one starts here");
   }
-  return Loader(file_name).load(documents[0]);
+  YAML::Node root = documents[0];
+  const yaml::OverrideOrigins origins(apply_overrides(root, overrides));
+  return Loader(file_name).load(root);
 }
 
-ModelFile load_model_file(const std::string& path) {
+ModelFile load_model_file(const std::string& path, const std::vector<Override>& overrides) {
   const auto cannot_read = [&](int error) {
     return Error("cannot read model file '" + path + "': " + std::strerror(error));
   };
@@ -453,7 +456,7 @@ ModelFile load_model_file(const std::string& path) {
   const int error = std::ferror(file) ? errno : 0;  // e.g. EISDIR: fopen accepts a directory
   std::fclose(file);
   if (error) throw cannot_read(error);
-  return parse_model_text(text, path);
+  return parse_model_text(text, path, overrides);
 }
 
 }  // namespace nefsim::frontend

@@ -70,7 +70,23 @@ long long read_integer(const Value& v) {
   v.fail("expected an integer, got " + describe(v.node));
 }
 
+thread_local const OverrideOrigins* active_origins = nullptr;
+
 }  // namespace
+
+OverrideOrigins::OverrideOrigins(std::vector<std::pair<YAML::Node, std::string>> origins)
+    : origins_(std::move(origins)), previous_(active_origins) {
+  active_origins = this;
+}
+
+OverrideOrigins::~OverrideOrigins() { active_origins = previous_; }
+
+const std::string* OverrideOrigins::file_of(const YAML::Node& node, const std::string* fallback) {
+  for (const OverrideOrigins* o = active_origins; o; o = o->previous_)
+    for (const auto& [set, origin] : o->origins_)
+      if (set.is(node)) return &origin;
+  return fallback;
+}
 
 void Value::fail(const std::string& message) const {
   // Marks are 0-based; editors and compilers count lines and columns from 1.
@@ -80,7 +96,7 @@ void Value::fail(const std::string& message) const {
 
 Value Value::at(std::size_t i) const {
   const YAML::Node child = node[i];
-  return {child, file, child.IsNull() ? mark : child.Mark(),
+  return {child, OverrideOrigins::file_of(child, file), child.IsNull() ? mark : child.Mark(),
           path + "[" + std::to_string(i) + "]", owner};
 }
 
@@ -91,7 +107,9 @@ SourceLocation Value::location() const {
 Fields::Fields(const Value& value) : self_(value) {
   if (!value.node.IsMap()) value.fail("expected a mapping, got " + describe(value.node));
   for (auto it = value.node.begin(); it != value.node.end(); ++it) {
-    Value key{it->first, value.file, it->first.Mark(), value.path, value.owner};
+    // A key an override added has no mark of its own; it belongs to the override.
+    const std::string* file = OverrideOrigins::file_of(it->second, value.file);
+    Value key{it->first, file, it->first.Mark().is_null() ? it->second.Mark() : it->first.Mark(), value.path, value.owner};
     if (!it->first.IsScalar()) key.fail("expected a key, got " + describe(it->first));
     const std::string name = it->first.Scalar();
     key.path = child_path(value.path, name);
@@ -102,8 +120,8 @@ Fields::Fields(const Value& value) : self_(value) {
         key.fail("duplicate key '" + name + "' (first at line " +
                  std::to_string(seen.mark.line + 1) + ")");
     // An empty value ("synapse:") has the mark of whatever follows it; point at its key.
-    const YAML::Mark mark = it->second.IsNull() ? it->first.Mark() : it->second.Mark();
-    entries_.emplace_back(key, Value{it->second, value.file, mark, key.path, value.owner});
+    const YAML::Mark mark = it->second.IsNull() ? key.mark : it->second.Mark();
+    entries_.emplace_back(key, Value{it->second, file, mark, key.path, value.owner});
   }
 }
 

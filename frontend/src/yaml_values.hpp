@@ -22,6 +22,23 @@
 
 namespace nefsim::frontend::yaml {
 
+/// Values set from outside the file (`--set`, a sweep's axes) name their own origin in
+/// errors instead of the file: while a scope is alive, a value whose node is one of these
+/// reports "<origin>:line:col", counted in its own text, and so do its children.
+class OverrideOrigins {
+ public:
+  explicit OverrideOrigins(std::vector<std::pair<YAML::Node, std::string>> origins);
+  ~OverrideOrigins();
+  OverrideOrigins(const OverrideOrigins&) = delete;
+  OverrideOrigins& operator=(const OverrideOrigins&) = delete;
+  /// The origin of `node` if it was set from outside, else `fallback` (its parent's file).
+  static const std::string* file_of(const YAML::Node& node, const std::string* fallback);
+
+ private:
+  std::vector<std::pair<YAML::Node, std::string>> origins_;
+  const OverrideOrigins* previous_;
+};
+
 /// A YAML node and its position in the model file.
 struct Value {
   YAML::Node node;

@@ -4,6 +4,8 @@
 
 #include <gtest/gtest.h>
 
+#include <yaml-cpp/yaml.h>
+
 #include <cmath>
 #include <filesystem>
 #include <string>
@@ -40,10 +42,11 @@ const ProbeData& probe(const FinishedRun& r, const std::string& name) {
   throw std::runtime_error("no probe " + name);
 }
 
+// The model files of examples/ (a sweep spec, which names a `model:`, is not one).
 std::vector<fs::path> examples() {
   std::vector<fs::path> files;
   for (const auto& e : fs::directory_iterator(fs::path(NEFSIM_SOURCE_DIR) / "examples"))
-    if (e.path().extension() == ".yaml") files.push_back(e.path());
+    if (e.path().extension() == ".yaml" && !YAML::LoadFile(e.path().string())["model"]) files.push_back(e.path());
   std::sort(files.begin(), files.end());
   return files;
 }

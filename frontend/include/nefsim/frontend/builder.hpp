@@ -4,13 +4,19 @@
 // seed and the ensemble's name, computes gain and bias, and solves the decoders of every
 // decoded connection and probe; it checks the graph first (see graph.hpp).
 
+#include <string>
+#include <utility>
+
 #include "nefsim/core/built_model.hpp"
 #include "nefsim/frontend/network.hpp"
 
 namespace nefsim::frontend {
 
 struct BuildOptions {
-  double dt = 0.001;
+  BuildOptions(double step = 0.001, std::string cache = {}) : dt(step), decoder_cache(std::move(cache)) {}
+  double dt;
+  /// A folder of decoders solved before (see src/decoder_store.hpp); empty: none.
+  std::string decoder_cache;
 };
 
 /// Throws ValidationError or BuildError, with the object's model-file location when it has one.

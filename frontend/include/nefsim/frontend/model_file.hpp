@@ -12,6 +12,7 @@
 #include <Eigen/Dense>
 
 #include "nefsim/frontend/network.hpp"
+#include "nefsim/frontend/overrides.hpp"
 #include "nefsim/models/control_metrics.hpp"
 
 namespace nefsim::frontend {
@@ -42,10 +43,12 @@ struct ModelFile {
   std::vector<MetricSpec> metrics;
 };
 
-/// Reads and validates a model file. Throws nefsim::ModelFileError (or nefsim::Error when the
-/// file cannot be read).
-ModelFile load_model_file(const std::string& path);
+/// Reads and validates a model file, with `overrides` applied first (their errors name the
+/// override instead of the file). Throws nefsim::ModelFileError (or nefsim::Error when the
+/// file cannot be read or an override's path does not exist).
+ModelFile load_model_file(const std::string& path, const std::vector<Override>& overrides = {});
 /// The same from text; `file_name` is used in error messages.
-ModelFile parse_model_text(const std::string& text, const std::string& file_name);
+ModelFile parse_model_text(const std::string& text, const std::string& file_name,
+                           const std::vector<Override>& overrides = {});
 
 }  // namespace nefsim::frontend

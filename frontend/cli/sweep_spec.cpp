@@ -1,0 +1,184 @@
+#include "sweep_spec.hpp"
+
+#include <cmath>
+#include <filesystem>
+
+#include <yaml-cpp/yaml.h>
+
+#include "nefsim/backends/backend.hpp"
+#include "nefsim/core/errors.hpp"
+#include "nefsim/core/format.hpp"
+
+namespace nefsim::cli {
+namespace {
+
+class SpecReader {
+ public:
+  explicit SpecReader(std::string file) : file_(std::move(file)) {}
+
+  [[noreturn]] void fail(const YAML::Node& at, const std::string& path, const std::string& message) const {
+    const YAML::Mark m = at.Mark();
+    throw ModelFileError(file_, m.is_null() ? 0 : m.line + 1, m.is_null() ? 0 : m.column + 1, path, message);
+  }
+
+  std::vector<YAML::Node> list(const YAML::Node& n, const std::string& path) const {
+    if (!n.IsSequence() || n.size() == 0) fail(n, path, "expected a non-empty list");
+    std::vector<YAML::Node> out;
+    for (std::size_t i = 0; i < n.size(); ++i) out.push_back(n[i]);
+    return out;
+  }
+
+  std::string text(const YAML::Node& n, const std::string& path) const {
+    if (!n.IsScalar() || n.Scalar().empty()) fail(n, path, "expected a string");
+    return n.Scalar();
+  }
+
+  double number(const YAML::Node& n, const std::string& path) const {
+    try {
+      const double v = n.as<double>();
+      if (std::isfinite(v) && v > 0) return v;
+    } catch (const YAML::Exception&) {
+    }
+    fail(n, path, "expected a number > 0");
+  }
+
+  // A value for an axis, as YAML text for an override: scalars as written, documents in flow.
+  static std::string yaml_text(const YAML::Node& n) {
+    if (n.IsScalar()) return n.Scalar();
+    YAML::Emitter e;
+    e << YAML::Flow << n;
+    return e.c_str();
+  }
+
+  SweepAxis axis(const YAML::Node& key, const YAML::Node& values, const std::string& path) const {
+    SweepAxis a;
+    a.paths.push_back(text(key, path));
+    for (const YAML::Node& v : list(values, path + "." + a.paths[0])) a.values.push_back({yaml_text(v)});
+    return a;
+  }
+
+  SweepAxis zip_group(const YAML::Node& group, const std::string& path) const {
+    if (!group.IsMap() || group.size() == 0) fail(group, path, "expected a mapping of key paths to lists of equal length");
+    SweepAxis a;
+    for (const auto& kv : group) {
+      const std::string p = text(kv.first, path);
+      const std::vector<YAML::Node> values = list(kv.second, path + "." + p);
+      if (!a.paths.empty() && values.size() != a.values.size())
+        fail(kv.second, path + "." + p,
+             "has " + std::to_string(values.size()) + " values but '" + a.paths[0] + "' has " +
+                 std::to_string(a.values.size()) + "; zipped axes vary together, so they need equally many");
+      if (a.paths.empty()) a.values.resize(values.size());
+      a.paths.push_back(p);
+      for (std::size_t i = 0; i < values.size(); ++i) a.values[i].push_back(yaml_text(values[i]));
+    }
+    return a;
+  }
+
+  SweepSpec read(const YAML::Node& root) {
+    if (!root.IsMap()) fail(root, "", "a sweep spec is a mapping with 'model', 'axes', 'seeds', ...");
+    const std::vector<std::string> known{"model", "axes", "zip", "seeds", "backends", "duration", "columns",
+                                         "keep_runs", "tdp", "chip"};
+    SweepSpec s;
+    s.file = file_;
+    for (const auto& kv : root) {
+      const std::string key = kv.first.Scalar();
+      if (std::find(known.begin(), known.end(), key) == known.end())
+        fail(kv.first, key, "unknown key '" + key + "'; allowed keys: " + join(known));
+    }
+    if (!root["model"]) fail(root, "model", "missing required key 'model' (the base model file, relative to the spec)");
+    const std::filesystem::path model(text(root["model"], "model"));
+    s.model = (model.is_absolute() ? model : std::filesystem::path(file_).parent_path() / model).lexically_normal().string();
+    if (const YAML::Node axes = root["axes"]) {
+      if (!axes.IsMap()) fail(axes, "axes", "expected a mapping from key paths to lists of values");
+      for (const auto& kv : axes) s.axes.push_back(axis(kv.first, kv.second, "axes"));
+    }
+    if (const YAML::Node zip = root["zip"]) {
+      const std::vector<YAML::Node> groups = list(zip, "zip");
+      for (std::size_t g = 0; g < groups.size(); ++g) s.axes.push_back(zip_group(groups[g], "zip[" + std::to_string(g) + "]"));
+    }
+    std::vector<std::string> seen;
+    for (const SweepAxis& a : s.axes)
+      for (const std::string& p : a.paths) {
+        if (std::find(seen.begin(), seen.end(), p) != seen.end())
+          fail(root, "axes", "key path '" + p + "' is swept twice");
+        seen.push_back(p);
+      }
+    if (const YAML::Node seeds = root["seeds"]) {
+      s.seeds.clear();
+      for (const YAML::Node& n : list(seeds, "seeds")) {
+        try {
+          s.seeds.emplace_back(n.as<std::uint64_t>());
+        } catch (const YAML::Exception&) {
+          fail(n, "seeds", "expected a seed, a whole number >= 0");
+        }
+      }
+    }
+    if (const YAML::Node backends = root["backends"]) {
+      s.backends.clear();
+      const std::vector<std::string> known_backends = backend_names();
+      for (const YAML::Node& n : list(backends, "backends")) {
+        const std::string b = text(n, "backends");
+        if (std::find(known_backends.begin(), known_backends.end(), b) == known_backends.end())
+          fail(n, "backends", "unknown backend '" + b + "'; known: " + join(known_backends));
+        s.backends.push_back(b);
+      }
+    }
+    if (const YAML::Node d = root["duration"]) s.duration = number(d, "duration");
+    if (const YAML::Node c = root["columns"])
+      for (const YAML::Node& n : list(c, "columns")) s.columns.push_back(text(n, "columns"));
+    if (const YAML::Node k = root["keep_runs"]) {
+      try {
+        s.keep_runs = k.as<bool>();
+      } catch (const YAML::Exception&) {
+        fail(k, "keep_runs", "expected true or false");
+      }
+    }
+    if (const YAML::Node t = root["tdp"]) s.tdp_watts = number(t, "tdp");
+    if (const YAML::Node c = root["chip"]) s.chip = text(c, "chip");
+    return s;
+  }
+
+ private:
+  std::string file_;
+};
+
+}  // namespace
+
+SweepSpec load_sweep_spec(const std::string& path) {
+  YAML::Node root;
+  try {
+    root = YAML::LoadFile(path);
+  } catch (const YAML::BadFile&) {
+    throw Error("cannot read sweep spec '" + path + "'");
+  } catch (const YAML::Exception& e) {
+    const bool known = !e.mark.is_null();
+    throw ModelFileError(path, known ? e.mark.line + 1 : 0, known ? e.mark.column + 1 : 0, "", "YAML syntax error: " + e.msg);
+  }
+  return SpecReader(path).read(root);
+}
+
+std::vector<SweepRow> expand_rows(const SweepSpec& spec) {
+  // Odometer over the axes, the last varying fastest; then seeds, then backends.
+  std::vector<std::size_t> at(spec.axes.size(), 0);
+  std::vector<SweepRow> rows;
+  while (true) {
+    std::vector<frontend::Override> overrides;
+    for (std::size_t a = 0; a < spec.axes.size(); ++a)
+      for (std::size_t p = 0; p < spec.axes[a].paths.size(); ++p)
+        overrides.push_back({spec.axes[a].paths[p], spec.axes[a].values[at[a]][p]});
+    for (const auto& seed : spec.seeds)
+      for (const auto& backend : spec.backends) rows.push_back({rows.size(), overrides, seed, backend});
+    std::size_t a = spec.axes.size();
+    while (a > 0 && ++at[a - 1] == spec.axes[a - 1].values.size()) at[--a] = 0;
+    if (a == 0) break;
+  }
+  return rows;
+}
+
+std::vector<std::string> axis_columns(const SweepSpec& spec) {
+  std::vector<std::string> out;
+  for (const SweepAxis& a : spec.axes) out.insert(out.end(), a.paths.begin(), a.paths.end());
+  return out;
+}
+
+}  // namespace nefsim::cli

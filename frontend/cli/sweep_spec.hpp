@@ -1,0 +1,60 @@
+#pragma once
+// A sweep spec (`nefsim sweep SPEC.yaml`) and its expansion into rows. A spec names a base
+// model file (relative to the spec), axes (each a key path into the model and its values,
+// numbers or whole sub-documents), zipped axes (key paths varied together), seeds, backends
+// and the columns to report:
+//   model: cartpole_spiking_lqr.yaml
+//   axes:
+//     ensembles.ctrl.n_neurons: [2, 16, 128]
+//   zip:
+//     - {ensembles.ctrl.max_rates: [{uniform: [100, 200]}, {uniform: [200, 400]}],
+//        ensembles.ctrl.intercepts: [{uniform: [-1, 1]}, {uniform: [-0.5, 0.5]}]}
+//   seeds: [0, 1]
+//   backends: [reference, loihi]
+//   columns: [theta.iae, wall_seconds]
+// Rows are the product of the axes (the first varies slowest), then each zip group, then the
+// seeds, then the backends, in that order whatever the number of jobs.
+
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "nefsim/frontend/overrides.hpp"
+
+namespace nefsim::cli {
+
+struct SweepAxis {
+  std::vector<std::string> paths;                // one path, or a zip group's paths
+  std::vector<std::vector<std::string>> values;  // per step: one YAML value per path
+};
+
+struct SweepSpec {
+  std::string file;        // the spec's path, for messages
+  std::string model;       // the base model, resolved against the spec's folder
+  std::vector<SweepAxis> axes;
+  std::vector<std::optional<std::uint64_t>> seeds{std::nullopt};  // none: the model's own seed
+  std::vector<std::string> backends{"reference"};
+  std::optional<double> duration;
+  std::vector<std::string> columns;  // empty: every column
+  bool keep_runs = false;
+  std::optional<double> tdp_watts;
+  std::string chip;
+};
+
+struct SweepRow {
+  std::size_t index = 0;
+  std::vector<frontend::Override> overrides;  // one per axis path, in column order
+  std::optional<std::uint64_t> seed;
+  std::string backend;
+};
+
+/// Reads and checks a spec; errors name the spec's file, line and field. Key paths are
+/// checked against the model when the rows run (each row reports its own failure).
+SweepSpec load_sweep_spec(const std::string& path);
+/// Every row, in order.
+std::vector<SweepRow> expand_rows(const SweepSpec& spec);
+/// The axis columns: every path of every axis, in order.
+std::vector<std::string> axis_columns(const SweepSpec& spec);
+
+}  // namespace nefsim::cli

@@ -1,0 +1,20 @@
+#pragma once
+// Applying key-path overrides (overrides.hpp) to a parsed model document. Private to the
+// frontend: the loader calls it before reading the document.
+
+#include <string>
+#include <utility>
+#include <vector>
+
+#include <yaml-cpp/yaml.h>
+
+#include "nefsim/frontend/overrides.hpp"
+
+namespace nefsim::frontend {
+
+/// Sets each override's value in `root`, in order, and returns each set node with the name
+/// its errors give (describe(o)), for yaml::OverrideOrigins. Throws nefsim::Error naming the
+/// override and the part of its path that does not exist, with the keys or names there.
+std::vector<std::pair<YAML::Node, std::string>> apply_overrides(YAML::Node& root, const std::vector<Override>& overrides);
+
+}  // namespace nefsim::frontend

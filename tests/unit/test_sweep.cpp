@@ -1,0 +1,229 @@
+// `nefsim sweep` and `nefsim run --set`, through the command line: spec expansion (grids,
+// zipped axes, seeds), key-path overrides and their errors, the same numbers whatever
+// --jobs, a failing row recorded without stopping the sweep, the CSV and Markdown tables,
+// and the CPU figures of a run's summary.
+
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include <yaml-cpp/yaml.h>
+
+#include "cli_runner.hpp"
+
+namespace nefsim::test {
+namespace {
+
+namespace fs = std::filesystem;
+
+struct TempDir {
+  fs::path path;
+  TempDir() : path(fs::temp_directory_path() / ("nefsim-sweep-" + std::to_string(::getpid()) + "-" + std::to_string(counter()++))) {
+    fs::create_directories(path);
+  }
+  ~TempDir() { fs::remove_all(path); }
+  static int& counter() {
+    static int n = 0;
+    return n;
+  }
+};
+
+void write(const fs::path& p, const std::string& text) { std::ofstream(p) << text; }
+
+std::string read(const fs::path& p) {
+  std::ifstream in(p);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+std::vector<std::vector<std::string>> csv_rows(const std::string& text) {
+  std::vector<std::vector<std::string>> rows;
+  std::stringstream in(text);
+  std::string line;
+  while (std::getline(in, line)) {
+    std::vector<std::string> cells;
+    std::string cell;
+    bool quoted = false;
+    for (const char c : line) {
+      if (c == '"') quoted = !quoted;
+      else if (c == ',' && !quoted) cells.push_back(cell), cell.clear();
+      else cell += c;
+    }
+    cells.push_back(cell);
+    rows.push_back(cells);
+  }
+  return rows;
+}
+
+const std::string kModel = R"(
+seed: 3
+dt: 0.001
+duration: 1.0
+nodes:
+  - {name: stim, output: {sine: {frequency: 1.0, amplitude: 0.5}}}
+  - {name: sink, size_in: 1}
+ensembles:
+  - {name: a, n_neurons: 20, dimensions: 1}
+connections:
+  - {pre: stim, post: a}
+  - {pre: a, post: sink}
+probes:
+  - {name: x, target: sink}
+  - {name: s, target: stim}
+metrics:
+  - {name: x, type: control, signal: x, reference: 1.0}
+)";
+
+// Two axes make a grid (the first slowest), a zip group varies its paths together, and every
+// point runs once per seed and backend.
+TEST(Sweep, ExpandsGridsZipsSeedsAndBackendsInOrder) {
+  TempDir dir;
+  write(dir.path / "m.yaml", kModel);
+  write(dir.path / "spec.yaml", R"(
+model: m.yaml
+axes:
+  ensembles.a.n_neurons: [10, 20]
+  connections.1.synapse: [0.005, 0.01, 0.02]
+zip:
+  - {ensembles.a.radius: [1, 2], nodes.stim.output.sine.amplitude: [0.5, 1.0]}
+seeds: [0, 1]
+backends: [reference]
+)");
+  const CliResult r = run_cli("sweep " + (dir.path / "spec.yaml").string() + " --list");
+  ASSERT_EQ(r.code, 0) << r.output;
+  std::vector<std::string> lines;
+  std::stringstream in(r.output);
+  for (std::string l; std::getline(in, l);) lines.push_back(l);
+  ASSERT_EQ(lines.size(), 2u * 3u * 2u * 2u);
+  EXPECT_EQ(lines[0], "0: backend reference, seed 0, ensembles.a.n_neurons=10, connections.1.synapse=0.005, "
+                      "ensembles.a.radius=1, nodes.stim.output.sine.amplitude=0.5");
+  EXPECT_EQ(lines[1], "1: backend reference, seed 1, ensembles.a.n_neurons=10, connections.1.synapse=0.005, "
+                      "ensembles.a.radius=1, nodes.stim.output.sine.amplitude=0.5");
+  EXPECT_EQ(lines[2], "2: backend reference, seed 0, ensembles.a.n_neurons=10, connections.1.synapse=0.005, "
+                      "ensembles.a.radius=2, nodes.stim.output.sine.amplitude=1.0");
+  EXPECT_EQ(lines[23], "23: backend reference, seed 1, ensembles.a.n_neurons=20, connections.1.synapse=0.02, "
+                       "ensembles.a.radius=2, nodes.stim.output.sine.amplitude=1.0");
+}
+
+TEST(Sweep, SpecErrorsNameTheField) {
+  TempDir dir;
+  write(dir.path / "m.yaml", kModel);
+  const auto error = [&](const std::string& spec) {
+    write(dir.path / "spec.yaml", spec);
+    return run_cli("sweep " + (dir.path / "spec.yaml").string() + " --list").output;
+  };
+  EXPECT_NE(error("model: m.yaml\nzip:\n  - {a.b: [1, 2], c.d: [1]}\n").find("zip[0].c.d: has 1 values but 'a.b' has 2"),
+            std::string::npos);
+  EXPECT_NE(error("model: m.yaml\nbackends: [refrence]\n").find("unknown backend 'refrence'"), std::string::npos);
+  EXPECT_NE(error("model: m.yaml\naxis: {a: [1]}\n").find("spec.yaml:2:1: axis: unknown key 'axis'"), std::string::npos);
+  EXPECT_NE(error("axes: {a: [1]}\n").find("missing required key 'model'"), std::string::npos);
+}
+
+// Same rows, same numbers on 1 and 2 jobs (each row is its own process); a row whose key path
+// does not exist, or whose plant falls, is recorded with its reason and the others run.
+TEST(Sweep, RowsGiveTheSameNumbersWhateverTheJobsAndFailuresAreRecorded) {
+  TempDir dir;
+  write(dir.path / "m.yaml", kModel);
+  write(dir.path / "spec.yaml", R"(
+model: m.yaml
+axes:
+  ensembles.a.n_neurons: [5, 40]
+  ensembles.a.radius: [1, "{uniform: [0, 1]}"]
+seeds: [0, 7]
+columns: [x.iae, x.itae, spikes_per_neuron, wall_seconds, peak_allocated_mib]
+)");
+  std::vector<std::vector<std::vector<std::string>>> tables;
+  for (const char* jobs : {"1", "2"}) {
+    const fs::path out = dir.path / (std::string("out") + jobs);
+    const CliResult r = run_cli("sweep " + (dir.path / "spec.yaml").string() + " --jobs " + jobs + " --out " + out.string());
+    ASSERT_EQ(r.code, 0) << r.output;
+    EXPECT_NE(r.output.find("8 rows, 4 failed"), std::string::npos) << r.output;
+    EXPECT_NE(r.output.find("rows done, 4 failed"), std::string::npos) << r.output;
+    tables.push_back(csv_rows(read(out / "results.csv")));
+    EXPECT_FALSE(fs::exists(out / "runs"));
+  }
+  const auto& t = tables[0];
+  ASSERT_EQ(t.size(), 9u);
+  EXPECT_EQ(t[0], (std::vector<std::string>{"ensembles.a.n_neurons", "ensembles.a.radius", "seed", "backend", "status",
+                                            "x.iae", "x.itae", "spikes_per_neuron", "wall_seconds", "peak_allocated_mib"}));
+  for (std::size_t i = 1; i < t.size(); ++i) {
+    SCOPED_TRACE(i);
+    const bool bad_radius = t[i][1] != "1";
+    if (bad_radius) {
+      EXPECT_NE(t[i][4].find("ensembles[0].radius: ensemble 'a': expected a number"), std::string::npos) << t[i][4];
+      EXPECT_EQ(t[i][5], "");
+    } else {
+      EXPECT_EQ(t[i][4], "ok");
+      EXPECT_FALSE(t[i][5].empty());
+      EXPECT_GT(std::stod(t[i][9]), 0.0);  // peak allocated MiB, measured in the row's process
+    }
+    // Everything but the timing is the same on both job counts.
+    for (std::size_t c = 0; c < 8; ++c) EXPECT_EQ(t[i][c], tables[1][i][c]) << t[0][c];
+  }
+  // The seed column and the model's seed: rows differ by seed, not by job.
+  EXPECT_EQ(t[1][2], "0");
+  EXPECT_EQ(t[2][2], "7");
+  EXPECT_NE(t[1][5], t[2][5]);
+  const std::string md = read(dir.path / "out1" / "results.md");
+  EXPECT_EQ(md.substr(0, md.find('\n')),
+            "| ensembles.a.n_neurons | ensembles.a.radius | seed | backend | status | x.iae | x.itae | spikes_per_neuron | "
+            "wall_seconds | peak_allocated_mib |");
+  const YAML::Node json = YAML::LoadFile((dir.path / "out1" / "results.json").string());
+  ASSERT_EQ(json.size(), 8u);
+  EXPECT_EQ(json[0]["status"].as<std::string>(), "ok");
+  EXPECT_TRUE(json[2]["x.iae"].IsNull());
+}
+
+// --set reaches named list items and nested maps; a path that does not exist, or a value
+// that does not validate, names the override.
+TEST(Sweep, RunSetOverridesValuesAndNamesBadPaths) {
+  TempDir dir;
+  write(dir.path / "m.yaml", kModel);
+  const std::string m = (dir.path / "m.yaml").string();
+  const CliResult ok = run_cli("run " + m + " --set ensembles.a.n_neurons=7 --set nodes.stim.output.sine.amplitude=0.25 --out " +
+                               (dir.path / "o").string());
+  ASSERT_EQ(ok.code, 0) << ok.output;
+  const YAML::Node s = YAML::LoadFile((dir.path / "o" / "summary.json").string());
+  EXPECT_EQ(s["ensembles"]["a"]["n_neurons"].as<int>(), 7);
+  EXPECT_EQ(s["overrides"][1].as<std::string>(), "nodes.stim.output.sine.amplitude=0.25");
+  const CliResult bad = run_cli("run " + m + " --set ensembles.b.n_neurons=7");
+  EXPECT_NE(bad.output.find("--set ensembles.b.n_neurons=7: 'ensembles' has no item 'b' (names: a, or an index)"),
+            std::string::npos)
+      << bad.output;
+  EXPECT_NE(run_cli("run " + m + " --set ensembles.a.n_neurons=-3").output.find(
+                "--set ensembles.a.n_neurons=-3:1:1: ensembles[0].n_neurons: ensemble 'a': must be >= 1"),
+            std::string::npos);
+  EXPECT_NE(run_cli("run " + m + " --set ensembles.a.n_neuron=3").output.find("unknown key 'n_neuron' (did you mean 'n_neurons'?)"),
+            std::string::npos);
+  EXPECT_NE(run_cli("run " + m + " --set =3").output.find("expected KEY.PATH=VALUE"), std::string::npos);
+}
+
+// The CPU figures of a run: energy = wall x utilization x TDP, utilization = CPU time over
+// wall time and cores, spikes per neuron over every ensemble.
+TEST(Sweep, RunSummariesCarryTheCpuFigures) {
+  TempDir dir;
+  write(dir.path / "m.yaml", kModel);
+  const CliResult r = run_cli("run " + (dir.path / "m.yaml").string() + " --tdp 10 --out " + (dir.path / "o").string());
+  ASSERT_EQ(r.code, 0) << r.output;
+  const YAML::Node cpu = YAML::LoadFile((dir.path / "o" / "summary.json").string())["cpu"];
+  const double wall = cpu["wall_seconds"].as<double>(), util = cpu["cpu_utilization"].as<double>();
+  EXPECT_GT(wall, 0.0);
+  EXPECT_GT(util, 0.0);
+  EXPECT_LE(util, 1.0);
+  EXPECT_DOUBLE_EQ(cpu["tdp_watts"].as<double>(), 10.0);
+  EXPECT_NEAR(cpu["cpu_energy_j"].as<double>(), wall * util * 10.0, 1e-9 * wall * 10.0);
+  EXPECT_GT(cpu["peak_allocated_mib"].as<double>(), 0.0);
+  EXPECT_GT(cpu["peak_rss_mib"].as<double>(), cpu["peak_allocated_mib"].as<double>() * 0.5);
+  const YAML::Node ens = YAML::LoadFile((dir.path / "o" / "summary.json").string())["ensembles"]["a"];
+  EXPECT_DOUBLE_EQ(cpu["spikes_per_neuron"].as<double>(), ens["spikes_per_neuron"].as<double>());
+  EXPECT_NE(run_cli("run " + (dir.path / "m.yaml").string() + " --tdp 0").output.find("--tdp must be > 0"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace nefsim::test
