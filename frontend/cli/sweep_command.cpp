@@ -5,6 +5,7 @@
 #include <filesystem>
 
 #include "nefsim/core/errors.hpp"
+#include "nefsim/core/format.hpp"
 #include "outputs.hpp"
 #include "sweep_outputs.hpp"
 #include "sweep_runner.hpp"
@@ -18,7 +19,9 @@ int sweep_command(const SweepOptions& opt) {
   const std::vector<SweepRow> rows = expand_rows(spec);
   if (opt.list) {
     for (const SweepRow& r : rows) {
-      std::printf("%zu: backend %s, seed %s", r.index, r.backend.c_str(), r.seed ? std::to_string(*r.seed).c_str() : "(model's)");
+      std::printf("%zu: %sbackend %s, seed %s", r.index,
+                  spec.models.size() > 1 ? ("model " + spec.model_names[r.model] + ", ").c_str() : "", r.backend.c_str(),
+                  r.seed ? std::to_string(*r.seed).c_str() : "(model's)");
       for (const auto& o : r.overrides) std::printf(", %s=%s", o.path.c_str(), o.value.c_str());
       std::printf("\n");
     }
@@ -30,8 +33,8 @@ int sweep_command(const SweepOptions& opt) {
   fs::create_directories(out, ec);
   if (ec) throw Error("sweep: cannot create '" + out + "': " + ec.message());
 
-  std::printf("nefsim sweep %s: %zu rows of %s on %zu job%s\n", opt.spec_path.c_str(), rows.size(), spec.model.c_str(),
-              opt.jobs, opt.jobs == 1 ? "" : "s");
+  std::printf("nefsim sweep %s: %zu rows of %s on %zu job%s\n", opt.spec_path.c_str(), rows.size(),
+              join(spec.model_names).c_str(), opt.jobs, opt.jobs == 1 ? "" : "s");
   std::fflush(stdout);
   const auto t0 = std::chrono::steady_clock::now();
   const std::vector<RowResult> results = run_rows(spec, rows, out, opt.jobs);

@@ -51,6 +51,7 @@ SweepTable make_table(const SweepSpec& spec, const std::vector<SweepRow>& rows, 
   }
   for (std::size_t i = 0; i < rows.size(); ++i) {
     std::vector<std::string> cells;
+    if (spec.models.size() > 1) cells.push_back(spec.model_names[rows[i].model]);
     for (const auto& o : rows[i].overrides) cells.push_back(o.value);
     cells.push_back(rows[i].seed ? std::to_string(*rows[i].seed) : results[i].seed);
     cells.push_back(rows[i].backend);

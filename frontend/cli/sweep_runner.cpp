@@ -33,7 +33,7 @@ std::string self_executable() {
 
 std::vector<std::string> row_arguments(const SweepSpec& spec, const SweepRow& row, const std::string& dir,
                                        const std::string& cache) {
-  std::vector<std::string> a{"nefsim", "run", spec.model, "--out", dir, "--backend", row.backend, "--decoder-cache", cache};
+  std::vector<std::string> a{"nefsim", "run", spec.models[row.model], "--out", dir, "--backend", row.backend, "--decoder-cache", cache};
   for (const auto& o : row.overrides) a.insert(a.end(), {"--set", o.path + "=" + o.value});
   if (row.seed) a.insert(a.end(), {"--seed", std::to_string(*row.seed)});
   if (spec.duration) a.insert(a.end(), {"--duration", format_number(*spec.duration)});

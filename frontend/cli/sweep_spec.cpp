@@ -86,8 +86,12 @@ class SpecReader {
         fail(kv.first, key, "unknown key '" + key + "'; allowed keys: " + join(known));
     }
     if (!root["model"]) fail(root, "model", "missing required key 'model' (the base model file, relative to the spec)");
-    const std::filesystem::path model(text(root["model"], "model"));
-    s.model = (model.is_absolute() ? model : std::filesystem::path(file_).parent_path() / model).lexically_normal().string();
+    const YAML::Node models = root["model"];
+    for (const YAML::Node& m : models.IsSequence() ? list(models, "model") : std::vector<YAML::Node>{models}) {
+      const std::filesystem::path model(text(m, "model"));
+      s.model_names.push_back(model.string());
+      s.models.push_back((model.is_absolute() ? model : std::filesystem::path(file_).parent_path() / model).lexically_normal().string());
+    }
     if (const YAML::Node axes = root["axes"]) {
       if (!axes.IsMap()) fail(axes, "axes", "expected a mapping from key paths to lists of values");
       for (const auto& kv : axes) s.axes.push_back(axis(kv.first, kv.second, "axes"));
@@ -158,25 +162,28 @@ SweepSpec load_sweep_spec(const std::string& path) {
 }
 
 std::vector<SweepRow> expand_rows(const SweepSpec& spec) {
-  // Odometer over the axes, the last varying fastest; then seeds, then backends.
-  std::vector<std::size_t> at(spec.axes.size(), 0);
   std::vector<SweepRow> rows;
-  while (true) {
-    std::vector<frontend::Override> overrides;
-    for (std::size_t a = 0; a < spec.axes.size(); ++a)
-      for (std::size_t p = 0; p < spec.axes[a].paths.size(); ++p)
-        overrides.push_back({spec.axes[a].paths[p], spec.axes[a].values[at[a]][p]});
-    for (const auto& seed : spec.seeds)
-      for (const auto& backend : spec.backends) rows.push_back({rows.size(), overrides, seed, backend});
-    std::size_t a = spec.axes.size();
-    while (a > 0 && ++at[a - 1] == spec.axes[a - 1].values.size()) at[--a] = 0;
-    if (a == 0) break;
+  for (std::size_t model = 0; model < spec.models.size(); ++model) {
+    // Odometer over the axes, the last varying fastest; then seeds, then backends.
+    std::vector<std::size_t> at(spec.axes.size(), 0);
+    while (true) {
+      std::vector<frontend::Override> overrides;
+      for (std::size_t a = 0; a < spec.axes.size(); ++a)
+        for (std::size_t p = 0; p < spec.axes[a].paths.size(); ++p)
+          overrides.push_back({spec.axes[a].paths[p], spec.axes[a].values[at[a]][p]});
+      for (const auto& seed : spec.seeds)
+        for (const auto& backend : spec.backends) rows.push_back({rows.size(), model, overrides, seed, backend});
+      std::size_t a = spec.axes.size();
+      while (a > 0 && ++at[a - 1] == spec.axes[a - 1].values.size()) at[--a] = 0;
+      if (a == 0) break;
+    }
   }
   return rows;
 }
 
 std::vector<std::string> axis_columns(const SweepSpec& spec) {
   std::vector<std::string> out;
+  if (spec.models.size() > 1) out.push_back("model");
   for (const SweepAxis& a : spec.axes) out.insert(out.end(), a.paths.begin(), a.paths.end());
   return out;
 }

@@ -12,8 +12,9 @@
 //   seeds: [0, 1]
 //   backends: [reference, loihi]
 //   columns: [theta.iae, wall_seconds]
-// Rows are the product of the axes (the first varies slowest), then each zip group, then the
-// seeds, then the backends, in that order whatever the number of jobs.
+// Rows are the product of the model files (when `model` is a list), the axes (the first
+// varies slowest), then each zip group, then the seeds, then the backends, in that order
+// whatever the number of jobs.
 
 #include <cstdint>
 #include <optional>
@@ -31,7 +32,10 @@ struct SweepAxis {
 
 struct SweepSpec {
   std::string file;        // the spec's path, for messages
-  std::string model;       // the base model, resolved against the spec's folder
+  /// The base model, resolved against the spec's folder; `model: [a.yaml, b.yaml]` makes the
+  /// model files an axis of their own, the slowest, in a column "model".
+  std::vector<std::string> models;
+  std::vector<std::string> model_names;  // as the spec wrote them, for that column
   std::vector<SweepAxis> axes;
   std::vector<std::optional<std::uint64_t>> seeds{std::nullopt};  // none: the model's own seed
   std::vector<std::string> backends{"reference"};
@@ -44,6 +48,7 @@ struct SweepSpec {
 
 struct SweepRow {
   std::size_t index = 0;
+  std::size_t model = 0;                      // into SweepSpec::models
   std::vector<frontend::Override> overrides;  // one per axis path, in column order
   std::optional<std::uint64_t> seed;
   std::string backend;
@@ -54,7 +59,7 @@ struct SweepRow {
 SweepSpec load_sweep_spec(const std::string& path);
 /// Every row, in order.
 std::vector<SweepRow> expand_rows(const SweepSpec& spec);
-/// The axis columns: every path of every axis, in order.
+/// The axis columns: "model" when there are several, then every path of every axis, in order.
 std::vector<std::string> axis_columns(const SweepSpec& spec);
 
 }  // namespace nefsim::cli

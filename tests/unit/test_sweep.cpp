@@ -111,6 +111,22 @@ backends: [reference]
                        "ensembles.a.radius=2, nodes.stim.output.sine.amplitude=1.0");
 }
 
+// A list of model files is an axis of its own, the slowest, in a "model" column.
+TEST(Sweep, AListOfModelsIsTheSlowestAxis) {
+  TempDir dir;
+  write(dir.path / "m.yaml", kModel);
+  write(dir.path / "n.yaml", kModel);
+  write(dir.path / "spec.yaml", "model: [m.yaml, n.yaml]\naxes:\n  ensembles.a.n_neurons: [10, 20]\nbackends: [reference, loihi]\n");
+  const CliResult r = run_cli("sweep " + (dir.path / "spec.yaml").string() + " --list");
+  ASSERT_EQ(r.code, 0) << r.output;
+  EXPECT_NE(r.output.find("0: model m.yaml, backend reference, seed (model's), ensembles.a.n_neurons=10\n"
+                          "1: model m.yaml, backend loihi, seed (model's), ensembles.a.n_neurons=10\n"
+                          "2: model m.yaml, backend reference, seed (model's), ensembles.a.n_neurons=20\n"),
+            std::string::npos)
+      << r.output;
+  EXPECT_NE(r.output.find("7: model n.yaml, backend loihi, seed (model's), ensembles.a.n_neurons=20"), std::string::npos);
+}
+
 TEST(Sweep, SpecErrorsNameTheField) {
   TempDir dir;
   write(dir.path / "m.yaml", kModel);
