@@ -127,6 +127,19 @@ TEST(Sweep, AListOfModelsIsTheSlowestAxis) {
   EXPECT_NE(r.output.find("7: model n.yaml, backend loihi, seed (model's), ensembles.a.n_neurons=20"), std::string::npos);
 }
 
+// Every shipped spec (examples/sweep_*.yaml and the paper's studies) reads and expands.
+TEST(Sweep, EveryShippedSpecExpands) {
+  std::vector<fs::path> specs{fs::path(NEFSIM_SOURCE_DIR) / "examples" / "sweep_ensemble_size.yaml"};
+  for (const auto& e : fs::directory_iterator(fs::path(NEFSIM_SOURCE_DIR) / "examples" / "paper"))
+    if (e.path().extension() == ".yaml") specs.push_back(e.path());
+  ASSERT_GE(specs.size(), 9u);
+  for (const auto& spec : specs) {
+    const CliResult r = run_cli("sweep " + spec.string() + " --list");
+    EXPECT_EQ(r.code, 0) << spec << ": " << r.output;
+    EXPECT_NE(r.output.find("0: "), std::string::npos) << spec;
+  }
+}
+
 TEST(Sweep, SpecErrorsNameTheField) {
   TempDir dir;
   write(dir.path / "m.yaml", kModel);

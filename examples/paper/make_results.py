@@ -1,0 +1,529 @@
+#!/usr/bin/env python3
+"""Compare the paper's tables with nefsim sweep outputs and write RESULTS.md.
+
+Usage:
+    /usr/bin/python3 examples/paper/make_results.py [OUT_DIR] [--output FILE] [--tables DIR]
+
+OUT_DIR (default: out/paper under the repository root) holds one subfolder per spec in
+examples/paper/ (ensemble_size/, links/, ...), each with the results.csv that
+`nefsim sweep SPEC --out OUT_DIR/<spec>` writes, and optionally timing.txt written by
+run_all.sh ("<name> <seconds>" per line). The paper's numbers come from
+examples/paper/paper_tables/<label with ':' as '_'>.csv (see the README there). Standard
+library only.
+"""
+
+import argparse
+import csv
+import math
+import os
+import re
+import sys
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+REPO = os.path.normpath(os.path.join(HERE, "..", ".."))
+
+# The account of each table, printed under it after "Notes:".
+NOTES = {
+    "tab:NengoMetricTable": (
+        "The shape agrees: control improves up to a few tens of neurons and then levels off, and IAE "
+        "agrees within about 12 % from 8 neurons up. The absolute effort does not: our ISC is about 14x "
+        "lower. The paper's own PID gains (Kp 190.61, Kd 78.26 against our plant's LQR gains 56.16 and "
+        "19.14, see tab:ki_metrics) are 3.4x ours, which is about 12x in force squared, so its plant "
+        "(whose cart mass it does not state) or its Q and R differ from ours. "
+        "Our 2-neuron controller drops the pole with seed 0 (and seeds 2 and 4-7 of 0-8); seeds 1, 3 and "
+        "8 balance, seed 1 with IAE 0.360 against the paper's 0.357. With the paper's description of the two neurons, one "
+        "for each sign (`--set 'ensembles.ctrl.encoders=[[1], [-1]]'`), it balances with IAE 0.200. With "
+        "two neurons, everything depends on the two sampled encoders and intercepts. "
+        "Our overshoot is the excursion past 0 as a percentage of the initial angle, which is not how "
+        "the paper's PO is defined (its intercept tables print it negative), so compare trends, not values."
+    ),
+    "tab:sim_perf": (
+        "We run 200-1900x faster than real time where the paper's Nengo ran at about 0.5x. Our RSS is "
+        "12-50 MiB against 340-1317 MiB. Timing and energy vary from run to run on this shared 2-core "
+        "machine. Peak allocation grows with ensemble size in both: we measure the live heap by "
+        "interposing malloc; Nengo's figure comes from a profiler. "
+        "Our energy uses the paper's formula (wall x utilization x TDP) with a 65 W TDP, so it scales "
+        "with our much shorter wall times. "
+        "The paper's spikes per neuron, printed x10^5, would be 60-120 kHz per neuron, which LIF "
+        "neurons with a 2 ms refractory period cannot fire. Ours, 770-1300 in 10 s, are the 80-130 Hz "
+        "mean rates of the 200-400 Hz tuning curves."
+    ),
+    "tab:core_area_metrics": (
+        "Both areas agree with the paper's within about 3 % from 128 neurons up. They come from the "
+        "same formulas (compartments / density, and 0.41 mm^2 x utilization x cores). "
+        "We map 3 cores where the paper reports 1: one for the ensemble, one for the force readout to "
+        "the plant, one for the probe's readout. nengo-loihi's allocator also gives every block its own "
+        "core; the paper apparently counts the ensemble's core only. At 2048 neurons the ensemble "
+        "splits into 2 pieces, as in the paper. Our utilization is averaged over all used cores. "
+        "Our energy per inference, D18's per-operation energies times the operations the emulator "
+        "counts (README, Loihi), is 14-22x below the paper's. We have not found what else the "
+        "paper's estimate includes."
+    ),
+    "tab:performance_metrics_linspace": (
+        "The trends agree. The error metrics change little from +-1 to +-0.5. Both have their shortest "
+        "settling time at +-0.25 and their highest ITAE and ISC at +-0.1, where every neuron fires over "
+        "the whole range and the command gets noisy. "
+        "The paper's +-1 row cannot be built as written: an evenly spaced intercept of exactly 1 belongs "
+        "to a neuron that never fires, which nefsim refuses and Nengo's gain formula turns into a "
+        "division by zero. The +-0.99 row stands in for it."
+    ),
+    "tab:performance_metrics_normal": (
+        "Both spend the most control effort at std 0, where all intercepts are 0 and every neuron fires "
+        "for one sign only. There our ISC is 5.7x its std 0.4 value and the paper's is 1.8x. The errors "
+        "change little from std 0.2 up in both. Absolute ISC and overshoot differ for the reasons given "
+        "under tab:NengoMetricTable (plant and gains, and the PO definition)."
+    ),
+    "tab:performance_metrics_uniform": (
+        "The closest match: IAE agrees within about 4 % on every row. In both, +-0.1 has the largest IAE "
+        "and ITAE and +-0.25 the shortest settling time. Our +-0.1 run never stays inside the 5 % band "
+        "(the paper reports 5.42 s): its spike noise alone exceeds 5 % of the 0.2 rad start."
+    ),
+    "tab:performance_metrics_firing": (
+        "As in the paper, the range of maximum rates hardly matters for the errors: IAE spans under 2 % "
+        "across rows in ours and under 3 % in the paper. Our ISC rises as rates fall, from 15.4 N^2.s at "
+        "400 Hz to 19.3 N^2.s at 200 Hz: fewer spikes give a noisier command. The paper's ISC moves by "
+        "2.6 %, within its noise."
+    ),
+    "tab:ki_metrics": (
+        "The paper's IAE falls by 9 % from Ki 0 to 1; ours rises by 15 %. Its Kp and Kd belong to its "
+        "own plant, so the paper's integral acts on a much stiffer loop than ours. In ours, the "
+        "integral of the 0.2 rad start adds force in the direction of the P term and lengthens the "
+        "overshoot. Both controllers act on the pole angle only and leave the cart to drift (8.7 m in "
+        "10 s in ours). Our Ki = 0 row is the PD part of the LQR alone; the paper's Ki = 0 row is its "
+        "LQR pole-angle control."
+    ),
+    "tab:ensemble_metric": (
+        "All four systems balance on the reference backend, as in the paper. In both, the overshoot falls "
+        "from the first link to the last, and the 4-link system rises fastest. Our settling times are "
+        "2.3-6.9 s against the paper's 16.7-22.4 s. The paper's multi-link runs must use a tighter band "
+        "or longer runs than its 5 s cartpole tables, which we cannot tell from the text. Its PO column, "
+        "0.22-0.415, reads as a fraction; the starting angles (0.2, 0.18, ... rad) match ours."
+    ),
+    "tab:Loihi_metric": (
+        "The cartpole and the double pendulum balance on our loihi backend, within a few % of their "
+        "reference metrics. The 4-link system falls at 0.7 s, as on the paper's chip. Its command "
+        "leaves the ensemble's radius, where the host's on/off spike encoders saturate. "
+        "Unlike the paper, our 3-link system balances on the emulator. The paper blames Loihi's "
+        "precision; our 8-bit weights and 12-bit decays are enough for it. The paper does not say which "
+        "other on-chip effect stopped its 3-link run."
+    ),
+}
+
+LABELS = {
+    "overshoot_percent": "PO (%)",
+    "rise_time": "Tr (s)",
+    "settling_time": "Ts (s)",
+    "steady_state_error": "SSE",
+    "iae": "IAE (rad·s)",
+    "itae": "ITAE (rad·s²)",
+    "isc": "ISC (N²·s)",
+    "simulated_seconds": "sim (s)",
+    "wall_seconds": "wall (s)",
+    "real_time_factor": "RTF",
+    "peak_rss_mib": "RSS (MiB)",
+    "peak_allocated_mib": "alloc (MiB)",
+    "spikes_per_neuron": "spikes/neuron",
+    "cpu_energy_j": "CPU energy (J)",
+    "loihi.utilization": "utilization",
+    "loihi.cores": "cores",
+    "loihi.area_experimental_mm2": "area expt (mm²)",
+    "loihi.area_theoretical_mm2": "area theo (mm²)",
+    "loihi.energy_per_inference_uj": "energy (µJ/inf)",
+}
+
+CONTROL = ["overshoot_percent", "rise_time", "settling_time", "steady_state_error", "iae", "itae", "isc"]
+INTERCEPT = ["settling_time", "rise_time", "overshoot_percent", "steady_state_error", "iae", "itae", "isc"]
+LINKS = ["rise_time", "overshoot_percent", "settling_time", "steady_state_error"]
+
+LINK_COUNT = {
+    "cartpole_spiking_lqr.yaml": 1,
+    "double_pendulum_spiking_lqr.yaml": 2,
+    "triple_pendulum_spiking_lqr.yaml": 3,
+    "four_link_pendulum_spiking_lqr.yaml": 4,
+}
+
+
+def floats(text):
+    return tuple(float(x) for x in re.findall(r"-?\d+(?:\.\d+)?(?:[eE][-+]?\d+)?", text))
+
+
+def fmt_num(v):
+    """3-4 significant digits."""
+    if v is None:
+        return "—"
+    if v == 0:
+        return "0"
+    if abs(v) >= 1e5 or abs(v) < 1e-3:
+        m, e = ("%.3e" % v).split("e")
+        m = m.rstrip("0").rstrip(".")
+        return "%se%d" % (m, int(e))
+    s = "%.4g" % v
+    return s
+
+
+def parse(text):
+    text = (text or "").strip()
+    if text == "":
+        return None
+    try:
+        v = float(text)
+    except ValueError:
+        return None
+    return v if math.isfinite(v) else None
+
+
+def short_reason(status):
+    s = status.strip()
+    m = re.search(r"t = ([-\d.eE+]+) s: link (\d+) fell", s)
+    if m:
+        return "failed: link %s fell at t = %s s" % (m.group(2), fmt_num(float(m.group(1))))
+    s = re.sub(r"^failed:\s*", "", s)
+    s = re.sub(r"^\S+\.ya?ml:\d+(:\d+)?:\s*", "", s)   # file:line:col prefix
+    s = re.sub(r"^ensembles\[\d+\]:\s*", "", s)
+    s = re.sub(r"^ensemble '[^']*':\s*", "", s)
+    s = re.sub(r"\s*\([^)]*\)\s*$", "", s)              # trailing explanation
+    s = re.sub(r"\d+\.\d{5,}", lambda m: fmt_num(float(m.group())), s)
+    if len(s) > 70:
+        s = s[:69].rstrip() + "…"
+    return "failed: " + s
+
+
+def md_cell(text):
+    return str(text).replace("|", "\\|").replace("\n", " ")
+
+
+def read_csv(path):
+    with open(path, newline="") as f:
+        return list(csv.DictReader(f))
+
+
+# ---------------------------------------------------------------- table definitions
+# Each table: label, spec (subfolder of OUT_DIR), key columns in the paper CSV, metrics, and
+# functions mapping a paper row / a results.csv row to (key tuple, display tuple).
+
+def num_key(col):
+    def paper(row):
+        v = float(row[col])
+        return [((round(v, 6),), (fmt_num(v) if col != "n_neurons" else str(int(v)),), row)]
+    return paper
+
+
+def ours_simple(axis, prefix, metrics, backend=None, key_of=None, show=None):
+    def ours(row):
+        if backend and row.get("backend") != backend:
+            return []
+        raw = row[axis]
+        key = key_of(raw)
+        vals = {m: row.get(prefix + m, "") for m in metrics}
+        return [(key, show(key), row, vals)]
+    return ours
+
+
+def range_key(raw):
+    f = floats(raw)
+    return (round(f[0], 6), round(f[1], 6))
+
+
+def range_show(key):
+    return ("%g to %g" % key,)
+
+
+def std_key(raw):
+    return (round(floats(raw)[-1], 6),)
+
+
+def paper_text_key(col, key_of):
+    def paper(row):
+        return [(key_of(row[col]), (row[col],), row)]
+    return paper
+
+
+def links_paper(row):
+    return [((int(row["links"]), row["metric"]), (row["links"], row["metric"]), row)]
+
+
+def links_ours(backend):
+    def ours(row):
+        if row.get("backend") != backend:
+            return []
+        n = LINK_COUNT.get(os.path.basename(row["model"]))
+        if n is None:  # unknown model: count the thetaN columns that have a value
+            n = sum(1 for k, v in row.items() if re.fullmatch(r"theta\d+\.iae", k) and v) or 1
+        names = ["theta"] if n == 1 else ["theta%d" % i for i in range(1, n + 1)]
+        out = []
+        for name in names:
+            vals = {m: row.get("%s.%s" % (name, m), "") for m in LINKS}
+            out.append(((n, name), (str(n), name), row, vals))
+        return out
+    return ours
+
+
+def theta_table(label, spec, key, title, axis, paper, key_of, show, metrics=INTERCEPT):
+    """A table of the pole angle's metrics over one swept model value."""
+    return dict(label=label, spec=spec, keys=[key], metrics=metrics, title=title, paper=paper,
+                ours=ours_simple(axis, "theta.", metrics, key_of=key_of, show=show))
+
+
+TABLES = [
+    dict(label="tab:NengoMetricTable", spec="ensemble_size", keys=["n_neurons"], metrics=CONTROL,
+         title="Control metrics vs number of neurons (reference backend)",
+         paper=num_key("n_neurons"),
+         ours=ours_simple("ensembles.ctrl.n_neurons", "theta.", CONTROL,
+                          key_of=lambda r: (round(float(r), 6),), show=lambda k: (str(int(k[0])),))),
+    dict(label="tab:sim_perf", spec="ensemble_size", keys=["n_neurons"],
+         metrics=["simulated_seconds", "wall_seconds", "real_time_factor", "peak_rss_mib",
+                  "peak_allocated_mib", "spikes_per_neuron", "cpu_energy_j"],
+         title="CPU performance vs number of neurons (reference backend)",
+         paper=num_key("n_neurons"),
+         ours=ours_simple("ensembles.ctrl.n_neurons", "",
+                          ["simulated_seconds", "wall_seconds", "real_time_factor", "peak_rss_mib",
+                           "peak_allocated_mib", "spikes_per_neuron", "cpu_energy_j"],
+                          key_of=lambda r: (round(float(r), 6),), show=lambda k: (str(int(k[0])),))),
+    dict(label="tab:core_area_metrics", spec="ensemble_size_loihi", keys=["n_neurons"],
+         metrics=["loihi.utilization", "loihi.cores", "loihi.area_experimental_mm2",
+                  "loihi.area_theoretical_mm2", "loihi.energy_per_inference_uj"],
+         title="Loihi cores, utilization (fraction), area and energy vs number of neurons",
+         paper=num_key("n_neurons"),
+         ours=ours_simple("ensembles.ctrl.n_neurons", "",
+                          ["loihi.utilization", "loihi.cores", "loihi.area_experimental_mm2",
+                           "loihi.area_theoretical_mm2", "loihi.energy_per_inference_uj"],
+                          backend="loihi",
+                          key_of=lambda r: (round(float(r), 6),), show=lambda k: (str(int(k[0])),))),
+    theta_table("tab:performance_metrics_linspace", "intercepts_linspace", "range",
+                "100 neurons, intercepts evenly spaced over a range", "ensembles.ctrl.intercepts",
+                paper_text_key("range", range_key), range_key, range_show),
+    theta_table("tab:performance_metrics_normal", "intercepts_normal", "std",
+                "100 neurons, intercepts drawn from N(0, std)", "ensembles.ctrl.intercepts",
+                paper_text_key("std", std_key), std_key, lambda k: ("%g" % k[0],)),
+    theta_table("tab:performance_metrics_uniform", "intercepts_uniform", "range",
+                "100 neurons, intercepts drawn from U(-r, r)", "ensembles.ctrl.intercepts",
+                paper_text_key("range", range_key), range_key, range_show),
+    theta_table("tab:performance_metrics_firing", "max_rates", "limits",
+                "100 neurons, maximum firing rates drawn from U(low, high) Hz", "ensembles.ctrl.max_rates",
+                paper_text_key("limits", range_key), range_key, range_show),
+    dict(label="tab:ki_metrics", spec="pid_ki", keys=["ki"], metrics=CONTROL,
+         title="Spiking PID on the pole angle, Ki from 0 to 1 (Kp, Kd: each plant's own LQR gains)",
+         paper=num_key("ki"),
+         ours=ours_simple("connections.ki.transform", "theta.", CONTROL,
+                          key_of=lambda r: (round(float(r), 6),), show=lambda k: ("%g" % k[0],))),
+    dict(label="tab:ensemble_metric", spec="links", keys=["links", "metric"], metrics=LINKS,
+         title="1-4 links on the cart, 100 neurons, reference backend",
+         paper=links_paper, ours=links_ours("reference")),
+    dict(label="tab:Loihi_metric", spec="links", keys=["links", "metric"], metrics=LINKS,
+         title="1-4 links on the cart, 100 neurons, loihi backend",
+         paper=links_paper, ours=links_ours("loihi")),
+]
+
+CAVEATS = {
+    "tab:NengoMetricTable": "SSE: the paper labels it % (×10⁻⁵); undoing only the scale factor gives "
+                            "values the size of our SSE in rad. Our PO is % of the initial deviation.",
+    "tab:sim_perf": "Our RTF is simulated time over the run phase's wall time; wall (s) is the whole row "
+                    "(build and run). The paper's spikes/neuron is printed ×10⁵.",
+    "tab:core_area_metrics": "Utilization is a fraction (the paper's % divided by 100).",
+    "tab:performance_metrics_linspace": "The paper's PO and SSE are signed; ours are magnitudes "
+                                        "(PO as % of the initial deviation, SSE in rad).",
+    "tab:performance_metrics_normal": "The paper's PO and SSE are signed; ours are magnitudes.",
+    "tab:performance_metrics_uniform": "The paper's PO and SSE are signed; ours are magnitudes.",
+    "tab:performance_metrics_firing": "The paper's PO and SSE are signed; ours are magnitudes.",
+    "tab:ki_metrics": "The paper's Kp = 190.61 and Kd = 78.26 are its plant's LQR gains; ours are 56.16 and "
+                      "19.14, the LQR gains of our plant (cartpole_spiking_pid.yaml). Its ISC unit is N²·m²·s.",
+    "tab:ensemble_metric": "The paper prints one rise time, settling time and SSE per system (repeated "
+                           "here on every link); its PO column is labelled % but looks like a fraction.",
+    "tab:Loihi_metric": "The paper reports that the 3- and 4-link systems fall on Loihi and gives no "
+                        "metrics for them.",
+}
+
+
+def merge_rows(paper_rows, ours_rows):
+    """Ordered union of keys: paper order, with ours-only keys inserted after the previous
+    key in sweep order."""
+    order = [k for k, _, _ in paper_rows]
+    shows = {k: s for k, s, _ in paper_rows}
+    prev = None
+    for k, s, _, _ in ours_rows:
+        if k not in order:
+            pos = order.index(prev) + 1 if prev in order else 0
+            order.insert(pos, k)
+            shows[k] = s
+        prev = k
+    return order, shows
+
+
+def render_table(t, paper_csv, ours_csv):
+    paper_rows = []
+    for r in paper_csv:
+        paper_rows.extend(t["paper"](r))
+    ours_rows = []
+    if ours_csv is not None:
+        for r in ours_csv:
+            ours_rows.extend(t["ours"](r))
+    order, shows = merge_rows(paper_rows, ours_rows)
+    pmap = {k: r for k, _, r in paper_rows}
+    omap = {}
+    for k, _, r, vals in ours_rows:
+        omap.setdefault(k, (r, vals))
+
+    paper_status = any((r.get("status") or "ok") != "ok" for _, _, r in paper_rows)
+    ours_status = any(r.get("status", "ok") != "ok" for _, _, r, _ in ours_rows)
+    header = list(t["keys"])
+    if paper_status:
+        header.append("status paper")
+    if ours_status or paper_status:
+        header.append("status ours")
+    for m in t["metrics"]:
+        header += ["%s paper" % LABELS.get(m, m), "%s ours" % LABELS.get(m, m)]
+    lines = ["| " + " | ".join(md_cell(h) for h in header) + " |",
+             "|" + "|".join("--:" if not h.startswith("status") and (" paper" in h or " ours" in h) else "---"
+                               for h in header) + "|"]
+    for k in order:
+        p = pmap.get(k)
+        o = omap.get(k)
+        cells = list(shows[k])
+        p_ok = p is not None and (p.get("status") or "ok") == "ok"
+        if o is None:
+            o_ok, o_status = False, "not run" if ours_csv is not None else "no results"
+        else:
+            st = o[0].get("status", "ok")
+            o_ok, o_status = st == "ok", ("ok" if st == "ok" else short_reason(st))
+        if paper_status:
+            cells.append("—" if p is None else ("ok" if p_ok else "failed (paper: poles fall)"))
+        if ours_status or paper_status:
+            cells.append(o_status)
+        for m in t["metrics"]:
+            cells.append(fmt_num(parse(p.get(m))) if p_ok else "")
+            cells.append(fmt_num(parse(o[1].get(m))) if o_ok else "")
+        lines.append("| " + " | ".join(md_cell(c) for c in cells) + " |")
+    return lines, ours_status
+
+
+def read_timing(out_dir):
+    path = os.path.join(out_dir, "timing.txt")
+    timing = {}
+    if os.path.exists(path):
+        with open(path) as f:
+            for line in f:
+                parts = line.split()
+                if len(parts) == 2:
+                    timing[parts[0]] = parts[1]
+    return timing
+
+
+def main(argv):
+    ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    ap.add_argument("out_dir", nargs="?", default=os.path.join(REPO, "out", "paper"),
+                    help="directory with one subfolder per spec (default: out/paper)")
+    ap.add_argument("--output", default=os.path.join(HERE, "RESULTS.md"),
+                    help="Markdown file to write (default: examples/paper/RESULTS.md)")
+    ap.add_argument("--tables", default=os.path.join(HERE, "paper_tables"),
+                    help="directory of the paper's tables as CSV")
+    args = ap.parse_args(argv)
+
+    timing = read_timing(args.out_dir)
+    jobs = timing.get("jobs", "2")
+    shown_dir = os.path.relpath(os.path.abspath(args.out_dir), REPO)
+    if shown_dir.startswith(".."):
+        shown_dir = os.path.abspath(args.out_dir)
+    md = ["# Paper tables reproduced with nefsim", "",
+          "Generated by `examples/paper/make_results.py` from the sweep outputs in `%s` and the "
+          "paper's tables transcribed in `examples/paper/paper_tables/` (see its README for sources "
+          "and scale factors; all numbers are in plain units). Regenerate everything from the "
+          "repository root with `NEFSIM=build/bin/nefsim examples/paper/run_all.sh`." % shown_dir, "",
+          "**Why the numbers differ.** The trends are comparable; the absolute values often are not, "
+          "for three reasons.",
+          "",
+          "- **The plant.** The paper does not state its cart mass. Our cartpole has a 1 kg cart and a 1 kg, 2 m "
+          "pole, with Q = diag(1, 1, 1e4, 1e3) and R = 20. The paper's own PID gains, its plant's LQR "
+          "gains for the pole (Kp 190.61, Kd 78.26), are 3.4x ours (56.16, 19.14), so its control "
+          "effort (ISC) is about 12x ours.",
+          "- **Metric definitions.** Our overshoot is the excursion past the reference as a percentage "
+          "of the initial deviation. The paper prints PO negative in some tables and as a fraction in "
+          "others. Our SSE is the mean |theta| over the last 10 % of the run; the paper's is signed. "
+          "See the README's Control metrics section for ours.",
+          "- **Seeds.** Every row here uses seed 0. The paper's Nengo seeds are not given, and with few "
+          "neurons the sampled tuning curves decide the outcome (see tab:NengoMetricTable's note).",
+          "",
+          "Each metric has a *paper* and an *ours* column. A blank cell means the row has no value "
+          "on that side (a failed run, or a row that side does not have); `—` means the metric is "
+          "undefined for that run (e.g. a settling time when the response never stays in the 5 % band). "
+          "Numbers are rounded to 4 significant digits. Our PO is the peak excursion past the "
+          "reference as a percentage of the initial deviation and our SSE is the mean |θ| over the "
+          "last 10 % of the run, in rad.", ""]
+    md.append("## Contents")
+    md.append("")
+    for t in TABLES:
+        anchor = re.sub(r"[^a-z0-9 _-]", "", ("%s: %s" % (t["label"], t["title"])).lower()).replace(" ", "-")
+        md.append("- [`%s`](#%s): %s (`%s.yaml`)" % (t["label"], anchor, t["title"], t["spec"]))
+    md.append("- [Timing](#timing)")
+    md.append("")
+
+    for t in TABLES:
+        paper_csv = read_csv(os.path.join(args.tables, t["label"].replace(":", "_") + ".csv"))
+        res_path = os.path.join(args.out_dir, t["spec"], "results.csv")
+        ours_csv = read_csv(res_path) if os.path.exists(res_path) else None
+        md.append("## %s: %s" % (t["label"], t["title"]))
+        md.append("")
+        md.append("Spec: `examples/paper/%s.yaml`. Regenerate (from the repository root):" % t["spec"])
+        md.append("")
+        md.append("```sh")
+        md.append("build/bin/nefsim sweep examples/paper/%s.yaml --jobs %s --out out/paper/%s" %
+                  (t["spec"], jobs, t["spec"]))
+        md.append("/usr/bin/python3 examples/paper/make_results.py out/paper")
+        md.append("```")
+        md.append("")
+        if ours_csv is None:
+            md.append("> **No results:** `%s` is missing; run the sweep above." % res_path)
+            md.append("")
+        lines, _ = render_table(t, paper_csv, ours_csv)
+        md.extend(lines)
+        md.append("")
+        if t["label"] in CAVEATS:
+            md.append("*%s*" % CAVEATS[t["label"]])
+            md.append("")
+        md.append("<!-- NOTES[%s]: written in NOTES in make_results.py -->" % t["label"])
+        md.append("**Notes:** %s" % NOTES.get(t["label"], "(none yet)"))
+        md.append("")
+
+    md.append("## Timing")
+    md.append("")
+    ens = timing.get("ensemble_size")
+    paper_wall = None
+    try:
+        paper_wall = sum(float(r["wall_seconds"]) for r in
+                         read_csv(os.path.join(args.tables, "tab:sim_perf.csv")))
+    except (OSError, KeyError, ValueError):
+        pass
+    if ens is not None:
+        md.append("The ensemble-size sweep (`examples/paper/ensemble_size.yaml`, 11 rows from 2 to 2048 "
+                  "neurons, 10 s simulated each, `--jobs %s`) took **%s s** of wall time, as measured "
+                  "by `run_all.sh` around the whole `nefsim sweep` command." % (jobs, fmt_num(float(ens))))
+        if paper_wall is not None:
+            md.append("For comparison, the paper's wall times for the same 11 runs "
+                      "(`tab:sim_perf`) add up to %s s." % fmt_num(paper_wall))
+    else:
+        md.append("No `timing.txt` in the out directory; run `examples/paper/run_all.sh` to measure "
+                  "the ensemble-size sweep.")
+    others = [(k, v) for k, v in timing.items() if k not in ("jobs", "ensemble_size")]
+    if others:
+        md.append("")
+        md.append("Other sweeps, wall seconds each (same run):")
+        md.append("")
+        md.append("| spec | wall (s) |")
+        md.append("|---|--:|")
+        for k, v in others:
+            md.append("| `%s` | %s |" % (k, fmt_num(float(v))))
+    md.append("")
+    covered = {t["spec"] for t in TABLES}
+    extra = sorted(os.path.basename(f)[:-5] for f in os.listdir(HERE)
+                   if f.endswith(".yaml") and os.path.basename(f)[:-5] not in covered)
+    if extra:
+        md.append("Specs in `examples/paper/` that no table in this report uses (their outputs are in "
+                  "the out directory): %s." % ", ".join("`%s.yaml`" % e for e in extra))
+        md.append("")
+
+    with open(args.output, "w") as f:
+        f.write("\n".join(md))
+    print("wrote %s" % args.output)
+
+
+if __name__ == "__main__":
+    main(sys.argv[1:])
