@@ -4,8 +4,8 @@
 // aligned forms) and adds malloc_usable_size of every block to a live-bytes counter, so it
 // sees every allocation of the engine: std containers, Eigen matrices (Eigen allocates with
 // malloc) and yaml-cpp. Not counted: memory a library maps itself (OpenBLAS's buffers), code
-// and stacks, which RSS includes. Under AddressSanitizer, which owns malloc, the meter reads
-// mallinfo2() when asked instead: the heap in use at that moment, a lower bound of the peak.
+// and stacks, which RSS includes. Under AddressSanitizer, which owns malloc, the same counters
+// are fed by ASan's malloc and free hooks instead.
 
 #include <cstddef>
 #include <string>
@@ -15,7 +15,7 @@ namespace nefsim::cli {
 /// Bytes live on the heap now, and the most there have been since the process started.
 std::size_t live_heap_bytes();
 std::size_t peak_heap_bytes();
-/// How the figures are measured: "malloc interposition" or "mallinfo2 (sanitizer build)".
+/// How the figures are measured: malloc interposition, or ASan's hooks in a sanitizer build.
 std::string heap_meter_method();
 
 }  // namespace nefsim::cli

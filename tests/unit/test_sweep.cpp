@@ -209,6 +209,22 @@ columns: [x.iae, x.itae, spikes_per_neuron, wall_seconds, peak_allocated_mib]
   EXPECT_TRUE(json[2]["x.iae"].IsNull());
 }
 
+// A row whose pole falls keeps the reason and the metrics of what it ran.
+TEST(Sweep, ARowWhosePoleFallsIsRecordedWithItsReason) {
+  TempDir dir;
+  write(dir.path / "spec.yaml", "model: " + (fs::path(NEFSIM_SOURCE_DIR) / "examples" / "cartpole_spiking_lqr.yaml").string() +
+                                    "\naxes:\n  ensembles.ctrl.n_neurons: [2, 16]\nseeds: [0]\nduration: 2.0\n"
+                                    "columns: [theta.iae]\n");
+  const CliResult r = run_cli("sweep " + (dir.path / "spec.yaml").string() + " --out " + (dir.path / "out").string());
+  ASSERT_EQ(r.code, 0) << r.output;
+  const auto t = csv_rows(read(dir.path / "out" / "results.csv"));
+  ASSERT_EQ(t.size(), 3u);
+  EXPECT_EQ(t[1][3].rfind("failed: node 'plant' at t = ", 0), 0u) << t[1][3];
+  EXPECT_NE(t[1][3].find("link 1 fell"), std::string::npos);
+  EXPECT_FALSE(t[1][4].empty());  // the metrics of the part it ran
+  EXPECT_EQ(t[2][3], "ok");
+}
+
 // --set reaches named list items and nested maps; a path that does not exist, or a value
 // that does not validate, names the override.
 TEST(Sweep, RunSetOverridesValuesAndNamesBadPaths) {
