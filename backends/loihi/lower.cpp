@@ -25,6 +25,18 @@ constexpr int kDecodePairs = 10;
 constexpr double kDecodeInterceptLow = -1.171, kDecodeInterceptHigh = 0.484;
 constexpr double kDecodeRateLow = 171.2, kDecodeRateHigh = 74.6;
 
+// W with its rows moved down by `offset`, in a matrix of `rows` rows: a host connection's
+// weights placed at its slots in the chip node's input.
+Eigen::SparseMatrix<double> rows_moved(const Eigen::SparseMatrix<double>& W, std::size_t offset, std::size_t rows) {
+  std::vector<Eigen::Triplet<double>> trip;
+  for (int col = 0; col < W.outerSize(); ++col)
+    for (Eigen::SparseMatrix<double>::InnerIterator it(W, col); it; ++it)
+      trip.emplace_back(static_cast<int>(offset) + static_cast<int>(it.row()), col, it.value());
+  Eigen::SparseMatrix<double> out(static_cast<Eigen::Index>(rows), W.cols());
+  out.setFromTriplets(trip.begin(), trip.end());
+  return out;
+}
+
 struct ChipEnsemble {
   std::size_t block = 0;
   ChipNeuron neuron;
@@ -394,13 +406,7 @@ class Lowering {
     BuiltConnection h = host_copy(c);
     h.sink = SinkKind::node;
     h.sink_index = npos;  // the chip node, numbered in finish_host
-    Eigen::SparseMatrix<double> W = c.weights / post.radius;
-    h.weights.resize(static_cast<Eigen::Index>(slot + d), W.cols());
-    std::vector<Eigen::Triplet<double>> trip;
-    for (int col = 0; col < W.outerSize(); ++col)
-      for (Eigen::SparseMatrix<double>::InnerIterator it(W, col); it; ++it)
-        trip.emplace_back(static_cast<int>(slot) + static_cast<int>(it.row()), col, it.value());
-    h.weights.setFromTriplets(trip.begin(), trip.end());
+    h.weights = rows_moved(c.weights / post.radius, slot, slot + d);
     chip_.host.connections.push_back(std::move(h));
 
     const ChipEnsemble& ce = ens_[e];
@@ -552,12 +558,7 @@ class Lowering {
     // Errors go after the host inputs, whose count is known only now.
     for (const auto& [index, slot] : error_hosts_) {
       Eigen::SparseMatrix<double>& W = h.connections[index].weights;
-      std::vector<Eigen::Triplet<double>> trip;
-      for (int col = 0; col < W.outerSize(); ++col)
-        for (Eigen::SparseMatrix<double>::InnerIterator it(W, col); it; ++it)
-          trip.emplace_back(static_cast<int>(chip_.host_in_size + slot) + static_cast<int>(it.row()), col, it.value());
-      W.resize(static_cast<Eigen::Index>(in_size), W.cols());
-      W.setFromTriplets(trip.begin(), trip.end());
+      W = rows_moved(W, chip_.host_in_size + slot, in_size);
     }
     for (BuiltConnection& c : h.connections) {
       if (c.source_index == npos) c.source_index = chip_.chip_node;

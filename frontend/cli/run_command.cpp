@@ -37,6 +37,15 @@ std::size_t step_count(double duration, double dt) {
   return static_cast<std::size_t>(steps);
 }
 
+// The paper's CPU figures, measured once when the run ends: utilization is the process's
+// CPU time over wall time and over the machine's cores, so the energy wall x utilization x
+// TDP is the process's share of the package's power.
+struct CpuFigures {
+  double wall_seconds = 0, cpu_seconds = 0;  // the whole command, up to the outputs
+  double utilization = 0, energy_j = 0, spikes_per_neuron = 0;
+  double peak_rss_mib = 0, peak_allocated_mib = 0;
+};
+
 struct RunRecord {
   const frontend::ModelFile* file;
   const BuiltModel* model;
@@ -44,26 +53,26 @@ struct RunRecord {
   double build_seconds, run_seconds;
   std::string status;
   std::vector<MetricResult> metrics;
-  double wall_seconds = 0, cpu_seconds = 0;  // the whole command, up to the outputs
+  CpuFigures cpu;
 };
 
-// The paper's CPU figures: utilization is the process's CPU time over wall time and over the
-// machine's cores, so the energy wall x utilization x TDP is the process's share of the
-// package's power.
-struct CpuFigures {
-  double utilization, energy_j, spikes_per_neuron;
-};
-
-CpuFigures cpu_figures(const RunOptions& opt, const RunRecord& r) {
+CpuFigures measure_cpu(const RunOptions& opt, const RunRecord& r, double wall_seconds, double cpu_seconds) {
+  CpuFigures f;
+  f.wall_seconds = wall_seconds;
+  f.cpu_seconds = cpu_seconds;
   const double cores = std::max(1u, std::thread::hardware_concurrency());
-  const double utilization = r.wall_seconds > 0 ? r.cpu_seconds / (r.wall_seconds * cores) : 0.0;
+  f.utilization = wall_seconds > 0 ? cpu_seconds / (wall_seconds * cores) : 0.0;
+  f.energy_j = wall_seconds * f.utilization * opt.tdp_watts;
   double spikes = 0, neurons = 0;
   const auto counts = r.sim->spike_counts();
   for (std::size_t i = 0; i < r.model->ensembles.size(); ++i) {
     spikes += static_cast<double>(counts[i]);
     neurons += static_cast<double>(r.model->ensembles[i].n_neurons);
   }
-  return {utilization, r.wall_seconds * utilization * opt.tdp_watts, neurons > 0 ? spikes / neurons : 0.0};
+  f.spikes_per_neuron = neurons > 0 ? spikes / neurons : 0.0;
+  f.peak_rss_mib = peak_rss_mib();
+  f.peak_allocated_mib = static_cast<double>(peak_heap_bytes()) / (1024.0 * 1024.0);
+  return f;
 }
 
 // The decoders a connection runs with: the backend's own solve if it made one.
@@ -110,15 +119,15 @@ std::string summary_json(const RunOptions& opt, const RunRecord& r) {
   for (const auto& [key, value] : r.sim->backend_metrics()) backend_figures.add(key, value);
   std::vector<std::string> warnings;
   for (const auto& w : r.sim->warnings()) warnings.push_back(json_string(w));
-  const CpuFigures cpu = cpu_figures(opt, r);
+  const CpuFigures& cpu = r.cpu;
   JsonObject cpu_json;
-  cpu_json.add("wall_seconds", r.wall_seconds)
-      .add("cpu_seconds", r.cpu_seconds)
+  cpu_json.add("wall_seconds", cpu.wall_seconds)
+      .add("cpu_seconds", cpu.cpu_seconds)
       .add("cpu_utilization", cpu.utilization)
       .add("tdp_watts", opt.tdp_watts)
       .add("cpu_energy_j", cpu.energy_j)
-      .add("peak_rss_mib", peak_rss_mib())
-      .add("peak_allocated_mib", static_cast<double>(peak_heap_bytes()) / (1024.0 * 1024.0))
+      .add("peak_rss_mib", cpu.peak_rss_mib)
+      .add("peak_allocated_mib", cpu.peak_allocated_mib)
       .add("peak_allocated_method", heap_meter_method())
       .add("spikes_per_neuron", cpu.spikes_per_neuron);
   std::vector<std::string> overrides;
@@ -134,7 +143,7 @@ std::string summary_json(const RunOptions& opt, const RunRecord& r) {
       .add("build_seconds", r.build_seconds)
       .add("run_seconds", r.run_seconds)
       .add("real_time_factor", r.run_seconds > 0 ? sim_seconds / r.run_seconds : 0.0)
-      .add("peak_rss_mib", peak_rss_mib())
+      .add("peak_rss_mib", cpu.peak_rss_mib)
       .add_raw("cpu", cpu_json.str())
       .add_raw("overrides", json_array(overrides))
       .add_raw("ensembles", ensembles.str())
@@ -189,11 +198,11 @@ void print_summary(const RunOptions& opt, const RunRecord& r, const std::string&
   for (const auto& w : r.sim->warnings()) std::printf("  warning: %s\n", w.c_str());
   print_gains(*r.file);
   print_metrics(r.metrics);
-  const CpuFigures cpu = cpu_figures(opt, r);
+  const CpuFigures& cpu = r.cpu;
   std::printf("  peak RSS %.1f MiB, peak allocated %.1f MiB; wall %.3f s, CPU %.3f s (utilization %.1f %%), "
               "CPU energy %.3g J at %g W TDP\n",
-              peak_rss_mib(), static_cast<double>(peak_heap_bytes()) / (1024.0 * 1024.0), r.wall_seconds,
-              r.cpu_seconds, 100.0 * cpu.utilization, cpu.energy_j, opt.tdp_watts);
+              cpu.peak_rss_mib, cpu.peak_allocated_mib, cpu.wall_seconds, cpu.cpu_seconds, 100.0 * cpu.utilization,
+              cpu.energy_j, opt.tdp_watts);
 }
 
 }  // namespace
@@ -222,7 +231,7 @@ int run_command(const RunOptions& opt) {
   const auto sim = backend(opt.backend).compile(model, {opt.chip});
   const double build_seconds = seconds_since(t_build);
 
-  RunRecord record{&file, &model, sim.get(), build_seconds, 0.0, "ok", {}};
+  RunRecord record{&file, &model, sim.get(), build_seconds, 0.0, "ok", {}, {}};
   const auto t_run = Clock::now();
   std::optional<std::string> failure;
   try {
@@ -233,8 +242,7 @@ int run_command(const RunOptions& opt) {
   record.run_seconds = seconds_since(t_run);
   if (failure) record.status = "failed: " + *failure;
   record.metrics = compute_metrics(file, sim->probe_data());
-  record.wall_seconds = seconds_since(t_build);
-  record.cpu_seconds = process_cpu_seconds() - cpu_start;
+  record.cpu = measure_cpu(opt, record, seconds_since(t_build), process_cpu_seconds() - cpu_start);
 
   print_summary(opt, record, opt.model_path);
   if (opt.out_dir) {

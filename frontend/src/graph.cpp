@@ -138,11 +138,9 @@ std::size_t unit_vertex(const Network& net, const ResolvedEnd& r) {
 
 // The unit that reads a connection's value: its post's, or for an error into a learning rule
 // the learning connection's pre ensemble, which applies the rule before it delivers spikes.
-std::size_t reader_vertex(const Network& net, const ResolvedEnd& post, const std::vector<ResolvedEnd>& pre_of) {
+std::size_t reader_vertex(const Network& net, const ResolvedEnd& post) {
   if (post.kind != Endpoint::Kind::learning_rule) return unit_vertex(net, post);
-  const Connection& learned = net.connections()[post.index];
-  if (post.index < pre_of.size()) return unit_vertex(net, pre_of[post.index]);
-  return unit_vertex(net, resolve(net, learned.pre(), false, ""));
+  return unit_vertex(net, resolve(net, net.connections()[post.index].pre(), false, ""));
 }
 
 std::string unit_name(const Network& net, std::size_t v) {
@@ -216,7 +214,7 @@ GraphCheck check_graph(const Network& net) {
     const bool orders = conn.synapse().is_none() && conn.delay_steps() == 0 &&
                         !(post.kind == Endpoint::Kind::node &&
                           !net.nodes()[post.index].model()->direct_feedthrough());
-    if (orders) boost::add_edge(unit_vertex(net, pre), reader_vertex(net, post, out.pre), c, g);
+    if (orders) boost::add_edge(unit_vertex(net, pre), reader_vertex(net, post), c, g);
     out.mid.push_back(mid);
     out.pre.push_back(std::move(pre));
     out.post.push_back(std::move(post));
@@ -257,7 +255,7 @@ GraphCheck check_graph(const Network& net) {
     std::string cycle = unit_name(net, to), conns;
     for (std::size_t e : edges) {
       const Connection& c = net.connections()[e];
-      cycle += " -> " + unit_name(net, reader_vertex(net, out.post[e], out.pre));
+      cycle += " -> " + unit_name(net, reader_vertex(net, out.post[e]));
       conns += (conns.empty() ? "'" : ", '") + c.label() + "'";
     }
     const Connection& first = net.connections()[edges.front()];

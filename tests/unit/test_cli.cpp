@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include "cli_runner.hpp"
+#include "test_files.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -22,12 +23,7 @@ namespace fs = std::filesystem;
 using Result = nefsim::test::CliResult;
 Result nefsim(const std::string& args) { return nefsim::test::run_cli(args); }
 
-std::string read(const fs::path& p) {
-  std::ifstream f(p);
-  std::stringstream s;
-  s << f.rdbuf();
-  return s.str();
-}
+using nefsim::test::read_file;
 
 fs::path temp_dir(const std::string& name) {
   const fs::path d = fs::temp_directory_path() / ("nefsim_cli_" + name + "_" + std::to_string(::getpid()));
@@ -44,21 +40,21 @@ TEST(Cli, RunWritesProbesAndSummary) {
   ASSERT_EQ(r.code, 0) << r.output;
   EXPECT_NE(r.output.find("ran 1000 steps"), std::string::npos) << r.output;
 
-  const std::string spikes = read(out / "probes" / "a_spikes.csv");
+  const std::string spikes = read_file(out / "probes" / "a_spikes.csv");
   EXPECT_EQ(spikes.rfind("t,a_spikes[0],a_spikes[1],", 0), 0u);
   EXPECT_NE(spikes.find("a_spikes[99]\n"), std::string::npos);
   EXPECT_EQ(std::count(spikes.begin(), spikes.end(), '\n'), 1001);  // header + one row per step
   // Every spike of 'a' appears in its raster as a 1/dt entry, and nothing else does.
   std::size_t raster_spikes = 0;
   for (std::size_t p = spikes.find('\n'); (p = spikes.find(",1000", p)) != std::string::npos; ++p) ++raster_spikes;
-  const std::string summary_text = read(out / "summary.json");
+  const std::string summary_text = read_file(out / "summary.json");
   const std::size_t at = summary_text.find("\"spikes\": ");
   ASSERT_NE(at, std::string::npos);
   EXPECT_EQ(std::to_string(raster_spikes), summary_text.substr(at + 10, summary_text.find(',', at) - at - 10));
-  const std::string b = read(out / "probes" / "b.csv");
+  const std::string b = read_file(out / "probes" / "b.csv");
   EXPECT_EQ(b.rfind("t,b[0]\n0.001,", 0), 0u) << b.substr(0, 40);
 
-  const std::string summary = read(out / "summary.json");
+  const std::string summary = read_file(out / "summary.json");
   for (const char* key : {"\"build_seconds\"", "\"run_seconds\"", "\"real_time_factor\"", "\"steps\": 1000",
                           "\"peak_rss_mib\"", "\"n_neurons\": 100", "\"spikes\"", "\"spikes_per_neuron\"",
                           "\"status\": \"ok\""})
@@ -72,7 +68,7 @@ TEST(Cli, SeedFlagChangesTheSpikes) {
   const fs::path o1 = temp_dir("s1"), o2 = temp_dir("s2");
   ASSERT_EQ(nefsim("run " + kExample + " --duration 0.2 --seed 5 --out " + o1.string()).code, 0);
   ASSERT_EQ(nefsim("run " + kExample + " --duration 0.2 --seed 6 --out " + o2.string()).code, 0);
-  EXPECT_NE(read(o1 / "probes" / "a_spikes.csv"), read(o2 / "probes" / "a_spikes.csv"));
+  EXPECT_NE(read_file(o1 / "probes" / "a_spikes.csv"), read_file(o2 / "probes" / "a_spikes.csv"));
   fs::remove_all(o1);
   fs::remove_all(o2);
 }
@@ -128,7 +124,7 @@ TEST(Cli, FlagshipBalancesThePoleAndReportsTheSevenMetricsAndTheGains) {
   EXPECT_NE(r.output.find("gains plant -> ctrl: ["), std::string::npos) << r.output;
   for (const char* m : {"rise time", "overshoot", "settling time", "steady-state error", "IAE", "ITAE", "ISC"})
     EXPECT_NE(r.output.find(m), std::string::npos) << m << "\n" << r.output;
-  const std::string summary = read(out / "summary.json");
+  const std::string summary = read_file(out / "summary.json");
   EXPECT_NE(summary.find("\"status\": \"ok\""), std::string::npos) << summary;
   EXPECT_NE(summary.find("\"plant -> ctrl\": [["), std::string::npos) << summary;
   const std::size_t theta = summary.find("\"theta\": {");
@@ -136,7 +132,7 @@ TEST(Cli, FlagshipBalancesThePoleAndReportsTheSevenMetricsAndTheGains) {
   for (const char* key : {"rise_time", "overshoot_percent", "settling_time", "steady_state_error", "iae", "itae", "isc"})
     EXPECT_NE(summary.find("\"" + std::string(key) + "\": ", theta), std::string::npos) << key;
   // Balanced: the last recorded angle is within 0.01 rad of upright.
-  const std::string state = read(out / "probes" / "state.csv");
+  const std::string state = read_file(out / "probes" / "state.csv");
   const std::string last = state.substr(state.rfind('\n', state.size() - 2) + 1);
   std::stringstream row(last);
   std::string cell;
@@ -164,7 +160,7 @@ TEST(Cli, AFallingPoleFailsTheRunAndKeepsItsOutputs) {
   EXPECT_NE(r.code, 0);
   EXPECT_NE(r.output.find("node 'plant' at t = "), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("link 1 fell"), std::string::npos) << r.output;
-  const std::string summary = read(out / "run" / "summary.json");
+  const std::string summary = read_file(out / "run" / "summary.json");
   EXPECT_NE(summary.find("\"status\": \"failed: node 'plant' at t = "), std::string::npos) << summary;
   EXPECT_NE(summary.find("\"theta\": {"), std::string::npos) << summary;
   EXPECT_TRUE(fs::exists(out / "run" / "probes" / "state.csv"));
@@ -183,7 +179,7 @@ TEST(Cli, TheModelFileDocsListEveryNodeModelTypeAsTheCliPrintsIt) {
   const Result r = nefsim("models");
   ASSERT_EQ(r.code, 0) << r.output;
   EXPECT_NE(r.output.find("### `cart_pendulum`"), std::string::npos);
-  const std::string docs = read(fs::path(NEFSIM_SOURCE_DIR) / "docs" / "model-files.md");
+  const std::string docs = read_file(fs::path(NEFSIM_SOURCE_DIR) / "docs" / "model-files.md");
   const std::string begin = "<!-- nefsim models -->\n", end = "<!-- end nefsim models -->";
   const std::size_t b = docs.find(begin), e = docs.find(end);
   ASSERT_NE(b, std::string::npos);

@@ -7,12 +7,11 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
-#include <fstream>
-#include <sstream>
 #include <string>
 #include <tuple>
 
 #include "error_of.hpp"
+#include "test_files.hpp"
 #include "nefsim/backends/backend.hpp"
 #include "nefsim/core/node_model.hpp"
 #include "nefsim/frontend/builder.hpp"
@@ -44,10 +43,7 @@ const ProbeData& probe(const LearningRun& r, const std::string& name) {
 }
 
 std::string read_example(const std::string& name) {
-  std::ifstream in(std::string(NEFSIM_SOURCE_DIR) + "/examples/" + name);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
+  return test::read_file(std::string(NEFSIM_SOURCE_DIR) + "/examples/" + name);
 }
 
 std::string replaced(std::string text, const std::string& from, const std::string& to) {

@@ -15,6 +15,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include "cli_runner.hpp"
+#include "test_files.hpp"
 
 namespace nefsim::test {
 namespace {
@@ -35,12 +36,6 @@ struct TempDir {
 
 void write(const fs::path& p, const std::string& text) { std::ofstream(p) << text; }
 
-std::string read(const fs::path& p) {
-  std::ifstream in(p);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
 
 std::vector<std::vector<std::string>> csv_rows(const std::string& text) {
   std::vector<std::vector<std::string>> rows;
@@ -174,7 +169,7 @@ columns: [x.iae, x.itae, spikes_per_neuron, wall_seconds, peak_allocated_mib]
     ASSERT_EQ(r.code, 0) << r.output;
     EXPECT_NE(r.output.find("8 rows, 4 failed"), std::string::npos) << r.output;
     EXPECT_NE(r.output.find("rows done, 4 failed"), std::string::npos) << r.output;
-    tables.push_back(csv_rows(read(out / "results.csv")));
+    tables.push_back(csv_rows(read_file(out / "results.csv")));
     EXPECT_FALSE(fs::exists(out / "runs"));
   }
   const auto& t = tables[0];
@@ -199,7 +194,7 @@ columns: [x.iae, x.itae, spikes_per_neuron, wall_seconds, peak_allocated_mib]
   EXPECT_EQ(t[1][2], "0");
   EXPECT_EQ(t[2][2], "7");
   EXPECT_NE(t[1][5], t[2][5]);
-  const std::string md = read(dir.path / "out1" / "results.md");
+  const std::string md = read_file(dir.path / "out1" / "results.md");
   EXPECT_EQ(md.substr(0, md.find('\n')),
             "| ensembles.a.n_neurons | ensembles.a.radius | seed | backend | status | x.iae | x.itae | spikes_per_neuron | "
             "wall_seconds | peak_allocated_mib |");
@@ -217,7 +212,7 @@ TEST(Sweep, ARowWhosePoleFallsIsRecordedWithItsReason) {
                                     "columns: [theta.iae]\n");
   const CliResult r = run_cli("sweep " + (dir.path / "spec.yaml").string() + " --out " + (dir.path / "out").string());
   ASSERT_EQ(r.code, 0) << r.output;
-  const auto t = csv_rows(read(dir.path / "out" / "results.csv"));
+  const auto t = csv_rows(read_file(dir.path / "out" / "results.csv"));
   ASSERT_EQ(t.size(), 3u);
   EXPECT_EQ(t[1][3].rfind("failed: node 'plant' at t = ", 0), 0u) << t[1][3];
   EXPECT_NE(t[1][3].find("link 1 fell"), std::string::npos);
