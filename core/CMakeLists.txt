@@ -4,6 +4,7 @@ add_library(nefsim_core
   src/rng.cpp
   src/distributions.cpp
   src/neuron_types.cpp
+  src/membrane_lif.cpp
   src/synapse.cpp
   src/learning_rule.cpp
   src/solvers.cpp

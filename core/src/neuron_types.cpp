@@ -10,75 +10,15 @@
 #include <limits>
 
 #include "nefsim/core/errors.hpp"
-#include "registry.hpp"
 #include "nefsim/core/format.hpp"
+#include "nefsim/core/membrane_lif.hpp"
+#include "neuron_support.hpp"
+#include "registry.hpp"
 
 namespace nefsim {
 namespace {
 
-
-void require(bool ok, const char* type, const char* attr, const char* what, double value) {
-  if (!ok)
-    throw ValidationError(type, attr, std::string("must be ") + what + " (got " + format_number(value) + ")");
-}
-
-void check_lif_params(const char* type, double tau_rc, double tau_ref, double amplitude) {
-  require(std::isfinite(tau_rc) && tau_rc > 0, type, "tau_rc", "> 0", tau_rc);
-  require(std::isfinite(tau_ref) && tau_ref >= 0, type, "tau_ref", ">= 0", tau_ref);
-  require(std::isfinite(amplitude) && amplitude > 0, type, "amplitude", "> 0", amplitude);
-}
-
-void check_group_args(std::size_t n, double dt) {
-  if (!(std::isfinite(dt) && dt > 0))
-    throw ValidationError("simulator", "dt", "must be > 0 (got " + format_number(dt) + ")");
-  if (n > std::numeric_limits<std::uint32_t>::max())
-    throw Error("a population of " + std::to_string(n) +
-                " neurons is too large (at most 2^32 - 1)");
-}
-
-void check_sizes(const Eigen::VectorXd& max_rates, const Eigen::VectorXd& intercepts) {
-  if (max_rates.size() != intercepts.size())
-    throw ValidationError("neuron", "intercepts",
-                          "has " + std::to_string(intercepts.size()) + " values for " +
-                              std::to_string(max_rates.size()) + " max rates");
-}
-
-std::string neuron_prefix(Eigen::Index i) { return "neuron " + std::to_string(i) + ": "; }
-
-// The checks shared by every type's gain_bias, before its own formula.
-void check_tuning(Eigen::Index i, double max_rate, double intercept) {
-  if (!(std::isfinite(max_rate) && max_rate > 0))
-    throw ValidationError(
-        "neuron", "max_rates",
-        neuron_prefix(i) + "max rate " + format_number(max_rate) + " Hz must be finite and > 0");
-  if (!(std::isfinite(intercept) && intercept < 1))
-    throw ValidationError(
-        "neuron", "intercepts",
-        neuron_prefix(i) + "intercept " + format_number(intercept) +
-            " must be finite and < 1 (the neuron must fire somewhere below x = 1)");
-}
-
-void check_gain(Eigen::Index i, double gain, double bias, double max_rate, double intercept) {
-  if (!(std::isfinite(gain) && gain > 0 && std::isfinite(bias)))
-    throw ValidationError("neuron", "max_rates",
-                          neuron_prefix(i) + "max rate " + format_number(max_rate) + " Hz and intercept " +
-                              format_number(intercept) + " give gain " + format_number(gain) + " and bias " +
-                              format_number(bias) + ", but the gain must be finite and > 0");
-}
-
-// Writes the non-zero entries of rate(J[i]) to active/value in ascending order, branch-free.
-template <class RateFn>
-std::size_t compact_rates(std::size_t n, const double* J, std::uint32_t* active, double* value,
-                          RateFn rate) {
-  std::size_t k = 0;
-  for (std::size_t i = 0; i < n; ++i) {
-    const double r = rate(J[i]);
-    active[k] = static_cast<std::uint32_t>(i);
-    value[k] = r;
-    k += (r != 0);
-  }
-  return k;
-}
+using namespace neuron_support;
 
 // Nengo's LIF.step, restructured for speed with results identical to its formula (for finite
 // currents):
@@ -209,7 +149,7 @@ class LifRateGroup final : public NeuronGroup {
  public:
   LifRateGroup(const Lif& lif, std::size_t n) : lif_(lif), n_(n) {}
   std::size_t step(const double* J, std::uint32_t* active, double* value) override {
-    return compact_rates(n_, J, active, value, [this](double j) { return lif_.rate(j); });
+    return compact_outputs(n_, active, value, [&](std::size_t i) { return lif_.rate(J[i]); });
   }
   const double* voltage() const override { return nullptr; }
   std::size_t size() const override { return n_; }
@@ -224,7 +164,7 @@ class RectifiedLinearGroup final : public NeuronGroup {
   RectifiedLinearGroup(double amplitude, std::size_t n) : amplitude_(amplitude), n_(n) {}
   std::size_t step(const double* J, std::uint32_t* active, double* value) override {
     const double a = amplitude_;
-    return compact_rates(n_, J, active, value, [a](double j) { return a * std::max(j, 0.0); });
+    return compact_outputs(n_, active, value, [&](std::size_t i) { return a * std::max(J[i], 0.0); });
   }
   const double* voltage() const override { return nullptr; }
   std::size_t size() const override { return n_; }
@@ -242,17 +182,13 @@ class SpikingRectifiedLinearGroup final : public NeuronGroup {
     for (auto& v : v_) v = rng.uniform();
   }
   std::size_t step(const double* J, std::uint32_t* active, double* value) override {
-    std::size_t k = 0;
-    for (std::size_t i = 0; i < v_.size(); ++i) {
+    return compact_outputs(v_.size(), active, value, [&](std::size_t i) {
       // std::max(J, 0) keeps a NaN current, as numpy.maximum does.
       const double v = v_[i] + std::max(J[i], 0.0) * dt_;
       const double spikes = std::floor(v);
       v_[i] = v - spikes;
-      active[k] = static_cast<std::uint32_t>(i);
-      value[k] = spike_ * spikes;
-      k += (spikes != 0);
-    }
-    return k;
+      return spike_ * spikes;
+    });
   }
   const double* voltage() const override { return v_.data(); }
   std::size_t size() const override { return v_.size(); }
@@ -303,6 +239,14 @@ void relu_gain_bias(const Eigen::VectorXd& max_rates, const Eigen::VectorXd& int
 
 void NeuronType::rates(const double* J, double* out, std::size_t n) const {
   for (std::size_t i = 0; i < n; ++i) out[i] = rate(J[i]);
+}
+
+void NeuronType::max_rates_intercepts(const Eigen::VectorXd& gain, const Eigen::VectorXd& bias,
+                                      Eigen::VectorXd& max_rates, Eigen::VectorXd& intercepts) const {
+  const double j_th = threshold_current();
+  intercepts = (j_th - bias.array()) / gain.array();
+  max_rates.resize(gain.size());
+  for (Eigen::Index i = 0; i < gain.size(); ++i) max_rates[i] = rate(gain[i] + bias[i]);
 }
 
 std::string NeuronType::describe() const {
@@ -441,6 +385,12 @@ const RegistryEntry<NeuronTypePtr> kRegistry[] = {
     {"spiking_rectified_linear", make_default<SpikingRectifiedLinear>,
      [](const Params& p) -> NeuronTypePtr {
        return std::make_shared<SpikingRectifiedLinear>(p.at("amplitude"));
+     }},
+    {"membrane_lif", make_default<MembraneLif>,
+     [](const Params& p) -> NeuronTypePtr {
+       return std::make_shared<MembraneLif>(p.at("c_mem"), p.at("g_leak"), p.at("v_leak"), p.at("v_th"),
+                                            p.at("v_reset"), p.at("v_min"), p.at("tau_ref"),
+                                            p.at("amplitude"));
      }},
 };
 

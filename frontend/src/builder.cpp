@@ -10,6 +10,7 @@
 
 #include "nefsim/core/decoder_solve.hpp"
 #include "nefsim/core/errors.hpp"
+#include "nefsim/core/format.hpp"
 #include "nefsim/core/memory.hpp"
 #include "nefsim/core/rng.hpp"
 #include "nefsim/frontend/graph.hpp"
@@ -46,6 +47,30 @@ Eigen::MatrixXd sample_or_explain(const Distribution& dist, std::size_t n, std::
   }
 }
 
+// Gains and biases given by the user (Nengo's Ensemble.gain and .bias); the max rates and
+// intercepts they imply are recorded for reports and the chip mapper.
+void explicit_gain_bias(const Ensemble& e, BuiltEnsemble& b, const std::string& where) {
+  if (!e.gain() || !e.bias())
+    throw BuildError(where + (e.gain() ? "gain" : "bias") + " is set but " + (e.gain() ? "bias" : "gain") +
+                     " is not; give both or neither");
+  if (e.tuning_set())
+    throw BuildError(where + "gain and bias replace max_rates and intercepts; set one pair, not both");
+  const std::size_t n = b.n_neurons;
+  Rng gain_rng = stream(b.seed, "gain");
+  b.gain = sample_or_explain(*e.gain(), n, 1, gain_rng, where, "gain").col(0);
+  Rng bias_rng = stream(b.seed, "bias");
+  b.bias = sample_or_explain(*e.bias(), n, 1, bias_rng, where, "bias").col(0);
+  for (std::size_t i = 0; i < n; ++i) {
+    const double g = b.gain[static_cast<Eigen::Index>(i)], c = b.bias[static_cast<Eigen::Index>(i)];
+    if (!(std::isfinite(g) && g > 0))
+      throw BuildError(where + "gain: neuron " + std::to_string(i) + ": must be finite and > 0 (got " +
+                       format_number(g) + ")");
+    if (!std::isfinite(c))
+      throw BuildError(where + "bias: neuron " + std::to_string(i) + ": must be finite (got " + format_number(c) + ")");
+  }
+  e.neuron()->max_rates_intercepts(b.gain, b.bias, b.max_rates, b.intercepts);
+}
+
 BuiltEnsemble build_ensemble(const Ensemble& e, std::uint64_t network_seed) {
   BuiltEnsemble b;
   b.name = e.name();
@@ -68,14 +93,18 @@ BuiltEnsemble build_ensemble(const Ensemble& e, std::uint64_t network_seed) {
       throw BuildError(where + "encoder " + std::to_string(i) + " has zero or non-finite length");
     b.encoders.row(i) /= norm;
   }
-  Rng icpt_rng = stream(b.seed, "intercepts");
-  b.intercepts = sample_or_explain(*e.intercepts(), n, 1, icpt_rng, where, "intercepts").col(0);
-  Rng rate_rng = stream(b.seed, "max_rates");
-  b.max_rates = sample_or_explain(*e.max_rates(), n, 1, rate_rng, where, "max_rates").col(0);
-  try {
-    e.neuron()->gain_bias(b.max_rates, b.intercepts, b.gain, b.bias);
-  } catch (const ValidationError& err) {
-    throw BuildError(where + err.attr() + ": " + err.message());
+  if (e.gain() || e.bias()) {
+    explicit_gain_bias(e, b, where);
+  } else {
+    Rng icpt_rng = stream(b.seed, "intercepts");
+    b.intercepts = sample_or_explain(*e.intercepts(), n, 1, icpt_rng, where, "intercepts").col(0);
+    Rng rate_rng = stream(b.seed, "max_rates");
+    b.max_rates = sample_or_explain(*e.max_rates(), n, 1, rate_rng, where, "max_rates").col(0);
+    try {
+      e.neuron()->gain_bias(b.max_rates, b.intercepts, b.gain, b.bias);
+    } catch (const ValidationError& err) {
+      throw BuildError(where + err.attr() + ": " + err.message());
+    }
   }
   b.scaled_encoders = b.encoders.array().colwise() * (b.gain.array() / b.radius);
 

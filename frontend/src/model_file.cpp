@@ -265,11 +265,23 @@ class Loader {
     };
   }
 
+  // gain and bias come together and replace max_rates and intercepts.
+  static void check_gain_bias_pair(Fields& f) {
+    const auto gain = f.get("gain"), bias = f.get("bias");
+    if (gain && !bias) gain->fail("needs 'bias' too (gain and bias replace max_rates and intercepts)");
+    if (bias && !gain) bias->fail("needs 'gain' too (gain and bias replace max_rates and intercepts)");
+    if (!gain) return;
+    for (const char* tuning : {"max_rates", "intercepts"})
+      if (const auto x = f.get(tuning))
+        x->fail(std::string("cannot be given with gain and bias, which replace it; remove one"));
+  }
+
   void ensemble(const Value& v) {
     Fields f(v);
     const std::string name = read_name(f, "ensemble", objects_);
     f.check_known({"name", "n_neurons", "dimensions", "radius", "neuron", "max_rates",
-                   "intercepts", "encoders", "eval_points", "n_eval_points", "seed"});
+                   "intercepts", "gain", "bias", "encoders", "eval_points", "n_eval_points", "seed"});
+    check_gain_bias_pair(f);
     const int n = yaml::read_int(f.require("n_neurons"));
     const int d = yaml::read_int(f.require("dimensions"));
     f.guard([&] {
@@ -279,6 +291,8 @@ class Loader {
       if (const auto x = f.get("neuron")) e.neuron(yaml::read_neuron(*x));
       if (const auto x = f.get("max_rates")) e.max_rates(yaml::read_distribution(*x));
       if (const auto x = f.get("intercepts")) e.intercepts(yaml::read_distribution(*x));
+      if (const auto x = f.get("gain")) e.gain(yaml::read_distribution(*x));
+      if (const auto x = f.get("bias")) e.bias(yaml::read_distribution(*x));
       if (const auto x = f.get("encoders")) e.encoders(yaml::read_distribution(*x));
       if (const auto x = f.get("eval_points")) e.eval_points(yaml::read_distribution(*x));
       if (const auto x = f.get("n_eval_points")) e.n_eval_points(yaml::read_int(*x));

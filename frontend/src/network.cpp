@@ -151,9 +151,19 @@ Ensemble& Ensemble::neuron(NeuronTypePtr t) { return set(neuron_, std::move(t), 
 
 Ensemble& Ensemble::encoders(DistributionPtr d) { return set(encoders_, std::move(d), "encoders"); }
 
-Ensemble& Ensemble::intercepts(DistributionPtr d) { return set(intercepts_, std::move(d), "intercepts"); }
+Ensemble& Ensemble::intercepts(DistributionPtr d) {
+  tuning_set_ = true;
+  return set(intercepts_, std::move(d), "intercepts");
+}
 
-Ensemble& Ensemble::max_rates(DistributionPtr d) { return set(max_rates_, std::move(d), "max_rates"); }
+Ensemble& Ensemble::max_rates(DistributionPtr d) {
+  tuning_set_ = true;
+  return set(max_rates_, std::move(d), "max_rates");
+}
+
+Ensemble& Ensemble::gain(DistributionPtr d) { return set(gain_, std::move(d), "gain"); }
+
+Ensemble& Ensemble::bias(DistributionPtr d) { return set(bias_, std::move(d), "bias"); }
 
 Ensemble& Ensemble::eval_points(DistributionPtr d) { return set(eval_points_, std::move(d), "eval_points"); }
 

@@ -41,7 +41,8 @@ class NeuronType {
   virtual std::string name() const = 0;
   /// Parameters and their values, e.g. {"tau_rc": 0.02, "tau_ref": 0.002}.
   virtual std::map<std::string, double> params() const = 0;
-  /// True when the output is spikes (amplitude / dt), false for a continuous rate.
+  /// True when the output is spikes (amplitude / dt; a spiking type has an "amplitude"
+  /// parameter, by which the simulators count spikes), false for a continuous rate.
   virtual bool spiking() const = 0;
   /// Steady-state output rate (Hz) for a constant input current J.
   virtual double rate(double J) const = 0;
@@ -52,6 +53,12 @@ class NeuronType {
   /// be met (object "neuron", attr "max_rates" or "intercepts").
   virtual void gain_bias(const Eigen::VectorXd& max_rates, const Eigen::VectorXd& intercepts,
                          Eigen::VectorXd& gain, Eigen::VectorXd& bias) const = 0;
+  /// The input current at which the neuron starts to fire: rate(J) > 0 exactly for J above it.
+  virtual double threshold_current() const = 0;
+  /// The inverse of gain_bias (Nengo's max_rates_intercepts), for ensembles given explicit
+  /// gains and biases: intercept = (threshold_current - bias) / gain, max rate = rate(gain + bias).
+  void max_rates_intercepts(const Eigen::VectorXd& gain, const Eigen::VectorXd& bias,
+                            Eigen::VectorXd& max_rates, Eigen::VectorXd& intercepts) const;
   /// State for n neurons stepped with dt; initial state drawn from rng as Nengo does
   /// (LIF: voltage ~ U(0, 1), no neuron refractory).
   virtual std::unique_ptr<NeuronGroup> make_group(std::size_t n, double dt, Rng& rng) const = 0;
@@ -75,6 +82,7 @@ class Lif final : public NeuronType {
   void rates(const double* J, double* out, std::size_t n) const override;
   void gain_bias(const Eigen::VectorXd& max_rates, const Eigen::VectorXd& intercepts,
                  Eigen::VectorXd& gain, Eigen::VectorXd& bias) const override;
+  double threshold_current() const override { return 1.0; }
   std::unique_ptr<NeuronGroup> make_group(std::size_t n, double dt, Rng& rng) const override;
   double tau_rc() const { return tau_rc_; }
   double tau_ref() const { return tau_ref_; }
@@ -95,6 +103,7 @@ class LifRate final : public NeuronType {
   double rate(double J) const override;
   void gain_bias(const Eigen::VectorXd& max_rates, const Eigen::VectorXd& intercepts,
                  Eigen::VectorXd& gain, Eigen::VectorXd& bias) const override;
+  double threshold_current() const override { return 1.0; }
   std::unique_ptr<NeuronGroup> make_group(std::size_t n, double dt, Rng& rng) const override;
 
  private:
@@ -111,6 +120,7 @@ class RectifiedLinear final : public NeuronType {
   double rate(double J) const override;
   void gain_bias(const Eigen::VectorXd& max_rates, const Eigen::VectorXd& intercepts,
                  Eigen::VectorXd& gain, Eigen::VectorXd& bias) const override;
+  double threshold_current() const override { return 0.0; }
   std::unique_ptr<NeuronGroup> make_group(std::size_t n, double dt, Rng& rng) const override;
 
  private:
@@ -128,6 +138,7 @@ class SpikingRectifiedLinear final : public NeuronType {
   double rate(double J) const override;
   void gain_bias(const Eigen::VectorXd& max_rates, const Eigen::VectorXd& intercepts,
                  Eigen::VectorXd& gain, Eigen::VectorXd& bias) const override;
+  double threshold_current() const override { return 0.0; }
   std::unique_ptr<NeuronGroup> make_group(std::size_t n, double dt, Rng& rng) const override;
 
  private:

@@ -92,6 +92,12 @@ class Ensemble {
   Ensemble& encoders(DistributionPtr d);
   Ensemble& intercepts(DistributionPtr d);
   Ensemble& max_rates(DistributionPtr d);
+  /// Explicit gains and biases (Nengo's Ensemble.gain and .bias), for neurons described by
+  /// their currents rather than their tuning, such as the paper's two rate-coded neurons.
+  /// Set both or neither; they replace max_rates and intercepts, so setting those too is an
+  /// error at build time.
+  Ensemble& gain(DistributionPtr d);
+  Ensemble& bias(DistributionPtr d);
   Ensemble& eval_points(DistributionPtr d);
   Ensemble& n_eval_points(int n);        // >= 1
   Ensemble& seed(std::uint64_t s);
@@ -104,6 +110,11 @@ class Ensemble {
   const DistributionPtr& encoders() const { return encoders_; }
   const DistributionPtr& intercepts() const { return intercepts_; }
   const DistributionPtr& max_rates() const { return max_rates_; }
+  /// Null unless set.
+  const DistributionPtr& gain() const { return gain_; }
+  const DistributionPtr& bias() const { return bias_; }
+  /// Whether max_rates or intercepts were set, rather than left at Nengo's defaults.
+  bool tuning_set() const { return tuning_set_; }
   const DistributionPtr& eval_points() const { return eval_points_; }
   /// Set by the user, or Nengo's default max(clip(500 d, 750, 2500), 2 n).
   std::size_t n_eval_points() const;
@@ -124,7 +135,8 @@ class Ensemble {
   std::size_t n_neurons_ = 1, dimensions_ = 1;
   double radius_ = 1.0;
   NeuronTypePtr neuron_;
-  DistributionPtr encoders_, intercepts_, max_rates_, eval_points_;
+  DistributionPtr encoders_, intercepts_, max_rates_, eval_points_, gain_, bias_;
+  bool tuning_set_ = false;
   std::optional<std::size_t> n_eval_points_;
   std::optional<std::uint64_t> seed_;
   SourceLocation loc_;
