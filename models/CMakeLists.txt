@@ -8,6 +8,8 @@ add_library(nefsim_models
   src/sliding_mode.cpp
   src/mpc.cpp
   src/gate.cpp
+  src/spike_encoder.cpp
+  src/devices/lui_board.cpp
   src/node_model_types.cpp
 )
 target_include_directories(nefsim_models PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

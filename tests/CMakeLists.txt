@@ -25,6 +25,7 @@ add_executable(nefsim_tests
   unit/test_loihi_mapping.cpp
   unit/test_learning.cpp
   unit/test_sweep.cpp
+  unit/test_few_neuron.cpp
 )
 target_link_libraries(nefsim_tests PRIVATE nefsim_frontend nefsim_models nefsim_backends yaml-cpp GTest::gtest_main)
 # The Loihi backend's private headers (loihi/discretize.hpp, ...), for its unit tests.

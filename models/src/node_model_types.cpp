@@ -4,8 +4,10 @@
 #include "nefsim/core/format.hpp"
 #include "nefsim/models/cart_pendulum.hpp"
 #include "nefsim/models/controllers.hpp"
+#include "nefsim/models/devices/lui_board.hpp"
 #include "nefsim/models/gate.hpp"
 #include "nefsim/models/lqr_controller.hpp"
+#include "nefsim/models/spike_encoder.hpp"
 
 namespace nefsim::models {
 
@@ -13,7 +15,7 @@ const std::vector<NodeModelType>& node_model_types() {
   // One line per type.
   static const std::vector<NodeModelType> types{
       cart_pendulum_node_type(), lqr_node_type(), pid_node_type(), sliding_mode_node_type(), mpc_node_type(),
-      gate_node_type(),
+      gate_node_type(), spike_encoder_node_type(), lui_board_node_type(),
   };
   return types;
 }

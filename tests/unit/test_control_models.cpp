@@ -42,10 +42,11 @@ const ProbeData& probe(const FinishedRun& r, const std::string& name) {
   throw std::runtime_error("no probe " + name);
 }
 
-// The model files of examples/ (a sweep spec, which names a `model:`, is not one).
+// The model files of examples/ and its subfolders (a sweep spec, which names a `model:`, is not
+// one).
 std::vector<fs::path> examples() {
   std::vector<fs::path> files;
-  for (const auto& e : fs::directory_iterator(fs::path(NEFSIM_SOURCE_DIR) / "examples"))
+  for (const auto& e : fs::recursive_directory_iterator(fs::path(NEFSIM_SOURCE_DIR) / "examples"))
     if (e.path().extension() == ".yaml" && !YAML::LoadFile(e.path().string())["model"]) files.push_back(e.path());
   std::sort(files.begin(), files.end());
   return files;
@@ -139,7 +140,7 @@ TEST(ControlModelErrors, LandOnTheOffendingField) {
   const std::string plant = "nodes:\n  - name: plant\n    model: {type: cart_pendulum, links: [{mass: 1, length: 2}]}\n";
   EXPECT_EQ(fails_with("nodes:\n  - {name: p, model: {type: cart_pendulm}}\n"),
             "m.yaml:2:29: nodes[0].model.type: node 'p': unknown node model type 'cart_pendulm' (did you mean "
-            "'cart_pendulum'?); known: cart_pendulum, lqr, pid, sliding_mode, mpc, gate");
+            "'cart_pendulum'?); known: cart_pendulum, lqr, pid, sliding_mode, mpc, gate, spike_encoder, lui_board");
   EXPECT_NE(fails_with("nodes:\n  - name: plant\n    model: {type: cart_pendulum, links: [{mass: 1, length: 2}, {mass: 0}]}\n")
                 .find("m.yaml:3:71: nodes[0].model.links[1].mass: node 'plant': must be > 0 kg (got 0)"),
             std::string::npos)
