@@ -87,7 +87,7 @@ std::string metrics_json(const std::vector<MetricResult>& results) {
     } else {
       const models::ControlMetrics& c = *r.metrics;
       o.add("rise_time", or_nan(c.rise_time))
-          .add("overshoot_percent", c.overshoot_percent)
+          .add("overshoot_percent", or_nan(c.overshoot_percent))
           .add("settling_time", or_nan(c.settling_time))
           .add("steady_state_error", c.steady_state_error)
           .add("iae", c.iae)
@@ -125,9 +125,10 @@ void print_metrics(const std::vector<MetricResult>& results) {
       continue;
     }
     const models::ControlMetrics& c = *r.metrics;
-    std::printf("  metric %s: rise time %s, overshoot %.4g %%, settling time %s, steady-state error %.4g, "
+    const std::string overshoot = c.overshoot_percent ? format_number(std::round(*c.overshoot_percent * 1e4) / 1e4) + " %" : "none";
+    std::printf("  metric %s: rise time %s, overshoot %s, settling time %s, steady-state error %.4g, "
                 "IAE %.4g, ITAE %.4g, ISC %s\n",
-                r.name.c_str(), opt(c.rise_time).c_str(), c.overshoot_percent, opt(c.settling_time).c_str(),
+                r.name.c_str(), opt(c.rise_time).c_str(), overshoot.c_str(), opt(c.settling_time).c_str(),
                 c.steady_state_error, c.iae, c.itae, c.isc ? format_number(*c.isc).c_str() : "none");
   }
 }

@@ -50,8 +50,6 @@ void validate(std::span<const double> t, std::span<const double> y, std::span<co
     if (!(t[i] > t[i - 1]))
       fail("t must be strictly increasing (t[" + std::to_string(i) + "] = " + format_number(t[i]) +
            " after t[" + std::to_string(i - 1) + "] = " + format_number(t[i - 1]) + ")");
-  if (y[0] == options.reference)
-    fail("the response starts at its reference; the metrics need an initial deviation");
 }
 
 // The time at which the line through (t0, v0) and (t1, v1) takes the value level.
@@ -76,18 +74,13 @@ double trapezoid(std::span<const double> t, F f) {
   return sum;
 }
 
-}  // namespace
-
-ControlMetrics control_metrics(std::span<const double> t, std::span<const double> y,
-                               std::span<const double> u, const MetricOptions& options) {
-  validate(t, y, u, options);
+// Rise time, overshoot and settling time: each relative to the initial deviation e0 != 0.
+void step_response_metrics(std::span<const double> t, const std::vector<double>& e, const MetricOptions& options,
+                           ControlMetrics& m) {
   const std::size_t n = t.size();
-  std::vector<double> e(n), p(n);
-  for (std::size_t i = 0; i < n; ++i) e[i] = y[i] - options.reference;
   const double e0 = e[0], deviation = std::abs(e0);
+  std::vector<double> p(n);
   for (std::size_t i = 0; i < n; ++i) p[i] = 1 - e[i] / e0;
-
-  ControlMetrics m;
   if (const auto t90 = first_reach(t, p, 0.9)) m.rise_time = *t90 - *first_reach(t, p, 0.1);
 
   // -s e is how far the response is past the reference (s = sign(e0)), so the largest of it is
@@ -104,6 +97,19 @@ ControlMetrics control_metrics(std::span<const double> t, std::span<const double
   if (last_out + 1 < n)
     m.settling_time = crossing(t[last_out], e[last_out], t[last_out + 1], e[last_out + 1],
                                std::copysign(limit, e[last_out]));
+}
+
+}  // namespace
+
+ControlMetrics control_metrics(std::span<const double> t, std::span<const double> y,
+                               std::span<const double> u, const MetricOptions& options) {
+  validate(t, y, u, options);
+  const std::size_t n = t.size();
+  std::vector<double> e(n);
+  for (std::size_t i = 0; i < n; ++i) e[i] = y[i] - options.reference;
+
+  ControlMetrics m;
+  if (e[0] != 0) step_response_metrics(t, e, options, m);
 
   // The window t >= t_last - f (t_last - t_first), written from t_first so that f = 1 takes
   // exactly every sample; the last sample counts even if rounding puts it outside.

@@ -22,6 +22,21 @@ using Samples = std::vector<double>;
 
 using test::error_of;
 
+// A response that starts at its reference (a cart regulated to where it starts) has no initial
+// deviation to measure rise, overshoot and settling against; the integral metrics remain, here
+// against the trapezoid rule by hand.
+TEST(ControlMetrics, AResponseStartingAtItsReferenceHasOnlyTheIntegralMetrics) {
+  const Samples t{0, 1, 2, 3}, y{0, 0.5, -0.5, 0}, u{1, 2, 0, 0};
+  const ControlMetrics m = control_metrics(t, y, u, {.reference = 0, .steady_fraction = 0.5});
+  EXPECT_FALSE(m.rise_time);
+  EXPECT_FALSE(m.overshoot_percent);
+  EXPECT_FALSE(m.settling_time);
+  EXPECT_DOUBLE_EQ(m.iae, 0.25 + 0.5 + 0.25);                        // |e|: 0, .5, .5, 0
+  EXPECT_DOUBLE_EQ(m.itae, 0.5 * 0.5 + 0.5 * (0.5 + 1.0) + 0.5 * 1.0);  // t |e|: 0, .5, 1, 0
+  EXPECT_DOUBLE_EQ(*m.isc, 0.5 * (1 + 4) + 0.5 * 4 + 0);
+  EXPECT_DOUBLE_EQ(m.steady_state_error, 0.25);                    // t >= 1.5: |e| .5 and 0
+}
+
 TEST(ControlMetrics, FiveSamplesByHand) {
   const Samples t{0, 1, 2, 3, 4}, y{1, 0.5, -0.2, 0.04, 0.01};
   const ControlMetrics m =
@@ -29,7 +44,7 @@ TEST(ControlMetrics, FiveSamplesByHand) {
   // p = 1 - e: 0, 0.5, 1.2, 0.96, 0.99. p = 0.1 at 0.1 / 0.5 = 0.2; p = 0.9 at 1 + 0.4 / 0.7.
   ASSERT_TRUE(m.rise_time);
   EXPECT_NEAR(*m.rise_time, 1 + 0.4 / 0.7 - 0.2, 1e-15);
-  EXPECT_NEAR(m.overshoot_percent, 20, 1e-13);
+  EXPECT_NEAR(*m.overshoot_percent, 20, 1e-13);
   // The last sample out of |e| <= 0.1 is t = 2 (e = -0.2); the line to (3, 0.04) enters the band
   // at e = -0.1, after 0.1 of its rise of 0.24.
   ASSERT_TRUE(m.settling_time);
@@ -46,7 +61,7 @@ TEST(ControlMetrics, AResponseThatNeverArrivesHasNoRiseOrSettlingTime) {
   const ControlMetrics m = control_metrics(t, y, {}, {});
   EXPECT_FALSE(m.rise_time);
   EXPECT_FALSE(m.settling_time);
-  EXPECT_EQ(m.overshoot_percent, 0);
+  EXPECT_EQ(m.overshoot_percent, 0.0);
   EXPECT_NEAR(m.steady_state_error, 0.3, 1e-15);  // only the last sample is in the final 10 %
 }
 
@@ -78,7 +93,7 @@ TEST_P(ControlMetricsFirstOrder, MatchClosedForms) {
 
   ASSERT_TRUE(m.rise_time);
   EXPECT_NEAR(*m.rise_time, tau * std::log(9.0), 3e-8);  // from e = 0.9 e0 to e = 0.1 e0
-  EXPECT_EQ(m.overshoot_percent, 0);
+  EXPECT_EQ(m.overshoot_percent, 0.0);
   ASSERT_TRUE(m.settling_time);
   EXPECT_NEAR(*m.settling_time, t0 + tau * std::log(20.0), 3e-8);  // e = 0.05 e0
   const double iae = a * tau * (1 - decayed);
@@ -114,7 +129,7 @@ TEST(ControlMetrics, UnderdampedSecondOrderMatchesItsFormulaAndRootFinds) {
     y[i] = r + e_of(t[i]);
   }
   const ControlMetrics m = control_metrics(t, y, {}, {.reference = r});
-  EXPECT_NEAR(m.overshoot_percent, 100 * std::exp(-std::numbers::pi * zeta / root), 1e-5);
+  EXPECT_NEAR(*m.overshoot_percent, 100 * std::exp(-std::numbers::pi * zeta / root), 1e-5);
 
   // p = 1 - e / e0 rises monotonically on [0, pi / wd], where de/dt ~ -sin(wd t) < 0: bisect
   // there for p = level.
@@ -159,8 +174,6 @@ TEST(ControlMetrics, BadInputsAreNamed) {
   expect([&] { control_metrics(Samples{0, NAN, 2}, y, {}, {}); }, "t[1] is not finite");
   expect([&] { control_metrics(t, Samples{1, 0.5, INFINITY}, {}, {}); }, "y[2] is not finite");
   expect([&] { control_metrics(t, y, Samples{NAN, 0, 0}, {}); }, "u[0] is not finite");
-  expect([&] { control_metrics(t, y, u, {.reference = 1}); },
-         "the response starts at its reference; the metrics need an initial deviation");
   expect([&] { control_metrics(t, y, u, {.reference = NAN}); }, "reference is not finite");
   for (const double band : {0.0, 1.0, -0.1, static_cast<double>(NAN)})
     expect([&] { control_metrics(t, y, u, {.band = band}); }, "band must be in (0, 1)");

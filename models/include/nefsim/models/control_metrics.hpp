@@ -15,17 +15,20 @@ struct MetricOptions {
   double steady_fraction = 0.1;
 };
 
+// The three step-response metrics are relative to the initial deviation, so they are none for a
+// response that starts at its reference (a cart regulated to where it starts); the four
+// integral ones are defined for every response.
 struct ControlMetrics {
-  std::optional<double> rise_time;       // s; none when the response never crosses 10 % of the deviation
-  double overshoot_percent = 0.0;        // peak excursion past r, % of the initial deviation
-  std::optional<double> settling_time;   // s from t0; none when it never stays in the band
+  std::optional<double> rise_time;          // s; none when the response never crosses 10 % of the deviation
+  std::optional<double> overshoot_percent;  // peak excursion past r, % of the initial deviation
+  std::optional<double> settling_time;      // s from t0; none when it never stays in the band
   double steady_state_error = 0.0;
   double iae = 0.0, itae = 0.0;
   std::optional<double> isc;             // only with a control signal
 };
 
 /// t ascending, y and u the same length as t (u may be empty). Throws nefsim::Error on
-/// mismatched lengths, fewer than two samples or a zero initial deviation.
+/// mismatched lengths, fewer than two samples or a non-finite value.
 ControlMetrics control_metrics(std::span<const double> t, std::span<const double> y,
                                std::span<const double> u, const MetricOptions& options);
 
