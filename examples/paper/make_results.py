@@ -107,6 +107,88 @@ NOTES = {
         "precision; our 8-bit weights and 12-bit decays are enough for it. The paper does not say which "
         "other on-chip effect stopped its 3-link run."
     ),
+    "tab:comparisonmet": (
+        "All three controllers balance from both signs, as in the paper, on the same plant and with "
+        "the paper's Q and R. Ours are much closer to the non-spiking LQR than the paper's: the two "
+        "neurons' rise time (0.25 s with 4 dendrites) and overshoot (32 %) are within 2 % of the "
+        "non-spiking LQR's on this plant (0.26 s, 32 %), because a membrane_lif neuron with "
+        "tau_mem = 100 s is a near-perfect integrator (its rate is J within 0.5 % from 1 Hz up) and "
+        "the 10 kHz-per-unit encoding resolves the state finely. As in the paper, 3 dendrites "
+        "settle faster than 4 (1.85 s against 3.72 s), since the cart is left free. Our two signs "
+        "agree to within 0.1 %: the plant is symmetric and only the two neurons' random initial "
+        "voltages differ; the paper's differ by up to 5x (Tr 0.13 against 0.68 s), which its text "
+        "does not explain. Our Lu.i loop settles in 0.71 s where the paper's took 14.5 s: the model "
+        "reproduces its steps 1-7 (off-chip sign, inputs biased positive, 10 kHz per unit, a 0.5 s "
+        "count per 5 ms plant step, 5 % potentiometer mismatch) but its decoding is exact "
+        "(force_scale 1), while the paper scaled the output \"via trial and error\" and tuned the "
+        "potentiometers by hand; a smaller force_scale slows the loop toward the paper's times. "
+        "Its two signs are mirror images to the last bit: the board sees the same sign-corrected "
+        "inputs from either side. The paper's PO is printed without a unit (0.05-0.8, a fraction "
+        "by its size); ours is a percentage of the initial deviation. The paper's averages of "
+        "rise time (4 dendrites: 0.141 from 0.13 and 0.68) and settling time (3 dendrites: 1.77 "
+        "from 0.465 and 1.89) are not the means of its own two rows; ours are."
+    ),
+    "tab:var_models": (
+        "All eight controllers balance the same plant from 0.2 rad and bring the cart back toward 0 "
+        "(the x table: IAE 12-16 m·s for all but the imitator). The variants and why they differ from "
+        "the shipped examples are in `controllers.yaml`'s header. Row by row, against the paper: "
+        "**Spiking LQR:** IAE agrees within 3 % (0.200 against 0.206), Ts 5.26 against 5.01 s. Our ISC is "
+        "13x lower, for the plant and gain reasons under tab:NengoMetricTable, and our Tr and PO are "
+        "defined differently. "
+        "**Adaptive LQR**, on the same 1 kg pole (the example's is 1.5 kg): as in the paper it rises "
+        "faster than the spiking LQR (Tr 0.39 against 0.55 s; paper 0.60 against 0.81), with a lower "
+        "IAE (-22 %; paper -19 %) and ITAE (-27 %; paper -28 %), and overshoots a little more (18.4 "
+        "against 18.1 %). Its ISC rises by 19 %, where the paper's falls 5x (43 against 209 N²·s): the "
+        "learned correction adds force in the first second (13.2 -> 17.1 N²·s over 0-1 s) and saves "
+        "some later (3.2 -> 2.3 N²·s over 1-10 s). "
+        "**Spiking PID** (the LQR's gains on the whole state plus Ki = 0.5 on the pole angle's "
+        "integral): within 1.3 % of the spiking LQR on IAE and ITAE. In the paper IAE is equal and "
+        "ITAE 5 % higher. Beside Kp = 56 N/rad, an integral gain of 0.5 changes little in 10 s. "
+        "**Neural imitator**, frozen after its 290 s of PES training and started from 0.2 rad: the "
+        "worst spiking row in both. IAE is 3.1x the spiking LQR's (paper 1.7x), ITAE 4.5x (paper 1.7x), "
+        "ISC 2.2x (paper 3.7x), Ts 7.4 s (paper 5.7 s), with the largest overshoot (74 %). It learned "
+        "from |θ| <= 0.033 rad and starts beyond its θ ensemble's 0.045 rad radius: its command peaks "
+        "at 5.4 N where the spiking LQR's reaches 11.6 N, so the pole swings past upright. Its teacher's "
+        "stiffer cart gains make the cart travel more (x IAE 25 against 13 m·s). The paper does not say "
+        "how its imitator was trained, nor whether its 10 s include the training. Our training run "
+        "(last row: 360 s, with metrics over the whole run, mostly the teacher under the pushes) is not "
+        "comparable to the other rows. "
+        "**Non-spiking LQR:** 6 % lower IAE than the spiking one (0.188 against 0.200), 2 points less "
+        "overshoot and half the SSE; in the paper the IAE is 1 % lower. The paper prints Tr = 0.100 s "
+        "for its non-spiking LQR, PID and MPC alike, and PO near 0 for LQR and PID, against 0.814 s and "
+        "-26.6 % for its spiking LQR. Our two LQRs differ by 3 ms of Tr and 2 points "
+        "of PO, so we cannot reproduce that gap. "
+        "**PID** (the LQR's x and θ gains plus ki = -0.5 on θ): within 1 % of the LQR; the paper's is "
+        "3.5 % worse than its LQR on IAE. "
+        "**MPC** (|F| <= 10 N, 20 steps of 10 ms, the LQR's weights and cost-to-go as terminal cost): "
+        "the bound clips the command for 40 ms only, and it is within 4 % of the LQR on IAE and Ts: with "
+        "the LQR's weights and cost-to-go and an inactive bound, MPC is nearly the LQR. The paper's MPC "
+        "settles 3.4x faster than its LQR, with 1.7x its ISC; the paper gives neither its MPC's weights "
+        "nor its horizon. "
+        "**SMC** (eta 5, boundary layer 0.05, |F| <= 50 N): the fastest of our non-spiking rows (Tr "
+        "0.45 s, Ts 4.66 s), IAE 4 % below the LQR, ISC 1.16x the LQR's (paper 3.9x), peak force 8.9 N. "
+        "The boundary layer makes it smooth, not bang-bang. The paper's IAE of 9.05e-7 rad·s cannot "
+        "come from a 0.2 rad start (see paper_tables/README.md)."
+    ),
+    "tab:neurocomparisonmet": (
+        "Our 10 s rows take 0.01-0.08 s of wall time each, for the whole process, hundreds to about "
+        "2000 times faster than real time. The paper's took 15-25 s (0.4-0.67x real time), and 1200 s "
+        "for MPC. As in the paper, the spiking rows cost more than the non-spiking ones on a CPU: "
+        "about 1.5-6x here. Our most expensive 10 s row is the adaptive LQR (500 neurons, 400 of them in "
+        "a 4-D ensemble, and PES); the paper's is the imitator. Our MPC (a warm-started active-set QP over "
+        "a 20-step horizon, 1000 solves) costs about what the LQR does; the paper's cost 66x its "
+        "LQR's. Our RSS is 10-15 MiB against 317-1562 MiB, and our peak allocation 1.0-5.8 MiB "
+        "against 2.1-324 MiB. "
+        "Spikes per neuron: ours are 823-855 in 10 s (82-86 Hz) for the LQR, PID and adaptive rows, and "
+        "1638 for the imitator. The imitator's four ensembles see states far past their radius (0.2 rad "
+        "is 4.4 radii of im_theta, the cart's 4.6 m excursion 23 radii of im_x), which drives their "
+        "rates up. The paper's counts, "
+        "printed x10^5, are kHz rates again (see tab:sim_perf), and its imitator fires 5x less than its "
+        "LQR. Energy is the paper's formula at 65 W, so it follows our wall times. The paper's "
+        "energies are 0.20-0.41 W times its wall times. "
+        "The training run (last row) simulates 360 s, PES on 400 neurons beside the 400-neuron "
+        "teacher, in 1.3-1.8 s."
+    ),
 }
 
 LABELS = {
@@ -158,6 +240,9 @@ def fmt_num(v):
         m = m.rstrip("0").rstrip(".")
         return "%se%d" % (m, int(e))
     s = "%.4g" % v
+    if "e" in s:  # 1e4 <= |v| < 1e5: "1.349e+04" -> "1.349e4", as above
+        m, e = s.split("e")
+        s = "%se%d" % (m, int(e))
     return s
 
 
@@ -258,6 +343,123 @@ def links_ours(backend):
     return ours
 
 
+# The controller comparison (controllers.yaml): the paper's (kind, controller) -> our model file.
+# The paper's names are lower-cased; tab:neurocomparisonmet writes "Adaptive" for "Adaptive LQR".
+CONTROLLERS = [
+    ("spiking", "lqr", "cartpole_spiking_lqr.yaml", "LQR"),
+    ("spiking", "adaptive lqr", "controllers/adaptive_lqr.yaml", "Adaptive LQR"),
+    ("spiking", "pid", "controllers/spiking_pid.yaml", "PID"),
+    ("spiking", "neural imitator", "controllers/neural_imitator.yaml", "Neural imitator"),
+    ("non-spiking", "lqr", "cartpole_lqr.yaml", "LQR"),
+    ("non-spiking", "pid", "controllers/pid.yaml", "PID"),
+    ("non-spiking", "mpc", "cartpole_mpc.yaml", "MPC"),
+    ("non-spiking", "smc", "cartpole_sliding_mode.yaml", "SMC"),
+]
+# Rows of ours that the paper does not have: model file -> (kind, controller shown).
+CONTROLLERS_OURS_ONLY = {
+    "controllers/neural_imitator_training.yaml": ("spiking", "Neural imitator, training run (360 s)"),
+}
+CONTROLLER_ALIASES = {"adaptive": "adaptive lqr"}
+CPU = ["simulated_seconds", "wall_seconds", "real_time_factor", "peak_rss_mib", "peak_allocated_mib",
+       "spikes_per_neuron", "cpu_energy_j"]
+
+
+def controller_model(raw):
+    """A results.csv `model` cell (relative to the spec) as the file's path under examples/ or
+    examples/paper/, e.g. 'cartpole_lqr.yaml' or 'controllers/pid.yaml'."""
+    path = raw.replace("\\", "/")
+    while path.startswith("../") or path.startswith("./"):
+        path = path.split("/", 1)[1]
+    return path
+
+
+def controllers_paper(row):
+    kind = row["kind"].strip().lower()
+    name = row["controller"].strip().lower()
+    name = CONTROLLER_ALIASES.get(name, name)
+    model = next((m for k, n, m, _ in CONTROLLERS if (k, n) == (kind, name)), None)
+    if model is None:
+        raise SystemExit("paper_tables: no model for controller %r (%s)" % (row["controller"], kind))
+    return [((model,), (kind, row["controller"], model), row)]
+
+
+def controller_show(model):
+    """(kind, controller, model) shown for one of our rows."""
+    entry = next(((k, label) for k, _, m, label in CONTROLLERS if m == model), None)
+    return (entry or CONTROLLERS_OURS_ONLY.get(model, ("?", "?"))) + (model,)
+
+
+def controllers_ours(prefix, metrics):
+    def ours(row):
+        model = controller_model(row["model"])
+        vals = {m: row.get(prefix + m, "") for m in metrics}
+        return [((model,), controller_show(model), row, vals)]
+    return ours
+
+
+FEW_NEURON = {
+    "two_neuron/cartpole_4_dendrites.yaml": "2 neurons 4 synapses",
+    "two_neuron/cartpole_3_dendrites.yaml": "2 neurons 3 synapses",
+    "lui/cartpole_lui.yaml": "Lu.i",
+}
+FEW_METRICS = ["rise_time", "overshoot_percent", "settling_time", "steady_state_error"]
+
+
+def few_neuron_key(controller, perturbation):
+    return (controller.strip().lower(), perturbation)
+
+
+def few_neuron_paper(row):
+    return [(few_neuron_key(row["controller"], row["perturbation"]), (row["controller"], row["perturbation"]), row)]
+
+
+def few_neuron_with_averages(ours_csv):
+    """Each controller's rows by sign of the initial angle, plus the paper's average row: the
+    mean of the two signs' absolute values (its caption's definition)."""
+    rows, by_controller = [], {}
+    for row in ours_csv:
+        controller = FEW_NEURON.get(controller_model(row["model"]), row["model"])
+        angle = floats(row.get("nodes.plant.model.initial_angles", ""))
+        sign = "positive" if angle and angle[0] > 0 else "negative"
+        tagged = dict(row, controller=controller, perturbation=sign)
+        rows.append(tagged)
+        by_controller.setdefault(controller, []).append(tagged)
+    for controller, pair in by_controller.items():
+        avg = {"controller": controller, "perturbation": "average",
+               "status": "ok" if all(r.get("status", "ok") == "ok" for r in pair) else pair[0].get("status")}
+        for m in FEW_METRICS:
+            vals = [parse(r.get("theta." + m)) for r in pair]
+            ok = len(vals) == 2 and all(v is not None and not math.isnan(v) for v in vals)
+            avg["theta." + m] = repr(sum(abs(v) for v in vals) / 2) if ok else ""
+        rows.append(avg)
+    return rows
+
+
+def few_neuron_ours(row):
+    vals = {m: row.get("theta." + m, "") for m in FEW_METRICS}
+    return [(few_neuron_key(row["controller"], row["perturbation"]), (row["controller"], row["perturbation"]), row, vals)]
+
+
+def cart_table(ours_csv):
+    """Ours only: the cart position's metrics of the controller comparison."""
+    if ours_csv is None:
+        return []
+    cols = [("steady_state_error", "x SSE (m)"), ("iae", "x IAE (m·s)"), ("itae", "x ITAE (m·s²)")]
+    lines = ["Ours only, the cart position x of the same runs (the paper's table has the pole angle "
+             "only). The cart starts at its reference, so x has no initial deviation: its PO, Tr and Ts "
+             "are undefined (null) and not shown; its SSE (mean |x| over the last 10 % of the run), "
+             "IAE and ITAE measure how far the cart strays.", "",
+             "| kind | controller | model (ours) | status ours | " + " | ".join(c for _, c in cols) + " |",
+             "|---|---|---|---|" + "--:|" * len(cols)]
+    for row in ours_csv:
+        st = row.get("status", "ok")
+        ok = st == "ok"
+        cells = list(controller_show(controller_model(row["model"]))) + ["ok" if ok else short_reason(st)]
+        cells += [fmt_num(parse(row.get("x." + m))) if ok else "" for m, _ in cols]
+        lines.append("| " + " | ".join(md_cell(c) for c in cells) + " |")
+    return lines + [""]
+
+
 def theta_table(label, spec, key, title, axis, paper, key_of, show, metrics=INTERCEPT):
     """A table of the pole angle's metrics over one swept model value."""
     return dict(label=label, spec=spec, keys=[key], metrics=metrics, title=title, paper=paper,
@@ -312,6 +514,19 @@ TABLES = [
     dict(label="tab:Loihi_metric", spec="links", keys=["links", "metric"], metrics=LINKS,
          title="1-4 links on the cart, 100 neurons, loihi backend",
          paper=links_paper, ours=links_ours("loihi")),
+    dict(label="tab:comparisonmet", spec="few_neuron", keys=["controller", "perturbation"],
+         metrics=FEW_METRICS,
+         title="Two rate-coded LIF neurons (4 and 3 dendrites) and the Lu.i board, from +-0.2 rad",
+         paper=few_neuron_paper, ours=few_neuron_ours, augment=few_neuron_with_averages),
+    dict(label="tab:var_models", spec="controllers", keys=["kind", "controller", "model (ours)"],
+         metrics=CONTROL,
+         title="Spiking and non-spiking controllers on one cartpole, pole angle metrics",
+         paper=controllers_paper, ours=controllers_ours("theta.", CONTROL), extra=cart_table,
+         ours_only_last=True),
+    dict(label="tab:neurocomparisonmet", spec="controllers", keys=["kind", "controller", "model (ours)"],
+         metrics=CPU,
+         title="Spiking and non-spiking controllers on one cartpole, CPU figures",
+         paper=controllers_paper, ours=controllers_ours("", CPU), ours_only_last=True),
 ]
 
 CAVEATS = {
@@ -331,18 +546,27 @@ CAVEATS = {
                            "here on every link); its PO column is labelled % but looks like a fraction.",
     "tab:Loihi_metric": "The paper reports that the 3- and 4-link systems fall on Loihi and gives no "
                         "metrics for them.",
+    "tab:comparisonmet": "The paper's PO has no unit (a fraction, by its size); ours is % of the initial "
+                         "deviation. Its SSE is signed (\u2248 0 is written 0); ours is the mean |θ| over the "
+                         "last 10 % of the run, in rad. Averages are the means of the two signs' absolute values.",
+    "tab:var_models": "The paper's PO and SSE are signed; ours are magnitudes (PO as % of the initial "
+                      "deviation, SSE in rad). Its ISC unit is N²·m²·s. Every row is 10 s from 0.2 rad, "
+                      "except the last, ours only: the imitator's 360 s training run.",
+    "tab:neurocomparisonmet": "The paper's row order is kept. Its spikes/neuron is printed ×10⁵. Our wall (s) "
+                              "is the whole row (process start, build and run); our RTF is simulated time "
+                              "over the run phase's wall time. A non-spiking row has 0 spikes.",
 }
 
 
-def merge_rows(paper_rows, ours_rows):
+def merge_rows(paper_rows, ours_rows, ours_only_last=False):
     """Ordered union of keys: paper order, with ours-only keys inserted after the previous
-    key in sweep order."""
+    key in sweep order (or, with ours_only_last, after all the paper's)."""
     order = [k for k, _, _ in paper_rows]
     shows = {k: s for k, s, _ in paper_rows}
     prev = None
     for k, s, _, _ in ours_rows:
         if k not in order:
-            pos = order.index(prev) + 1 if prev in order else 0
+            pos = len(order) if ours_only_last else order.index(prev) + 1 if prev in order else 0
             order.insert(pos, k)
             shows[k] = s
         prev = k
@@ -357,7 +581,7 @@ def render_table(t, paper_csv, ours_csv):
     if ours_csv is not None:
         for r in ours_csv:
             ours_rows.extend(t["ours"](r))
-    order, shows = merge_rows(paper_rows, ours_rows)
+    order, shows = merge_rows(paper_rows, ours_rows, t.get("ours_only_last", False))
     pmap = {k: r for k, _, r in paper_rows}
     omap = {}
     for k, _, r, vals in ours_rows:
@@ -460,6 +684,8 @@ def main(argv):
         paper_csv = read_csv(os.path.join(args.tables, t["label"].replace(":", "_") + ".csv"))
         res_path = os.path.join(args.out_dir, t["spec"], "results.csv")
         ours_csv = read_csv(res_path) if os.path.exists(res_path) else None
+        if ours_csv is not None and "augment" in t:
+            ours_csv = t["augment"](ours_csv)
         md.append("## %s: %s" % (t["label"], t["title"]))
         md.append("")
         md.append("Spec: `examples/paper/%s.yaml`. Regenerate (from the repository root):" % t["spec"])
@@ -476,6 +702,8 @@ def main(argv):
         lines, _ = render_table(t, paper_csv, ours_csv)
         md.extend(lines)
         md.append("")
+        if "extra" in t:
+            md.extend(t["extra"](ours_csv))
         if t["label"] in CAVEATS:
             md.append("*%s*" % CAVEATS[t["label"]])
             md.append("")
@@ -489,7 +717,7 @@ def main(argv):
     paper_wall = None
     try:
         paper_wall = sum(float(r["wall_seconds"]) for r in
-                         read_csv(os.path.join(args.tables, "tab:sim_perf.csv")))
+                         read_csv(os.path.join(args.tables, "tab_sim_perf.csv")))
     except (OSError, KeyError, ValueError):
         pass
     if ens is not None:
