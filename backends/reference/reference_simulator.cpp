@@ -104,7 +104,7 @@ struct EnsembleRun {
   std::size_t n_active = 0;
   std::vector<Conn*> in_value, in_current, out;
   std::uint64_t spikes = 0;
-  double spikes_per_value = 0;  // dt / amplitude: a neuron's output value counts its spikes this step
+  double spikes_per_value = 0;  // dt / amplitude where a step may hold several spikes of a neuron, else 0
 };
 
 struct NodeRun {
@@ -140,7 +140,8 @@ class ReferenceSimulator final : public Simulator {
       r.J.assign(e.n_neurons, 0.0);
       r.value.assign(e.n_neurons, 0.0);
       r.active.assign(e.n_neurons, 0);
-      if (e.neuron->spiking()) r.spikes_per_value = model_.dt / e.neuron->params().at("amplitude");
+      if (e.neuron->spiking() && e.neuron->multiple_spikes_per_step())
+        r.spikes_per_value = model_.dt / e.neuron->params().at("amplitude");
     }
     for (const auto& n : model_.nodes) {
       NodeRun& r = nodes_.emplace_back();
@@ -263,11 +264,13 @@ class ReferenceSimulator final : public Simulator {
     }
     for (const Conn* c : e.in_current) add_into(e.J.data(), c->visible(), n);
     e.n_active = e.group->step(e.J.data(), e.active.data(), e.value.data());
-    if (b.neuron->spiking()) {
+    if (e.spikes_per_value > 0) {
       // A step may hold several spikes of one neuron (spiking_rectified_linear, membrane_lif).
       double spikes = 0;
       for (std::size_t a = 0; a < e.n_active; ++a) spikes += e.value[a];
       e.spikes += static_cast<std::uint64_t>(std::llround(spikes * e.spikes_per_value));
+    } else if (b.neuron->spiking()) {
+      e.spikes += e.n_active;
     }
     for (Conn* c : e.out) {
       double* slot = c->arrival_slot();

@@ -41,9 +41,12 @@ class NeuronType {
   virtual std::string name() const = 0;
   /// Parameters and their values, e.g. {"tau_rc": 0.02, "tau_ref": 0.002}.
   virtual std::map<std::string, double> params() const = 0;
-  /// True when the output is spikes (amplitude / dt; a spiking type has an "amplitude"
-  /// parameter, by which the simulators count spikes), false for a continuous rate.
+  /// True when the output is spikes (amplitude / dt), false for a continuous rate.
   virtual bool spiking() const = 0;
+  /// True when one step may hold several spikes of a neuron (its output value is then a
+  /// multiple of amplitude / dt), so spike counts must be read from the values, not the events.
+  /// Such a type has an "amplitude" parameter, by which the simulators count its spikes.
+  virtual bool multiple_spikes_per_step() const { return false; }
   /// Steady-state output rate (Hz) for a constant input current J.
   virtual double rate(double J) const = 0;
   /// out[i] = rate(J[i]) for i < n; overridden where a loop without virtual calls is faster.
@@ -135,6 +138,7 @@ class SpikingRectifiedLinear final : public NeuronType {
   std::string name() const override { return "spiking_rectified_linear"; }
   std::map<std::string, double> params() const override;
   bool spiking() const override { return true; }
+  bool multiple_spikes_per_step() const override { return true; }
   double rate(double J) const override;
   void gain_bias(const Eigen::VectorXd& max_rates, const Eigen::VectorXd& intercepts,
                  Eigen::VectorXd& gain, Eigen::VectorXd& bias) const override;
