@@ -20,6 +20,7 @@ add_executable(nefsim
   cli/resources.cpp
   cli/allocation_meter.cpp
   cli/control_report.cpp
+  cli/figure_data.cpp
   cli/models_command.cpp
   cli/map_command.cpp
   cli/sweep_spec.cpp

@@ -12,6 +12,7 @@
 #include "nefsim/frontend/model_file.hpp"
 #include "allocation_meter.hpp"
 #include "control_report.hpp"
+#include "figure_data.hpp"
 #include "outputs.hpp"
 #include "resources.hpp"
 
@@ -85,7 +86,7 @@ const SolveReport* solve_of(const RunRecord& r, std::size_t connection) {
   return s ? &*s : nullptr;
 }
 
-std::string summary_json(const RunOptions& opt, const RunRecord& r) {
+std::string summary_json(const RunOptions& opt, const RunRecord& r, const std::string& tuning_json) {
   const BuiltModel& m = *r.model;
   const double sim_seconds = r.sim->time();
   JsonObject ensembles;
@@ -151,7 +152,13 @@ std::string summary_json(const RunOptions& opt, const RunRecord& r) {
       .add_raw("gains", gains_json(*r.file))
       .add_raw("metrics", metrics_json(r.metrics))
       .add_raw("probes", probes.str())
-      .add_raw("warnings", json_array(warnings));
+      .add_raw("warnings", json_array(warnings))
+      // For figures (nefsim plot): what each probe holds, the plants, the metrics' probes and
+      // the ensembles' tuning curves.
+      .add_raw("probe_info", probe_info_json(m))
+      .add_raw("plants", plants_json(m))
+      .add_raw("metric_specs", metric_specs_json(*r.file))
+      .add_raw("tuning", tuning_json);
   if (!r.sim->backend_metrics().empty()) s.add_raw(opt.backend, backend_figures.str());
   return s.str() + "\n";
 }
@@ -161,7 +168,8 @@ void write_outputs(const std::string& dir, const RunOptions& opt, const RunRecor
   std::filesystem::create_directories(dir + "/probes", ec);
   if (ec) throw Error("cannot create output folder '" + dir + "/probes': " + ec.message());
   for (const auto& p : r.sim->probe_data()) write_probe_csv(dir + "/probes", p);
-  write_file_atomically(dir + "/summary.json", summary_json(opt, r));
+  const std::string tuning = write_tuning_curves(dir, *r.model);
+  write_file_atomically(dir + "/summary.json", summary_json(opt, r, tuning));
 }
 
 void print_summary(const RunOptions& opt, const RunRecord& r, const std::string& model_path) {

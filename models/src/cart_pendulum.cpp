@@ -243,6 +243,15 @@ void CartPendulum::advance(double t, std::span<const double> in) {
 
 std::unique_ptr<NodeModel> CartPendulum::clone() const { return std::make_unique<CartPendulum>(params()); }
 
+SignalNames CartPendulum::output_names() const {
+  SignalNames n{{"x", "x_dot"}, {"m", "m/s"}};
+  for (std::size_t i = 1; i <= params().links.size(); ++i) {
+    n.labels.insert(n.labels.end(), {"theta" + std::to_string(i), "theta" + std::to_string(i) + "_dot"});
+    n.units.insert(n.units.end(), {"rad", "rad/s"});
+  }
+  return n;
+}
+
 std::string CartPendulum::describe() const {
   const CartPendulumParams& p = params();
   std::string s = "cart_pendulum(links=" + std::to_string(p.links.size()) + ", cart_mass=" + format_number(p.cart_mass) +

@@ -8,10 +8,16 @@
 #include <memory>
 #include <span>
 #include <string>
+#include <vector>
 
 #include <Eigen/Dense>
 
 namespace nefsim {
+
+/// Names and units of a node's input or output values, for run outputs and figures ("x", "m").
+struct SignalNames {
+  std::vector<std::string> labels, units;  // both empty, or one of each per value
+};
 
 class NodeModel {
  public:
@@ -31,6 +37,9 @@ class NodeModel {
   virtual std::unique_ptr<NodeModel> clone() const = 0;
   /// A short description such as "sine(frequency=1, amplitude=1)".
   virtual std::string describe() const = 0;
+  /// What the outputs and inputs are, where the model knows (a plant's state and force).
+  virtual SignalNames output_names() const { return {}; }
+  virtual SignalNames input_names() const { return {}; }
 };
 using NodeModelPtr = std::shared_ptr<const NodeModel>;
 

@@ -87,6 +87,9 @@ class CartPendulum final : public Plant {
   void advance(double t, std::span<const double> in) override;
   std::unique_ptr<NodeModel> clone() const override;
   std::string describe() const override;
+  /// x, x_dot, theta1, theta1_dot, ... in m, m/s, rad, rad/s; the input is the force F in N.
+  SignalNames output_names() const override;
+  SignalNames input_names() const override { return {{"F"}, {"N"}}; }
   LinearModel linearize() const override { return dynamics_.linearize(); }
   const Eigen::VectorXd& state() const { return state_; }
   const CartPendulumParams& params() const { return dynamics_.params(); }
