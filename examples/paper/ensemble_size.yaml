@@ -5,3 +5,4 @@ axes:
   ensembles.ctrl.n_neurons: [2, 4, 8, 16, 32, 64, 128, 256, 512, 1024, 2048]
 seeds: [0]
 backends: [reference]
+paper_tables: [paper_tables/tab_NengoMetricTable.csv, paper_tables/tab_sim_perf.csv]

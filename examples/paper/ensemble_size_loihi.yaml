@@ -5,3 +5,4 @@ axes:
   ensembles.ctrl.n_neurons: [2, 4, 8, 16, 32, 64, 128, 256, 512, 1024, 2048]
 seeds: [0]
 backends: [loihi]
+paper_tables: [paper_tables/tab_core_area_metrics.csv]

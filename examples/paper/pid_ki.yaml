@@ -4,3 +4,4 @@ model: ../cartpole_spiking_pid.yaml
 axes:
   connections.ki.transform: [0.0, 0.1, 0.2, 0.3, 0.4, 0.5, 0.6, 0.7, 0.8, 0.9, 1.0]
 seeds: [0]
+paper_tables: [{file: paper_tables/tab_ki_metrics.csv, key: ki}]

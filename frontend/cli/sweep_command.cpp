@@ -45,6 +45,7 @@ int sweep_command(const SweepOptions& opt) {
   write_file_atomically(out + "/results.csv", table_csv(table));
   write_file_atomically(out + "/results.md", table_markdown(table));
   write_file_atomically(out + "/results.json", table_json(table));
+  write_file_atomically(out + "/sweep.json", sweep_json(spec));
   if (!opt.keep_runs && !spec.keep_runs) fs::remove_all(out + "/runs", ec);
   fs::remove_all(decoder_cache_dir(out), ec);
 
@@ -55,7 +56,7 @@ int sweep_command(const SweepOptions& opt) {
       std::printf("  row %zu: %s\n", i, results[i].status.c_str());
     }
   for (const auto& c : missing) std::printf("  warning: column '%s' is in no row's summary\n", c.c_str());
-  std::printf("  %zu rows, %zu failed, in %.2f s; wrote %s/results.csv, results.md and results.json%s\n", rows.size(),
+  std::printf("  %zu rows, %zu failed, in %.2f s; wrote %s/results.csv, results.md, results.json and sweep.json%s\n", rows.size(),
               failed, wall, out.c_str(), opt.keep_runs || spec.keep_runs ? " and runs/<row>/" : "");
   return 0;
 }

@@ -1,5 +1,6 @@
 #include "sweep_spec.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 
@@ -8,6 +9,7 @@
 #include "nefsim/backends/backend.hpp"
 #include "nefsim/core/errors.hpp"
 #include "nefsim/core/format.hpp"
+#include "outputs.hpp"
 
 namespace nefsim::cli {
 namespace {
@@ -77,7 +79,7 @@ class SpecReader {
   SweepSpec read(const YAML::Node& root) {
     if (!root.IsMap()) fail(root, "", "a sweep spec is a mapping with 'model', 'axes', 'seeds', ...");
     const std::vector<std::string> known{"model", "axes", "zip", "seeds", "backends", "duration", "columns",
-                                         "keep_runs", "tdp", "chip"};
+                                         "keep_runs", "tdp", "chip", "paper_tables"};
     SweepSpec s;
     s.file = file_;
     for (const auto& kv : root) {
@@ -139,7 +141,33 @@ class SpecReader {
     }
     if (const YAML::Node t = root["tdp"]) s.tdp_watts = number(t, "tdp");
     if (const YAML::Node c = root["chip"]) s.chip = text(c, "chip");
+    if (const YAML::Node t = root["paper_tables"]) {
+      const std::vector<YAML::Node> items = list(t, "paper_tables");
+      for (std::size_t i = 0; i < items.size(); ++i) s.paper_tables.push_back(paper_table(items[i], s, i));
+    }
     return s;
+  }
+
+  // `file` or {file, key, axis}; the file must exist and the axis be one of the spec's.
+  PaperTable paper_table(const YAML::Node& n, const SweepSpec& s, std::size_t i) const {
+    const std::string path = "paper_tables[" + std::to_string(i) + "]";
+    const YAML::Node file = n.IsMap() ? n["file"] : n;
+    if (!file) fail(n, path, "missing 'file' (a CSV of the paper's values, relative to the spec)");
+    if (n.IsMap())
+      for (const auto& kv : n)
+        if (kv.first.Scalar() != "file" && kv.first.Scalar() != "key" && kv.first.Scalar() != "axis")
+          fail(kv.first, path, "unknown key '" + kv.first.Scalar() + "'; allowed keys: file, key, axis");
+    PaperTable t;
+    const std::filesystem::path f(text(file, path + ".file"));
+    t.file = (f.is_absolute() ? f : std::filesystem::path(file_).parent_path() / f).lexically_normal().string();
+    if (!std::filesystem::is_regular_file(t.file)) fail(file, path + ".file", "no such file '" + t.file + "'");
+    const std::vector<std::string> axes = axis_columns(s);
+    if (axes.empty()) fail(n, path, "the spec has no axis for the table to match");
+    t.axis = n.IsMap() && n["axis"] ? text(n["axis"], path + ".axis") : axes.front();
+    if (std::find(axes.begin(), axes.end(), t.axis) == axes.end())
+      fail(n.IsMap() && n["axis"] ? n["axis"] : n, path + ".axis", "'" + t.axis + "' is not an axis of this spec (axes: " + join(axes) + ")");
+    t.key = n.IsMap() && n["key"] ? text(n["key"], path + ".key") : t.axis.substr(t.axis.rfind('.') + 1);
+    return t;
   }
 
  private:
@@ -179,6 +207,21 @@ std::vector<SweepRow> expand_rows(const SweepSpec& spec) {
     }
   }
   return rows;
+}
+
+std::string sweep_json(const SweepSpec& spec) {
+  std::vector<std::string> axes, tables;
+  for (const auto& a : axis_columns(spec)) axes.push_back(json_string(a));
+  for (const auto& t : spec.paper_tables) {
+    JsonObject o;
+    o.add("file", std::filesystem::absolute(t.file).lexically_normal().string()).add("key", t.key).add("axis", t.axis);
+    tables.push_back(o.str());
+  }
+  JsonObject s;
+  s.add("spec", std::filesystem::absolute(spec.file).lexically_normal().string())
+      .add_raw("axes", json_array(axes))
+      .add_raw("paper_tables", json_array(tables));
+  return s.str() + "\n";
 }
 
 std::vector<std::string> axis_columns(const SweepSpec& spec) {

@@ -12,6 +12,7 @@
 //   seeds: [0, 1]
 //   backends: [reference, loihi]
 //   columns: [theta.iae, wall_seconds]
+//   paper_tables: [paper_tables/tab_NengoMetricTable.csv]
 // Rows are the product of the model files (when `model` is a list), the axes (the first
 // varies slowest), then each zip group, then the seeds, then the backends, in that order
 // whatever the number of jobs.
@@ -30,6 +31,15 @@ struct SweepAxis {
   std::vector<std::vector<std::string>> values;  // per step: one YAML value per path
 };
 
+/// A table of published values to overlay on the sweep's figures (`nefsim plot`): a CSV with a
+/// key column matching one axis and metric columns named like results.csv's (without the
+/// metric's name: `iae` for `theta.iae`).
+struct PaperTable {
+  std::string file;  // resolved against the spec's folder; must exist
+  std::string key;   // the CSV's key column (default: the axis path's last part)
+  std::string axis;  // the axis it matches (default: the first axis)
+};
+
 struct SweepSpec {
   std::string file;        // the spec's path, for messages
   /// The base model, resolved against the spec's folder; `model: [a.yaml, b.yaml]` makes the
@@ -44,6 +54,7 @@ struct SweepSpec {
   bool keep_runs = false;
   std::optional<double> tdp_watts;
   std::string chip;
+  std::vector<PaperTable> paper_tables;
 };
 
 struct SweepRow {
@@ -61,5 +72,8 @@ SweepSpec load_sweep_spec(const std::string& path);
 std::vector<SweepRow> expand_rows(const SweepSpec& spec);
 /// The axis columns: "model" when there are several, then every path of every axis, in order.
 std::vector<std::string> axis_columns(const SweepSpec& spec);
+/// sweep.json, the sweep's description for its figures: the spec, the axis columns and the
+/// paper tables, {"spec", "axes", "paper_tables": [{"file", "key", "axis"}]}.
+std::string sweep_json(const SweepSpec& spec);
 
 }  // namespace nefsim::cli

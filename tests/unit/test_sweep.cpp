@@ -147,6 +147,38 @@ TEST(Sweep, SpecErrorsNameTheField) {
   EXPECT_NE(error("model: m.yaml\nbackends: [refrence]\n").find("unknown backend 'refrence'"), std::string::npos);
   EXPECT_NE(error("model: m.yaml\naxis: {a: [1]}\n").find("spec.yaml:2:1: axis: unknown key 'axis'"), std::string::npos);
   EXPECT_NE(error("axes: {a: [1]}\n").find("missing required key 'model'"), std::string::npos);
+  EXPECT_NE(error("model: m.yaml\naxes: {a: [1]}\npaper_tables: [none.csv]\n").find("spec.yaml:3:16: paper_tables[0].file: no such file"),
+            std::string::npos);
+  write(dir.path / "t.csv", "n,iae\n1,0.5\n");
+  EXPECT_NE(error("model: m.yaml\naxes: {a: [1]}\npaper_tables: [{file: t.csv, axis: b}]\n")
+                .find("paper_tables[0].axis: 'b' is not an axis of this spec (axes: a)"),
+            std::string::npos);
+  EXPECT_NE(error("model: m.yaml\npaper_tables: [t.csv]\n").find("the spec has no axis for the table to match"),
+            std::string::npos);
+}
+
+// sweep.json describes the sweep for its figures: the spec, the axis columns and the paper
+// tables with the key column and axis each matches (by default the axis path's last part).
+TEST(Sweep, WritesItsDescriptionForFigures) {
+  TempDir dir;
+  write(dir.path / "m.yaml", kModel);
+  write(dir.path / "t.csv", "n_neurons,iae\n5,0.5\n");
+  write(dir.path / "u.csv", "count,iae\n5,0.4\n");
+  write(dir.path / "spec.yaml",
+        "model: m.yaml\naxes: {ensembles.a.n_neurons: [5], ensembles.a.radius: [1]}\n"
+        "paper_tables: [t.csv, {file: u.csv, key: count, axis: ensembles.a.radius}]\n");
+  const CliResult r = run_cli("sweep " + (dir.path / "spec.yaml").string() + " --out " + (dir.path / "out").string());
+  ASSERT_EQ(r.code, 0) << r.output;
+  const YAML::Node s = YAML::LoadFile((dir.path / "out" / "sweep.json").string());
+  EXPECT_EQ(s["spec"].as<std::string>(), fs::absolute(dir.path / "spec.yaml").lexically_normal().string());
+  ASSERT_EQ(s["axes"].size(), 2u);
+  EXPECT_EQ(s["axes"][0].as<std::string>(), "ensembles.a.n_neurons");
+  ASSERT_EQ(s["paper_tables"].size(), 2u);
+  EXPECT_EQ(s["paper_tables"][0]["file"].as<std::string>(), fs::absolute(dir.path / "t.csv").lexically_normal().string());
+  EXPECT_EQ(s["paper_tables"][0]["key"].as<std::string>(), "n_neurons");
+  EXPECT_EQ(s["paper_tables"][0]["axis"].as<std::string>(), "ensembles.a.n_neurons");
+  EXPECT_EQ(s["paper_tables"][1]["key"].as<std::string>(), "count");
+  EXPECT_EQ(s["paper_tables"][1]["axis"].as<std::string>(), "ensembles.a.radius");
 }
 
 // Same rows, same numbers on 1 and 2 jobs (each row is its own process); a row whose key path
