@@ -119,7 +119,13 @@ class Lowering {
     ce.intercepts = b.intercepts.cwiseMin(kInterceptLimit);
     const auto clipped = (b.intercepts.array() > kInterceptLimit).count();
     if (clipped > 0) {
-      b.neuron->gain_bias(b.max_rates, ce.intercepts, ce.gain, ce.bias);
+      try {
+        b.neuron->gain_bias(b.max_rates, ce.intercepts, ce.gain, ce.bias);
+      } catch (const ValidationError& e) {
+        throw BuildError("loihi: " + where + ": limiting intercepts to " + format_number(kInterceptLimit) +
+                         " needs new gains, but " + e.attr() + ": " + e.message() +
+                         " (an explicit gain and bias that never fire cannot be re-tuned for the chip)");
+      }
       chip_.warnings.push_back(where + ": " + std::to_string(clipped) + " intercepts above " +
                                format_number(kInterceptLimit) + " limited to it (as nengo-loihi does), changing their gains");
     } else {

@@ -266,9 +266,12 @@ class ReferenceSimulator final : public Simulator {
     e.n_active = e.group->step(e.J.data(), e.active.data(), e.value.data());
     if (e.spikes_per_value > 0) {
       // A step may hold several spikes of one neuron (spiking_rectified_linear, membrane_lif).
+      // A non-finite or absurd output (a NaN or infinite current) counts as no spikes rather
+      // than as undefined behaviour in the conversion.
       double spikes = 0;
       for (std::size_t a = 0; a < e.n_active; ++a) spikes += e.value[a];
-      e.spikes += static_cast<std::uint64_t>(std::llround(spikes * e.spikes_per_value));
+      spikes *= e.spikes_per_value;
+      if (spikes > 0 && spikes < 1e18) e.spikes += static_cast<std::uint64_t>(std::llround(spikes));
     } else if (b.neuron->spiking()) {
       e.spikes += e.n_active;
     }

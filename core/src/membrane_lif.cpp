@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <vector>
 
 #include "nefsim/core/errors.hpp"
@@ -56,6 +57,12 @@ class MembraneLifGroup final : public NeuronGroup {
       }
       free = dt_ - refractory;
       refractory = 0;
+    }
+    // A non-finite current silences the neuron and leaves its voltage NaN from then on (Nengo's
+    // LIF propagates a NaN the same way), rather than firing without bound or by accident.
+    if (!std::isfinite(J) || std::isnan(v)) {
+      v = std::numeric_limits<double>::quiet_NaN();
+      return 0;
     }
     const double v_inf = v_leak_ + J * inv_g_;
     const double above = v_inf - v_th_;

@@ -125,10 +125,11 @@ void print_metrics(const std::vector<MetricResult>& results) {
       continue;
     }
     const models::ControlMetrics& c = *r.metrics;
-    const std::string overshoot = c.overshoot_percent ? format_number(std::round(*c.overshoot_percent * 1e4) / 1e4) + " %" : "none";
+    char overshoot[32] = "none";
+    if (c.overshoot_percent) std::snprintf(overshoot, sizeof overshoot, "%.4g %%", *c.overshoot_percent);
     std::printf("  metric %s: rise time %s, overshoot %s, settling time %s, steady-state error %.4g, "
                 "IAE %.4g, ITAE %.4g, ISC %s\n",
-                r.name.c_str(), opt(c.rise_time).c_str(), overshoot.c_str(), opt(c.settling_time).c_str(),
+                r.name.c_str(), opt(c.rise_time).c_str(), overshoot, opt(c.settling_time).c_str(),
                 c.steady_state_error, c.iae, c.itae, c.isc ? format_number(*c.isc).c_str() : "none");
   }
 }

@@ -152,13 +152,15 @@ Ensemble& Ensemble::neuron(NeuronTypePtr t) { return set(neuron_, std::move(t), 
 Ensemble& Ensemble::encoders(DistributionPtr d) { return set(encoders_, std::move(d), "encoders"); }
 
 Ensemble& Ensemble::intercepts(DistributionPtr d) {
+  set(intercepts_, std::move(d), "intercepts");
   tuning_set_ = true;
-  return set(intercepts_, std::move(d), "intercepts");
+  return *this;
 }
 
 Ensemble& Ensemble::max_rates(DistributionPtr d) {
+  set(max_rates_, std::move(d), "max_rates");
   tuning_set_ = true;
-  return set(max_rates_, std::move(d), "max_rates");
+  return *this;
 }
 
 Ensemble& Ensemble::gain(DistributionPtr d) { return set(gain_, std::move(d), "gain"); }

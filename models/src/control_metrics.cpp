@@ -89,11 +89,11 @@ void step_response_metrics(std::span<const double> t, const std::vector<double>&
   for (const double ei : e) past = std::max(past, -std::copysign(1.0, e0) * ei);
   m.overshoot_percent = 100 * past / deviation;
 
-  // The last sample out of the band exists: |e[0]| = |e0| > band |e0| since band < 1, so the
-  // README's "every sample in the band" case cannot occur with a valid band.
+  // The first sample is out of the band (|e0| > band |e0| since band < 1), except when a
+  // subnormal e0 rounds band |e0| up to |e0|; the walk stops there either way.
   const double limit = options.band * deviation;
   std::size_t last_out = n - 1;
-  while (std::abs(e[last_out]) <= limit) --last_out;
+  while (last_out > 0 && std::abs(e[last_out]) <= limit) --last_out;
   if (last_out + 1 < n)
     m.settling_time = crossing(t[last_out], e[last_out], t[last_out + 1], e[last_out + 1],
                                std::copysign(limit, e[last_out]));

@@ -20,10 +20,11 @@ class SpikeEncoder final : public NodeModel {
   // needs no dt of its own. output() only reads the phase; advance() commits it.
   void output(double t, std::span<const double> in, std::span<double> out) override {
     const double dt = t - t_last_;
-    for (std::size_t i = 0; i < phase_.size(); ++i) out[i] = spikes(i, in[i], dt) / dt;
+    for (std::size_t i = 0; i < phase_.size(); ++i) out[i] = dt > 0 ? spikes(i, in[i], dt) / dt : 0.0;
   }
   void advance(double t, std::span<const double> in) override {
     const double dt = t - t_last_;
+    if (!(dt > 0)) return;  // no time has passed: nothing to integrate
     for (std::size_t i = 0; i < phase_.size(); ++i) phase_[i] += rate_ * in[i] * dt - spikes(i, in[i], dt);
     t_last_ = t;
   }

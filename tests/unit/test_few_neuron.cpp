@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -226,6 +227,82 @@ TEST(LuiBoard, ANegativeSynapticCurrentNeverFires) {
   EXPECT_NE(models::LuiBoard(p).actual_weights(), models::LuiBoard(models::LuiBoardParams{.weight_mismatch = 0.1}).actual_weights());
   p.tau_syn = -1;
   EXPECT_NE(error_of([&] { models::LuiBoard{p}; }).find("tau_syn"), std::string::npos);
+}
+
+// The node's decode, open loop: a constant state z gives the force -K z, for both signs of
+// o = K z and of the bias term sum K_i b_i (which flips the switches' polarity). Inferences
+// happen at the first step and every period after it, each held until the next. The first
+// one is low by the synapse's start-up (its current rises from 0 over tau_syn = 1 ms, 0.2 % of
+// the 0.5 s window, and the count includes the bias term); from the second on, the synapse
+// carries over and the force is -K z within 0.5 %.
+std::string lui_open_loop(const std::string& K, const std::string& z, const std::string& extra = "") {
+  return "dt: 0.001\nnodes:\n  - {name: z, output: " + z + "}\n"
+         "  - {name: lui, model: {type: lui_board, K: " + K + ", window: 0.5, period: 0.005" + extra + "}}\n"
+         "connections:\n  - {pre: z, post: lui, synapse: null}\n"
+         "probes:\n  - {name: f, target: \"lui[0]\"}\n";
+}
+
+TEST(LuiBoard, TheLoopDecodesMinusKzForEverySign) {
+  struct Case { const char* K; const char* z; double expected; };
+  for (const Case& c : {Case{"[1, 2, 3]", "[0.1, 0.2, 0.3]", -1.4}, Case{"[1, 2, 3]", "[-0.1, -0.2, -0.3]", 1.4},
+                        Case{"[-1, -2, -3]", "[0.1, 0.2, 0.3]", 1.4}, Case{"[1, -2, 3]", "[0.5, 0.2, -0.3]", 0.8},
+                        Case{"[-210.9, -1763.8, -833.7]", "[0.3, -0.05, 0.2]", -(-210.9 * 0.3 + 1763.8 * 0.05 - 833.7 * 0.2)}}) {
+    SCOPED_TRACE(std::string(c.K) + " . " + c.z);
+    const SimRun r = run_text(lui_open_loop(c.K, c.z), 0.012);
+    const ProbeData& f = probe(r, "f");
+    EXPECT_EQ(f.at(0, 0), 0.0);  // the force of step 1 is held from before any inference
+    EXPECT_NE(f.at(1, 0), 0.0);  // the first inference, at step 1, shows from step 2
+    // Held for a period: steps 2-6 show the first inference, steps 7-11 the second.
+    for (std::size_t s = 2; s <= 5; ++s) EXPECT_EQ(f.at(s, 0), f.at(1, 0)) << s;
+    EXPECT_NE(f.at(6, 0), f.at(5, 0));
+    for (std::size_t s = 7; s <= 10; ++s) EXPECT_EQ(f.at(s, 0), f.at(6, 0)) << s;
+    EXPECT_NEAR(f.at(6, 0), c.expected, 0.005 * std::abs(c.expected) + 0.005);
+  }
+}
+
+TEST(LuiBoard, RefusesWhatItCannotDecode) {
+  // A window that is not whole board steps would be decoded over the wrong time.
+  EXPECT_NE(error_of([] { frontend::parse_model_text(lui_open_loop("[1, 2, 3]", "[0.1, 0.2, 0.3]", ", board_dt: 0.3"), "m.yaml"); })
+                .find("nodes[1].model.window: node 'lui': must be a whole number of board steps of 0.3 s (got 0.5 s)"),
+            std::string::npos);
+  // A state beyond the bias would need a negative spike rate: the run stops and says so.
+  const frontend::ModelFile clipped = frontend::parse_model_text(lui_open_loop("[1, 2, 3]", "[0.1, -3, 5]"), "m.yaml");
+  EXPECT_NE(error_of([&] { run_file(clipped, 0.01); }).find("input 1 is -3 after the sign, below -input_bias = -2"),
+            std::string::npos);
+}
+
+// --- The spike encoder.
+
+TEST(SpikeEncoder, CountsTheIntegralOfItsInputWithSignsAndSeveralSpikesAStep) {
+  const std::string text = "dt: 0.001\nnodes:\n  - {name: x, output: {sine: {frequency: 1.0, amplitude: 3.0}}}\n"
+                           "  - {name: enc, model: {type: spike_encoder, size: 1, rate: 2000}}\n"
+                           "connections:\n  - {pre: x, post: enc, synapse: null}\n"
+                           "probes:\n  - {name: s, target: enc}\n  - {name: x, target: x}\n";
+  const SimRun r = run_text(text, 1.0);
+  const ProbeData& s = probe(r, "s");
+  const ProbeData& x = probe(r, "x");
+  double count = 0, integral = 0, most = 0;
+  for (std::size_t k = 0; k < s.samples(); ++k) {
+    const double spikes = s.at(k, 0) * 0.001;
+    EXPECT_NEAR(spikes, std::round(spikes), 1e-9) << k;  // whole, signed spikes of 1/dt
+    count += spikes;
+    integral += 2000 * x.at(k, 0) * 0.001;
+    most = std::max(most, std::abs(spikes));
+    EXPECT_LE(std::abs(count - integral), 1.0 + 1e-9) << k;  // the running count tracks the integral
+  }
+  EXPECT_NEAR(most, 6.0, 1e-9);  // 2000 Hz x 3 at the peak: six spikes in a 1 ms step
+}
+
+TEST(MembraneLif, ANonFiniteCurrentSilencesTheNeuron) {
+  const MembraneLif type;
+  Rng rng(1);
+  auto group = type.make_group(1, 1e-3, rng);
+  std::uint32_t active = 0;
+  double value = 0;
+  for (double J : {std::nan(""), 1e3, std::numeric_limits<double>::infinity(), 1e3}) {
+    EXPECT_EQ(group->step(&J, &active, &value), 0u) << J;
+    EXPECT_TRUE(std::isnan(group->voltage()[0]));
+  }
 }
 
 // --- The controllers: the pole stays within 0.21 rad of upright (its start plus 5 %) for the

@@ -87,14 +87,15 @@ class LuiController final : public NodeModel {
     LuiBoardParams board;
   };
 
-  explicit LuiController(Config c) : c_(std::move(c)), board_(c_.board) {
-    // Switches and polarity: with s_i = p sign(K_i) and every input multiplied by p sign(o), the
-    // synaptic current is input_rate weight_scale (|o| + |sum K_i b_i|) > 0, so the board
-    // always fires and the count decodes |o| after the known bias term is taken off.
-    const double bias_term = c_.gains.dot(c_.bias);
-    polarity_ = bias_term < 0 ? -1 : 1;
-    offset_ = std::abs(bias_term);
-  }
+  // Switches and polarity: with s_i = p sign(K_i) and every input multiplied by p sign(o), the
+  // synaptic current is input_rate weight_scale (|o| + |sum K_i b_i|) > 0, so the board
+  // always fires and the count decodes |o| after the known bias term is taken off. The
+  // config keeps the switches of p = 1; the board gets them flipped when p = -1.
+  explicit LuiController(Config c)
+      : c_(std::move(c)),
+        polarity_(c_.gains.dot(c_.bias) < 0 ? -1.0 : 1.0),
+        offset_(std::abs(c_.gains.dot(c_.bias))),
+        board_(switched(c_.board, polarity_)) {}
   std::size_t size_in() const override { return c_.size_in; }
   std::size_t size_out() const override { return 2; }
   bool direct_feedthrough() const override { return false; }
@@ -102,10 +103,13 @@ class LuiController final : public NodeModel {
     out[0] = force_;
     out[1] = rate_;
   }
+  // An inference at the first step and then at the first step at or after each further
+  // multiple of the period (counted, so that rounding never drifts the schedule).
   void advance(double t, std::span<const double> in) override {
-    if (t + 1e-9 * c_.period < next_) return;
-    next_ += c_.period;
-    infer(in);
+    if (inferences_ == 0) t_first_ = t;
+    else if (t + 1e-9 * c_.period < t_first_ + static_cast<double>(inferences_) * c_.period) return;
+    ++inferences_;
+    infer(t, in);
   }
   std::unique_ptr<NodeModel> clone() const override { return std::make_unique<LuiController>(c_); }
   std::string describe() const override {
@@ -115,13 +119,27 @@ class LuiController final : public NodeModel {
   }
 
  private:
-  void infer(std::span<const double> in) {
+  static LuiBoardParams switched(LuiBoardParams p, double polarity) {
+    if (polarity < 0)
+      for (int& s : p.signs) s = -s;
+    return p;
+  }
+
+  void infer(double t, std::span<const double> in) {
     Eigen::Vector3d z;
     for (int i = 0; i < 3; ++i) z[i] = in[static_cast<std::size_t>(c_.states[i])];
     const double o = c_.gains.dot(z);
     const double sign = polarity_ * (o < 0 ? -1.0 : 1.0);  // step 5: computed off-chip
     std::array<double, 3> rates{};
-    for (int i = 0; i < 3; ++i) rates[static_cast<std::size_t>(i)] = c_.input_rate * std::max(0.0, sign * z[i] + c_.bias[i]);
+    for (int i = 0; i < 3; ++i) {
+      const double biased = sign * z[i] + c_.bias[i];
+      // A spike train cannot have a negative rate; clipping it would silently break the decode.
+      if (biased < 0)
+        throw SimulationError(std::string(kType) + ": at t = " + format_number(t) + " s input " + std::to_string(i) + " is " +
+                              format_number(sign * z[i]) + " after the sign, below -input_bias = " +
+                              format_number(-c_.bias[i]) + ", so its spike rate would be negative; raise input_bias");
+      rates[static_cast<std::size_t>(i)] = c_.input_rate * biased;
+    }
     const std::uint64_t count = board_.run(rates, c_.window);  // steps 3, 6
     rate_ = static_cast<double>(count) / c_.window;
     // Step 7: the count, less the bias term, is |o|; signed and negated it is the force.
@@ -130,8 +148,10 @@ class LuiController final : public NodeModel {
   }
 
   Config c_;
+  double polarity_, offset_;
   LuiBoard board_;
-  double polarity_ = 1, offset_ = 0, force_ = 0, rate_ = 0, next_ = 0;
+  double force_ = 0, rate_ = 0, t_first_ = 0;
+  std::size_t inferences_ = 0;
 };
 
 Eigen::Vector3d three(const ParamValues& p, const std::string& name, const Eigen::VectorXd& v) {
@@ -174,7 +194,7 @@ MadeNode make_lui(const ParamValues& p, const NodeResolver& resolve) {
   const Eigen::VectorXd bias = p.optional_vector("input_bias").value_or(Eigen::Vector3d::Constant(2.0));
   c.bias = bias.size() == 1 ? Eigen::Vector3d::Constant(bias[0]) : three(p, "input_bias", bias);
   if ((c.bias.array() < 0).any()) p.fail("input_bias", "must be >= 0 (it makes the input rates positive)");
-  if (c.gains.dot(c.bias) == 0 && c.bias.any())
+  if (c.gains.dot(c.bias) == 0 && (c.bias.array() != 0).any())
     p.fail("input_bias", "gives no net bias current (sum K_i b_i = 0); the board would fall silent near o = 0");
   // Step 1: potentiometers in proportion to |K|, the largest at 1 unless weight_scale says.
   const double largest = c.gains.cwiseAbs().maxCoeff();
@@ -193,15 +213,19 @@ MadeNode make_lui(const ParamValues& p, const NodeResolver& resolve) {
   const long long seed = p.integer("seed", 0);
   if (seed < 0) p.fail("seed", "must be >= 0");
   c.board.seed = static_cast<std::uint64_t>(seed);
-  if (c.board.dt > c.window) p.fail("board_dt", "must be below the window (" + format_number(c.window) + " s)");
+  // The count is decoded as a rate over the window, so the window must be whole board steps.
+  const double steps = std::round(c.window / c.board.dt);
+  if (!(steps >= 1) || std::abs(steps * c.board.dt - c.window) > 1e-9 * c.window)
+    p.fail("window", "must be a whole number of board steps of " + format_number(c.board.dt) + " s (got " +
+                         format_number(c.window) + " s)");
+  if (steps > 1e7)
+    p.fail("window", format_number(c.window) + " s is " + format_number(steps) +
+                         " board steps per inference (at most 1e7); lengthen board_dt or shorten the window");
   try {
     c.board.validate();
   } catch (const ValidationError& e) {
     p.fail(e.attr(), e.message());
   }
-  // The polarity flips the switches when sum K_i b_i < 0 (see LuiController).
-  if (c.gains.dot(c.bias) < 0)
-    for (int& s : c.board.signs) s = -s;
   return {std::make_shared<LuiController>(std::move(c)), reported};
 }
 

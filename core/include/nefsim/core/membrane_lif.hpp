@@ -12,6 +12,8 @@
 // seconds after the current turned positive, which is not what the two-neuron controller, whose
 // neurons take turns, nor an analog board's bounded membrane does.
 //
+// A non-finite current silences a neuron for good and leaves its voltage NaN.
+//
 // The input J is the current I. A synapse in front of it gives the paper's synaptic kernel
 // (Lowpass(tau_syn), normalised to unit area, so a weight w delivers a charge w per spike); no
 // synapse is the paper's summing-junction limit, where each input spike adds w / C_mem to V.

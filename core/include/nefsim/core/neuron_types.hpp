@@ -59,7 +59,8 @@ class NeuronType {
   /// The input current at which the neuron starts to fire: rate(J) > 0 exactly for J above it.
   virtual double threshold_current() const = 0;
   /// The inverse of gain_bias (Nengo's max_rates_intercepts), for ensembles given explicit
-  /// gains and biases: intercept = (threshold_current - bias) / gain, max rate = rate(gain + bias).
+  /// gains and biases: intercept = (threshold_current - bias) / gain, max rate = rate(gain + bias)
+  /// without the amplitude (which gain_bias ignores).
   void max_rates_intercepts(const Eigen::VectorXd& gain, const Eigen::VectorXd& bias,
                             Eigen::VectorXd& max_rates, Eigen::VectorXd& intercepts) const;
   /// State for n neurons stepped with dt; initial state drawn from rng as Nengo does
