@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # One entry point for developers and CI: installs what is missing, builds, runs.
-#   ./dev.sh example         build and run the flagship example, the spiking-LQR cartpole
-#                            (writes out/cartpole_spiking_lqr)
+#   ./dev.sh example         build and run the flagship example, the spiking-LQR cartpole, and
+#                            draw its figures (writes out/cartpole_spiking_lqr and its figures/)
 #   ./dev.sh test            build and run the whole test suite
 #   ./dev.sh test-sanitize   the same under AddressSanitizer and UndefinedBehaviorSanitizer
 #   ./dev.sh bench           build and run the benchmarks (bench/README.md)
@@ -9,7 +9,7 @@ set -euo pipefail
 cd "$(dirname "$0")"
 
 packages=(cmake g++ libeigen3-dev libboost-graph-dev libboost-program-options-dev libyaml-cpp-dev
-          libopenblas-dev libgtest-dev googletest libbenchmark-dev)
+          libopenblas-dev libgtest-dev googletest libbenchmark-dev python3-matplotlib)
 
 install_missing() {
   local missing=()
@@ -38,6 +38,7 @@ case "${1:-}" in
     install_missing
     build build
     build/bin/nefsim run examples/cartpole_spiking_lqr.yaml --out out/cartpole_spiking_lqr
+    build/bin/nefsim plot out/cartpole_spiking_lqr
     ;;
   test)
     install_missing

@@ -19,5 +19,6 @@ connections:
 probes:
   - {name: state, target: plant}
   - {name: force, target: ctrl, synapse: 0.005}
+  - {name: ctrl_spikes, target: ctrl.neurons, attr: spikes}
 metrics:
   - {name: theta, type: control, signal: state, index: 2, control: force, reference: 0.0, band: 0.05}

@@ -27,8 +27,25 @@ add_executable(nefsim
   cli/sweep_runner.cpp
   cli/sweep_outputs.cpp
   cli/sweep_command.cpp
+  cli/plot_command.cpp
 )
 target_include_directories(nefsim PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/cli)
 target_link_libraries(nefsim PRIVATE nefsim_frontend nefsim_backends Boost::program_options yaml-cpp)
 target_compile_definitions(nefsim PRIVATE NEFSIM_VERSION="${PROJECT_VERSION}")
 nefsim_precompile(nefsim_frontend)
+
+# The figures' Python package (nefsim plot), copied beside the executable as it will be
+# installed: <prefix>/bin/nefsim and <prefix>/share/nefsim/python/nefsim_plot.
+set(NEFSIM_PLOT_SOURCE ${CMAKE_CURRENT_SOURCE_DIR}/plot/nefsim_plot)
+file(GLOB NEFSIM_PLOT_FILES CONFIGURE_DEPENDS ${NEFSIM_PLOT_SOURCE}/*.py)
+set(NEFSIM_PLOT_STAMP ${CMAKE_BINARY_DIR}/share/nefsim/python/nefsim_plot.stamp)
+add_custom_command(OUTPUT ${NEFSIM_PLOT_STAMP}
+  COMMAND ${CMAKE_COMMAND} -E rm -rf ${CMAKE_BINARY_DIR}/share/nefsim/python/nefsim_plot
+  COMMAND ${CMAKE_COMMAND} -E copy_directory ${NEFSIM_PLOT_SOURCE} ${CMAKE_BINARY_DIR}/share/nefsim/python/nefsim_plot
+  COMMAND ${CMAKE_COMMAND} -E touch ${NEFSIM_PLOT_STAMP}
+  DEPENDS ${NEFSIM_PLOT_FILES}
+  COMMENT "Copying the nefsim_plot package")
+add_custom_target(nefsim_plot ALL DEPENDS ${NEFSIM_PLOT_STAMP})
+add_dependencies(nefsim nefsim_plot)
+install(TARGETS nefsim RUNTIME DESTINATION bin)
+install(DIRECTORY ${NEFSIM_PLOT_SOURCE} DESTINATION share/nefsim/python PATTERN __pycache__ EXCLUDE)

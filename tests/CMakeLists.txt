@@ -39,3 +39,12 @@ nefsim_precompile(nefsim_tests <gtest/gtest.h>)
 # compiles in about two thirds of the time and the suite still runs in seconds.
 target_compile_options(nefsim_tests PRIVATE -O1)
 gtest_discover_tests(nefsim_tests DISCOVERY_TIMEOUT 60)
+
+# nefsim plot's Python package (frontend/plot/nefsim_plot), with Debian's interpreter, which has
+# python3-matplotlib (dev.sh installs it); the tests make real run and sweep folders with the
+# nefsim executable.
+add_test(NAME Plot.PythonPackage
+  COMMAND /usr/bin/python3 -m unittest discover -s ${PROJECT_SOURCE_DIR}/tests/plot -t ${PROJECT_SOURCE_DIR}/tests/plot)
+set_tests_properties(Plot.PythonPackage PROPERTIES
+  ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/share/nefsim/python;NEFSIM_CLI=$<TARGET_FILE:nefsim>;MPLBACKEND=Agg"
+  TIMEOUT 300)

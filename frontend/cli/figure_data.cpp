@@ -54,6 +54,10 @@ std::string probe_info_json(const BuiltModel& m) {
         .add_raw("units", strings_json(names.units));
     if (p.kind == BuiltProbe::Kind::spikes || p.kind == BuiltProbe::Kind::voltage)
       o.add("ensemble", m.ensembles[p.ensemble_index].name);
+    if (p.kind == BuiltProbe::Kind::weights) {  // L, row-major: [rows, pre neurons]
+      const Eigen::MatrixXd& L = m.connections[p.connection_index].learning->initial;
+      o.add_raw("shape", "[" + std::to_string(L.rows()) + ", " + std::to_string(L.cols()) + "]");
+    }
     all.add_raw(p.name, o.str());
   }
   return all.str();

@@ -12,7 +12,8 @@
 
 namespace nefsim::cli {
 
-/// {"<probe>": {"target", "attr", "size", "sample_every", "labels", "units"[, "ensemble"]}}.
+/// {"<probe>": {"target", "attr", "size", "sample_every", "labels", "units"[, "ensemble" for
+/// spikes and voltage][, "shape": [rows, pre neurons] for a learning connection's weights]}}.
 std::string probe_info_json(const BuiltModel& m);
 /// {"<node>": {"state", "state_units", "input", "input_units"}} for nodes that name both.
 std::string plants_json(const BuiltModel& m);

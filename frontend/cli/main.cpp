@@ -16,6 +16,7 @@
 #include "nefsim/core/format.hpp"
 #include "map_command.hpp"
 #include "models_command.hpp"
+#include "plot_command.hpp"
 #include "run_command.hpp"
 #include "sweep_command.hpp"
 
@@ -32,6 +33,7 @@ constexpr const char* kUsage =
     "  run MODEL.yaml   build and simulate a model file, print a summary, write probes\n"
     "  map MODEL.yaml   compile a model for Loihi: cores, axons, synapse memory, area, quantization\n"
     "  sweep SPEC.yaml  run a model over axes of values, seeds and backends; write a results table\n"
+    "  plot DIR         draw the figures of a run or sweep folder (matplotlib)\n"
     "  models           list the node-model types (plants, controllers) and their parameters\n"
     "\n"
     "options:\n"
@@ -140,6 +142,33 @@ int sweep_main(const std::vector<std::string>& args) {
   return nefsim::cli::sweep_command(o);
 }
 
+int plot_main(const std::vector<std::string>& args) {
+  po::options_description opts("nefsim plot RUN_OR_SWEEP_DIR [options]");
+  opts.add_options()
+      ("help,h", "show this help")
+      ("out", po::value<std::string>(), "write the figures to DIR (default RUN_OR_SWEEP_DIR/figures)")
+      ("format", po::value<std::string>()->default_value("png"), "png, svg or pdf");
+  po::options_description hidden;
+  hidden.add_options()("dir", po::value<std::string>());
+  po::options_description all;
+  all.add(opts).add(hidden);
+  po::positional_options_description pos;
+  pos.add("dir", 1);
+  po::variables_map vm;
+  po::store(po::command_line_parser(args).options(all).positional(pos).run(), vm);
+  po::notify(vm);
+  if (vm.count("help")) {
+    std::cout << opts;
+    return 0;
+  }
+  if (!vm.count("dir")) throw nefsim::Error("plot: missing RUN_OR_SWEEP_DIR (see `nefsim plot --help`)");
+  nefsim::cli::PlotOptions o;
+  o.dir = vm["dir"].as<std::string>();
+  if (vm.count("out")) o.out_dir = vm["out"].as<std::string>();
+  o.format = vm["format"].as<std::string>();
+  return nefsim::cli::plot_command(o);
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -158,12 +187,13 @@ int main(int argc, char** argv) {
     if (command == "run") return run_main(args);
     if (command == "map") return map_main(args);
     if (command == "sweep") return sweep_main(args);
+    if (command == "plot") return plot_main(args);
     if (command == "models") {
       if (!args.empty()) throw nefsim::Error("models takes no arguments (got '" + args[0] + "')");
       std::cout << nefsim::cli::node_model_types_markdown();
       return 0;
     }
-    throw nefsim::Error("unknown command '" + command + "' (commands: run, map, sweep, models; see `nefsim --help`)");
+    throw nefsim::Error("unknown command '" + command + "' (commands: run, map, sweep, plot, models; see `nefsim --help`)");
   } catch (const po::error& e) {
     std::fprintf(stderr, "nefsim: error: %s\n", e.what());
   } catch (const nefsim::Error& e) {

@@ -16,6 +16,7 @@
 
 #include "nefsim/core/errors.hpp"
 #include "nefsim/core/format.hpp"
+#include "resources.hpp"
 
 extern char** environ;
 
@@ -23,13 +24,6 @@ namespace nefsim::cli {
 namespace {
 
 namespace fs = std::filesystem;
-
-std::string self_executable() {
-  std::error_code ec;
-  const fs::path p = fs::read_symlink("/proc/self/exe", ec);
-  if (ec) throw Error("sweep: cannot find the nefsim executable (/proc/self/exe): " + ec.message());
-  return p.string();
-}
 
 std::vector<std::string> row_arguments(const SweepSpec& spec, const SweepRow& row, const std::string& dir,
                                        const std::string& cache) {
@@ -120,7 +114,7 @@ std::string row_dir(const std::string& out_dir, std::size_t i) {
 
 std::vector<RowResult> run_rows(const SweepSpec& spec, const std::vector<SweepRow>& rows, const std::string& out_dir,
                                 std::size_t jobs) {
-  const std::string exe = self_executable();
+  const std::string exe = self_executable("sweep");
   const auto t0 = std::chrono::steady_clock::now();
   std::vector<RowResult> results(rows.size());
   std::map<pid_t, std::size_t> running;

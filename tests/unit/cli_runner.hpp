@@ -12,8 +12,9 @@ struct CliResult {
   std::string output;  // stdout and stderr
 };
 
-inline CliResult run_cli(const std::string& args) {
-  const std::string cmd = std::string(NEFSIM_CLI) + " " + args + " 2>&1";
+/// `env` is prepended to the command line ("NAME=value"), for variables the command reads.
+inline CliResult run_cli(const std::string& args, const std::string& env = "") {
+  const std::string cmd = (env.empty() ? "" : env + " ") + std::string(NEFSIM_CLI) + " " + args + " 2>&1";
   CliResult r{0, {}};
   FILE* p = popen(cmd.c_str(), "r");
   char buf[4096];

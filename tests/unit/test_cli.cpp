@@ -22,6 +22,10 @@ namespace fs = std::filesystem;
 
 using Result = nefsim::test::CliResult;
 Result nefsim(const std::string& args) { return nefsim::test::run_cli(args); }
+// With one environment variable set for the command, e.g. "NEFSIM_PYTHON=/x".
+Result nefsim_with_env(const std::string& assignment, const std::string& args) {
+  return nefsim::test::run_cli(args, assignment);
+}
 
 using nefsim::test::read_file;
 
@@ -186,6 +190,23 @@ TEST(Cli, TheModelFileDocsListEveryNodeModelTypeAsTheCliPrintsIt) {
   ASSERT_NE(e, std::string::npos);
   EXPECT_EQ(docs.substr(b + begin.size(), e - b - begin.size()), r.output)
       << "docs/model-files.md is out of date: paste the output of `nefsim models` between the markers";
+}
+
+// `nefsim plot` hands over to its Python package; what it checks itself, before, is the
+// format, the folder argument and that the interpreter exists (the figures' own tests are in
+// tests/plot/).
+TEST(Cli, PlotChecksItsArgumentsAndInterpreterBeforeHandingOver) {
+  Result r = nefsim("plot");
+  EXPECT_NE(r.code, 0);
+  EXPECT_NE(r.output.find("nefsim: error: plot: missing RUN_OR_SWEEP_DIR"), std::string::npos) << r.output;
+  r = nefsim("plot some_dir --format gif");
+  EXPECT_NE(r.code, 0);
+  EXPECT_NE(r.output.find("plot: --format must be png, svg or pdf (got 'gif')"), std::string::npos) << r.output;
+  r = nefsim_with_env("NEFSIM_PYTHON=/no/such/python", "plot some_dir");
+  EXPECT_NE(r.code, 0);
+  EXPECT_NE(r.output.find("plot: no Python interpreter at '/no/such/python'"), std::string::npos) << r.output;
+  r = nefsim("--help");
+  EXPECT_NE(r.output.find("  plot DIR "), std::string::npos) << r.output;
 }
 
 }  // namespace

@@ -12,6 +12,7 @@ lines); the cart position ``x`` is black, the control force orange.
 """
 
 import os
+import re
 import tempfile
 
 import matplotlib
@@ -119,13 +120,16 @@ def save(fig, out_dir, stem, fmt):
     """Write the figure to OUT/<stem>.<fmt> atomically (a temporary name, then a rename).
 
     The figure is never cropped (no bbox_inches="tight"), so its size is the documented one.
+    Characters other than letters, digits and ``_.+-`` in the stem become ``_``.
     Returns the path written. Closes the figure.
     """
+    stem = re.sub(r"[^A-Za-z0-9_.+-]+", "_", stem).strip("._") or "figure"
     path = os.path.join(out_dir, stem + "." + fmt)
     fd, tmp = tempfile.mkstemp(prefix="." + stem + ".", suffix="." + fmt + ".tmp", dir=out_dir)
     try:
         with os.fdopen(fd, "wb") as f:
             fig.savefig(f, format=fmt, dpi=DPI, metadata=_METADATA[fmt])
+        os.chmod(tmp, 0o666 & ~_UMASK)  # mkstemp makes 0600; give the file the usual mode
         os.replace(tmp, path)
     except OSError as e:
         _remove(tmp)
@@ -136,6 +140,15 @@ def save(fig, out_dir, stem, fmt):
     finally:
         plt.close(fig)
     return path
+
+
+def _current_umask():
+    mask = os.umask(0o022)
+    os.umask(mask)
+    return mask
+
+
+_UMASK = _current_umask()
 
 
 def _remove(path):
