@@ -620,6 +620,26 @@ def render_table(t, paper_csv, ours_csv):
     return lines, ours_status
 
 
+FIGURES = os.path.join(HERE, "figures")
+
+
+def figure_lines(spec, label, embedded):
+    """The figures `nefsim plot` drew for a spec (run_all.sh writes them to figures/<spec>/),
+    embedded once per spec: under the first table that uses it."""
+    folder = os.path.join(FIGURES, spec)
+    if spec in embedded or not os.path.isdir(folder):
+        return []
+    embedded.add(spec)
+    order = {"metrics": 0, "loihi": 1, "cpu": 2}  # control first, as in the tables
+    names = sorted((f for f in os.listdir(folder) if f.endswith(".png")),
+                   key=lambda f: (order.get(f.split("_", 1)[0], 3), f))
+    lines = []
+    for name in names:
+        lines.append("![%s: %s](figures/%s/%s)" % (label, name[:-4].replace("_", " "), spec, name))
+        lines.append("")
+    return lines
+
+
 def read_timing(out_dir):
     path = os.path.join(out_dir, "timing.txt")
     timing = {}
@@ -680,6 +700,7 @@ def main(argv):
     md.append("- [Timing](#timing)")
     md.append("")
 
+    embedded = set()
     for t in TABLES:
         paper_csv = read_csv(os.path.join(args.tables, t["label"].replace(":", "_") + ".csv"))
         res_path = os.path.join(args.out_dir, t["spec"], "results.csv")
@@ -707,6 +728,7 @@ def main(argv):
         if t["label"] in CAVEATS:
             md.append("*%s*" % CAVEATS[t["label"]])
             md.append("")
+        md.extend(figure_lines(t["spec"], t["label"], embedded))
         md.append("<!-- NOTES[%s]: written in NOTES in make_results.py -->" % t["label"])
         md.append("**Notes:** %s" % NOTES.get(t["label"], "(none yet)"))
         md.append("")

@@ -5,7 +5,8 @@
 #   NEFSIM=build/bin/nefsim JOBS=2 examples/paper/run_all.sh
 #
 # Outputs go to out/paper/<spec name>/results.csv; the wall time of each sweep (the
-# ensemble-size one is quoted in RESULTS.md) goes to out/paper/timing.txt.
+# ensemble-size one is quoted in RESULTS.md) goes to out/paper/timing.txt; each sweep's figures
+# (nefsim plot) go to examples/paper/figures/<spec name>/, where RESULTS.md embeds them.
 set -euo pipefail
 
 NEFSIM=${NEFSIM:-build/bin/nefsim}
@@ -34,6 +35,8 @@ for spec in examples/paper/*.yaml; do
   seconds=$(awk -v a="$start" -v b="$end" 'BEGIN { printf "%.3f", b - a }')
   echo "$name $seconds" >>"$timing"
   echo "   $name: $seconds s wall"
+  rm -rf "examples/paper/figures/$name"
+  "$NEFSIM" plot "$OUT/$name" --out "examples/paper/figures/$name"
 done
 
 /usr/bin/python3 examples/paper/make_results.py "$OUT"

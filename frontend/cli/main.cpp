@@ -83,7 +83,8 @@ int run_main(const std::vector<std::string>& args) {
       ("set", po::value<std::vector<std::string>>()->composing(),
        "KEY.PATH=VALUE: override a model value, e.g. ensembles.ctrl.n_neurons=16 (repeatable)")
       ("tdp", po::value<double>()->default_value(65.0), "CPU thermal design power in watts, for the CPU energy estimate")
-      ("decoder-cache", po::value<std::string>(), "DIR: reuse decoders that earlier runs solved into DIR (a sweep passes one)");
+      ("decoder-cache", po::value<std::string>(), "DIR: reuse decoders that earlier runs solved into DIR (a sweep passes one)")
+      ("summary-only", "with --out: write summary.json (and the tuning curves) but no probe files (a sweep's rows)");
   po::variables_map vm;
   if (!parse_model_command("run", args, opts, vm)) return 0;
   nefsim::cli::RunOptions o;
@@ -97,6 +98,7 @@ int run_main(const std::vector<std::string>& args) {
   o.overrides = overrides(vm);
   o.tdp_watts = vm["tdp"].as<double>();
   if (vm.count("decoder-cache")) o.decoder_cache = vm["decoder-cache"].as<std::string>();
+  o.probe_files = vm.count("summary-only") == 0;
   return nefsim::cli::run_command(o);
 }
 

@@ -115,7 +115,8 @@ std::string summary_json(const RunOptions& opt, const RunRecord& r, const std::s
     decoders.add_raw(m.connections[i].label, o.str());
   }
   JsonObject probes;
-  for (const auto& p : r.sim->probe_data()) probes.add(p.name, "probes/" + p.name + ".csv");
+  if (opt.probe_files)
+    for (const auto& p : r.sim->probe_data()) probes.add(p.name, "probes/" + p.name + ".csv");
   JsonObject backend_figures;
   for (const auto& [key, value] : r.sim->backend_metrics()) backend_figures.add(key, value);
   std::vector<std::string> warnings;
@@ -164,10 +165,12 @@ std::string summary_json(const RunOptions& opt, const RunRecord& r, const std::s
 }
 
 void write_outputs(const std::string& dir, const RunOptions& opt, const RunRecord& r) {
-  std::error_code ec;
-  std::filesystem::create_directories(dir + "/probes", ec);
-  if (ec) throw Error("cannot create output folder '" + dir + "/probes': " + ec.message());
-  for (const auto& p : r.sim->probe_data()) write_probe_csv(dir + "/probes", p);
+  if (opt.probe_files) {
+    std::error_code ec;
+    std::filesystem::create_directories(dir + "/probes", ec);
+    if (ec) throw Error("cannot create output folder '" + dir + "/probes': " + ec.message());
+    for (const auto& p : r.sim->probe_data()) write_probe_csv(dir + "/probes", p);
+  }
   const std::string tuning = write_tuning_curves(dir, *r.model);
   write_file_atomically(dir + "/summary.json", summary_json(opt, r, tuning));
 }
@@ -255,8 +258,11 @@ int run_command(const RunOptions& opt) {
   print_summary(opt, record, opt.model_path);
   if (opt.out_dir) {
     write_outputs(*opt.out_dir, opt, record);
-    std::printf("  wrote %s/summary.json and %zu probe files in %s/probes\n", opt.out_dir->c_str(),
-                sim->probe_data().size(), opt.out_dir->c_str());
+    if (opt.probe_files)
+      std::printf("  wrote %s/summary.json and %zu probe files in %s/probes\n", opt.out_dir->c_str(),
+                  sim->probe_data().size(), opt.out_dir->c_str());
+    else
+      std::printf("  wrote %s/summary.json (no probe files: --summary-only)\n", opt.out_dir->c_str());
   }
   if (failure) throw SimulationError(*failure + " (data up to the failure kept)");
   return 0;

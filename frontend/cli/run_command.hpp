@@ -23,6 +23,7 @@ struct RunOptions {
   /// default, 65 W, is a desktop processor's; pass your CPU's.
   double tdp_watts = 65.0;
   std::string decoder_cache;  // --decoder-cache DIR: reuse decoders solved by earlier runs
+  bool probe_files = true;    // false with --summary-only: DIR gets summary.json and tuning/ only
 };
 
 /// The model file at `path` with the overrides and --seed applied, and its step: --dt, else

@@ -37,7 +37,7 @@ int sweep_command(const SweepOptions& opt) {
               join(spec.model_names).c_str(), opt.jobs, opt.jobs == 1 ? "" : "s");
   std::fflush(stdout);
   const auto t0 = std::chrono::steady_clock::now();
-  const std::vector<RowResult> results = run_rows(spec, rows, out, opt.jobs);
+  const std::vector<RowResult> results = run_rows(spec, rows, out, opt.jobs, opt.keep_runs || spec.keep_runs);
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 
   std::vector<std::string> missing;

@@ -26,8 +26,11 @@ namespace {
 namespace fs = std::filesystem;
 
 std::vector<std::string> row_arguments(const SweepSpec& spec, const SweepRow& row, const std::string& dir,
-                                       const std::string& cache) {
+                                       const std::string& cache, bool keep_runs) {
   std::vector<std::string> a{"nefsim", "run", spec.models[row.model], "--out", dir, "--backend", row.backend, "--decoder-cache", cache};
+  // A row's probes are only read if its folder is kept; writing them (a large ensemble's spike
+  // raster is tens of MB) would otherwise cost the sweep more than the runs.
+  if (!keep_runs) a.push_back("--summary-only");
   for (const auto& o : row.overrides) a.insert(a.end(), {"--set", o.path + "=" + o.value});
   if (row.seed) a.insert(a.end(), {"--seed", std::to_string(*row.seed)});
   if (spec.duration) a.insert(a.end(), {"--duration", format_number(*spec.duration)});
@@ -113,7 +116,7 @@ std::string row_dir(const std::string& out_dir, std::size_t i) {
 }
 
 std::vector<RowResult> run_rows(const SweepSpec& spec, const std::vector<SweepRow>& rows, const std::string& out_dir,
-                                std::size_t jobs) {
+                                std::size_t jobs, bool keep_runs) {
   const std::string exe = self_executable("sweep");
   const auto t0 = std::chrono::steady_clock::now();
   std::vector<RowResult> results(rows.size());
@@ -130,7 +133,7 @@ std::vector<RowResult> run_rows(const SweepSpec& spec, const std::vector<SweepRo
   while (done < rows.size()) {
     while (next < rows.size() && running.size() < jobs) {
       const std::string dir = row_dir(out_dir, next);
-      running[spawn_row(exe, row_arguments(spec, rows[next], dir, decoder_cache_dir(out_dir)), dir)] = next;
+      running[spawn_row(exe, row_arguments(spec, rows[next], dir, decoder_cache_dir(out_dir), keep_runs), dir)] = next;
       ++next;
     }
     int status = 0;

@@ -25,7 +25,7 @@ struct RowResult {
 /// Runs every row into out_dir/runs/<row> and reads its summary, printing progress (rows
 /// done, failed, ETA) to stderr. Throws nefsim::Error only when a child cannot be started.
 std::vector<RowResult> run_rows(const SweepSpec& spec, const std::vector<SweepRow>& rows, const std::string& out_dir,
-                                std::size_t jobs);
+                                std::size_t jobs, bool keep_runs);
 
 /// The folder of row i under out_dir.
 std::string row_dir(const std::string& out_dir, std::size_t i);
