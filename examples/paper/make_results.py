@@ -38,7 +38,8 @@ NOTES = {
         "the paper's PO is defined (its intercept tables print it negative), so compare trends, not values."
     ),
     "tab:sim_perf": (
-        "We run 200-1900x faster than real time where the paper's Nengo ran at about 0.5x. Our RSS is "
+        "We run about 75x (2048 neurons) to 1300x (a few neurons) faster than real time, recording "
+        "every neuron's spikes, where the paper's Nengo ran at about 0.5x. Our RSS is "
         "12-50 MiB against 340-1317 MiB. Timing and energy vary from run to run on this shared 2-core "
         "machine. Peak allocation grows with ensemble size in both: we measure the live heap by "
         "interposing malloc; Nengo's figure comes from a profiler. "
