@@ -434,6 +434,20 @@ class RealFolders(FigureChecks):
                             ["states", "control_ctrl_spikes", "tuning_ctrl", "phase"])
         self.assert_says(proc, "note: control_ctrl_spikes: 64 of 200 neurons of ctrl shown")
 
+    def test_through_the_nefsim_command(self):
+        """`nefsim plot` finds the package beside the executable and hands over to it: the
+        shipped flagship, as the Quick start runs it, gets its figures."""
+        run = self.run_model("via_cli", os.path.join(EXAMPLES, "cartpole_spiking_lqr.yaml"), "--duration", "2")
+        env = {k: v for k, v in os.environ.items() if k not in ("PYTHONPATH", "NEFSIM_PLOT_PATH")}
+        proc = subprocess.run([CLI, "plot", run, "--out", os.path.join(run, "figs")], capture_output=True,
+                              text=True, env=env, timeout=120)
+        self.assert_ok(proc)
+        self.assert_figures(os.path.join(run, "figs"), ["states", "control_ctrl_spikes", "tuning_ctrl", "phase"])
+        bad = subprocess.run([CLI, "plot", os.path.join(self.tmp, "no_such_run")], capture_output=True,
+                             text=True, env=env, timeout=120)
+        self.assertEqual(bad.returncode, 2)
+        self.assertIn("nefsim plot: error:", bad.stderr)
+
     def test_run_without_spikes_probe(self):
         # The flagship's probes without its spikes probe (if it has one).
         run = self.run_model("nospikes", os.path.join(EXAMPLES, "cartpole_spiking_lqr.yaml"),
