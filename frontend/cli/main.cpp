@@ -40,24 +40,24 @@ constexpr const char* kUsage =
     "  -h [ --help ]    show this help (or `nefsim COMMAND --help`)\n"
     "  --version        print the version\n";
 
-// Parses a command's options and its one positional MODEL.yaml into vm; prints the help and
-// returns false for --help.
-bool parse_model_command(const std::string& command, const std::vector<std::string>& args,
-                         const po::options_description& opts, po::variables_map& vm) {
+// Parses a command's options and its one positional argument (named `what` in messages:
+// MODEL.yaml, SPEC.yaml, RUN_OR_SWEEP_DIR) into vm["input"]; prints the help and returns false
+// for --help.
+bool parse_command(const std::string& command, const std::string& what, const std::vector<std::string>& args,
+                   const po::options_description& opts, po::variables_map& vm) {
   po::options_description hidden;
-  hidden.add_options()("model", po::value<std::string>());
+  hidden.add_options()("input", po::value<std::string>());
   po::options_description all;
   all.add(opts).add(hidden);
   po::positional_options_description pos;
-  pos.add("model", 1);
+  pos.add("input", 1);
   po::store(po::command_line_parser(args).options(all).positional(pos).run(), vm);
   po::notify(vm);
   if (vm.count("help")) {
     std::cout << opts;
     return false;
   }
-  if (!vm.count("model"))
-    throw nefsim::Error(command + ": missing " + (command == "sweep" ? "SPEC" : "MODEL") + ".yaml (see `nefsim " + command + " --help`)");
+  if (!vm.count("input")) throw nefsim::Error(command + ": missing " + what + " (see `nefsim " + command + " --help`)");
   return true;
 }
 
@@ -86,9 +86,9 @@ int run_main(const std::vector<std::string>& args) {
       ("decoder-cache", po::value<std::string>(), "DIR: reuse decoders that earlier runs solved into DIR (a sweep passes one)")
       ("summary-only", "with --out: write summary.json (and the tuning curves) but no probe files (a sweep's rows)");
   po::variables_map vm;
-  if (!parse_model_command("run", args, opts, vm)) return 0;
+  if (!parse_command("run", "MODEL.yaml", args, opts, vm)) return 0;
   nefsim::cli::RunOptions o;
-  o.model_path = vm["model"].as<std::string>();
+  o.model_path = vm["input"].as<std::string>();
   if (vm.count("duration")) o.duration = vm["duration"].as<double>();
   if (vm.count("dt")) o.dt = vm["dt"].as<double>();
   if (vm.count("seed")) o.seed = vm["seed"].as<std::uint64_t>();
@@ -113,9 +113,9 @@ int map_main(const std::vector<std::string>& args) {
       ("set", po::value<std::vector<std::string>>()->composing(),
        "KEY.PATH=VALUE: override a model value, e.g. ensembles.ctrl.n_neurons=16 (repeatable)");
   po::variables_map vm;
-  if (!parse_model_command("map", args, opts, vm)) return 0;
+  if (!parse_command("map", "MODEL.yaml", args, opts, vm)) return 0;
   nefsim::cli::MapOptions o;
-  o.model_path = vm["model"].as<std::string>();
+  o.model_path = vm["input"].as<std::string>();
   o.chip = vm["chip"].as<std::string>();
   o.json = vm.count("json") > 0;
   if (vm.count("dt")) o.dt = vm["dt"].as<double>();
@@ -134,9 +134,9 @@ int sweep_main(const std::vector<std::string>& args) {
       ("list", "print the rows the spec expands to and run nothing")
       ("keep-runs", "keep each row's run folder, DIR/runs/<row>/ (summary.json, probes, log.txt)");
   po::variables_map vm;
-  if (!parse_model_command("sweep", args, opts, vm)) return 0;
+  if (!parse_command("sweep", "SPEC.yaml", args, opts, vm)) return 0;
   nefsim::cli::SweepOptions o;
-  o.spec_path = vm["model"].as<std::string>();
+  o.spec_path = vm["input"].as<std::string>();
   o.jobs = vm["jobs"].as<std::size_t>();
   if (vm.count("out")) o.out_dir = vm["out"].as<std::string>();
   o.list = vm.count("list") > 0;
@@ -150,22 +150,10 @@ int plot_main(const std::vector<std::string>& args) {
       ("help,h", "show this help")
       ("out", po::value<std::string>(), "write the figures to DIR (default RUN_OR_SWEEP_DIR/figures)")
       ("format", po::value<std::string>()->default_value("png"), "png, svg or pdf");
-  po::options_description hidden;
-  hidden.add_options()("dir", po::value<std::string>());
-  po::options_description all;
-  all.add(opts).add(hidden);
-  po::positional_options_description pos;
-  pos.add("dir", 1);
   po::variables_map vm;
-  po::store(po::command_line_parser(args).options(all).positional(pos).run(), vm);
-  po::notify(vm);
-  if (vm.count("help")) {
-    std::cout << opts;
-    return 0;
-  }
-  if (!vm.count("dir")) throw nefsim::Error("plot: missing RUN_OR_SWEEP_DIR (see `nefsim plot --help`)");
+  if (!parse_command("plot", "RUN_OR_SWEEP_DIR", args, opts, vm)) return 0;
   nefsim::cli::PlotOptions o;
-  o.dir = vm["dir"].as<std::string>();
+  o.dir = vm["input"].as<std::string>();
   if (vm.count("out")) o.out_dir = vm["out"].as<std::string>();
   o.format = vm["format"].as<std::string>();
   return nefsim::cli::plot_command(o);

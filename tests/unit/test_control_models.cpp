@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "model_runs.hpp"
 #include "nefsim/backends/backend.hpp"
 #include "nefsim/core/errors.hpp"
 #include "nefsim/frontend/builder.hpp"
@@ -36,11 +37,7 @@ FinishedRun run_file(ModelFile file) {
   return r;
 }
 
-const ProbeData& probe(const FinishedRun& r, const std::string& name) {
-  for (const auto& p : r.sim->probe_data())
-    if (p.name == name) return p;
-  throw std::runtime_error("no probe " + name);
-}
+const ProbeData& probe(const FinishedRun& r, const std::string& name) { return test::probe_named(*r.sim, name); }
 
 // The model files of examples/ and its subfolders (a sweep spec, which names a `model:`, is not
 // one).

@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "error_of.hpp"
+#include "model_runs.hpp"
 #include "nefsim/backends/backend.hpp"
 #include "nefsim/core/membrane_lif.hpp"
 #include "nefsim/frontend/builder.hpp"
@@ -105,28 +106,18 @@ TEST(MembraneLif, RejectsNonPhysicalParameters) {
 
 // --- In a network: explicit gains and biases, the spike encoder, the rate-coded neuron.
 
-struct SimRun {
-  BuiltModel model;
-  std::unique_ptr<Simulator> sim;
-};
+using SimRun = test::ModelRun;
 
 // Runs a model file for `seconds` (its own duration when 0) on the reference backend.
 SimRun run_file(const frontend::ModelFile& file, double seconds = 0) {
-  SimRun r{frontend::build(file.network, {file.run.dt}), nullptr};
-  r.sim = backend("reference").compile(r.model);
-  r.sim->run_steps(static_cast<std::size_t>(std::lround((seconds > 0 ? seconds : *file.run.duration) / file.run.dt)));
-  return r;
+  return test::run_model(file, seconds > 0 ? seconds : *file.run.duration);
 }
 
 SimRun run_text(const std::string& text, double seconds) {
   return run_file(frontend::parse_model_text(text, "m.yaml"), seconds);
 }
 
-const ProbeData& probe(const SimRun& r, const std::string& name) {
-  for (const auto& p : r.sim->probe_data())
-    if (p.name == name) return p;
-  throw std::runtime_error("no probe " + name);
-}
+const ProbeData& probe(const SimRun& r, const std::string& name) { return test::probe_named(*r.sim, name); }
 
 // Two constant inputs, rate-coded at `rate` Hz per unit, drive one neuron through weights w and
 // a synapse; its spike count over 10 s is the weighted input rate times 10 s, within 1 % (the

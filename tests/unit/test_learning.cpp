@@ -11,6 +11,7 @@
 #include <tuple>
 
 #include "error_of.hpp"
+#include "model_runs.hpp"
 #include "test_files.hpp"
 #include "nefsim/backends/backend.hpp"
 #include "nefsim/core/node_model.hpp"
@@ -23,24 +24,13 @@ namespace {
 
 using test::error_of;
 
-struct LearningRun {
-  BuiltModel model;
-  std::unique_ptr<Simulator> sim;
-};
+using LearningRun = test::ModelRun;
 
 LearningRun run_text(const std::string& text, double seconds, const std::string& backend_name = "reference") {
-  const ModelFile file = parse_model_text(text, "model.yaml");
-  LearningRun r{build(file.network, {file.run.dt}), nullptr};
-  r.sim = backend(backend_name).compile(r.model);
-  r.sim->run_steps(static_cast<std::size_t>(std::lround(seconds / file.run.dt)));
-  return r;
+  return test::run_model(parse_model_text(text, "model.yaml"), seconds, backend_name);
 }
 
-const ProbeData& probe(const LearningRun& r, const std::string& name) {
-  for (const auto& p : r.sim->probe_data())
-    if (p.name == name) return p;
-  throw std::runtime_error("no probe " + name);
-}
+const ProbeData& probe(const LearningRun& r, const std::string& name) { return test::probe_named(*r.sim, name); }
 
 std::string read_example(const std::string& name) {
   return test::read_file(std::string(NEFSIM_SOURCE_DIR) + "/examples/" + name);

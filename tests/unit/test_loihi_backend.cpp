@@ -11,6 +11,7 @@
 #include <string>
 #include <unistd.h>
 
+#include "model_runs.hpp"
 #include "cli_runner.hpp"
 #include "nefsim/backends/backend.hpp"
 #include "nefsim/backends/loihi_report.hpp"
@@ -28,11 +29,7 @@ BuiltModel build_yaml(const std::string& name, const std::string& yaml) {
   return frontend::build(f.network, {f.run.dt});
 }
 
-const ProbeData& probe(const Simulator& sim, const std::string& name) {
-  for (const auto& p : sim.probe_data())
-    if (p.name == name) return p;
-  throw Error("no probe " + name);
-}
+const ProbeData& probe(const Simulator& sim, const std::string& name) { return test::probe_named(sim, name); }
 
 // RMS of y - x over samples from `skip`, with y compared against x `lag` samples earlier:
 // the chip adds latency (decode_tau filters and one step per hop), which is not error.

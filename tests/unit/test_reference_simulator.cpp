@@ -7,6 +7,7 @@
 #include <span>
 #include <string>
 
+#include "model_runs.hpp"
 #include "nefsim/backends/backend.hpp"
 #include "nefsim/core/errors.hpp"
 #include "nefsim/frontend/builder.hpp"
@@ -24,11 +25,7 @@ std::unique_ptr<Simulator> run(const Network& net, std::size_t steps, double dt 
   return sim;
 }
 
-const ProbeData& probe(const Simulator& sim, const std::string& name) {
-  for (const auto& p : sim.probe_data())
-    if (p.name == name) return p;
-  throw std::runtime_error("no probe " + name);
-}
+const ProbeData& probe(const Simulator& sim, const std::string& name) { return test::probe_named(sim, name); }
 
 // The README's example, as shipped.
 frontend::ModelFile channel() {

@@ -69,13 +69,21 @@ class Run:
         self.path = os.path.join(folder, RUN_FILE)
 
     # The summary's parts, checked for their type (a wrong type is a corrupt summary).
-    def _part(self, key, kind, default):
+    def _part(self, key, kind, default, of_objects=False):
+        """summary[key] checked to be a JSON object (kind dict) or array (list); with
+        of_objects, each of its entries must be an object too."""
         value = self.summary.get(key, default)
         if value is None:
             return default
         if not isinstance(value, kind):
             raise PlotError("%s: '%s' must be a JSON %s" % (
                 self.path, key, "object" if kind is dict else "array"))
+        if of_objects:
+            entries = value.items() if kind is dict else enumerate(value)
+            for k, entry in entries:
+                if not isinstance(entry, dict):
+                    where = ".%s" % k if kind is dict else "[%d]" % k
+                    raise PlotError("%s: %s%s must be a JSON object" % (self.path, key, where))
         return value
 
     @property
@@ -101,11 +109,7 @@ class Run:
 
     @property
     def probe_info(self):
-        info = self._part("probe_info", dict, {})
-        for name, value in info.items():
-            if not isinstance(value, dict):
-                raise PlotError("%s: probe_info.%s must be a JSON object" % (self.path, name))
-        return info
+        return self._part("probe_info", dict, {}, of_objects=True)
 
     @property
     def plants(self):
@@ -117,11 +121,7 @@ class Run:
 
     @property
     def metric_specs(self):
-        specs = self._part("metric_specs", list, [])
-        for i, s in enumerate(specs):
-            if not isinstance(s, dict):
-                raise PlotError("%s: metric_specs[%d] must be a JSON object" % (self.path, i))
-        return specs
+        return self._part("metric_specs", list, [], of_objects=True)
 
     @property
     def tuning(self):

@@ -151,21 +151,30 @@ def _read_probe(run, name, report, what, columns=None):
 # ---------------------------------------------------------------------------------------------
 # states
 
-def _states(run, plant_probes, out_dir, fmt, report):
+def _plant_states(run, plant_probes, what, report, missing):
+    """Yields (stem, node, units, cart, links, t, v) for each plant-state probe a figure can
+    draw; `missing(cart, links)` says what a state lacks for the figure (None: nothing), and
+    every probe that cannot be drawn is reported as skipped."""
     if not plant_probes:
-        report.skip("states", _no_plant_reason(run))
+        report.skip(what, _no_plant_reason(run))
         return
     for name, node, labels, units in plant_probes:
-        stem = "states" if len(plant_probes) == 1 else "states_" + name
+        stem = what if len(plant_probes) == 1 else what + "_" + name
         cart, links = _state_columns(labels)
-        if cart is None and not links:
-            report.skip(stem, "the state of '%s' has no cart position x or link angle theta<i>"
-                        % node)
+        lacks = missing(cart, links)
+        if lacks:
+            report.skip(stem, "the state of '%s' has no %s" % (node, lacks))
             continue
         series = _read_probe(run, name, report, stem)
-        if series is None:
-            continue
-        t, v = series
+        if series is not None:
+            yield (stem, node, units, cart, links) + tuple(series)
+
+
+def _states(run, plant_probes, out_dir, fmt, report):
+    def missing(cart, links):
+        return "cart position x or link angle theta<i>" if cart is None and not links else None
+
+    for stem, node, units, cart, links, t, v in _plant_states(run, plant_probes, "states", report, missing):
         fig = style.new_figure()
         rows = (1 if cart is not None else 0) + (1 if links else 0)
         axes = fig.subplots(rows, 1, sharex=True, squeeze=False)[:, 0]
@@ -469,22 +478,10 @@ def _grid(n):
 
 
 def _phase(run, plant_probes, out_dir, fmt, report):
-    if not plant_probes:
-        report.skip("phase", _no_plant_reason(run))
-        return
-    for name, node, labels, units in plant_probes:
-        stem = "phase" if len(plant_probes) == 1 else "phase_" + name
-        cart, links = _state_columns(labels)
-        if cart is None:
-            report.skip(stem, "the state of '%s' has no cart position x" % node)
-            continue
-        if not links:
-            report.skip(stem, "the state of '%s' has no link angle theta<i>" % node)
-            continue
-        series = _read_probe(run, name, report, stem)
-        if series is None:
-            continue
-        t, v = series
+    def missing(cart, links):
+        return "cart position x" if cart is None else None if links else "link angle theta<i>"
+
+    for stem, node, units, cart, links, t, v in _plant_states(run, plant_probes, "phase", report, missing):
         fig = style.new_figure()
         rows, cols = _grid(len(links))
         axes = fig.subplots(rows, cols, squeeze=False).ravel()

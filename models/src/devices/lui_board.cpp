@@ -161,7 +161,6 @@ Eigen::Vector3d three(const ParamValues& p, const std::string& name, const Eigen
 
 MadeNode make_lui(const ParamValues& p, const NodeResolver& resolve) {
   LuiController::Config c;
-  Eigen::MatrixXd reported;
   if (p.has("K")) {
     for (const char* design : {"plant", "Q", "R"})
       if (p.has(design)) p.fail(design, "give either K or plant, Q and R, not both");
@@ -183,8 +182,7 @@ MadeNode make_lui(const ParamValues& p, const NodeResolver& resolve) {
       c.gains[i] = K(0, c.states[i]);
     }
   }
-  c.size_in = std::max<std::size_t>(c.size_in, 3);
-  reported = Eigen::MatrixXd::Zero(1, static_cast<Eigen::Index>(c.size_in));
+  Eigen::MatrixXd reported = Eigen::MatrixXd::Zero(1, static_cast<Eigen::Index>(c.size_in));
   for (int i = 0; i < 3; ++i) reported(0, c.states[i]) = c.gains[i];
 
   c.input_rate = p.positive("input_rate", 1e4);
