@@ -9,7 +9,7 @@ set -euo pipefail
 cd "$(dirname "$0")"
 
 packages=(cmake g++ libeigen3-dev libboost-graph-dev libboost-program-options-dev libyaml-cpp-dev
-          libopenblas-dev libgtest-dev googletest libbenchmark-dev python3-matplotlib)
+          libopenblas-dev libsleef-dev libgtest-dev googletest libbenchmark-dev python3-matplotlib)
 
 install_missing() {
   local missing=()

@@ -1,9 +1,5 @@
 #include "nefsim/core/neuron_types.hpp"
 
-#if defined(__SSE2__)
-#include <emmintrin.h>
-#endif
-
 #include <algorithm>
 #include <charconv>
 #include <cmath>
@@ -12,6 +8,7 @@
 #include "nefsim/core/errors.hpp"
 #include "nefsim/core/format.hpp"
 #include "nefsim/core/membrane_lif.hpp"
+#include "lif_kernels.hpp"
 #include "neuron_support.hpp"
 #include "registry.hpp"
 
@@ -19,131 +16,6 @@ namespace nefsim {
 namespace {
 
 using namespace neuron_support;
-
-// Nengo's LIF.step, restructured for speed with results identical to its formula (for finite
-// currents):
-//   1. every neuron takes the whole-step update, whose factor expm1(-dt/tau_rc) is a constant,
-//      or, while still refractory, the factor expm1(-0) = -0, which leaves the voltage
-//      unchanged exactly as the formula does for a step spent refractory (a branch-free,
-//      vectorised pass);
-//   2. the neurons in the refractory list whose refractory period ends within the step then
-//      integrate over the rest of it, with their own expm1;
-//   3. passes 1 and 2 flag the spiking neurons (v > 1) in a byte per neuron; a branch-free
-//      scan of the flags lists them in `active`, and only those compute log1p for their
-//      spike time and join the refractory list.
-// The refractory list holds every neuron whose refractory time stays > 0 after this step's
-// decrement (it joins when it spikes), so pass 2 touches only the few neurons near a spike.
-// Writes the indices i < n with flags[i] == 1 (flags are 0 or 1) to out, ascending, and
-// returns how many. Sixteen flags at a time become a bit mask whose set bits are walked, so
-// the cost follows the spikes, not the neurons (a per-neuron store was 14% of a step).
-std::size_t compact_spikes(const std::uint8_t* flags, std::size_t n, std::uint32_t* out) {
-  std::size_t k = 0, i = 0;
-#if defined(__SSE2__)
-  const __m128i zero = _mm_setzero_si128();
-  for (; i + 16 <= n; i += 16) {
-    const __m128i f = _mm_loadu_si128(reinterpret_cast<const __m128i*>(flags + i));
-    for (unsigned mask = static_cast<unsigned>(_mm_movemask_epi8(_mm_cmpgt_epi8(f, zero))); mask; mask &= mask - 1)
-      out[k++] = static_cast<std::uint32_t>(i + static_cast<std::size_t>(__builtin_ctz(mask)));
-  }
-#endif
-  for (; i < n; ++i) {
-    out[k] = static_cast<std::uint32_t>(i);
-    k += flags[i];
-  }
-  return k;
-}
-
-class LifGroup final : public NeuronGroup {
- public:
-  LifGroup(const Lif& type, std::size_t n, double dt, Rng& rng)
-      : dt_(dt),
-        tau_rc_(type.tau_rc()),
-        tau_ref_(type.tau_ref()),
-        vmin_(type.min_voltage()),
-        spike_(type.amplitude() / dt),
-        em1_(std::expm1(-dt / type.tau_rc())),
-        v_(n),
-        rt_(n, 0.0),
-        spiked_(n, 0),
-        refractory_(n),
-        partial_(n) {
-    for (auto& v : v_) v = rng.uniform();
-  }
-
-  std::size_t step(const double* J, std::uint32_t* active, double* value) override {
-    const std::size_t n = v_.size();
-    double* v = v_.data();
-    double* rt = rt_.data();
-    std::uint8_t* spiked = spiked_.data();
-    const double dt = dt_, vmin = vmin_;
-
-    // 1. Fixed-size blocks let GCC vectorise at -O2 (its cheap cost model wants a trip count
-    //    that is a multiple of the vector width).
-    std::size_t b = 0;
-    for (; b + kBlock <= n; b += kBlock) whole_step(v + b, rt + b, J + b, spiked + b, kBlock);
-    whole_step(v + b, rt + b, J + b, spiked + b, n - b);
-
-    // 2. Split the refractory list into neurons still refractory for the whole step (kept)
-    //    and those leaving it within the step (partial); those at r <= 0 took a whole step.
-    std::uint32_t* refr = refractory_.data();
-    std::uint32_t* partial = partial_.data();
-    std::size_t n_kept = 0, n_partial = 0;
-    for (std::size_t f = 0; f < n_refractory_; ++f) {
-      const std::uint32_t i = refr[f];
-      const double r = rt[i];
-      refr[n_kept] = i;
-      partial[n_partial] = i;
-      n_kept += (r >= dt);
-      n_partial += (r > 0) & (r < dt);
-    }
-    for (std::size_t f = 0; f < n_partial; ++f) {
-      const std::uint32_t i = partial[f];
-      const double delta_t = dt - rt[i];  // in (0, dt], so clip(dt - r, 0, dt) is a no-op
-      const double vn = v[i] - (J[i] - v[i]) * std::expm1(-delta_t / tau_rc_);
-      v[i] = std::max(vn, vmin);
-      spiked[i] = vn > 1;
-    }
-
-    // 3. Spikes, in ascending order.
-    const std::size_t k = compact_spikes(spiked, n, active);
-    for (std::size_t f = 0; f < k; ++f) {
-      const std::uint32_t i = active[f];
-      const double t_spike = dt + tau_rc_ * std::log1p(-(v[i] - 1) / (J[i] - 1));
-      v[i] = 0;
-      rt[i] = tau_ref_ + t_spike;
-      value[f] = spike_;
-      refr[n_kept++] = i;  // at most n: a kept neuron cannot spike
-    }
-    n_refractory_ = n_kept;
-    return k;
-  }
-
-  const double* voltage() const override { return v_.data(); }
-  std::size_t size() const override { return v_.size(); }
-
- private:
-  static constexpr std::size_t kBlock = 64;
-
-  // Always inlined, so that the constant count of the full blocks reaches the vectoriser.
-  [[gnu::always_inline]] void whole_step(double* __restrict v, double* __restrict rt,
-                                         const double* __restrict J,
-                                         std::uint8_t* __restrict spiked, std::size_t count) const {
-    const double dt = dt_, em1 = em1_, vmin = vmin_;
-    for (std::size_t i = 0; i < count; ++i) {
-      const double r = rt[i] - dt;
-      rt[i] = r;
-      const double vn = v[i] - (J[i] - v[i]) * (r <= 0 ? em1 : -0.0);
-      v[i] = std::max(vn, vmin);  // voltages never start below vmin, so exact for all
-      spiked[i] = vn > 1;         // only a whole step can reach 1 here: others keep v <= 1
-    }
-  }
-
-  double dt_, tau_rc_, tau_ref_, vmin_, spike_, em1_;
-  std::vector<double> v_, rt_;
-  std::vector<std::uint8_t> spiked_;                 // 0 or 1 per neuron
-  std::vector<std::uint32_t> refractory_, partial_;  // neuron indices, capacity n
-  std::size_t n_refractory_ = 0;
-};
 
 class LifRateGroup final : public NeuronGroup {
  public:
@@ -290,7 +162,7 @@ void Lif::gain_bias(const Eigen::VectorXd& max_rates, const Eigen::VectorXd& int
 
 std::unique_ptr<NeuronGroup> Lif::make_group(std::size_t n, double dt, Rng& rng) const {
   check_group_args(n, dt);
-  return std::make_unique<LifGroup>(*this, n, dt, rng);
+  return lif_kernels::make_lif_group(*this, n, dt, rng, lif_kernels::available().front().kernel);
 }
 
 // --- LifRate

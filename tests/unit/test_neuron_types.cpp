@@ -3,6 +3,7 @@
 // rate, and the registry's errors.
 
 #include <gtest/gtest.h>
+#include <sleef.h>
 
 #include <algorithm>
 #include <cmath>
@@ -12,6 +13,7 @@
 #include "nefsim/core/distributions.hpp"
 #include "nefsim/core/errors.hpp"
 #include "nefsim/core/neuron_types.hpp"
+#include "lif_kernels.hpp"  // core's private header: the kernels behind the LIF step
 
 using namespace nefsim;
 
@@ -22,9 +24,20 @@ double lif_rate_closed_form(double J, double tau_rc, double tau_ref) {
   return J > 1 ? 1.0 / (tau_ref + tau_rc * std::log(1.0 + 1.0 / (J - 1.0))) : 0.0;
 }
 
-// Nengo 3's LIF.step, transcribed line by line over whole arrays.
+// log1p and expm1, as a pair: the C library's (Nengo's numpy calls them) or SLEEF's scalar
+// deterministic ones, whose bits the vector kernels share.
+struct Math {
+  double (*log1p)(double);
+  double (*expm1)(double);
+};
+const Math kLibm{[](double x) { return std::log1p(x); }, [](double x) { return std::expm1(x); }};
+const Math kSleef{[](double x) { return Sleef_finz_log1pd1_u10purecfma(x); },
+                  [](double x) { return Sleef_finz_expm1d1_u10purecfma(x); }};
+
+// Nengo 3's LIF.step, transcribed line by line over whole arrays, with the given log1p and expm1.
 struct ReferenceLif {
   double dt, tau_rc, tau_ref, min_voltage, amplitude;
+  Math math;
   std::vector<double> voltage, refractory_time;
 
   std::vector<std::uint32_t> step(const std::vector<double>& J) {
@@ -34,10 +47,10 @@ struct ReferenceLif {
       double& rt = refractory_time[i];
       rt -= dt;
       const double delta_t = std::clamp(dt - rt, 0.0, dt);
-      v -= (J[i] - v) * std::expm1(-delta_t / tau_rc);
+      v -= (J[i] - v) * math.expm1(-delta_t / tau_rc);
       const bool spiked = v > 1;
       double t_spike = 0;
-      if (spiked) t_spike = dt + tau_rc * std::log1p(-(v - 1) / (J[i] - 1));
+      if (spiked) t_spike = dt + tau_rc * math.log1p(-(v - 1) / (J[i] - 1));
       if (v < min_voltage) v = min_voltage;
       if (spiked) {
         v = 0;
@@ -188,43 +201,72 @@ TEST(GainBias, Errors) {
   EXPECT_NEAR(Lif(0.02, 0.0).rate(gain[1] + bias[1]), 1e5, 1e-9 * 1e5);
 }
 
-TEST(Lif, MatchesNengoStepBitForBit) {
+// Every kernel this CPU runs (AVX-512, AVX2, portable), stepped as a group against the
+// transcription of Nengo's formula:
+// - with the kernel's own log1p and expm1, bit for bit (spikes, voltages and refractory clocks),
+//   which shows that the restructured step is Nengo's formula operation for operation;
+// - with the C library's (Nengo's own), the same spikes and voltages within 1e-12.
+// The cases: a refractory period that is a whole number of steps, one that is not, none, and a
+// negative voltage floor with negative currents; 300 neurons leave vector tails.
+TEST(Lif, EveryKernelMatchesNengoStep) {
   struct Case {
     double dt, tau_rc, tau_ref, min_voltage, amplitude;
   };
-  // A refractory period that is a whole number of steps, one that is not, none, and a
-  // negative voltage floor with negative currents.
-  for (const Case c : {Case{0.001, 0.02, 0.002, 0, 1}, Case{0.001, 0.02, 0.0015, 0, 1},
-                       Case{0.0005, 0.05, 0.0, 0, 2}, Case{0.001, 0.01, 0.003, -1, 1}}) {
-    const std::size_t n = 300;
-    const Lif lif(c.tau_rc, c.tau_ref, c.min_voltage, c.amplitude);
-    Rng rng(11), ref_rng(11), input(12);
-    auto g = lif.make_group(n, c.dt, rng);
-    ReferenceLif ref{c.dt,
-                     c.tau_rc,
-                     c.tau_ref,
-                     c.min_voltage,
-                     c.amplitude,
-                     std::vector<double>(n),
-                     std::vector<double>(n, 0.0)};
-    for (auto& v : ref.voltage) v = ref_rng.uniform();  // initial state: U(0, 1) in order
-    ASSERT_TRUE(std::equal(ref.voltage.begin(), ref.voltage.end(), g->voltage()));
+  const auto& kernels = lif_kernels::available();
+  ASSERT_STREQ(kernels.back().name, "portable");
+  for (const auto& kernel : kernels) {
+    for (const Case c : {Case{0.001, 0.02, 0.002, 0, 1}, Case{0.001, 0.02, 0.0015, 0, 1},
+                         Case{0.0005, 0.05, 0.0, 0, 2}, Case{0.001, 0.01, 0.003, -1, 1}}) {
+      SCOPED_TRACE(std::string(kernel.name) + ", tau_ref " + std::to_string(c.tau_ref));
+      const std::size_t n = 300;
+      const Lif lif(c.tau_rc, c.tau_ref, c.min_voltage, c.amplitude);
+      Rng rng(11), ref_rng(11), input(12);
+      auto g = lif_kernels::make_lif_group(lif, n, c.dt, rng, kernel.kernel);
+      const auto reference = [&](Math math) {
+        return ReferenceLif{c.dt, c.tau_rc, c.tau_ref, c.min_voltage, c.amplitude, math,
+                            std::vector<double>(n), std::vector<double>(n, 0.0)};
+      };
+      ReferenceLif same = reference(kernel.sleef ? kSleef : kLibm), nengo = reference(kLibm);
+      for (std::size_t i = 0; i < n; ++i) same.voltage[i] = nengo.voltage[i] = ref_rng.uniform();
+      ASSERT_TRUE(std::equal(same.voltage.begin(), same.voltage.end(), g->voltage()));
 
-    const Eigen::MatrixXd base = Uniform(-2, 30).sample(n, 1, input);
-    std::vector<double> J(n);
-    long total_spikes = 0;
-    for (int s = 0; s < 3000; ++s) {
-      for (std::size_t i = 0; i < n; ++i)
-        J[i] = base(static_cast<Eigen::Index>(i), 0) * (1 + 0.5 * std::sin(0.01 * s + i));
-      const Outputs out = step(*g, J);
-      const auto expected = ref.step(J);
-      ASSERT_EQ(out.active, expected) << "step " << s;
-      for (const double v : out.value) ASSERT_EQ(v, c.amplitude / c.dt);
-      ASSERT_TRUE(std::equal(ref.voltage.begin(), ref.voltage.end(), g->voltage())) << "step " << s;
-      total_spikes += static_cast<long>(expected.size());
+      const Eigen::MatrixXd base = Uniform(-2, 30).sample(n, 1, input);
+      std::vector<double> J(n);
+      long total_spikes = 0;
+      for (int s = 0; s < 3000; ++s) {
+        for (std::size_t i = 0; i < n; ++i)
+          J[i] = base(static_cast<Eigen::Index>(i), 0) * (1 + 0.5 * std::sin(0.01 * s + i));
+        const Outputs out = step(*g, J);
+        const auto expected = same.step(J);
+        ASSERT_EQ(out.active, expected) << "step " << s;
+        for (const double v : out.value) ASSERT_EQ(v, c.amplitude / c.dt);
+        ASSERT_TRUE(std::equal(same.voltage.begin(), same.voltage.end(), g->voltage())) << "step " << s;
+        ASSERT_EQ(nengo.step(J), expected) << "step " << s;
+        for (std::size_t i = 0; i < n; ++i) ASSERT_NEAR(nengo.voltage[i], g->voltage()[i], 1e-12) << "step " << s;
+        total_spikes += static_cast<long>(expected.size());
+      }
+      EXPECT_GT(total_spikes, 10000);  // the comparison covered many spikes and refractory exits
     }
-    EXPECT_GT(total_spikes, 10000);  // the comparison covered many spikes and refractory exits
   }
+}
+
+// The kernel Lif::make_group uses is the fastest this CPU runs.
+TEST(Lif, MakeGroupUsesTheFirstKernel) {
+  const auto& kernels = lif_kernels::available();
+  Rng a(3), b(3);
+  auto by_type = Lif().make_group(64, 0.001, a);
+  auto by_kernel = lif_kernels::make_lif_group(Lif(), 64, 0.001, b, kernels.front().kernel);
+  const std::vector<double> J(64, 40.0);
+  for (int s = 0; s < 50; ++s) {
+    ASSERT_EQ(step(*by_type, J).active, step(*by_kernel, J).active);
+    ASSERT_TRUE(std::equal(by_type->voltage(), by_type->voltage() + 64, by_kernel->voltage()));
+  }
+#if defined(__x86_64__)
+  // This machine kind has AVX2 and FMA, so the vector kernels are among those tested above.
+  if (__builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma")) {
+    EXPECT_TRUE(kernels.front().sleef);
+  }
+#endif
 }
 
 TEST(Lif, HandSteppedNeuron) {

@@ -1,0 +1,97 @@
+// The LIF group, the portable kernel and the choice of kernel.
+
+#include "lif_kernels.hpp"
+
+#include <cmath>
+
+#include "lif_step.hpp"
+#include "nefsim/core/neuron_types.hpp"
+#include "nefsim/core/rng.hpp"
+
+namespace nefsim::lif_kernels {
+namespace {
+
+// Plain C++, with the C library's log1p and expm1: on glibc, Nengo's bits exactly.
+struct Portable {
+  static constexpr std::size_t width = 1;
+
+  static std::size_t pass(const Constants& c, double* v, double* rt, const double* J,
+                          std::size_t n, std::uint32_t* active, std::uint32_t* partial,
+                          std::size_t& n_partial) {
+    return pass_one_by_one<Portable>(c, v, rt, J, 0, n, active, 0, partial, n_partial);
+  }
+  static void log1p(double* x, std::size_t m) {
+    for (std::size_t f = 0; f < m; ++f) x[f] = std::log1p(x[f]);
+  }
+  static void expm1(double* x, std::size_t m) {
+    for (std::size_t f = 0; f < m; ++f) x[f] = std::expm1(x[f]);
+  }
+};
+
+std::size_t step_portable(const Constants& c, State& s, const double* J, std::size_t n,
+                          std::uint32_t* active, double* value) {
+  return lif_step<Portable>(c, s, J, n, active, value);
+}
+
+// Nengo's LIF: its state, and the step of the kernel it was given.
+class LifGroup final : public NeuronGroup {
+ public:
+  LifGroup(const Lif& type, std::size_t n, double dt, Rng& rng, Kernel kernel)
+      : constants_{dt,
+                   type.tau_rc(),
+                   type.tau_ref(),
+                   std::expm1(-dt / type.tau_rc()),
+                   type.min_voltage(),
+                   type.amplitude() / dt},
+        kernel_(kernel),
+        v_(n),
+        rt_(n, 0.0),
+        partial_(n),
+        scratch_(n + kScratchPad) {
+    for (auto& v : v_) v = rng.uniform();
+    state_ = {v_.data(), rt_.data(), partial_.data(), 0, scratch_.data()};
+  }
+
+  std::size_t step(const double* J, std::uint32_t* active, double* value) override {
+    return kernel_(constants_, state_, J, v_.size(), active, value);
+  }
+
+  const double* voltage() const override { return v_.data(); }
+  std::size_t size() const override { return v_.size(); }
+
+ private:
+  Constants constants_;
+  Kernel kernel_;
+  std::vector<double> v_, rt_;
+  std::vector<std::uint32_t> partial_;
+  std::vector<double> scratch_;
+  State state_;
+};
+
+std::vector<Named> detect() {
+  std::vector<Named> kernels;
+#if NEFSIM_X86_KERNELS
+  // SLEEF's finz functions use FMA at every width.
+  __builtin_cpu_init();
+  const bool avx2 = __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma");
+  if (avx2 && __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512vl"))
+    kernels.push_back({"avx512", step_avx512, true});
+  if (avx2) kernels.push_back({"avx2", step_avx2, true});
+#endif
+  kernels.push_back({"portable", step_portable, false});
+  return kernels;
+}
+
+}  // namespace
+
+std::unique_ptr<NeuronGroup> make_lif_group(const Lif& type, std::size_t n, double dt, Rng& rng,
+                                            Kernel kernel) {
+  return std::make_unique<LifGroup>(type, n, dt, rng, kernel);
+}
+
+const std::vector<Named>& available() {
+  static const std::vector<Named> kernels = detect();
+  return kernels;
+}
+
+}  // namespace nefsim::lif_kernels
