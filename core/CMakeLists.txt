@@ -31,7 +31,9 @@ if(CMAKE_SYSTEM_PROCESSOR MATCHES "^(x86_64|AMD64|amd64)$")
   set_source_files_properties(src/lif_kernels.cpp PROPERTIES COMPILE_DEFINITIONS NEFSIM_X86_KERNELS=1)
 endif()
 target_include_directories(nefsim_core PRIVATE ${NEFSIM_SLEEF_INCLUDE})
-# OpenBLAS (Debian's libopenblas-dev) for the decoder solve's Gram update and Cholesky.
+# OpenBLAS (Debian's libopenblas-dev) for the decoder solve's Gram update and Cholesky, loaded
+# with dlopen at its first use (src/dense_kernels.cpp says why); found here so that a missing
+# package fails the configure step, not the first solve.
 find_library(NEFSIM_OPENBLAS openblas REQUIRED)
-target_link_libraries(nefsim_core PUBLIC Eigen3::Eigen PRIVATE ${NEFSIM_OPENBLAS} ${NEFSIM_SLEEF})
+target_link_libraries(nefsim_core PUBLIC Eigen3::Eigen PRIVATE ${NEFSIM_SLEEF} ${CMAKE_DL_LIBS})
 nefsim_precompile(nefsim_core)
