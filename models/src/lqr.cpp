@@ -80,12 +80,20 @@ std::vector<Mode> pbh_modes(const MatrixXd& A, const MatrixXd& B) {
   MatrixXd AB(n, n + m);
   AB << A, B;
   const double scale = Eigen::JacobiSVD<MatrixXd>(AB).singularValues()(0);
-  const Eigen::VectorXcd lambdas = Eigen::EigenSolver<MatrixXd>(A, false).eigenvalues();
+  const Eigen::VectorXcd lambdas = eigenvalues(A);
   std::vector<Mode> modes;
-  Eigen::MatrixXcd M = AB.cast<std::complex<double>>();
+  // M = [A - lambda I, B] through its real form [[Re M, -Im M], [Im M, Re M]], whose singular
+  // values are M's, each twice: its smallest is M's n-th. (A real SVD, so this file does not
+  // compile Eigen's complex one as well.)
+  MatrixXd real_form = MatrixXd::Zero(2 * n, 2 * (n + m));
+  real_form.topLeftCorner(n, n + m) = AB;
+  real_form.bottomRightCorner(n, n + m) = AB;
   for (const std::complex<double> lambda : lambdas) {
-    M.leftCols(n).diagonal() = A.diagonal().cast<std::complex<double>>().array() - lambda;
-    const double sigma_min = Eigen::JacobiSVD<Eigen::MatrixXcd>(M).singularValues()(n - 1);
+    real_form.topLeftCorner(n, n).diagonal() = A.diagonal().array() - lambda.real();
+    real_form.block(n, n + m, n, n).diagonal() = A.diagonal().array() - lambda.real();
+    real_form.block(0, n + m, n, n).diagonal().setConstant(lambda.imag());  // -Im M = Im(lambda) I
+    real_form.block(n, 0, n, n).diagonal().setConstant(-lambda.imag());     // Im M = -Im(lambda) I
+    const double sigma_min = Eigen::JacobiSVD<MatrixXd>(real_form).singularValues()(2 * n - 1);
     modes.push_back({lambda, scale > 0 ? sigma_min / scale : 0.0});  // [A, B] = 0 moves nothing
   }
   return modes;
@@ -117,11 +125,6 @@ void require_symmetric(const MatrixXd& M, const char* name) {
                 "'||_F = " + format_number(asymmetry) + ")");
 }
 
-// Ascending.
-Eigen::VectorXd eigenvalues_of_symmetric(const MatrixXd& M) {
-  return Eigen::SelfAdjointEigenSolver<MatrixXd>(M, Eigen::EigenvaluesOnly).eigenvalues();
-}
-
 void validate(const MatrixXd& A, const MatrixXd& B, const MatrixXd& Q, const MatrixXd& R) {
   require_pair(A, B, "CARE");
   const Index n = A.rows(), m = B.cols();
@@ -134,11 +137,11 @@ void validate(const MatrixXd& A, const MatrixXd& B, const MatrixXd& Q, const Mat
   if (!R.allFinite()) throw Error("CARE: R contains a non-finite value");
   require_symmetric(Q, "Q");
   require_symmetric(R, "R");
-  const Eigen::VectorXd q = eigenvalues_of_symmetric(Q);
+  const Eigen::VectorXd q = symmetric_eigenvalues(Q);
   if (q(0) < -kSemidefiniteTol * std::max(std::abs(q(0)), std::abs(q(n - 1))))
     throw Error("CARE: Q must be positive semi-definite (smallest eigenvalue " +
                 format_number(q(0)) + ")");
-  const Eigen::VectorXd r = eigenvalues_of_symmetric(R);
+  const Eigen::VectorXd r = symmetric_eigenvalues(R);
   if (!(r(0) > kDefiniteTol * r(m - 1)))
     throw Error("CARE: R must be positive definite (eigenvalues from " + format_number(r(0)) +
                 " to " + format_number(r(m - 1)) + ")");
@@ -193,6 +196,14 @@ MatrixXd newton_kleinman_step(const MatrixXd& A, const MatrixXd& G, const Matrix
 }
 
 }  // namespace
+
+Eigen::VectorXcd eigenvalues(const MatrixXd& M) {
+  return Eigen::EigenSolver<MatrixXd>(M, false).eigenvalues();
+}
+
+Eigen::VectorXd symmetric_eigenvalues(const MatrixXd& M) {
+  return Eigen::SelfAdjointEigenSolver<MatrixXd>(M, Eigen::EigenvaluesOnly).eigenvalues();
+}
 
 Controllability check_controllability(const MatrixXd& A, const MatrixXd& B) {
   require_pair(A, B, "controllability");
@@ -249,7 +260,7 @@ CareSolution solve_care(const MatrixXd& A, const MatrixXd& B, const MatrixXd& Q_
     ++solution.iterations;
   }
 
-  const double max_real = (A - G * P).eigenvalues().real().maxCoeff();
+  const double max_real = eigenvalues(A - G * P).real().maxCoeff();
   if (!(max_real < 0))
     no_stabilizing_solution(A, B, "the closed loop A - B R^-1 B'P is not stable (largest real "
                             "part of its eigenvalues " + format_number(max_real) + ")");
@@ -276,7 +287,7 @@ LqrDesign design_lqr(const LinearModel& model, const MatrixXd& Q_in, const Matri
   CareSolution care = solve_care(A, B, Q, R);
   LqrDesign design;
   design.K = R.llt().solve(B.transpose() * care.P);
-  design.closed_loop_poles = (A - B * design.K).eigenvalues();
+  design.closed_loop_poles = eigenvalues(A - B * design.K);
   design.P = std::move(care.P);
   design.residual = care.residual;
   return design;

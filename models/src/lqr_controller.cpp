@@ -18,7 +18,7 @@ Eigen::MatrixXd weight_matrix(const ParamValues& p, const std::string& name, Eig
   if (!w.isApprox(w.transpose(), 1e-12)) p.fail(name, "must be symmetric");
   // Checked here, at the parameter, rather than left to the Riccati solver, whose error could
   // only name the design as a whole.
-  const double smallest = Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(w, Eigen::EigenvaluesOnly).eigenvalues().minCoeff();
+  const double smallest = symmetric_eigenvalues(w).minCoeff();
   if (definiteness == Definiteness::semi && smallest < -1e-12 * std::max(1.0, w.norm()))
     p.fail(name, "must be positive semi-definite (smallest eigenvalue " + format_number(smallest) + ")");
   if (definiteness == Definiteness::positive && Eigen::LLT<Eigen::MatrixXd>(w).info() != Eigen::Success)

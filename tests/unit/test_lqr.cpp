@@ -120,16 +120,16 @@ TEST_P(CareRandom, SolvesTheEquationWithASymmetricPsdStabilizingP) {
   const MatrixXd Q = C.transpose() * C;
   const MatrixXd D = random_matrix(m, m, gen);
   const MatrixXd R = D.transpose() * D + 0.1 * MatrixXd::Identity(m, m);
-  ASSERT_EQ(max_real(A.eigenvalues()) < 0, plant.stable) << "the plant is not as named";
+  ASSERT_EQ(max_real(eigenvalues(A)) < 0, plant.stable) << "the plant is not as named";
 
   const LqrDesign d = design_lqr({A, B, {}}, Q, R);
   EXPECT_LT(residual_of(A, B, Q, R, d.P), 1e-10);
   EXPECT_LT(d.residual, 1e-10);
   EXPECT_LE((d.P - d.P.transpose()).norm(), 1e-12 * d.P.norm());
-  const VectorXd p = Eigen::SelfAdjointEigenSolver<MatrixXd>(d.P).eigenvalues();
+  const VectorXd p = symmetric_eigenvalues(d.P);
   EXPECT_GE(p.minCoeff(), -1e-10 * p.maxCoeff());
   EXPECT_LT(max_real(d.closed_loop_poles), 0);
-  EXPECT_LT(max_real((A - B * d.K).eigenvalues()), 0);
+  EXPECT_LT(max_real(eigenvalues(A - B * d.K)), 0);
   EXPECT_LT((d.K - R.inverse() * B.transpose() * d.P).norm(), 1e-10 * d.K.norm());
 }
 

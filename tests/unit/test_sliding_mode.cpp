@@ -93,7 +93,7 @@ TEST(SlidingMode, ReducedDynamicsAreStable) {
   const SlidingMotion s = sliding_motion(cartpole(), C);
   EXPECT_NEAR((s.N.transpose() * s.N - MatrixXd::Identity(3, 3)).norm(), 0, 1e-12);
   EXPECT_NEAR((C * s.N).norm(), 0, 1e-12);
-  const Eigen::VectorXcd poles = s.Ar.eigenvalues();
+  const Eigen::VectorXcd poles = eigenvalues(s.Ar);
   for (Eigen::Index i = 0; i < poles.size(); ++i) EXPECT_LT(poles[i].real(), -0.1) << poles.transpose();
 }
 

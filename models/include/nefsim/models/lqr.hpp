@@ -39,4 +39,9 @@ struct LqrDesign {
 /// a vector is its diagonal. Throws nefsim::Error with the reason when the design fails.
 LqrDesign design_lqr(const LinearModel& model, const Eigen::MatrixXd& Q, const Eigen::MatrixXd& R);
 
+/// The eigenvalues of a square matrix, and of a symmetric one (ascending): Eigen's solvers,
+/// compiled once here rather than in every file that needs them (they are slow to compile).
+Eigen::VectorXcd eigenvalues(const Eigen::MatrixXd& M);
+Eigen::VectorXd symmetric_eigenvalues(const Eigen::MatrixXd& M);
+
 }  // namespace nefsim::models
