@@ -32,8 +32,8 @@ if(CMAKE_SYSTEM_PROCESSOR MATCHES "^(x86_64|AMD64|amd64)$")
 endif()
 target_include_directories(nefsim_core PRIVATE ${NEFSIM_SLEEF_INCLUDE})
 # OpenBLAS (Debian's libopenblas-dev) for the decoder solve's Gram update and Cholesky, loaded
-# with dlopen at its first use (src/dense_kernels.cpp says why); found here so that a missing
-# package fails the configure step, not the first solve.
-find_library(NEFSIM_OPENBLAS openblas REQUIRED)
+# with dlopen at its first use (src/dense_kernels.cpp says why); the library it loads is found
+# here, so that a missing package fails the configure step, not the first solve.
+find_library(NEFSIM_OPENBLAS NAMES libopenblas.so.0 REQUIRED)
 target_link_libraries(nefsim_core PUBLIC Eigen3::Eigen PRIVATE ${NEFSIM_SLEEF} ${CMAKE_DL_LIBS})
 nefsim_precompile(nefsim_core)

@@ -31,9 +31,8 @@ target_link_libraries(nefsim_tests PRIVATE nefsim_frontend nefsim_models nefsim_
 # The Loihi backend's private headers (loihi/discretize.hpp, ...), for its unit tests.
 target_include_directories(nefsim_tests PRIVATE ${PROJECT_SOURCE_DIR}/backends)
 # And core's (lif_kernels.hpp), so that every LIF kernel the CPU runs is tested, not only the one
-# in use, against a reference with SLEEF's scalar functions.
-target_include_directories(nefsim_tests PRIVATE ${PROJECT_SOURCE_DIR}/core/src ${NEFSIM_SLEEF_INCLUDE})
-target_link_libraries(nefsim_tests PRIVATE ${NEFSIM_SLEEF})
+# in use.
+target_include_directories(nefsim_tests PRIVATE ${PROJECT_SOURCE_DIR}/core/src)
 target_compile_definitions(nefsim_tests PRIVATE
   NEFSIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   NEFSIM_CLI="$<TARGET_FILE:nefsim>")

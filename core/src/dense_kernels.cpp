@@ -57,6 +57,9 @@ void bind(void* lib, Fn& fn, const char* name) {
   if (!fn) throw Error(std::string("OpenBLAS (libopenblas.so.0) has no ") + name);
 }
 
+// setenv is not thread-safe; nefsim has no other thread of its own at its first solve (a sweep
+// runs its rows as processes). When something loaded OpenBLAS first (LD_PRELOAD, a host
+// program), that load's choice stands: slower, perhaps, never wrong.
 OpenBlas load() {
   constexpr const char* kVar = "OPENBLAS_CORETYPE";
   const char* user = std::getenv(kVar);
@@ -75,10 +78,15 @@ OpenBlas load() {
     throw Error("cannot load OpenBLAS (libopenblas.so.0), which the decoder solve needs: " + why +
                 "; install Debian's libopenblas-dev (./dev.sh does)");
   OpenBlas b{};
-  bind(lib, b.dsyrk, "dsyrk_");
-  bind(lib, b.dpotrf, "dpotrf_");
-  bind(lib, b.dpotrs, "dpotrs_");
-  bind(lib, b.set_num_threads, "openblas_set_num_threads");
+  try {
+    bind(lib, b.dsyrk, "dsyrk_");
+    bind(lib, b.dpotrf, "dpotrf_");
+    bind(lib, b.dpotrs, "dpotrs_");
+    bind(lib, b.set_num_threads, "openblas_set_num_threads");
+  } catch (...) {
+    dlclose(lib);
+    throw;
+  }
   return b;  // never unloaded: its threads live as long as the process
 }
 

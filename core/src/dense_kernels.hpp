@@ -1,9 +1,10 @@
 #pragma once
 // The few dense kernels the decoder solve spends its time in, on OpenBLAS: its Cholesky is
 // about 3x faster than Eigen's LLT on this project's machines (n = 2048: 0.063 s vs 0.186 s).
-// OpenBLAS's results depend on its thread count, so every call runs with the same fixed
-// count, whatever the machine, the environment (OPENBLAS_NUM_THREADS) or nefsim's own
-// parallelism: same inputs, same bits.
+// OpenBLAS's results depend on its thread count and on the kernels it runs, so every call runs
+// with the same fixed count, and the kernels are chosen from the CPU (dense_kernels.cpp),
+// whatever the environment (OPENBLAS_NUM_THREADS, OPENBLAS_CORETYPE) or nefsim's own
+// parallelism: same inputs and CPU, same bits.
 
 #include <cstddef>
 #include <memory>

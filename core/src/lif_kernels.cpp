@@ -4,6 +4,8 @@
 
 #include <cmath>
 
+#include <sleef.h>
+
 #include "lif_step.hpp"
 #include "nefsim/core/neuron_types.hpp"
 #include "nefsim/core/rng.hpp"
@@ -36,14 +38,14 @@ std::size_t step_portable(const Constants& c, State& s, const double* J, std::si
 // Nengo's LIF: its state, and the step of the kernel it was given.
 class LifGroup final : public NeuronGroup {
  public:
-  LifGroup(const Lif& type, std::size_t n, double dt, Rng& rng, Kernel kernel)
+  LifGroup(const Lif& type, std::size_t n, double dt, Rng& rng, const Named& kernel)
       : constants_{dt,
                    type.tau_rc(),
                    type.tau_ref(),
-                   std::expm1(-dt / type.tau_rc()),
+                   kernel.expm1(-dt / type.tau_rc()),
                    type.min_voltage(),
                    type.amplitude() / dt},
-        kernel_(kernel),
+        kernel_(kernel.kernel),
         v_(n),
         rt_(n, 0.0),
         partial_(n),
@@ -68,6 +70,14 @@ class LifGroup final : public NeuronGroup {
   State state_;
 };
 
+double libm_log1p(double x) { return std::log1p(x); }
+double libm_expm1(double x) { return std::expm1(x); }
+#if NEFSIM_X86_KERNELS
+// SLEEF's scalar finz functions (they need FMA, as the vector kernels do).
+double sleef_log1p(double x) { return Sleef_finz_log1pd1_u10purecfma(x); }
+double sleef_expm1(double x) { return Sleef_finz_expm1d1_u10purecfma(x); }
+#endif
+
 std::vector<Named> detect() {
   std::vector<Named> kernels;
 #if NEFSIM_X86_KERNELS
@@ -75,17 +85,17 @@ std::vector<Named> detect() {
   __builtin_cpu_init();
   const bool avx2 = __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma");
   if (avx2 && __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512vl"))
-    kernels.push_back({"avx512", step_avx512, true});
-  if (avx2) kernels.push_back({"avx2", step_avx2, true});
+    kernels.push_back({"avx512", step_avx512, sleef_log1p, sleef_expm1});
+  if (avx2) kernels.push_back({"avx2", step_avx2, sleef_log1p, sleef_expm1});
 #endif
-  kernels.push_back({"portable", step_portable, false});
+  kernels.push_back({"portable", step_portable, libm_log1p, libm_expm1});
   return kernels;
 }
 
 }  // namespace
 
 std::unique_ptr<NeuronGroup> make_lif_group(const Lif& type, std::size_t n, double dt, Rng& rng,
-                                            Kernel kernel) {
+                                            const Named& kernel) {
   return std::make_unique<LifGroup>(type, n, dt, rng, kernel);
 }
 

@@ -15,8 +15,8 @@
 //      next step (0 < r - dt < dt);
 //   3. the listed neurons spike: t = dt + tau_rc log1p(-(v - 1) / (J - 1)), v = 0,
 //      rt = tau_ref + t, and one whose new clock ends within the next step is listed too.
-// This is Nengo's formula operation for operation, so a kernel differs from it only in its
-// log1p and expm1: the vector kernels use SLEEF's deterministic ("finz", 1-ulp) functions,
+// For finite currents this is Nengo's formula operation for operation, so a kernel differs from
+// it only in its log1p and expm1 (an infinite current can give NaN where Nengo spikes): the vector kernels use SLEEF's deterministic ("finz", 1-ulp) functions,
 // which give the same bits at every vector width, so every CPU with AVX2 and FMA gives the
 // same spikes and voltages; the portable kernel uses the C library's (as Nengo's numpy does).
 
@@ -59,7 +59,11 @@ using Kernel = std::size_t (*)(const Constants& c, State& s, const double* J, st
 struct Named {
   const char* name;
   Kernel kernel;
-  bool sleef;  // true: SLEEF's log1p and expm1; false: the C library's
+  // The kernel's log1p and expm1 one value at a time, with the bits of its vector ones: the
+  // group computes its whole-step factor expm1(-dt / tau_rc) with this expm1, and a test
+  // transcribes Nengo's formula with both.
+  double (*log1p)(double);
+  double (*expm1)(double);
 };
 
 // The kernels this CPU can run, fastest first; Lif::make_group uses the first.
@@ -67,7 +71,7 @@ const std::vector<Named>& available();
 
 // n neurons of `type` stepped by `kernel`, with voltages U(0, 1) drawn from rng.
 std::unique_ptr<NeuronGroup> make_lif_group(const Lif& type, std::size_t n, double dt, Rng& rng,
-                                            Kernel kernel);
+                                            const Named& kernel);
 
 // The per-instruction-set kernels (defined on x86-64 only).
 std::size_t step_avx2(const Constants& c, State& s, const double* J, std::size_t n,

@@ -162,7 +162,7 @@ void Lif::gain_bias(const Eigen::VectorXd& max_rates, const Eigen::VectorXd& int
 
 std::unique_ptr<NeuronGroup> Lif::make_group(std::size_t n, double dt, Rng& rng) const {
   check_group_args(n, dt);
-  return lif_kernels::make_lif_group(*this, n, dt, rng, lif_kernels::available().front().kernel);
+  return lif_kernels::make_lif_group(*this, n, dt, rng, lif_kernels::available().front());
 }
 
 // --- LifRate

@@ -3,7 +3,6 @@
 // rate, and the registry's errors.
 
 #include <gtest/gtest.h>
-#include <sleef.h>
 
 #include <algorithm>
 #include <cmath>
@@ -24,15 +23,13 @@ double lif_rate_closed_form(double J, double tau_rc, double tau_ref) {
   return J > 1 ? 1.0 / (tau_ref + tau_rc * std::log(1.0 + 1.0 / (J - 1.0))) : 0.0;
 }
 
-// log1p and expm1, as a pair: the C library's (Nengo's numpy calls them) or SLEEF's scalar
-// deterministic ones, whose bits the vector kernels share.
+// log1p and expm1, as a pair: a kernel's own (lif_kernels::Named), or the C library's, which
+// Nengo's numpy calls.
 struct Math {
   double (*log1p)(double);
   double (*expm1)(double);
 };
 const Math kLibm{[](double x) { return std::log1p(x); }, [](double x) { return std::expm1(x); }};
-const Math kSleef{[](double x) { return Sleef_finz_log1pd1_u10purecfma(x); },
-                  [](double x) { return Sleef_finz_expm1d1_u10purecfma(x); }};
 
 // Nengo 3's LIF.step, transcribed line by line over whole arrays, with the given log1p and expm1.
 struct ReferenceLif {
@@ -203,11 +200,13 @@ TEST(GainBias, Errors) {
 
 // Every kernel this CPU runs (AVX-512, AVX2, portable), stepped as a group against the
 // transcription of Nengo's formula:
-// - with the kernel's own log1p and expm1, bit for bit (spikes, voltages and refractory clocks),
-//   which shows that the restructured step is Nengo's formula operation for operation;
+// - with the kernel's own log1p and expm1, the same spikes and voltages bit for bit at every
+//   step (a refractory clock off by a bit would show in a later voltage), which shows that the
+//   restructured step is Nengo's formula operation for operation;
 // - with the C library's (Nengo's own), the same spikes and voltages within 1e-12.
 // The cases: a refractory period that is a whole number of steps, one that is not, none, and a
-// negative voltage floor with negative currents; 300 neurons leave vector tails.
+// negative voltage floor with negative currents; 303 neurons leave a tail after the last whole
+// vector of 4 and of 8.
 TEST(Lif, EveryKernelMatchesNengoStep) {
   struct Case {
     double dt, tau_rc, tau_ref, min_voltage, amplitude;
@@ -218,15 +217,15 @@ TEST(Lif, EveryKernelMatchesNengoStep) {
     for (const Case c : {Case{0.001, 0.02, 0.002, 0, 1}, Case{0.001, 0.02, 0.0015, 0, 1},
                          Case{0.0005, 0.05, 0.0, 0, 2}, Case{0.001, 0.01, 0.003, -1, 1}}) {
       SCOPED_TRACE(std::string(kernel.name) + ", tau_ref " + std::to_string(c.tau_ref));
-      const std::size_t n = 300;
+      const std::size_t n = 303;
       const Lif lif(c.tau_rc, c.tau_ref, c.min_voltage, c.amplitude);
       Rng rng(11), ref_rng(11), input(12);
-      auto g = lif_kernels::make_lif_group(lif, n, c.dt, rng, kernel.kernel);
+      auto g = lif_kernels::make_lif_group(lif, n, c.dt, rng, kernel);
       const auto reference = [&](Math math) {
         return ReferenceLif{c.dt, c.tau_rc, c.tau_ref, c.min_voltage, c.amplitude, math,
                             std::vector<double>(n), std::vector<double>(n, 0.0)};
       };
-      ReferenceLif same = reference(kernel.sleef ? kSleef : kLibm), nengo = reference(kLibm);
+      ReferenceLif same = reference({kernel.log1p, kernel.expm1}), nengo = reference(kLibm);
       for (std::size_t i = 0; i < n; ++i) same.voltage[i] = nengo.voltage[i] = ref_rng.uniform();
       ASSERT_TRUE(std::equal(same.voltage.begin(), same.voltage.end(), g->voltage()));
 
@@ -255,7 +254,7 @@ TEST(Lif, MakeGroupUsesTheFirstKernel) {
   const auto& kernels = lif_kernels::available();
   Rng a(3), b(3);
   auto by_type = Lif().make_group(64, 0.001, a);
-  auto by_kernel = lif_kernels::make_lif_group(Lif(), 64, 0.001, b, kernels.front().kernel);
+  auto by_kernel = lif_kernels::make_lif_group(Lif(), 64, 0.001, b, kernels.front());
   const std::vector<double> J(64, 40.0);
   for (int s = 0; s < 50; ++s) {
     ASSERT_EQ(step(*by_type, J).active, step(*by_kernel, J).active);
@@ -264,7 +263,7 @@ TEST(Lif, MakeGroupUsesTheFirstKernel) {
 #if defined(__x86_64__)
   // This machine kind has AVX2 and FMA, so the vector kernels are among those tested above.
   if (__builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma")) {
-    EXPECT_TRUE(kernels.front().sleef);
+    EXPECT_STRNE(kernels.front().name, "portable");
   }
 #endif
 }
@@ -339,7 +338,8 @@ TEST(Lif, InitialVoltageUniformAndNotRefractory) {
   const double v0 = g->voltage()[2];
   const std::vector<double> J(5, 0.5);
   step(*g, J);
-  EXPECT_EQ(g->voltage()[2], v0 - (0.5 - v0) * std::expm1(-0.001 / 0.02));
+  // (The whole-step factor is computed with the kernel's own expm1.)
+  EXPECT_EQ(g->voltage()[2], v0 - (0.5 - v0) * lif_kernels::available().front().expm1(-0.001 / 0.02));
 }
 
 TEST(RectifiedLinear, RateAndGroup) {
