@@ -137,6 +137,15 @@ def _state_columns(labels):
     return cart, sorted(links)
 
 
+def _probe_columns(run, name, report, what):
+    """The value columns of a probe's file (its header without t); None (reported) when missing."""
+    header = run.probe_header(name)
+    if header is None:
+        report.skip(what, "missing probe file %s" % run.probe_path(name))
+        return None
+    return header[1:]
+
+
 def _read_probe(run, name, report, what, columns=None):
     series = run.read_probe(name, columns)
     if series is None:
@@ -241,12 +250,8 @@ def _control_force(run, report):
             report.skip("control force", "metric '%s' names value %d of probe '%s', which has %d"
                         % (spec.get("name"), index, probe, size))
             return None
-        series = run.read_probe(probe, [index])
+        series = _read_probe(run, probe, report, "control force", [index])
         if series is None:
-            report.skip("control force", "missing probe file %s" % run.probe_path(probe))
-            return None
-        if len(series[0]) == 0:
-            report.skip("control force", "probe '%s' has no samples" % probe)
             return None
         force.series = (series[0], series[1][:, 0])
         return force
@@ -314,12 +319,11 @@ def _raster_window(t, events, duration):
 
 def _control_with_raster(run, force, name, info, out_dir, fmt, report):
     stem = "control_" + name
-    header = run.probe_header(name)
-    if header is None:
-        report.skip(stem, "missing probe file %s" % run.probe_path(name))
+    columns = _probe_columns(run, name, report, stem)
+    if columns is None:
         return
-    size = len(header) - 1
-    labels = info.get("labels") or header[1:]
+    size = len(columns)
+    labels = info.get("labels") or columns
     if size <= 0:
         report.skip(stem, "probe '%s' has no neurons" % name)
         return
@@ -529,11 +533,10 @@ def _weights(run, out_dir, fmt, report):
         return  # Not a learning run: nothing to say.
     for name, info in probes:
         stem = "weights_" + name
-        header = run.probe_header(name)
-        if header is None:
-            report.skip(stem, "missing probe file %s" % run.probe_path(name))
+        columns = _probe_columns(run, name, report, stem)
+        if columns is None:
             continue
-        size = len(header) - 1
+        size = len(columns)
         shape = _weights_shape(run, info, size)
         rows, cols = shape if shape else (1, size)
         per_row = max(1, MAX_WEIGHT_LINES // rows) if rows <= MAX_WEIGHT_LINES else 1
@@ -596,11 +599,10 @@ def _signals(run, plant_probes, force, out_dir, fmt, report):
         others = others[:MAX_SIGNAL_PANELS]
     loaded = []
     for name, info in others:
-        header = run.probe_header(name)
-        if header is None:
-            report.skip("signals: probe " + name, "missing probe file %s" % run.probe_path(name))
+        columns = _probe_columns(run, name, report, "signals: probe " + name)
+        if columns is None:
             continue
-        size = len(header) - 1
+        size = len(columns)
         chosen = subsample(size, MAX_SIGNAL_LINES)
         series = _read_probe(run, name, report, "signals: probe " + name, chosen)
         if series is None:
