@@ -51,11 +51,13 @@ class LifGroup final : public NeuronGroup {
         partial_(n),
         scratch_(n + kScratchPad) {
     for (auto& v : v_) v = rng.uniform();
-    state_ = {v_.data(), rt_.data(), partial_.data(), 0, scratch_.data()};
   }
 
   std::size_t step(const double* J, std::uint32_t* active, double* value) override {
-    return kernel_(constants_, state_, J, v_.size(), active, value);
+    State s{v_.data(), rt_.data(), partial_.data(), n_partial_, scratch_.data()};
+    const std::size_t k = kernel_(constants_, s, J, v_.size(), active, value);
+    n_partial_ = s.n_partial;
+    return k;
   }
 
   const double* voltage() const override { return v_.data(); }
@@ -66,8 +68,8 @@ class LifGroup final : public NeuronGroup {
   Kernel kernel_;
   std::vector<double> v_, rt_;
   std::vector<std::uint32_t> partial_;
+  std::size_t n_partial_ = 0;  // neurons listed in partial_ for the next step
   std::vector<double> scratch_;
-  State state_;
 };
 
 double libm_log1p(double x) { return std::log1p(x); }
