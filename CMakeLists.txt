@@ -62,11 +62,15 @@ find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(Boost 1.74 REQUIRED COMPONENTS program_options)
 find_package(yaml-cpp REQUIRED)
 find_package(Threads REQUIRED)
+# summary.json, map and sweep outputs (README "Dependencies" says why).
+find_package(nlohmann_json 3.10 REQUIRED)
 
 add_subdirectory(core)
 add_subdirectory(models)
 add_subdirectory(frontend)
 add_subdirectory(backends)
+add_subdirectory(run)
+include(cmake/install.cmake)
 
 
 if(NEFSIM_BUILD_TESTS)

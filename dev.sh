@@ -2,14 +2,16 @@
 # One entry point for developers and CI: installs what is missing, builds, runs.
 #   ./dev.sh example         build and run the flagship example, the spiking-LQR cartpole, and
 #                            draw its figures (writes out/cartpole_spiking_lqr and its figures/)
-#   ./dev.sh test            build and run the whole test suite
+#   ./dev.sh test            build and run the whole test suite (with the installed-package check,
+#                            tests/package/check_installed_package.sh)
 #   ./dev.sh test-sanitize   the same under AddressSanitizer and UndefinedBehaviorSanitizer
 #   ./dev.sh bench           build and run the benchmarks (bench/README.md)
 set -euo pipefail
 cd "$(dirname "$0")"
 
 packages=(cmake g++ libeigen3-dev libboost-graph-dev libboost-program-options-dev libyaml-cpp-dev
-          libopenblas-dev libsleef-dev libgtest-dev googletest libbenchmark-dev python3-matplotlib)
+          libopenblas-dev libsleef-dev nlohmann-json3-dev libgtest-dev googletest libbenchmark-dev
+          python3-matplotlib)
 
 install_missing() {
   local missing=()
@@ -27,22 +29,25 @@ install_missing() {
 
 jobs=$(nproc 2>/dev/null || echo 2)
 
-build() {  # build DIR [cmake args...]
+# configure DIR [cmake args...]; each command then builds only the targets it runs.
+configure() {
   local dir=$1; shift
   cmake -S . -B "$dir" -DCMAKE_BUILD_TYPE=Release "$@" >/dev/null
-  cmake --build "$dir" -j "$jobs"
 }
 
 case "${1:-}" in
   example)
     install_missing
-    build build
+    configure build
+    cmake --build build -j "$jobs" --target nefsim nefsim_plot
     build/bin/nefsim run examples/cartpole_spiking_lqr.yaml --out out/cartpole_spiking_lqr
     build/bin/nefsim plot out/cartpole_spiking_lqr
     ;;
   test)
     install_missing
-    build build
+    # Everything but the benchmarks (bench/run_benchmarks.sh turns them back on in build/).
+    configure build -DNEFSIM_BUILD_BENCH=OFF
+    cmake --build build -j "$jobs"
     ctest --test-dir build --output-on-failure -j "$jobs"
     ;;
   test-sanitize)
@@ -52,9 +57,10 @@ case "${1:-}" in
     # alignment, object-size, vptr) are left to ASan, which reports null and out-of-bounds
     # accesses itself; instrumenting every Eigen member access for them costs 40 % of the
     # build. UBSan keeps its arithmetic checks (signed overflow, shifts, float casts, bounds).
-    build build-sanitize -DNEFSIM_SANITIZE=address,undefined -DNEFSIM_BUILD_BENCH=OFF \
+    configure build-sanitize -DNEFSIM_SANITIZE=address,undefined -DNEFSIM_BUILD_BENCH=OFF \
       -DCMAKE_BUILD_TYPE=RelWithDebInfo \
       -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g1 -DNDEBUG -fno-sanitize=null,alignment,object-size,vptr"
+    cmake --build build-sanitize -j "$jobs"
     ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1 \
       ctest --test-dir build-sanitize --output-on-failure -j "$jobs"
     ;;

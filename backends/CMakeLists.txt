@@ -16,7 +16,7 @@ add_library(nefsim_backends
   loihi/loihi_simulator.cpp
   loihi/map_report.cpp
 )
-target_include_directories(nefsim_backends PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
+target_include_directories(nefsim_backends PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
                                            PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(nefsim_backends PUBLIC nefsim_core PRIVATE yaml-cpp)
 nefsim_precompile(nefsim_backends)

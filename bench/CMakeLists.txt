@@ -3,10 +3,10 @@
 find_package(benchmark REQUIRED)
 
 add_executable(bench_engine bench_engine.cpp)
-target_link_libraries(bench_engine PRIVATE nefsim_frontend nefsim_backends benchmark::benchmark)
+target_link_libraries(bench_engine PRIVATE nefsim_run benchmark::benchmark)
 # The model files the benchmarks load (examples/communication_channel.yaml).
 target_compile_definitions(bench_engine PRIVATE NEFSIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 add_executable(bench_control bench_control.cpp)
-target_link_libraries(bench_control PRIVATE nefsim_frontend nefsim_backends benchmark::benchmark)
+target_link_libraries(bench_control PRIVATE nefsim_run benchmark::benchmark)
 target_compile_definitions(bench_control PRIVATE NEFSIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

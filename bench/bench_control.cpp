@@ -12,6 +12,7 @@
 #include "nefsim/backends/loihi_report.hpp"
 #include "nefsim/frontend/builder.hpp"
 #include "nefsim/frontend/model_file.hpp"
+#include "nefsim/run/load.hpp"
 
 namespace {
 
@@ -31,7 +32,7 @@ void run_model_text(benchmark::State& state, const std::string& text, const std:
   BuiltModel model;
   double dt = 0.001;
   try {
-    const frontend::ModelFile file = frontend::parse_model_text(text, name);
+    const frontend::ModelFile file = nefsim::parse_model_text(text, name);
     dt = file.run.dt;
     model = frontend::build(file.network, {dt});
   } catch (const std::exception& e) {
@@ -92,7 +93,7 @@ void BM_LoihiMap2048(benchmark::State& state) {
   }
   text.replace(at, from.size(), to);
   for (auto _ : state) {
-    const frontend::ModelFile file = frontend::parse_model_text(text, "cartpole_spiking_lqr (2048)");
+    const frontend::ModelFile file = nefsim::parse_model_text(text, "cartpole_spiking_lqr (2048)");
     const loihi::MapReport report = loihi::map_report(frontend::build(file.network, {file.run.dt}), "");
     benchmark::DoNotOptimize(report.cores);
   }

@@ -27,6 +27,7 @@
 #include "nefsim/core/synapse.hpp"
 #include "nefsim/frontend/builder.hpp"
 #include "nefsim/frontend/model_file.hpp"
+#include "nefsim/run/load.hpp"
 #include "nefsim/frontend/network.hpp"
 
 namespace {
@@ -50,7 +51,7 @@ double peak_rss_mib() {
 
 /// The README's example, as shipped.
 frontend::Network channel_model() {
-  return frontend::load_model_file(std::string(NEFSIM_SOURCE_DIR) + "/examples/communication_channel.yaml").network;
+  return nefsim::load_model_file(std::string(NEFSIM_SOURCE_DIR) + "/examples/communication_channel.yaml").network;
 }
 
 void BM_CommunicationChannel(benchmark::State& state) {
@@ -124,7 +125,7 @@ void BM_PesChannel(benchmark::State& state) {
     return;
   }
   try {
-    model = frontend::build(frontend::parse_model_text(text, "pes.yaml").network, {kDt});
+    model = frontend::build(nefsim::parse_model_text(text, "pes.yaml").network, {kDt});
   } catch (const std::exception& e) {
     state.SkipWithError(e.what());
     return;

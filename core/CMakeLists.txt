@@ -14,8 +14,9 @@ add_library(nefsim_core
   src/node_model.cpp
   src/value_function.cpp
   src/parameters.cpp
+  src/node_model_registry.cpp
 )
-target_include_directories(nefsim_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_include_directories(nefsim_core PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
 
 # The LIF step's vector kernels (src/lif_kernels.hpp), one file per instruction set, each built
 # for its own and chosen at run time from what the CPU has; they use SLEEF (Debian's
@@ -37,3 +38,13 @@ target_include_directories(nefsim_core PRIVATE ${NEFSIM_SLEEF_INCLUDE})
 find_library(NEFSIM_OPENBLAS NAMES libopenblas.so.0 REQUIRED)
 target_link_libraries(nefsim_core PUBLIC Eigen3::Eigen PRIVATE ${NEFSIM_SLEEF} ${CMAKE_DL_LIBS})
 nefsim_precompile(nefsim_core)
+# Usage requirements that programs built against the library must share with it. Eigen aligns
+# heap blocks to what the instruction set wants (32 bytes with -march=x86-64-v3, through its own
+# malloc wrapper; 16 without AVX, plain malloc), so a program built with default flags that
+# frees a matrix the library allocated, or the reverse, would corrupt the heap. Fixing the
+# heap and the static (fixed-size member) alignment at 32 makes every translation unit, the
+# library's and its users', allocate and lay out Eigen objects alike; an x86-64-v3 build
+# already uses 32.
+target_compile_definitions(nefsim_core PUBLIC EIGEN_MAX_ALIGN_BYTES=32 EIGEN_MAX_STATIC_ALIGN_BYTES=32)
+# The headers use C++20 (std::span).
+target_compile_features(nefsim_core PUBLIC cxx_std_20)

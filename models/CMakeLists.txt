@@ -12,6 +12,6 @@ add_library(nefsim_models
   src/devices/lui_board.cpp
   src/node_model_types.cpp
 )
-target_include_directories(nefsim_models PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_include_directories(nefsim_models PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
 target_link_libraries(nefsim_models PUBLIC nefsim_core)
 nefsim_precompile(nefsim_models)

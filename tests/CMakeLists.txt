@@ -26,13 +26,17 @@ add_executable(nefsim_tests
   unit/test_learning.cpp
   unit/test_sweep.cpp
   unit/test_few_neuron.cpp
+  unit/test_run_api.cpp
 )
-target_link_libraries(nefsim_tests PRIVATE nefsim_frontend nefsim_models nefsim_backends yaml-cpp GTest::gtest_main)
+target_link_libraries(nefsim_tests PRIVATE nefsim_run yaml-cpp GTest::gtest_main)
 # The Loihi backend's private headers (loihi/discretize.hpp, ...), for its unit tests.
 target_include_directories(nefsim_tests PRIVATE ${PROJECT_SOURCE_DIR}/backends)
 # And core's (lif_kernels.hpp), so that every LIF kernel the CPU runs is tested, not only the one
 # in use.
 target_include_directories(nefsim_tests PRIVATE ${PROJECT_SOURCE_DIR}/core/src)
+# And the C++ examples' flagship network (examples/cpp/flagship.hpp), which the run API's tests
+# compare with the model file.
+target_include_directories(nefsim_tests PRIVATE ${PROJECT_SOURCE_DIR}/examples/cpp)
 target_compile_definitions(nefsim_tests PRIVATE
   NEFSIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   NEFSIM_CLI="$<TARGET_FILE:nefsim>")
@@ -51,3 +55,16 @@ add_test(NAME Plot.PythonPackage
 set_tests_properties(Plot.PythonPackage PROPERTIES
   ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/share/nefsim/python;NEFSIM_CLI=$<TARGET_FILE:nefsim>;MPLBACKEND=Agg"
   TIMEOUT 300)
+
+# The installed CMake package and the C++ examples built against it (examples/cpp). Not in a
+# sanitizer build: its libraries need the sanitizer runtime, which the package does not export.
+if(NOT NEFSIM_SANITIZE)
+  add_test(NAME Package.InstalledExamples
+    COMMAND ${PROJECT_SOURCE_DIR}/tests/package/check_installed_package.sh ${CMAKE_BINARY_DIR} ${PROJECT_SOURCE_DIR})
+  set_tests_properties(Package.InstalledExamples PROPERTIES LABELS integration TIMEOUT 600)
+endif()
+
+# Every public header compiles on its own (a program may include any one first).
+add_test(NAME Package.HeadersCompileAlone
+  COMMAND ${PROJECT_SOURCE_DIR}/tests/package/headers_compile_alone.sh ${CMAKE_CXX_COMPILER} ${PROJECT_SOURCE_DIR})
+set_tests_properties(Package.HeadersCompileAlone PROPERTIES LABELS integration TIMEOUT 600)

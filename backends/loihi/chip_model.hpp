@@ -21,6 +21,7 @@
 
 #include <Eigen/Dense>
 
+#include "nefsim/backends/backend.hpp"
 #include "nefsim/core/built_model.hpp"
 
 namespace nefsim::loihi {
@@ -139,6 +140,8 @@ struct ChipModel {
   /// Decoders solved again against the chip's tuning curves: per model connection, the
   /// solve's RMSE (empty where the connection is not decoded).
   std::vector<std::optional<SolveReport>> solves;
+  /// Per model ensemble: the chip's whole-step rates with its (re-tuned) gains and biases.
+  std::vector<NeuronTuning> tuning;
   std::vector<std::string> warnings;
 };
 

@@ -221,6 +221,7 @@ class LoihiSimulator final : public Simulator {
   std::size_t steps() const override { return host_->steps(); }
   double dt() const override { return dt_; }
   const std::vector<ProbeData>& probe_data() const override { return merged_; }
+  std::vector<ProbeData> release_probe_data() override { return std::move(merged_); }
   std::vector<std::uint64_t> spike_counts() const override { return runtime_->spikes(); }
 
   std::vector<std::pair<std::string, double>> backend_metrics() const override {
@@ -256,6 +257,7 @@ class LoihiSimulator final : public Simulator {
   }
 
   const std::vector<std::optional<SolveReport>>* decoder_solves() const override { return &mapping_->chip.solves; }
+  NeuronTuning tuning(std::size_t ensemble) const override { return mapping_->chip.tuning.at(ensemble); }
 
   std::vector<std::string> warnings() const override {
     std::vector<std::string> w = mapping_->warnings;

@@ -135,6 +135,9 @@ class Lowering {
     ce.gain_ratio = ce.gain.cwiseQuotient(b.gain);
     ce.scaled_encoders = b.encoders.array().colwise() * (ce.gain.array() / b.radius);
     blk.bias = ce.bias;
+    chip_.tuning.push_back({ce.gain, ce.bias, [neuron = ce.neuron](const double* J, double* out, std::size_t k) {
+                              neuron.rates(J, out, k);
+                            }});
     ce.block = add_block(std::move(blk));
     ens_.push_back(std::move(ce));
   }

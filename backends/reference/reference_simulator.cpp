@@ -183,7 +183,12 @@ class ReferenceSimulator final : public Simulator {
   }
   std::size_t steps() const override { return steps_; }
   double dt() const override { return model_.dt; }
+  NeuronTuning tuning(std::size_t ensemble) const override {
+    const BuiltEnsemble& e = model_.ensembles.at(ensemble);
+    return {e.gain, e.bias, [neuron = e.neuron](const double* J, double* out, std::size_t n) { neuron->rates(J, out, n); }};
+  }
   const std::vector<ProbeData>& probe_data() const override { return data_; }
+  std::vector<ProbeData> release_probe_data() override { return std::move(data_); }
   std::vector<std::uint64_t> spike_counts() const override {
     std::vector<std::uint64_t> counts;
     for (const auto& e : ens_) counts.push_back(e.spikes);

@@ -75,6 +75,14 @@ void uncount_block(void* p) {
 
 }  // namespace nefsim::cli
 
+// What the run library reads for a run's peak_allocated_mib (run/src/process_figures.cpp
+// declares these weak, so programs without a meter link too).
+extern "C" std::size_t nefsim_heap_meter_peak_bytes() { return nefsim::cli::peak_heap_bytes(); }
+extern "C" const char* nefsim_heap_meter_method() {
+  static const std::string method = nefsim::cli::heap_meter_method();
+  return method.c_str();
+}
+
 #ifndef NEFSIM_HEAP_METER_SANITIZER
 
 // glibc's own implementations, which the interposed functions forward to.

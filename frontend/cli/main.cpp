@@ -87,7 +87,7 @@ int run_main(const std::vector<std::string>& args) {
       ("summary-only", "with --out: write summary.json (and the tuning curves) but no probe files (a sweep's rows)");
   po::variables_map vm;
   if (!parse_command("run", "MODEL.yaml", args, opts, vm)) return 0;
-  nefsim::cli::RunOptions o;
+  nefsim::cli::RunArguments o;
   o.model_path = vm["input"].as<std::string>();
   if (vm.count("duration")) o.duration = vm["duration"].as<double>();
   if (vm.count("dt")) o.dt = vm["dt"].as<double>();
@@ -114,7 +114,7 @@ int map_main(const std::vector<std::string>& args) {
        "KEY.PATH=VALUE: override a model value, e.g. ensembles.ctrl.n_neurons=16 (repeatable)");
   po::variables_map vm;
   if (!parse_command("map", "MODEL.yaml", args, opts, vm)) return 0;
-  nefsim::cli::MapOptions o;
+  nefsim::cli::MapArguments o;
   o.model_path = vm["input"].as<std::string>();
   o.chip = vm["chip"].as<std::string>();
   o.json = vm.count("json") > 0;
@@ -135,7 +135,7 @@ int sweep_main(const std::vector<std::string>& args) {
       ("keep-runs", "keep each row's run folder, DIR/runs/<row>/ (summary.json, probes, log.txt)");
   po::variables_map vm;
   if (!parse_command("sweep", "SPEC.yaml", args, opts, vm)) return 0;
-  nefsim::cli::SweepOptions o;
+  nefsim::cli::SweepArguments o;
   o.spec_path = vm["input"].as<std::string>();
   o.jobs = vm["jobs"].as<std::size_t>();
   if (vm.count("out")) o.out_dir = vm["out"].as<std::string>();

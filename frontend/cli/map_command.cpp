@@ -6,9 +6,8 @@
 #include "nefsim/backends/loihi_report.hpp"
 #include "nefsim/core/errors.hpp"
 #include "nefsim/core/format.hpp"
-#include "nefsim/frontend/builder.hpp"
-#include "nefsim/frontend/model_file.hpp"
-#include "outputs.hpp"
+#include "nefsim/run/map.hpp"
+#include "nefsim/run/report_json.hpp"
 #include "run_command.hpp"
 
 namespace nefsim::cli {
@@ -58,59 +57,13 @@ void print_text(const std::string& model, const loihi::MapReport& r) {
   for (const auto& w : r.warnings) std::printf("  warning: %s\n", w.c_str());
 }
 
-void print_json(const std::string& model, const loihi::MapReport& r) {
-  std::vector<std::string> blocks, synapses, decoders, warnings;
-  for (const auto& b : r.blocks) {
-    JsonObject o;
-    o.add("name", block_name(b)).add("object", b.object)
-        .add("piece", static_cast<std::uint64_t>(b.piece)).add("pieces", static_cast<std::uint64_t>(b.pieces))
-        .add("compartments", static_cast<std::uint64_t>(b.compartments))
-        .add("input_axons", static_cast<std::uint64_t>(b.input_axons))
-        .add("output_axons", static_cast<std::uint64_t>(b.output_axons))
-        .add("synapse_bits", static_cast<std::uint64_t>(b.synapse_bits))
-        .add("core", static_cast<std::uint64_t>(b.core));
-    blocks.push_back(o.str());
-  }
-  for (const auto& s : r.synapses) {
-    JsonObject o;
-    o.add("name", s.label).add("block", s.block).add("weight_exponent", static_cast<double>(s.weight_exponent))
-        .add("quantization_rmse", s.rmse).add("max_weight", s.max_abs)
-        .add("zeroed_weights", static_cast<std::uint64_t>(s.zeroed));
-    synapses.push_back(o.str());
-  }
-  for (const auto& [label, rmse] : r.decoder_rmse) {
-    JsonObject o;
-    o.add("name", label).add("rmse", rmse);
-    decoders.push_back(o.str());
-  }
-  std::vector<std::string> learning;
-  for (const auto& l : r.learning) {
-    JsonObject o;
-    o.add("name", l.label).add("rule", l.rule).add("readout_scale", l.readout_scale).add("weight_step", l.weight_step)
-        .add("weight_limit", l.weight_limit).add("trace_increment", l.trace_increment);
-    learning.push_back(o.str());
-  }
-  for (const auto& w : r.warnings) warnings.push_back(json_string(w));
-  JsonObject o;
-  o.add("model", model).add("chip", r.chip)
-      .add("cores", static_cast<std::uint64_t>(r.cores)).add("chips", static_cast<std::uint64_t>(r.chips))
-      .add("compartments", static_cast<std::uint64_t>(r.compartments)).add("utilization", r.utilization)
-      .add("area_theoretical_mm2", r.area_theoretical_mm2).add("area_experimental_mm2", r.area_experimental_mm2)
-      .add("map_seconds", r.map_seconds)
-      .add_raw("blocks", json_array(blocks)).add_raw("connections", json_array(synapses))
-      .add_raw("decoders", json_array(decoders)).add_raw("learning", json_array(learning))
-      .add_raw("warnings", json_array(warnings));
-  std::printf("%s\n", o.str().c_str());
-}
-
 }  // namespace
 
-int map_command(const MapOptions& opt) {
-  const auto [file, dt] = load_model(opt.model_path, opt.overrides, opt.seed, opt.dt);
-  const BuiltModel model = frontend::build(file.network, {dt});
-  const loihi::MapReport report = loihi::map_report(model, opt.chip);
+int map_command(const MapArguments& opt) {
+  const frontend::ModelFile file = load_model(opt.model_path, opt.overrides, opt.seed, opt.dt);
+  const loihi::MapReport report = map(file.network, {file.run.dt, opt.chip});
   if (opt.json)
-    print_json(opt.model_path, report);
+    std::printf("%s\n", map_json(opt.model_path, report).c_str());
   else
     print_text(opt.model_path, report);
   return 0;

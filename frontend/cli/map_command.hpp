@@ -10,7 +10,7 @@
 
 namespace nefsim::cli {
 
-struct MapOptions {
+struct MapArguments {
   std::string model_path;
   std::string chip = "loihi1";
   bool json = false;
@@ -19,6 +19,6 @@ struct MapOptions {
   std::vector<frontend::Override> overrides;  // --set KEY.PATH=VALUE
 };
 
-int map_command(const MapOptions& options);
+int map_command(const MapArguments& arguments);
 
 }  // namespace nefsim::cli

@@ -41,7 +41,7 @@ void rows(std::string& out, const ParamSchema& schema, const std::string& prefix
 
 std::string node_model_types_markdown() {
   std::string out;
-  for (const auto& t : models::node_model_types()) {
+  for (const auto& t : models::shipped_node_models().node_models()) {
     out += "### `" + t.name + "`\n\n" + t.doc + ".\n\n| parameter | type | | meaning |\n|---|---|---|---|\n";
     rows(out, t.schema, "");
     out += "\n";

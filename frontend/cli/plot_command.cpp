@@ -8,7 +8,7 @@
 #include <vector>
 
 #include "nefsim/core/errors.hpp"
-#include "resources.hpp"
+#include "self_executable.hpp"
 
 extern char** environ;
 

@@ -1,17 +1,17 @@
 #pragma once
-// `nefsim run MODEL.yaml`: load, build, simulate, report.
+// `nefsim run MODEL.yaml`: load the file, run it through the library's run API
+// (nefsim/run/simulation.hpp), print a short summary and write the run folder.
 
 #include <cstdint>
 #include <optional>
 #include <string>
-#include <utility>
 #include <vector>
 
 #include "nefsim/frontend/model_file.hpp"
 
 namespace nefsim::cli {
 
-struct RunOptions {
+struct RunArguments {
   std::string model_path;
   std::optional<double> duration, dt;
   std::optional<std::uint64_t> seed;
@@ -28,11 +28,12 @@ struct RunOptions {
 
 /// The model file at `path` with the overrides and --seed applied, and its step: --dt, else
 /// the file's (> 0).
-std::pair<frontend::ModelFile, double> load_model(const std::string& path, const std::vector<frontend::Override>& overrides,
-                                                  std::optional<std::uint64_t> seed, std::optional<double> dt);
+frontend::ModelFile load_model(const std::string& path, const std::vector<frontend::Override>& overrides,
+                               std::optional<std::uint64_t> seed, std::optional<double> dt);
 
 /// Runs the model and prints a short summary; returns the process exit code. Throws
-/// nefsim::Error for anything the user must fix.
-int run_command(const RunOptions& options);
+/// nefsim::Error for anything the user must fix, and SimulationError (after writing the
+/// outputs) when the run failed.
+int run_command(const RunArguments& arguments);
 
 }  // namespace nefsim::cli

@@ -1,6 +1,6 @@
 #pragma once
 // `nefsim sweep SPEC.yaml [--jobs N] [--out DIR] [--list] [--keep-runs]`: runs every row of a
-// sweep spec (sweep_spec.hpp) and writes DIR/results.csv, results.md and results.json.
+// sweep spec through the library's sweep (nefsim/run/sweep.hpp) and prints what it wrote.
 
 #include <cstddef>
 #include <optional>
@@ -8,7 +8,7 @@
 
 namespace nefsim::cli {
 
-struct SweepOptions {
+struct SweepArguments {
   std::string spec_path;
   std::size_t jobs = 1;
   std::optional<std::string> out_dir;  // default: out/<spec name>
@@ -16,6 +16,6 @@ struct SweepOptions {
   bool keep_runs = false;              // keep DIR/runs/<row> (also the spec's keep_runs)
 };
 
-int sweep_command(const SweepOptions& options);
+int sweep_command(const SweepArguments& arguments);
 
 }  // namespace nefsim::cli

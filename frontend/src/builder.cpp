@@ -123,8 +123,53 @@ Eigen::MatrixXd dense_transform(const Transform& t, std::size_t mid) {
     case Transform::Kind::diagonal: return t.diagonal.asDiagonal();
     case Transform::Kind::dense: return t.dense;
     case Transform::Kind::sparse: return Eigen::MatrixXd(t.sparse);
+    case Transform::Kind::designed: break;  // designed before any use (designed_transform)
   }
-  return {};
+  throw InternalError("a designed transform reached the build undesigned");
+}
+
+// A designed transform (LQR gains on a plant) as the matrix it designs, with its gains
+// recorded for the run report; any other transform as it is.
+Transform designed_transform(const Connection& conn, const std::string& where, BuiltModel& m) {
+  const Transform& t = conn.transform();
+  if (t.kind != Transform::Kind::designed) return t;
+  DesignedTransform d;
+  try {
+    d = t.design->design();
+  } catch (const Error& e) {
+    throw BuildError(where + "transform " + t.describe() + ": " + e.what());
+  }
+  m.gains.emplace_back(conn.label(), std::move(d.gains));
+  return Transform::matrix(std::move(d.matrix));
+}
+
+// Each metric's probes by index, with its value indices checked against the probes' sizes.
+BuiltMetric build_metric(const Metric& metric, const std::vector<BuiltProbe>& probes) {
+  const std::string where = metric.location().prefix() + "metric '" + metric.name() + "': ";
+  const auto probe_index = [&](const std::string& name, std::size_t index, const char* key) {
+    std::vector<std::string> names;
+    for (std::size_t p = 0; p < probes.size(); ++p) {
+      if (probes[p].name != name) {
+        names.push_back(probes[p].name);
+        continue;
+      }
+      if (index >= probes[p].size)
+        throw BuildError(where + key + " " + std::to_string(index) + " is out of range for probe '" + name +
+                         "', which records " + std::to_string(probes[p].size) + " value" + (probes[p].size == 1 ? "" : "s"));
+      return p;
+    }
+    throw BuildError(where + "unknown probe '" + name + "'" + (names.empty() ? " (no probes)" : " (probes: " + join(names) + ")"));
+  };
+  BuiltMetric b;
+  b.name = metric.name();
+  b.signal = probe_index(metric.signal(), metric.index(), "index");
+  b.index = metric.index();
+  if (metric.control()) b.control = probe_index(*metric.control(), metric.control_index(), "control_index");
+  b.control_index = metric.control_index();
+  b.reference = metric.reference();
+  b.band = metric.band();
+  b.steady_fraction = metric.steady_fraction();
+  return b;
 }
 
 // Appends T (post_slice x mid) as triplets whose rows go to the post slice and whose columns
@@ -155,6 +200,7 @@ void transform_triplets(const Transform& t, std::size_t mid, const std::vector<s
         for (Eigen::SparseMatrix<double>::InnerIterator it(t.sparse, c); it; ++it)
           push(static_cast<std::size_t>(it.row()), static_cast<std::size_t>(it.col()), it.value());
       break;
+    case Transform::Kind::designed: throw InternalError("a designed transform reached the build undesigned");
   }
 }
 
@@ -280,8 +326,10 @@ BuiltModel build(const Network& net, const BuildOptions& options) {
   m.seed = net.seed();
   m.order = graph.order;
   for (const Ensemble& e : net.ensembles()) m.ensembles.push_back(build_ensemble(e, net.seed()));
-  for (const Node& n : net.nodes())
+  for (const Node& n : net.nodes()) {
     m.nodes.push_back({n.name(), n.size_in(), n.size_out(), n.model()->direct_feedthrough(), n.model()});
+    if (auto K = n.model()->feedback_gains()) m.gains.emplace_back(n.name(), std::move(*K));
+  }
 
   DecoderCache cache;
   std::optional<DecoderStore> store;
@@ -290,6 +338,7 @@ BuiltModel build(const Network& net, const BuildOptions& options) {
     const Connection& conn = net.connections()[c];
     const ResolvedEnd& pre = graph.pre[c];
     const std::string where = conn.location().prefix() + "connection '" + conn.label() + "': ";
+    const Transform transform = designed_transform(conn, where, m);
     BuiltConnection bc;
     bc.label = conn.label();
     bc.synapse = conn.synapse();
@@ -305,22 +354,22 @@ BuiltModel build(const Network& net, const BuildOptions& options) {
       bc.source = SourceKind::neurons;
       const std::uint64_t seed = derive_seed(net.seed(), "connection/" + conn.label() + "/eval_points");
       build_decoded(bc, cache, store ? &*store : nullptr, pre.index, m.ensembles[pre.index], pre.indices, conn.function(), graph.mid[c], conn.eval_points(),
-                    conn.solver(), conn.transform(), sink, where, seed);
+                    conn.solver(), transform, sink, where, seed);
       if (conn.learning_rule()) {
         Eigen::VectorXd scale = Eigen::VectorXd::Ones(static_cast<Eigen::Index>(sink.rows.size()));
         for (std::size_t r = 0; sink.gain && r < sink.rows.size(); ++r)
           scale[static_cast<Eigen::Index>(r)] = (*sink.gain)[static_cast<Eigen::Index>(sink.rows[r])];
         bc.learning = BuiltConnection::Learning{*conn.learning_rule(), sink.rows, std::move(scale),
-                                                dense_transform(conn.transform(), graph.mid[c]) * bc.decoders};
+                                                dense_transform(transform, graph.mid[c]) * bc.decoders};
       }
     } else if (pre.kind == Endpoint::Kind::neurons) {
       bc.source = SourceKind::neurons;
-      build_direct(bc, pre.full_size, pre.indices, pre.indices.size(), conn.transform(), sink);
+      build_direct(bc, pre.full_size, pre.indices, pre.indices.size(), transform, sink);
     } else {
       bc.source = SourceKind::node;
       bc.source_slice = pre.indices;
       bc.function = conn.function();
-      build_direct(bc, graph.mid[c], iota(graph.mid[c]), graph.mid[c], conn.transform(), sink);
+      build_direct(bc, graph.mid[c], iota(graph.mid[c]), graph.mid[c], transform, sink);
     }
     m.connections.push_back(std::move(bc));
   }
@@ -376,6 +425,7 @@ BuiltModel build(const Network& net, const BuildOptions& options) {
     m.connections.push_back(std::move(bc));
     m.probes.push_back(std::move(bp));
   }
+  for (const Metric& metric : net.metrics()) m.metrics.push_back(build_metric(metric, m.probes));
   m.build_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return m;
 }

@@ -17,8 +17,6 @@
 #include <vector>
 
 #include "model_values.hpp"
-#include "nefsim/models/lqr_controller.hpp"
-#include "nefsim/models/node_model_types.hpp"
 #include "node_params.hpp"
 #include "yaml_overrides.hpp"
 #include "yaml_values.hpp"
@@ -144,10 +142,11 @@ Probe::Attr read_attr(const Value& v) {
 
 class Loader {
  public:
-  explicit Loader(const std::string& file) : file_(file) {}
+  Loader(const std::string& file, const NodeModelRegistry& registry) : file_(file), registry_(registry) {}
 
   ModelFile load(const YAML::Node& root) {
     const Fields f(Value{root, &file_, root.Mark(), "", ""});
+    refuse_sweep_spec(f);
     f.check_known({"seed", "dt", "duration", "nodes", "ensembles", "connections", "probes", "metrics"});
     ModelFile out;
     out.path = file_;
@@ -169,12 +168,18 @@ class Loader {
     for (const Value& v : section(f, "probes")) probe(v);
     for (const Value& v : section(f, "metrics")) metric(v);
     out.network = std::move(network_);
-    out.gains = std::move(gains_);
-    out.metrics = std::move(metrics_);
     return out;
   }
 
  private:
+  /// A sweep spec given where a model file belongs gets a message that says so, rather than
+  /// "unknown key 'model'".
+  void refuse_sweep_spec(const Fields& f) const {
+    if (!f.get("model") || !(f.get("axes") || f.get("zip") || f.get("seeds") || f.get("backends"))) return;
+    f.require("model").fail("this is a sweep spec (it has 'model' and 'axes'), not a model file; run it with `nefsim sweep " +
+                            file_ + "`");
+  }
+
   /// "a", "a.neurons", "stim[0]", "a[0:2]", "a.neurons[1:10:2]", "learned.learning_rule"
   /// (a connection's error input) and, for probes, "learned" (a connection's weights). The
   /// kind comes from the declared nodes and ensembles, so an unknown name fails here, where it
@@ -237,14 +242,10 @@ class Loader {
     if (const auto spec = f.get("model")) {
       const Fields m(*spec);
       const std::string type = yaml::read_string(m.require("type"));
-      std::vector<std::string> known;
-      for (const auto& t : models::node_model_types()) known.push_back(t.name);
-      yaml::check_choice(m.require("type"), type, known, "node model type");
-      const models::NodeModelType& t = models::node_model_type(type);
+      yaml::check_choice(m.require("type"), type, registry_.node_model_names(), "node model type");
+      const NodeModelType& t = *registry_.find_node_model(type);
       const ParamValues params = yaml::read_params(*spec, type, t.schema, {"type"});
-      const models::MadeNode made = yaml::with_params_located(*spec, [&] { return t.make(params, resolver()); });
-      model = made.model;
-      if (made.gains) gains_.emplace_back(name, *made.gains);
+      model = yaml::with_params_located(*spec, [&] { return t.make(params, resolver()); });
     } else {
       model = frontend_node_model(f);
     }
@@ -253,7 +254,7 @@ class Loader {
   }
 
   /// Resolves node names for node-model factories, reporting unknown ones at the parameter.
-  models::NodeResolver resolver() {
+  NodeResolver resolver() {
     return [this](const std::string& name, const ParamValues& from, const std::string& param) {
       if (!declared_.count(name)) {
         if (network_.find_ensemble(name))
@@ -318,7 +319,7 @@ class Loader {
     else
       c.name(name);
     f.guard([&] {
-      if (const auto x = f.get("transform")) c.transform(transform(*x, c.label()));
+      if (const auto x = f.get("transform")) c.transform(transform(*x));
       if (const auto x = f.get("function")) c.function(yaml::read_function(*x));
       if (const auto x = f.get("synapse")) c.synapse(yaml::read_synapse(*x));
       if (const auto x = f.get("solver")) c.solver(yaml::read_solver(*x));
@@ -350,15 +351,17 @@ class Loader {
     }
   }
 
-  /// A transform, or {lqr: {plant, Q, R}}: the gains -K designed on a plant, so that the
-  /// connection's post receives the LQR command u = -K x.
-  Transform transform(const Value& v, const std::string& label) {
-    if (!v.node.IsMap() || !v.node["lqr"]) return yaml::read_transform(v);
-    const auto [kind, arg] = yaml::single_entry(v, {"lqr"}, "computed transform");
-    const ParamValues params = yaml::read_params(arg, "lqr", models::lqr_design_schema());
-    const Eigen::MatrixXd K = yaml::with_params_located(arg, [&] { return models::design_lqr(params, resolver()).K; });
-    gains_.emplace_back(label, K);
-    return Transform::matrix(-K);
+  /// A transform, or one the registry designs at build time, such as {lqr: {plant, Q, R}}: the
+  /// gains -K designed on a plant, so that the connection's post receives u = -K x.
+  Transform transform(const Value& v) {
+    const std::vector<std::string> designs = registry_.transform_design_names();
+    if (!v.node.IsMap() || v.node.size() != 1 ||
+        std::find(designs.begin(), designs.end(), v.node.begin()->first.Scalar()) == designs.end())
+      return yaml::read_transform(v);
+    const auto [kind, arg] = yaml::single_entry(v, designs, "computed transform");
+    const TransformDesignType& t = *registry_.find_transform_design(kind);
+    const ParamValues params = yaml::read_params(arg, kind, t.schema);
+    return Transform::designed(yaml::with_params_located(arg, [&] { return t.make(params, resolver()); }));
   }
 
   void probe(const Value& v) {
@@ -378,9 +381,7 @@ class Loader {
 
   void metric(const Value& v) {
     Fields f(v);
-    MetricSpec m;
-    m.name = read_name(f, "metric", metric_names_);
-    m.location = v.location();
+    const std::string name = read_name(f, "metric", metric_names_);
     f.check_known({"name", "type", "signal", "index", "control", "control_index", "reference", "band",
                    "steady_fraction"});
     if (const auto x = f.get("type")) yaml::check_choice(*x, yaml::read_string(*x), {"control"}, "metric type");
@@ -401,23 +402,23 @@ class Loader {
       if (i < 0) x->fail("must be >= 0 (got " + std::to_string(i) + ")");
       return static_cast<std::size_t>(i);
     };
-    m.signal = probe_name(f.require("signal"));
-    m.index = index("index");
-    if (const auto x = f.get("control")) m.control = probe_name(*x);
-    m.control_index = index("control_index");
-    if (const auto x = f.get("reference")) m.options.reference = yaml::read_double(*x);
-    if (const auto x = f.get("band")) {
-      m.options.band = yaml::read_double(*x);
-      if (!(m.options.band > 0 && m.options.band < 1)) x->fail("must be in (0, 1), e.g. 0.05 for a 5 % band");
-    }
-    if (const auto x = f.get("steady_fraction")) {
-      m.options.steady_fraction = yaml::read_double(*x);
-      if (!(m.options.steady_fraction > 0 && m.options.steady_fraction <= 1)) x->fail("must be in (0, 1]");
-    }
-    metrics_.push_back(std::move(m));
+    const std::string signal = probe_name(f.require("signal"));
+    const std::size_t signal_index = index("index");
+    const std::optional<std::string> control = f.get("control") ? std::optional(probe_name(*f.get("control"))) : std::nullopt;
+    const std::size_t control_index = index("control_index");
+    f.guard([&] {
+      Metric& m = network_.metric(name, signal);
+      m.location(v.location());
+      m.index(signal_index);
+      if (control) m.control(*control, control_index);
+      if (const auto x = f.get("reference")) m.reference(yaml::read_double(*x));
+      if (const auto x = f.get("band")) m.band(yaml::read_double(*x));
+      if (const auto x = f.get("steady_fraction")) m.steady_fraction(yaml::read_double(*x));
+    });
   }
 
   const std::string& file_;
+  const NodeModelRegistry& registry_;
   Network network_;
   // Ensembles and nodes share one namespace, since both are connection ends; probes and
   // named connections have their own.
@@ -427,13 +428,12 @@ class Loader {
   std::map<std::string, Fields> declared_;
   std::map<std::string, NodeModelPtr> made_;
   std::set<std::string> making_;
-  std::vector<std::pair<std::string, Eigen::MatrixXd>> gains_;
-  std::vector<MetricSpec> metrics_;
 };
 
 }  // namespace
 
-ModelFile parse_model_text(const std::string& text, const std::string& file_name, const std::vector<Override>& overrides) {
+ModelFile parse_model_text(const std::string& text, const std::string& file_name, const NodeModelRegistry& registry,
+                           const std::vector<Override>& overrides) {
   std::vector<YAML::Node> documents;
   try {
     documents = YAML::LoadAll(text);
@@ -454,10 +454,12 @@ ModelFile parse_model_text(const std::string& text, const std::string& file_name
   }
   YAML::Node root = documents[0];
   const yaml::OverrideOrigins origins(apply_overrides(root, overrides));
-  return Loader(file_name).load(root);
+  ModelFile file = Loader(file_name, registry).load(root);
+  file.overrides = overrides;
+  return file;
 }
 
-ModelFile load_model_file(const std::string& path, const std::vector<Override>& overrides) {
+ModelFile load_model_file(const std::string& path, const NodeModelRegistry& registry, const std::vector<Override>& overrides) {
   const auto cannot_read = [&](int error) {
     return Error("cannot read model file '" + path + "': " + std::strerror(error));
   };
@@ -470,7 +472,7 @@ ModelFile load_model_file(const std::string& path, const std::vector<Override>& 
   const int error = std::ferror(file) ? errno : 0;  // e.g. EISDIR: fopen accepts a directory
   std::fclose(file);
   if (error) throw cannot_read(error);
-  return parse_model_text(text, path, overrides);
+  return parse_model_text(text, path, registry, overrides);
 }
 
 }  // namespace nefsim::frontend

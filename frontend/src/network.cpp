@@ -68,6 +68,14 @@ Transform Transform::matrix(Eigen::MatrixXd m) {
   return t;
 }
 
+Transform Transform::designed(TransformDesignPtr d) {
+  require_set(d, "transform", "design");
+  Transform t;
+  t.kind = Kind::designed;
+  t.design = std::move(d);
+  return t;
+}
+
 Transform Transform::sparse_matrix(Eigen::SparseMatrix<double> m) {
   Transform t;
   t.kind = Kind::sparse;
@@ -81,6 +89,7 @@ std::optional<std::size_t> Transform::size_in() const {
     case Kind::diagonal: return static_cast<std::size_t>(diagonal.size());
     case Kind::dense: return static_cast<std::size_t>(dense.cols());
     case Kind::sparse: return static_cast<std::size_t>(sparse.cols());
+    case Kind::designed: return design->size_in();
   }
   return std::nullopt;
 }
@@ -91,6 +100,7 @@ std::optional<std::size_t> Transform::size_out() const {
     case Kind::diagonal: return static_cast<std::size_t>(diagonal.size());
     case Kind::dense: return static_cast<std::size_t>(dense.rows());
     case Kind::sparse: return static_cast<std::size_t>(sparse.rows());
+    case Kind::designed: return design->size_out();
   }
   return std::nullopt;
 }
@@ -103,6 +113,7 @@ std::string Transform::describe() const {
       return "matrix(" + std::to_string(dense.rows()) + "x" + std::to_string(dense.cols()) + ")";
     case Kind::sparse:
       return "sparse(" + std::to_string(sparse.rows()) + "x" + std::to_string(sparse.cols()) + ")";
+    case Kind::designed: return design->describe();
   }
   return {};
 }
@@ -226,6 +237,8 @@ Connection& Connection::transform(Transform t) {
       require(t.dense.size() > 0 && t.dense.allFinite(), obj, "transform",
               "a matrix transform must be non-empty and finite");
       break;
+    case Transform::Kind::designed:  // Transform::designed refuses a null design; the build designs it
+      break;
     case Transform::Kind::sparse: {
       bool finite = true;
       for (int k = 0; k < t.sparse.outerSize(); ++k)
@@ -341,6 +354,37 @@ Probe& Probe::solver(SolverPtr s) {
   return *this;
 }
 
+// ------------------------------------------------------------------------------------ Metric
+
+Metric::Metric(std::string name, std::string signal) : name_(std::move(name)), signal_(std::move(signal)) {
+  if (signal_.empty()) throw ValidationError("metric '" + name_ + "'", "signal", "names no probe");
+}
+
+Metric& Metric::control(std::string probe, std::size_t index) {
+  if (probe.empty()) throw ValidationError("metric '" + name_ + "'", "control", "names no probe");
+  control_ = std::move(probe);
+  control_index_ = index;
+  return *this;
+}
+
+Metric& Metric::reference(double r) {
+  if (!std::isfinite(r)) throw ValidationError("metric '" + name_ + "'", "reference", "must be finite (got " + format_number(r) + ")");
+  reference_ = r;
+  return *this;
+}
+
+Metric& Metric::band(double b) {
+  if (!(b > 0 && b < 1)) throw ValidationError("metric '" + name_ + "'", "band", "must be in (0, 1), e.g. 0.05 for a 5 % band");
+  band_ = b;
+  return *this;
+}
+
+Metric& Metric::steady_fraction(double f) {
+  if (!(f > 0 && f <= 1)) throw ValidationError("metric '" + name_ + "'", "steady_fraction", "must be in (0, 1]");
+  steady_fraction_ = f;
+  return *this;
+}
+
 // ----------------------------------------------------------------------------------- Network
 
 void Network::check_new_name(const std::string& kind, const std::string& name) const {
@@ -355,6 +399,11 @@ void Network::check_new_name(const std::string& kind, const std::string& name) c
   if (kind == "probe") {
     for (const auto& p : probes_)
       if (p.name() == name) throw ValidationError("probe '" + name + "'", "name", "a probe with this name already exists");
+    return;
+  }
+  if (kind == "metric") {
+    for (const auto& m : metrics_)
+      if (m.name() == name) throw ValidationError("metric '" + name + "'", "name", "a metric with this name already exists");
     return;
   }
   if (find_ensemble(name) || find_node(name))
@@ -378,6 +427,11 @@ Connection& Network::connect(Endpoint pre, Endpoint post) {
 Probe& Network::probe(std::string name, Endpoint target) {
   check_new_name("probe", name);
   return probes_.emplace_back(std::move(name), std::move(target));
+}
+
+Metric& Network::metric(std::string name, std::string signal) {
+  check_new_name("metric", name);
+  return metrics_.emplace_back(std::move(name), std::move(signal));
 }
 
 const Ensemble* Network::find_ensemble(const std::string& name) const {

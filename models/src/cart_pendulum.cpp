@@ -264,7 +264,7 @@ std::string CartPendulum::describe() const {
 
 namespace {
 
-MadeNode make_cart_pendulum(const ParamValues& p, const NodeResolver&) {
+NodeModelPtr make_cart_pendulum(const ParamValues& p, const NodeResolver&) {
   CartPendulumParams c;
   c.cart_mass = p.number("cart_mass", c.cart_mass);
   c.cart_damping = p.number("cart_damping", c.cart_damping);
@@ -293,7 +293,7 @@ MadeNode make_cart_pendulum(const ParamValues& p, const NodeResolver&) {
   if (p.has("force_limit")) c.force_limit = p.positive("force_limit");
   if (p.has("rail_limit")) c.rail_limit = p.positive("rail_limit");
   if (p.has("fall_angle")) c.fall_angle = p.positive("fall_angle");
-  return {std::make_shared<CartPendulum>(std::move(c)), std::nullopt};
+  return std::make_shared<CartPendulum>(std::move(c));
 }
 
 }  // namespace

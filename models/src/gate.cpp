@@ -31,14 +31,14 @@ class Gate final : public NodeModel {
   double open_at_, close_at_;
 };
 
-MadeNode make_gate(const ParamValues& p, const NodeResolver&) {
+NodeModelPtr make_gate(const ParamValues& p, const NodeResolver&) {
   const long long size = p.integer("size", 1);
   if (size < 1) p.fail("size", "must be >= 1 (got " + std::to_string(size) + ")");
   const double open_at = p.number("open_at", 0.0);
   const double close_at = p.number("close_at", std::numeric_limits<double>::infinity());
   if (!(open_at < close_at))
     p.fail("close_at", "must be after open_at (" + format_number(open_at) + " s), got " + format_number(close_at) + " s");
-  return {gate_node(static_cast<std::size_t>(size), open_at, close_at), std::nullopt};
+  return gate_node(static_cast<std::size_t>(size), open_at, close_at);
 }
 
 }  // namespace

@@ -59,6 +59,7 @@ class LqrNode final : public NodeModel {
     Eigen::Map<Eigen::VectorXd>(out.data(), K_.rows()).noalias() = -K_ * error_;
   }
   std::unique_ptr<NodeModel> clone() const override { return std::make_unique<LqrNode>(K_, setpoint_); }
+  std::optional<Eigen::MatrixXd> feedback_gains() const override { return K_; }
   std::string describe() const override {
     std::string s = "lqr(K=[";
     for (Eigen::Index j = 0; j < K_.size(); ++j) s += (j ? ", " : "") + format_number(K_(j));
@@ -70,7 +71,7 @@ class LqrNode final : public NodeModel {
   Eigen::VectorXd setpoint_, error_;
 };
 
-MadeNode make_lqr(const ParamValues& p, const NodeResolver& resolve) {
+NodeModelPtr make_lqr(const ParamValues& p, const NodeResolver& resolve) {
   Eigen::MatrixXd K;
   if (p.has("K")) {
     for (const char* design : {"plant", "Q", "R"})
@@ -85,10 +86,51 @@ MadeNode make_lqr(const ParamValues& p, const NodeResolver& resolve) {
       p.fail("setpoint", "needs " + std::to_string(K.cols()) + " values (one per state), got " + std::to_string(s->size()));
     setpoint = *s;
   }
-  return {lqr_node(K, setpoint), K};
+  return lqr_node(K, setpoint);
+}
+
+class LqrTransform final : public TransformDesign {
+ public:
+  LqrTransform(std::shared_ptr<const Plant> plant, Eigen::MatrixXd Q, Eigen::MatrixXd R)
+      : plant_(std::move(plant)), Q_(std::move(Q)), R_(std::move(R)) {}
+  std::size_t size_in() const override { return static_cast<std::size_t>(Q_.rows()); }
+  std::size_t size_out() const override { return static_cast<std::size_t>(R_.rows()); }
+  DesignedTransform design() const override {
+    const Eigen::MatrixXd K = design_lqr(plant_->linearize(), Q_, R_).K;
+    return {-K, K};
+  }
+  std::string describe() const override {
+    return "lqr(" + std::to_string(size_out()) + "x" + std::to_string(size_in()) + ", plant " + plant_->describe() + ")";
+  }
+
+ private:
+  std::shared_ptr<const Plant> plant_;
+  Eigen::MatrixXd Q_, R_;
+};
+
+TransformDesignPtr make_lqr_transform(const ParamValues& p, const NodeResolver& resolve) {
+  const std::shared_ptr<const Plant> plant = resolve_plant(p, resolve);
+  const LinearModel model = plant->linearize();
+  return std::make_shared<LqrTransform>(plant, weight_matrix(p, "Q", model.states(), Definiteness::semi),
+                                        weight_matrix(p, "R", model.inputs(), Definiteness::positive));
 }
 
 }  // namespace
+
+TransformDesignPtr lqr_transform(std::shared_ptr<const Plant> plant, const Eigen::MatrixXd& Q, const Eigen::MatrixXd& R) {
+  if (!plant) throw ValidationError("lqr", "plant", "is not set");
+  const LinearModel model = plant->linearize();
+  ParamValues p("lqr");
+  p.set("Q", Q);
+  p.set("R", R);
+  return std::make_shared<LqrTransform>(plant, weight_matrix(p, "Q", model.states(), Definiteness::semi),
+                                        weight_matrix(p, "R", model.inputs(), Definiteness::positive));
+}
+
+TransformDesignType lqr_transform_type() {
+  return {"lqr", "the gains -K of an LQR designed on a plant's linearization, so that the post receives u = -K x",
+          lqr_design_schema(), &make_lqr_transform};
+}
 
 NodeModelPtr lqr_node(Eigen::MatrixXd K, Eigen::VectorXd setpoint) {
   if (setpoint.size() != K.cols())

@@ -35,6 +35,7 @@ struct MpcDesign {
   Eigen::Index inputs = 1;
   double sample_time = 0.01;
   std::string description;
+  Eigen::MatrixXd first_move;  // the unconstrained first move's gains, u0 = -K x0
 };
 
 // H and F for horizon N over sample time h; see the comment at the top.
@@ -84,6 +85,7 @@ class Mpc final : public NodeModel {
   }
   void advance(double, std::span<const double>) override { ++step_; }
   std::unique_ptr<NodeModel> clone() const override { return std::make_unique<Mpc>(d_); }
+  std::optional<Eigen::MatrixXd> feedback_gains() const override { return d_->first_move; }
   std::string describe() const override { return d_->description; }
 
  private:
@@ -113,7 +115,7 @@ std::string mpc_description(long long horizon, double h, const ParamValues& p) {
   return s + ")";
 }
 
-MadeNode make_mpc(const ParamValues& p, const NodeResolver& resolve) {
+NodeModelPtr make_mpc(const ParamValues& p, const NodeResolver& resolve) {
   const LinearModel model = resolve_plant(p, resolve)->linearize();
   const Eigen::Index n = model.states(), m = model.inputs();
   if (m < 1) p.fail("plant", "has no input to control");
@@ -149,8 +151,8 @@ MadeNode make_mpc(const ParamValues& p, const NodeResolver& resolve) {
     p.fail("plant", std::string("MPC terminal cost (the CARE) failed: ") + e.what());
   }
   // Reported gains: the unconstrained first move, u0 = -K x0 with K the first rows of H^-1 F.
-  Eigen::MatrixXd K = d->H.llt().solve(d->F).topRows(m);
-  return {std::make_shared<Mpc>(std::move(d)), std::move(K)};
+  d->first_move = d->H.llt().solve(d->F).topRows(m);
+  return std::make_shared<Mpc>(std::move(d));
 }
 
 }  // namespace

@@ -112,7 +112,7 @@ std::size_t input_index(const ParamValues& p, const std::string& name, long long
   return static_cast<std::size_t>(i);
 }
 
-MadeNode make_pid(const ParamValues& p, const NodeResolver&) {
+NodeModelPtr make_pid(const ParamValues& p, const NodeResolver&) {
   PidSettings s;
   const long long size_in = p.integer("size_in", 1);
   if (size_in < 1) p.fail("size_in", "must be at least 1 (got " + std::to_string(size_in) + ")");
@@ -129,7 +129,7 @@ MadeNode make_pid(const ParamValues& p, const NodeResolver&) {
   s.derivative_filter = p.non_negative("derivative_filter", s.derivative_filter);
   if (p.has("integral_limit")) s.integral_limit = p.positive("integral_limit");
   if (p.has("output_limit")) s.output_limit = p.positive("output_limit");
-  return {std::make_shared<Pid>(s), std::nullopt};
+  return std::make_shared<Pid>(s);
 }
 
 }  // namespace

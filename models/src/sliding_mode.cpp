@@ -55,6 +55,8 @@ class SlidingMode final : public NodeModel {
     out[0] = u;
   }
   std::unique_ptr<NodeModel> clone() const override { return std::make_unique<SlidingMode>(law_); }
+  /// The sliding surface s = C x.
+  std::optional<Eigen::MatrixXd> feedback_gains() const override { return Eigen::MatrixXd(law_.C.transpose()); }
   std::string describe() const override {
     std::string d = "sliding_mode(C=[";
     for (Eigen::Index i = 0; i < law_.C.size(); ++i) d += (i ? ", " : "") + format_number(law_.C[i]);
@@ -109,7 +111,7 @@ Eigen::RowVectorXd sliding_surface(const ParamValues& p, const LinearModel& mode
   return K1C * T;
 }
 
-MadeNode make_sliding_mode(const ParamValues& p, const NodeResolver& resolve) {
+NodeModelPtr make_sliding_mode(const ParamValues& p, const NodeResolver& resolve) {
   const LinearModel model = resolve_plant(p, resolve)->linearize();
   const Eigen::Index n = model.states();
   if (model.inputs() != 1)
@@ -128,7 +130,7 @@ MadeNode make_sliding_mode(const ParamValues& p, const NodeResolver& resolve) {
   law.C = C.transpose();
   law.CA = (C * model.A).transpose();
   law.CB = (C * model.B)(0, 0);  // [K1, 1] T B = [K1, 1] [0; |B|] = |B|
-  return {std::make_shared<SlidingMode>(std::move(law)), Eigen::MatrixXd(C)};
+  return std::make_shared<SlidingMode>(std::move(law));
 }
 
 }  // namespace

@@ -44,10 +44,10 @@ class SpikeEncoder final : public NodeModel {
   double t_last_ = 0.0;
 };
 
-MadeNode make_spike_encoder(const ParamValues& p, const NodeResolver&) {
+NodeModelPtr make_spike_encoder(const ParamValues& p, const NodeResolver&) {
   const long long size = p.integer("size", 1);
   if (size < 1) p.fail("size", "must be >= 1 (got " + std::to_string(size) + ")");
-  return {spike_encoder_node(static_cast<std::size_t>(size), p.positive("rate")), std::nullopt};
+  return spike_encoder_node(static_cast<std::size_t>(size), p.positive("rate"));
 }
 
 }  // namespace

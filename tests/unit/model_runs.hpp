@@ -9,6 +9,7 @@
 #include "nefsim/backends/backend.hpp"
 #include "nefsim/frontend/builder.hpp"
 #include "nefsim/frontend/model_file.hpp"
+#include "nefsim/run/load.hpp"
 
 namespace nefsim::test {
 

@@ -8,9 +8,14 @@
 #include "nefsim/core/errors.hpp"
 #include "nefsim/frontend/builder.hpp"
 #include "nefsim/frontend/model_file.hpp"
+#include "nefsim/run/load.hpp"
 
 namespace nefsim::frontend {
 namespace {
+
+// The model files with nefsim's shipped node models.
+using nefsim::load_model_file;
+using nefsim::parse_model_text;
 
 BuiltModel build_text(const std::string& yaml) {
   const ModelFile f = parse_model_text(yaml, "model.yaml");

@@ -209,4 +209,54 @@ TEST(Cli, PlotChecksItsArgumentsAndInterpreterBeforeHandingOver) {
   EXPECT_NE(r.output.find("  plot DIR "), std::string::npos) << r.output;
 }
 
+// Issue 23: every shipped model runs with --summary-only into a folder that does not exist yet
+// (models without ensembles used to fail after the run: nothing had made the folder).
+TEST(Cli, EveryShippedExampleWritesItsSummaryIntoANewFolder) {
+  const fs::path root = temp_dir("every_example");
+  std::size_t models = 0;
+  for (const auto& e : fs::recursive_directory_iterator(fs::path(NEFSIM_SOURCE_DIR) / "examples")) {
+    if (e.path().extension() != ".yaml" || e.path().string().find("/profiles/") != std::string::npos) continue;
+    const std::string text = read_file(e.path());
+    if (text.find("\naxes:") != std::string::npos || text.rfind("model:", 0) == 0 || text.find("\nmodel:") != std::string::npos)
+      continue;  // a sweep spec
+    const fs::path out = root / std::to_string(models++) / "new" / "folder";
+    const Result r = nefsim("run " + e.path().string() + " --summary-only --out " + out.string());
+    ASSERT_EQ(r.code, 0) << e.path() << "\n" << r.output;
+    EXPECT_TRUE(fs::exists(out / "summary.json")) << e.path();
+    EXPECT_FALSE(fs::exists(out / "probes")) << e.path();
+  }
+  EXPECT_GE(models, 25u);  // the examples at the time of writing
+  fs::remove_all(root);
+}
+
+TEST(Cli, AnOutputFolderThatCannotBeWrittenIsRefusedBeforeTheRun) {
+  const fs::path dir = temp_dir("unwritable");
+  std::ofstream(dir / "a_file") << "x";
+  Result r = nefsim("run " + kExample + " --out " + (dir / "a_file" / "run").string());
+  EXPECT_NE(r.code, 0);
+  EXPECT_NE(r.output.find("nefsim: error: cannot create output folder '" + (dir / "a_file" / "run").string() + "'"),
+            std::string::npos) << r.output;
+  EXPECT_EQ(r.output.find("ran "), std::string::npos) << "refused only after simulating:\n" << r.output;
+  r = nefsim("run " + kExample + " --out ''");
+  EXPECT_NE(r.code, 0);
+  EXPECT_NE(r.output.find("the output folder is '' (an empty path)"), std::string::npos) << r.output;
+  fs::remove_all(dir);
+}
+
+TEST(Cli, ASweepSpecGivenToRunAndAModelGivenToSweepSayWhichCommandTheyNeed) {
+  const std::string spec = std::string(NEFSIM_SOURCE_DIR) + "/examples/sweep_ensemble_size.yaml";
+  Result r = nefsim("run " + spec);
+  EXPECT_NE(r.code, 0);
+  EXPECT_NE(r.output.find(spec + ":"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("this is a sweep spec (it has 'model' and 'axes'), not a model file; run it with `nefsim sweep " + spec + "`"),
+            std::string::npos) << r.output;
+  EXPECT_EQ(std::count(r.output.begin(), r.output.end(), '\n'), 1) << r.output;
+  r = nefsim("sweep " + kExample + " --out " + temp_dir("model_as_spec").string());
+  EXPECT_NE(r.code, 0);
+  EXPECT_NE(r.output.find(kExample + ":"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("this is a model file (it has 'nodes'), not a sweep spec; run it with `nefsim run " + kExample + "`"),
+            std::string::npos) << r.output;
+  EXPECT_EQ(std::count(r.output.begin(), r.output.end(), '\n'), 1) << r.output;
+}
+
 }  // namespace

@@ -16,12 +16,17 @@
 #include "nefsim/core/errors.hpp"
 #include "nefsim/frontend/builder.hpp"
 #include "nefsim/frontend/model_file.hpp"
+#include "nefsim/run/load.hpp"
 #include "nefsim/models/cart_pendulum.hpp"
 #include "nefsim/models/gate.hpp"
 #include "nefsim/models/lqr.hpp"
 
 namespace nefsim::frontend {
 namespace {
+
+// The model files with nefsim's shipped node models.
+using nefsim::load_model_file;
+using nefsim::parse_model_text;
 
 namespace fs = std::filesystem;
 
@@ -80,17 +85,20 @@ TEST(ControlExamples, TheSpikingTransformIsMinusTheLqrGainOfTheNodeExample) {
   const std::string dir = std::string(NEFSIM_SOURCE_DIR) + "/examples/";
   const ModelFile lqr = load_model_file(dir + "cartpole_lqr.yaml");
   const ModelFile spiking = load_model_file(dir + "cartpole_spiking_lqr.yaml");
-  ASSERT_EQ(lqr.gains.size(), 1u);
-  ASSERT_EQ(spiking.gains.size(), 1u);
-  EXPECT_EQ(lqr.gains[0].first, "lqr");
-  EXPECT_EQ(spiking.gains[0].first, "plant -> ctrl");
-  const Eigen::MatrixXd& K = lqr.gains[0].second;
-  EXPECT_EQ(K, spiking.gains[0].second);
+  // The gains come from the build: the lqr node's own, and the designed transform's.
+  const BuiltModel lqr_model = build(lqr.network, {lqr.run.dt});
+  const BuiltModel spiking_model = build(spiking.network, {spiking.run.dt});
+  ASSERT_EQ(lqr_model.gains.size(), 1u);
+  ASSERT_EQ(spiking_model.gains.size(), 1u);
+  EXPECT_EQ(lqr_model.gains[0].first, "lqr");
+  EXPECT_EQ(spiking_model.gains[0].first, "plant -> ctrl");
+  const Eigen::MatrixXd& K = lqr_model.gains[0].second;
+  EXPECT_EQ(K, spiking_model.gains[0].second);
   // The cart-position gain of an LQR with Q_x = 1, R = 20 is sqrt(Q_x / R) in magnitude.
   EXPECT_NEAR(std::abs(K(0, 0)), std::sqrt(1.0 / 20.0), 1e-9);
   const auto& c = spiking.network.connections()[0];
-  ASSERT_EQ(c.transform().kind, Transform::Kind::dense);
-  EXPECT_EQ(c.transform().dense, -K);
+  ASSERT_EQ(c.transform().kind, Transform::Kind::designed);
+  EXPECT_EQ(c.transform().design->design().matrix, -K);
 }
 
 TEST(ControlExamples, ThePlantRecordsItsStateBeforeEachStep) {

@@ -17,6 +17,7 @@
 #include "nefsim/core/membrane_lif.hpp"
 #include "nefsim/frontend/builder.hpp"
 #include "nefsim/frontend/model_file.hpp"
+#include "nefsim/run/load.hpp"
 #include "nefsim/frontend/overrides.hpp"
 #include "nefsim/models/devices/lui_board.hpp"
 
@@ -114,7 +115,7 @@ SimRun run_file(const frontend::ModelFile& file, double seconds = 0) {
 }
 
 SimRun run_text(const std::string& text, double seconds) {
-  return run_file(frontend::parse_model_text(text, "m.yaml"), seconds);
+  return run_file(nefsim::parse_model_text(text, "m.yaml"), seconds);
 }
 
 const ProbeData& probe(const SimRun& r, const std::string& name) { return test::probe_named(*r.sim, name); }
@@ -155,14 +156,14 @@ TEST(RateCodedNeuron, FiresAtTheWeightedSumOfItsInputRates) {
 
 TEST(RateCodedNeuron, GainAndBiasAreCheckedWhereTheyAreGiven) {
   const std::string base = "dt: 0.001\nensembles:\n  - {name: e, n_neurons: 2, dimensions: 1, ";
-  EXPECT_NE(error_of([&] { frontend::parse_model_text(base + "gain: [1, 1]}\n", "m.yaml"); })
+  EXPECT_NE(error_of([&] { nefsim::parse_model_text(base + "gain: [1, 1]}\n", "m.yaml"); })
                 .find("m.yaml:3:50: ensembles[0].gain: ensemble 'e': needs 'bias' too"),
             std::string::npos);
   EXPECT_NE(error_of([&] {
-              frontend::parse_model_text(base + "gain: [1, 1], bias: [0, 0], max_rates: [100, 100]}\n", "m.yaml");
+              nefsim::parse_model_text(base + "gain: [1, 1], bias: [0, 0], max_rates: [100, 100]}\n", "m.yaml");
             }).find("ensembles[0].max_rates: ensemble 'e': cannot be given with gain and bias"),
             std::string::npos);
-  const frontend::ModelFile bad = frontend::parse_model_text(base + "gain: [1, -1], bias: [0, 0]}\n", "m.yaml");
+  const frontend::ModelFile bad = nefsim::parse_model_text(base + "gain: [1, -1], bias: [0, 0]}\n", "m.yaml");
   EXPECT_NE(error_of([&] { frontend::build(bad.network, {0.001}); }).find("gain: neuron 1: must be finite and > 0"),
             std::string::npos);
   // From C++, max_rates with gain and bias is refused at build time.
@@ -172,7 +173,7 @@ TEST(RateCodedNeuron, GainAndBiasAreCheckedWhereTheyAreGiven) {
       .max_rates(std::make_shared<Uniform>(100.0, 200.0));
   EXPECT_NE(error_of([&] { frontend::build(net, {0.001}); }).find("gain and bias replace max_rates"), std::string::npos);
   // Given gains and biases, the built ensemble reports the max rates and intercepts they imply.
-  const frontend::ModelFile ok = frontend::parse_model_text(
+  const frontend::ModelFile ok = nefsim::parse_model_text(
       base + "neuron: {type: lif}, gain: [2, 4], bias: [0.5, -1]}\n", "m.yaml");
   const BuiltModel m = frontend::build(ok.network, {0.001});
   EXPECT_DOUBLE_EQ(m.ensembles[0].gain[1], 4.0);
@@ -201,7 +202,7 @@ TEST(LuiBoard, MultipliesItsInputRateByTheWeight) {
   }
   // The shipped example reproduces the test through the node and its output-rate probe.
   const frontend::ModelFile file =
-      frontend::load_model_file(std::string(NEFSIM_SOURCE_DIR) + "/examples/lui/multiplication.yaml");
+      nefsim::load_model_file(std::string(NEFSIM_SOURCE_DIR) + "/examples/lui/multiplication.yaml");
   const SimRun r = run_file(file);
   EXPECT_NEAR(probe(r, "rate_1_42").at(probe(r, "rate_1_42").samples() - 1, 0), 14.2, 0.04 * 14.2);
   EXPECT_NEAR(probe(r, "rate_0_71").at(probe(r, "rate_0_71").samples() - 1, 0), 7.1, 0.04 * 7.1);
@@ -253,11 +254,11 @@ TEST(LuiBoard, TheLoopDecodesMinusKzForEverySign) {
 
 TEST(LuiBoard, RefusesWhatItCannotDecode) {
   // A window that is not whole board steps would be decoded over the wrong time.
-  EXPECT_NE(error_of([] { frontend::parse_model_text(lui_open_loop("[1, 2, 3]", "[0.1, 0.2, 0.3]", ", board_dt: 0.3"), "m.yaml"); })
+  EXPECT_NE(error_of([] { nefsim::parse_model_text(lui_open_loop("[1, 2, 3]", "[0.1, 0.2, 0.3]", ", board_dt: 0.3"), "m.yaml"); })
                 .find("nodes[1].model.window: node 'lui': must be a whole number of board steps of 0.3 s (got 0.5 s)"),
             std::string::npos);
   // A state beyond the bias would need a negative spike rate: the run stops and says so.
-  const frontend::ModelFile clipped = frontend::parse_model_text(lui_open_loop("[1, 2, 3]", "[0.1, -3, 5]"), "m.yaml");
+  const frontend::ModelFile clipped = nefsim::parse_model_text(lui_open_loop("[1, 2, 3]", "[0.1, -3, 5]"), "m.yaml");
   EXPECT_NE(error_of([&] { run_file(clipped, 0.01); }).find("input 1 is -3 after the sign, below -input_bias = -2"),
             std::string::npos);
 }
@@ -302,7 +303,7 @@ TEST(MembraneLif, ANonFiniteCurrentSilencesTheNeuron) {
 void expect_balanced_whole_run(const std::string& example, double initial_angle) {
   SCOPED_TRACE(example + " from " + std::to_string(initial_angle) + " rad");
   const std::string path = std::string(NEFSIM_SOURCE_DIR) + "/examples/" + example;
-  const frontend::ModelFile file = frontend::load_model_file(
+  const frontend::ModelFile file = nefsim::load_model_file(
       path, {frontend::parse_override("nodes.plant.model.initial_angles=[" + std::to_string(initial_angle) + "]")});
   const SimRun r = run_file(file);
   const ProbeData& state = probe(r, "state");

@@ -17,10 +17,15 @@
 #include "nefsim/core/node_model.hpp"
 #include "nefsim/frontend/builder.hpp"
 #include "nefsim/frontend/model_file.hpp"
+#include "nefsim/run/load.hpp"
 #include "nefsim/models/control_metrics.hpp"
 
 namespace nefsim::frontend {
 namespace {
+
+// The model files with nefsim's shipped node models.
+using nefsim::load_model_file;
+using nefsim::parse_model_text;
 
 using test::error_of;
 

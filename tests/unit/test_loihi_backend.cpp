@@ -18,6 +18,7 @@
 #include "nefsim/core/errors.hpp"
 #include "nefsim/frontend/builder.hpp"
 #include "nefsim/frontend/model_file.hpp"
+#include "nefsim/run/load.hpp"
 
 namespace {
 
@@ -25,7 +26,7 @@ namespace fs = std::filesystem;
 using namespace nefsim;
 
 BuiltModel build_yaml(const std::string& name, const std::string& yaml) {
-  const frontend::ModelFile f = frontend::parse_model_text(yaml, name + ".yaml");
+  const frontend::ModelFile f = nefsim::parse_model_text(yaml, name + ".yaml");
   return frontend::build(f.network, {f.run.dt});
 }
 
@@ -196,7 +197,7 @@ TEST(LoihiBackend, RefusesWhatTheChipCannotRun) {
 }
 
 TEST(LoihiBackend, FlagshipBalancesOnTheChip) {
-  const frontend::ModelFile f = frontend::load_model_file(std::string(NEFSIM_SOURCE_DIR) + "/examples/cartpole_spiking_lqr.yaml");
+  const frontend::ModelFile f = nefsim::load_model_file(std::string(NEFSIM_SOURCE_DIR) + "/examples/cartpole_spiking_lqr.yaml");
   const BuiltModel m = frontend::build(f.network, {f.run.dt});
   auto sim = backend("loihi").compile(m);
   sim->run_steps(10000);  // throws if the pole falls
@@ -205,7 +206,7 @@ TEST(LoihiBackend, FlagshipBalancesOnTheChip) {
 }
 
 TEST(LoihiBackend, MapReportOfTheFlagship) {
-  const frontend::ModelFile f = frontend::load_model_file(std::string(NEFSIM_SOURCE_DIR) + "/examples/cartpole_spiking_lqr.yaml");
+  const frontend::ModelFile f = nefsim::load_model_file(std::string(NEFSIM_SOURCE_DIR) + "/examples/cartpole_spiking_lqr.yaml");
   const loihi::MapReport r = loihi::map_report(frontend::build(f.network, {f.run.dt}), "");
   // ctrl (100 LIF) and two readouts (ctrl -> plant and the force probe), each on its own core.
   ASSERT_EQ(r.blocks.size(), 3u);

@@ -10,9 +10,14 @@
 
 #include "nefsim/core/errors.hpp"
 #include "nefsim/frontend/model_file.hpp"
+#include "nefsim/run/load.hpp"
 
 namespace nefsim::frontend {
 namespace {
+
+// The model files with nefsim's shipped node models.
+using nefsim::load_model_file;
+using nefsim::parse_model_text;
 
 const char* const kCommunicationChannel = R"(seed: 1
 dt: 0.001

@@ -81,7 +81,7 @@ ParamValues mpc_params(std::initializer_list<std::pair<const char*, ParamValue>>
   return p;
 }
 
-MadeNode mpc(const ParamValues& p) { return mpc_node_type().make(p, cartpole_resolver()); }
+NodeModelPtr mpc(const ParamValues& p) { return mpc_node_type().make(p, cartpole_resolver()); }
 
 double first_move(NodeModel& c, const VectorXd& x0, double t) {
   double u = 0;
@@ -111,11 +111,11 @@ TEST(Mpc, FirstMoveIsTheUnconstrainedMinimizerWhenNoBoundIsActive) {
   const VectorXd x0 = vec({0.1, -0.2, 0.05, 0.3});
   const VectorXd U = -qp.H.ldlt().solve(qp.F * x0);
   for (const ParamValues& p : {mpc_params(), mpc_params({{"force_limit", 1e6}})}) {
-    const MadeNode made = mpc(p);
-    auto c = made.model->clone();
+    const NodeModelPtr made = mpc(p);
+    auto c = made->clone();
     EXPECT_NEAR(first_move(*c, x0, 0.01), U[0], 1e-9 * std::abs(U[0]));
-    ASSERT_TRUE(made.gains);  // the unconstrained first-move gain: u0 = -K x0
-    EXPECT_NEAR(-(*made.gains * x0)(0), U[0], 1e-9 * std::abs(U[0]));
+    ASSERT_TRUE(made->feedback_gains());  // the unconstrained first-move gain: u0 = -K x0
+    EXPECT_NEAR(-(*made->feedback_gains() * x0)(0), U[0], 1e-9 * std::abs(U[0]));
   }
 }
 
@@ -132,7 +132,7 @@ TEST(Mpc, TightBoundsGiveAKktPointAndTheNodeAppliesItsFirstInput) {
   EXPECT_GE(active, 3) << U.transpose();
   EXPECT_LT(active, 20) << U.transpose();
   expect_kkt(qp.H, g, U, -limit, limit, 1e-9);
-  auto c = mpc(mpc_params({{"force_limit", limit}, {"sample_time", h}})).model->clone();
+  auto c = mpc(mpc_params({{"force_limit", limit}, {"sample_time", h}}))->clone();
   EXPECT_NEAR(first_move(*c, x0, h), U[0], 1e-9);
 }
 
@@ -171,7 +171,7 @@ TEST(Mpc, TwoDecoupledInputsPlanAsTwoSingleInputControllers) {
     p.set("Q", Q);
     p.set("R", R);
     p.set("force_limit", 1.0);
-    return mpc_node_type().make(p, r).model->clone();
+    return mpc_node_type().make(p, r)->clone();
   };
   auto both = make("both", diag({1, 2, 3, 4}), diag({0.5, 0.7}));
   auto first = make("one", diag({1, 2}), diag({0.5}));
@@ -187,7 +187,7 @@ TEST(Mpc, TwoDecoupledInputsPlanAsTwoSingleInputControllers) {
 
 TEST(Mpc, ClosedLoopWithAForceLimitStabilizesTheCartpole) {
   const double limit = 5, dt = 0.001;
-  auto c = mpc(mpc_params({{"force_limit", limit}})).model->clone();
+  auto c = mpc(mpc_params({{"force_limit", limit}}))->clone();
   auto plant = cartpole_plant(vec({0, 0, 0.2, 0}))->clone();
   double peak = 0;
   std::vector<double> x;
@@ -202,7 +202,7 @@ TEST(Mpc, ClosedLoopWithAForceLimitStabilizesTheCartpole) {
 }
 
 TEST(Mpc, HoldsItsInputBetweenSamples) {
-  auto c = mpc(mpc_params({{"sample_time", 0.005}})).model->clone();
+  auto c = mpc(mpc_params({{"sample_time", 0.005}}))->clone();
   auto plant = cartpole_plant(vec({0, 0, 0.1, 0}))->clone();
   std::vector<double> u;
   close_loop(*plant, *c, 0.001, 20, [&](int, const std::vector<double>&, const std::vector<double>& uk) { u.push_back(uk[0]); });
@@ -216,7 +216,7 @@ TEST(Mpc, HoldsItsInputBetweenSamples) {
 }
 
 TEST(Mpc, ReplanWithHorizon20AllocatesNothing) {
-  auto c = mpc(mpc_params({{"horizon", 20LL}, {"force_limit", 5.0}})).model->clone();
+  auto c = mpc(mpc_params({{"horizon", 20LL}, {"force_limit", 5.0}}))->clone();
   auto plant = cartpole_plant(vec({0, 0, 0.2, 0}))->clone();
   close_loop(*plant, *c, 0.01, 5, [](int, const std::vector<double>&, const std::vector<double>&) {});
   std::vector<double> x(4), u(1);
@@ -231,11 +231,11 @@ TEST(Mpc, ReplanWithHorizon20AllocatesNothing) {
 
 TEST(Mpc, SampleTimeThatIsNotAMultipleOfTheStepIsASimulationError) {
   const VectorXd x0 = VectorXd::Zero(4);
-  auto odd = mpc(mpc_params({{"sample_time", 0.015}})).model->clone();
+  auto odd = mpc(mpc_params({{"sample_time", 0.015}}))->clone();
   EXPECT_THROW(first_move(*odd, x0, 0.01), SimulationError);
-  auto shorter = mpc(mpc_params({{"sample_time", 0.005}})).model->clone();
+  auto shorter = mpc(mpc_params({{"sample_time", 0.005}}))->clone();
   EXPECT_THROW(first_move(*shorter, x0, 0.01), SimulationError);
-  auto three = mpc(mpc_params({{"sample_time", 0.03}})).model->clone();  // 0.03 / 0.01 is 2.9999999999999996
+  auto three = mpc(mpc_params({{"sample_time", 0.03}}))->clone();  // 0.03 / 0.01 is 2.9999999999999996
   EXPECT_NO_THROW(first_move(*three, x0, 0.01));
 }
 

@@ -23,7 +23,7 @@ using namespace test_support;
 using Eigen::MatrixXd;
 using Eigen::VectorXd;
 
-std::unique_ptr<NodeModel> pid(ParamValues p) { return pid_node_type().make(p, resolver({})).model->clone(); }
+std::unique_ptr<NodeModel> pid(ParamValues p) { return pid_node_type().make(p, resolver({}))->clone(); }
 
 ParamValues pid_params(std::initializer_list<std::pair<const char*, double>> numbers) {
   ParamValues p("pid");

@@ -12,6 +12,7 @@
 #include "nefsim/core/errors.hpp"
 #include "nefsim/frontend/builder.hpp"
 #include "nefsim/frontend/model_file.hpp"
+#include "nefsim/run/load.hpp"
 
 namespace nefsim {
 namespace {
@@ -29,7 +30,7 @@ const ProbeData& probe(const Simulator& sim, const std::string& name) { return t
 
 // The README's example, as shipped.
 frontend::ModelFile channel() {
-  return frontend::load_model_file(std::string(NEFSIM_SOURCE_DIR) + "/examples/communication_channel.yaml");
+  return nefsim::load_model_file(std::string(NEFSIM_SOURCE_DIR) + "/examples/communication_channel.yaml");
 }
 
 TEST(ReferenceSimulator, LifNeuronFiresAtTheAnalyticRate) {

@@ -25,7 +25,7 @@ using namespace test_support;
 using Eigen::MatrixXd;
 using Eigen::VectorXd;
 
-MadeNode sliding_mode(const NodeResolver& r, std::initializer_list<std::pair<const char*, double>> numbers,
+NodeModelPtr sliding_mode(const NodeResolver& r, std::initializer_list<std::pair<const char*, double>> numbers,
                       std::optional<MatrixXd> Q = std::nullopt) {
   ParamValues p("smc");
   p.set("plant", std::string("cart"));
@@ -74,21 +74,21 @@ TEST(SlidingMode, DoubleIntegratorSurfaceIsTheHandDerivedOptimum) {
   A << 0, 1, 0, 0;
   B << 0, 2;
   const NodeResolver r = resolver({{"cart", std::make_shared<LinearPlant>(A, B, VectorXd::Zero(2))}});
-  const MadeNode made = sliding_mode(r, {}, diag({4, 1}));
-  ASSERT_TRUE(made.gains);
-  const MatrixXd C = *made.gains;
+  const NodeModelPtr made = sliding_mode(r, {}, diag({4, 1}));
+  ASSERT_TRUE(made->feedback_gains());
+  const MatrixXd C = *made->feedback_gains();
   ASSERT_EQ(C.rows(), 1);
   ASSERT_EQ(C.cols(), 2);
   EXPECT_NEAR(C(0, 0), 2, 1e-9);
   EXPECT_NEAR(C(0, 1), 1, 1e-12);
-  EXPECT_EQ(made.model->size_in(), 2u);
-  EXPECT_EQ(made.model->size_out(), 1u);
-  EXPECT_TRUE(made.model->direct_feedthrough());
+  EXPECT_EQ(made->size_in(), 2u);
+  EXPECT_EQ(made->size_out(), 1u);
+  EXPECT_TRUE(made->direct_feedthrough());
 }
 
 TEST(SlidingMode, ReducedDynamicsAreStable) {
-  const MadeNode made = sliding_mode(cartpole_resolver(), {});
-  const Eigen::RowVectorXd C = made.gains->row(0);
+  const NodeModelPtr made = sliding_mode(cartpole_resolver(), {});
+  const Eigen::RowVectorXd C = made->feedback_gains()->row(0);
   EXPECT_NEAR((C * cartpole().B)(0, 0), cartpole().B.norm(), 1e-12);  // the scale of s
   const SlidingMotion s = sliding_motion(cartpole(), C);
   EXPECT_NEAR((s.N.transpose() * s.N - MatrixXd::Identity(3, 3)).norm(), 0, 1e-12);
@@ -102,7 +102,7 @@ TEST(SlidingMode, SurfaceMinimizesTheSlidingMotionsCost) {
   // start, here with weights that couple the coordinates across B; other surfaces cost more.
   const MatrixXd Q = diag({1, 2, 10, 3});
   const LinearModel model = cartpole();
-  const Eigen::RowVectorXd C = sliding_mode(cartpole_resolver(), {}, Q).gains->row(0);
+  const Eigen::RowVectorXd C = sliding_mode(cartpole_resolver(), {}, Q)->feedback_gains()->row(0);
   const MatrixXd Nb = Eigen::FullPivLU<MatrixXd>(model.B.transpose()).kernel().householderQr().householderQ() *
                       MatrixXd::Identity(4, 3);
   // Small steps both ways along each axis and some random directions: at the optimum the cost's
@@ -131,8 +131,8 @@ TEST(SlidingMode, SlidingVariableFollowsTheReachingLawAndTheStateGoesToZero) {
   // On the linear plant s' = -eta sat(s / phi): s falls at rate eta until |s| = phi (at t1),
   // then s = phi exp(-eta (t - t1) / phi). The control is held over each step, hence the tolerance.
   const double eta = 10, phi = 0.1, dt = 1e-4;
-  const MadeNode made = sliding_mode(cartpole_resolver(), {{"eta", eta}, {"boundary_layer", phi}});
-  const VectorXd C = made.gains->row(0).transpose();
+  const NodeModelPtr made = sliding_mode(cartpole_resolver(), {{"eta", eta}, {"boundary_layer", phi}});
+  const VectorXd C = made->feedback_gains()->row(0).transpose();
   const VectorXd x0 = vec({0.1, 0, 0.3, 0});
   const double s0 = C.dot(x0);
   ASSERT_GT(std::abs(s0), 4 * phi) << "the start must lie well outside the boundary layer";
@@ -140,7 +140,7 @@ TEST(SlidingMode, SlidingVariableFollowsTheReachingLawAndTheStateGoesToZero) {
   const auto closed_form = [&](double t) {
     return t < t1 ? s0 - sign * eta * t : sign * phi * std::exp(-eta * (t - t1) / phi);
   };
-  auto controller = made.model->clone();
+  auto controller = made->clone();
   auto plant = cartpole_plant(x0)->clone();
   double worst = 0;
   VectorXd x;
@@ -154,8 +154,8 @@ TEST(SlidingMode, SlidingVariableFollowsTheReachingLawAndTheStateGoesToZero) {
 }
 
 TEST(SlidingMode, ForceLimitClipsTheControl) {
-  const MadeNode made = sliding_mode(cartpole_resolver(), {{"force_limit", 0.5}});
-  auto c = made.model->clone();
+  const NodeModelPtr made = sliding_mode(cartpole_resolver(), {{"force_limit", 0.5}});
+  auto c = made->clone();
   std::vector<double> x{0, 0, 0.5, 0}, u(1);
   c->output(0.001, x, u);
   EXPECT_DOUBLE_EQ(std::abs(u[0]), 0.5);
@@ -163,7 +163,7 @@ TEST(SlidingMode, ForceLimitClipsTheControl) {
 }
 
 TEST(SlidingMode, OutputAllocatesNothing) {
-  auto c = sliding_mode(cartpole_resolver(), {}).model->clone();
+  auto c = sliding_mode(cartpole_resolver(), {})->clone();
   std::vector<double> x{0.1, -0.2, 0.05, 0.3}, u(1);
   const long before = nefsim::test::allocations();
   for (int k = 0; k < 100; ++k) {

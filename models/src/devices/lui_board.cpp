@@ -112,6 +112,12 @@ class LuiController final : public NodeModel {
     infer(t, in);
   }
   std::unique_ptr<NodeModel> clone() const override { return std::make_unique<LuiController>(c_); }
+  /// The gains on the plant's state: those of the three states the dendrites read, 0 elsewhere.
+  std::optional<Eigen::MatrixXd> feedback_gains() const override {
+    Eigen::MatrixXd K = Eigen::MatrixXd::Zero(1, static_cast<Eigen::Index>(c_.size_in));
+    for (int i = 0; i < 3; ++i) K(0, c_.states[i]) = c_.gains[i];
+    return K;
+  }
   std::string describe() const override {
     return std::string(kType) + "(gains=[" + format_number(c_.gains[0]) + ", " + format_number(c_.gains[1]) + ", " +
            format_number(c_.gains[2]) + "], input_rate=" + format_number(c_.input_rate) +
@@ -159,7 +165,7 @@ Eigen::Vector3d three(const ParamValues& p, const std::string& name, const Eigen
   return v;
 }
 
-MadeNode make_lui(const ParamValues& p, const NodeResolver& resolve) {
+NodeModelPtr make_lui(const ParamValues& p, const NodeResolver& resolve) {
   LuiController::Config c;
   if (p.has("K")) {
     for (const char* design : {"plant", "Q", "R"})
@@ -182,8 +188,6 @@ MadeNode make_lui(const ParamValues& p, const NodeResolver& resolve) {
       c.gains[i] = K(0, c.states[i]);
     }
   }
-  Eigen::MatrixXd reported = Eigen::MatrixXd::Zero(1, static_cast<Eigen::Index>(c.size_in));
-  for (int i = 0; i < 3; ++i) reported(0, c.states[i]) = c.gains[i];
 
   c.input_rate = p.positive("input_rate", 1e4);
   c.window = p.positive("window", 0.5);
@@ -224,7 +228,7 @@ MadeNode make_lui(const ParamValues& p, const NodeResolver& resolve) {
   } catch (const ValidationError& e) {
     p.fail(e.attr(), e.message());
   }
-  return {std::make_shared<LuiController>(std::move(c)), reported};
+  return std::make_shared<LuiController>(std::move(c));
 }
 
 }  // namespace

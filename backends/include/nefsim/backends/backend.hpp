@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cstddef>
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <optional>
 #include <string>
@@ -59,7 +60,24 @@ struct ProbeData {
       values.reserve(samples * size);
     }
   }
+  /// The samples as a samples x size matrix (a copy; dense for sparse probes too).
+  Eigen::MatrixXd matrix() const {
+    Eigen::MatrixXd m(static_cast<Eigen::Index>(samples()), static_cast<Eigen::Index>(size));
+    std::vector<double> r(size);
+    for (std::size_t s = 0; s < samples(); ++s) {
+      row(s, r.data());
+      for (std::size_t i = 0; i < size; ++i) m(static_cast<Eigen::Index>(s), static_cast<Eigen::Index>(i)) = r[i];
+    }
+    return m;
+  }
   bool operator==(const ProbeData&) const = default;
+};
+
+/// How an ensemble's neurons respond to input as a backend runs them: neuron i fires at
+/// rates(gain[i] * x / radius + bias[i]) Hz for a represented value x along its encoder.
+struct NeuronTuning {
+  Eigen::VectorXd gain, bias;
+  std::function<void(const double* J, double* rates, std::size_t n)> rates;
 };
 
 class Simulator {
@@ -72,6 +90,10 @@ class Simulator {
   double time() const { return static_cast<double>(steps()) * dt(); }
   virtual double dt() const = 0;
   virtual const std::vector<ProbeData>& probe_data() const = 0;
+  /// The recorded data, moved out: the simulator keeps none and must not run again. A
+  /// finished run's report takes the probes this way rather than copying them (a large
+  /// ensemble's spike raster is tens of MB).
+  virtual std::vector<ProbeData> release_probe_data() = 0;
   /// Spikes emitted so far by each ensemble's neurons (in the model's ensemble order).
   virtual std::vector<std::uint64_t> spike_counts() const = 0;
   /// The backend's own figures so far (the loihi backend's cores, synaptic ops, energy), in
@@ -83,6 +105,9 @@ class Simulator {
   /// Per model connection, the decoders this backend runs when it solved them again (the
   /// loihi backend solves against the chip's tuning curves); nullptr: the model's own.
   virtual const std::vector<std::optional<SolveReport>>* decoder_solves() const { return nullptr; }
+  /// The tuning of ensemble e's neurons as this backend runs them (the loihi backend's chip
+  /// rates and re-tuned gains), for tuning curves.
+  virtual NeuronTuning tuning(std::size_t ensemble) const = 0;
 };
 
 /// Settings a backend may take; a backend given one it does not use refuses it.

@@ -7,6 +7,7 @@
 #include <cstdint>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <Eigen/Dense>
@@ -119,6 +120,16 @@ struct BuiltProbe {
   std::string attr;                        // "decoded", "spikes", "voltage", "output", "weights"
 };
 
+/// A control metric of a probed response, computed from the probes when a run ends.
+struct BuiltMetric {
+  std::string name;
+  std::size_t signal = 0, index = 0;   // the probe (into probes) and which of its values
+  std::optional<std::size_t> control;  // the control signal's probe, for ISC
+  std::size_t control_index = 0;
+  /// Unset: the metric's defaults (models::MetricOptions).
+  std::optional<double> reference, band, steady_fraction;
+};
+
 struct BuiltModel {
   double dt = 0.001;
   std::uint64_t seed = 0;
@@ -133,6 +144,10 @@ struct BuiltModel {
     std::size_t index;
   };
   std::vector<Unit> order;
+  /// Feedback gains, by node name (controllers that report theirs) or connection label
+  /// (designed transforms): K of u = -K x, or a sliding surface's C.
+  std::vector<std::pair<std::string, Eigen::MatrixXd>> gains;
+  std::vector<BuiltMetric> metrics;
   double build_seconds = 0.0;
 };
 

@@ -6,6 +6,7 @@
 #include <cstddef>
 #include <functional>
 #include <memory>
+#include <optional>
 #include <span>
 #include <string>
 #include <vector>
@@ -40,6 +41,9 @@ class NodeModel {
   /// What the outputs and inputs are, where the model knows (a plant's state and force).
   virtual SignalNames output_names() const { return {}; }
   virtual SignalNames input_names() const { return {}; }
+  /// The feedback gains the model applies, where it has them (K of an LQR's u = -K x, a
+  /// sliding surface's C), for the run report's `gains`.
+  virtual std::optional<Eigen::MatrixXd> feedback_gains() const { return std::nullopt; }
 };
 using NodeModelPtr = std::shared_ptr<const NodeModel>;
 

@@ -1,7 +1,9 @@
 #pragma once
 // YAML model files: a Network plus run settings, read with yaml-cpp. Every error names the
 // file, line, column and the field's path ("ensembles[0].n_neurons"). The schema is described
-// in docs/model-files.md.
+// in docs/model-files.md. The node-model types and computed transforms a file may name come
+// from the registry the caller hands over (models::shipped_node_models() for nefsim's own),
+// so the frontend knows no plant or controller.
 
 #include <cstddef>
 #include <optional>
@@ -9,11 +11,9 @@
 #include <utility>
 #include <vector>
 
-#include <Eigen/Dense>
-
+#include "nefsim/core/node_model_registry.hpp"
 #include "nefsim/frontend/network.hpp"
 #include "nefsim/frontend/overrides.hpp"
-#include "nefsim/models/control_metrics.hpp"
 
 namespace nefsim::frontend {
 
@@ -22,33 +22,20 @@ struct RunSettings {
   std::optional<double> duration;  // seconds; required by `nefsim run` from file or flag
 };
 
-/// A control metric over a probed response (`metrics:` in a model file).
-struct MetricSpec {
-  std::string name;
-  std::string signal;                  // the probe holding the regulated response
-  std::size_t index = 0;               // which of its values
-  std::optional<std::string> control;  // the probe holding the control signal, for ISC
-  std::size_t control_index = 0;
-  models::MetricOptions options;
-  SourceLocation location;
-};
-
 struct ModelFile {
   std::string path;
-  Network network;
+  Network network;  // with its metrics
   RunSettings run;
-  /// Feedback gains computed while reading the file (lqr nodes and lqr transforms), by the
-  /// node's name or the connection's label, for the run summary.
-  std::vector<std::pair<std::string, Eigen::MatrixXd>> gains;
-  std::vector<MetricSpec> metrics;
+  std::vector<Override> overrides;  // applied before reading, in order
 };
 
 /// Reads and validates a model file, with `overrides` applied first (their errors name the
 /// override instead of the file). Throws nefsim::ModelFileError (or nefsim::Error when the
 /// file cannot be read or an override's path does not exist).
-ModelFile load_model_file(const std::string& path, const std::vector<Override>& overrides = {});
+ModelFile load_model_file(const std::string& path, const NodeModelRegistry& registry,
+                          const std::vector<Override>& overrides = {});
 /// The same from text; `file_name` is used in error messages.
-ModelFile parse_model_text(const std::string& text, const std::string& file_name,
+ModelFile parse_model_text(const std::string& text, const std::string& file_name, const NodeModelRegistry& registry,
                            const std::vector<Override>& overrides = {});
 
 }  // namespace nefsim::frontend

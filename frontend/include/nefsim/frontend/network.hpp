@@ -22,6 +22,7 @@
 #include "nefsim/core/node_model.hpp"
 #include "nefsim/core/solvers.hpp"
 #include "nefsim/core/synapse.hpp"
+#include "nefsim/core/transform_design.hpp"
 #include "nefsim/core/value_function.hpp"
 
 namespace nefsim::frontend {
@@ -59,21 +60,24 @@ struct Endpoint {
   Endpoint operator[](Slice s) const { Endpoint e = *this; e.slice = std::move(s); return e; }
 };
 
-/// A linear transform: a scalar, a diagonal (vector), a dense matrix or a sparse matrix
-/// (post x pre).
+/// A linear transform: a scalar, a diagonal (vector), a dense matrix, a sparse matrix
+/// (post x pre), or one designed when the model is built (LQR gains on a plant).
 struct Transform {
-  enum class Kind { scalar, diagonal, dense, sparse };
+  enum class Kind { scalar, diagonal, dense, sparse, designed };
   Kind kind = Kind::scalar;
   double scalar = 1.0;
   Eigen::VectorXd diagonal;
   Eigen::MatrixXd dense;
   Eigen::SparseMatrix<double> sparse;
+  TransformDesignPtr design;
 
   static Transform identity() { return {}; }
   static Transform of(double s) { Transform t; t.scalar = s; return t; }
   static Transform diag(Eigen::VectorXd d);
   static Transform matrix(Eigen::MatrixXd m);
   static Transform sparse_matrix(Eigen::SparseMatrix<double> m);
+  /// Throws ValidationError on a null design.
+  static Transform designed(TransformDesignPtr d);
   /// Input and output sizes; for scalar and diagonal the input size is that of the output.
   std::optional<std::size_t> size_in() const;
   std::optional<std::size_t> size_out() const;
@@ -241,6 +245,42 @@ class Probe {
   SourceLocation loc_;
 };
 
+/// A control metric of a probed response (the paper's rise time, overshoot, settling time,
+/// steady-state error, IAE, ITAE and ISC; README "Control metrics"), computed from the probes
+/// when a run ends and reported under `metrics.<name>`. Probe names and indices are checked
+/// when the model is built.
+class Metric {
+ public:
+  Metric(std::string name, std::string signal);
+  const std::string& name() const { return name_; }
+  /// Which value of the signal probe is the regulated response (default 0).
+  Metric& index(std::size_t i) { index_ = i; return *this; }
+  /// The probe holding the control signal, for the integral of squared control (ISC).
+  Metric& control(std::string probe, std::size_t index = 0);
+  Metric& reference(double r);        // finite; default 0
+  Metric& band(double b);             // settling band, a fraction in (0, 1); default 0.05
+  Metric& steady_fraction(double f);  // the final fraction for the steady-state error, (0, 1]; default 0.1
+  Metric& location(SourceLocation loc) { loc_ = std::move(loc); return *this; }
+
+  const std::string& signal() const { return signal_; }
+  std::size_t index() const { return index_; }
+  const std::optional<std::string>& control() const { return control_; }
+  std::size_t control_index() const { return control_index_; }
+  /// Unset: the metric's own default (models::MetricOptions).
+  const std::optional<double>& reference() const { return reference_; }
+  const std::optional<double>& band() const { return band_; }
+  const std::optional<double>& steady_fraction() const { return steady_fraction_; }
+  const SourceLocation& location() const { return loc_; }
+
+ private:
+  std::string name_, signal_;
+  std::size_t index_ = 0;
+  std::optional<std::string> control_;
+  std::size_t control_index_ = 0;
+  std::optional<double> reference_, band_, steady_fraction_;
+  SourceLocation loc_;
+};
+
 /// A model description. Object names are unique per kind (ensembles and nodes share one
 /// namespace, since both can be connection ends); adding a duplicate throws.
 class Network {
@@ -254,15 +294,19 @@ class Network {
   /// Defaults: synapse Lowpass(0.005), transform 1, solver LstsqL2(0.1).
   Connection& connect(Endpoint pre, Endpoint post);
   Probe& probe(std::string name, Endpoint target);
+  /// A control metric of the probe named `signal`.
+  Metric& metric(std::string name, std::string signal);
 
   const std::deque<Ensemble>& ensembles() const { return ensembles_; }
   const std::deque<Node>& nodes() const { return nodes_; }
   const std::deque<Connection>& connections() const { return connections_; }
   const std::deque<Probe>& probes() const { return probes_; }
+  const std::deque<Metric>& metrics() const { return metrics_; }
   std::deque<Ensemble>& ensembles() { return ensembles_; }
   std::deque<Node>& nodes() { return nodes_; }
   std::deque<Connection>& connections() { return connections_; }
   std::deque<Probe>& probes() { return probes_; }
+  std::deque<Metric>& metrics() { return metrics_; }
 
   const Ensemble* find_ensemble(const std::string& name) const;
   const Node* find_node(const std::string& name) const;
@@ -275,6 +319,7 @@ class Network {
   std::deque<Node> nodes_;
   std::deque<Connection> connections_;
   std::deque<Probe> probes_;
+  std::deque<Metric> metrics_;
 };
 
 }  // namespace nefsim::frontend

@@ -2,7 +2,7 @@
 // The classical controllers besides LQR, as node models: PID on one state, sliding-mode
 // control and linear MPC. Each has a node-model type for model files.
 
-#include "nefsim/models/node_model_types.hpp"
+#include "nefsim/core/node_model_registry.hpp"
 
 namespace nefsim::models {
 

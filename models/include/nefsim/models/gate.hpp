@@ -4,7 +4,7 @@
 
 #include <limits>
 
-#include "nefsim/models/node_model_types.hpp"
+#include "nefsim/core/node_model_registry.hpp"
 
 namespace nefsim::models {
 

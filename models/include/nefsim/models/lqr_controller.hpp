@@ -6,7 +6,8 @@
 
 #include "nefsim/core/parameters.hpp"
 #include "nefsim/models/lqr.hpp"
-#include "nefsim/models/node_model_types.hpp"
+#include "nefsim/core/node_model_registry.hpp"
+#include "nefsim/models/plant.hpp"
 
 namespace nefsim::models {
 
@@ -21,6 +22,14 @@ Eigen::MatrixXd weight_matrix(const ParamValues& p, const std::string& name, Eig
 ParamSchema lqr_design_schema();
 /// Designs K for the named plant's linearization with the given Q and R.
 LqrDesign design_lqr(const ParamValues& p, const NodeResolver& resolve);
+
+/// The connection transform -K designed on `plant` with costs Q (states) and R (inputs), for a
+/// spiking ensemble to represent the command u = -K x. Q and R are checked here (sizes,
+/// symmetry, definiteness; a ValidationError naming "lqr.Q" or "lqr.R"); the Riccati equation
+/// is solved when the model is built, and the build reports K under `gains`.
+TransformDesignPtr lqr_transform(std::shared_ptr<const Plant> plant, const Eigen::MatrixXd& Q, const Eigen::MatrixXd& R);
+/// `transform: {lqr: {plant, Q, R}}` in a model file.
+TransformDesignType lqr_transform_type();
 
 /// out = -K (in - setpoint), with direct feedthrough.
 NodeModelPtr lqr_node(Eigen::MatrixXd K, Eigen::VectorXd setpoint);

@@ -1,39 +1,17 @@
 #pragma once
-// The node-model types a model file can name (`model: {type: cart_pendulum, ...}`): each a
-// parameter schema and a factory. Adding a plant or controller is its class plus one line in
-// models/src/node_model_types.cpp.
+// The node-model types and computed transforms nefsim ships, as one registry for the
+// model-file loader. Adding a plant or controller is its class plus one line in
+// models/src/node_model_types.cpp; a program's own types go into a registry of its own beside
+// these (add_shipped_node_models).
 
-#include <functional>
-#include <optional>
-#include <string>
-#include <vector>
-
-#include <Eigen/Dense>
-
-#include "nefsim/core/node_model.hpp"
-#include "nefsim/core/parameters.hpp"
+#include "nefsim/core/node_model_registry.hpp"
 
 namespace nefsim::models {
 
-/// Finds another node's model by name (e.g. the plant an LQR is designed for). Throws a
-/// ValidationError at `param` of `from` when there is no such node.
-using NodeResolver = std::function<NodeModelPtr(const std::string& name, const ParamValues& from,
-                                                const std::string& param)>;
-
-struct MadeNode {
-  NodeModelPtr model;
-  std::optional<Eigen::MatrixXd> gains;  // a controller's feedback gains K (u = -K x), reported in summaries
-};
-
-struct NodeModelType {
-  std::string name;
-  std::string doc;
-  ParamSchema schema;
-  MadeNode (*make)(const ParamValues& params, const NodeResolver& resolve);
-};
-
-const std::vector<NodeModelType>& node_model_types();
-/// The type named `name`, or a ValidationError listing the known ones.
-const NodeModelType& node_model_type(const std::string& name);
+/// Every shipped type: cart_pendulum, lqr, pid, sliding_mode, mpc, gate, spike_encoder,
+/// lui_board, and the `lqr` transform.
+const NodeModelRegistry& shipped_node_models();
+/// Adds them to `registry`.
+void add_shipped_node_models(NodeModelRegistry& registry);
 
 }  // namespace nefsim::models

@@ -20,7 +20,7 @@ class Plant : public NodeModel {
 #include <string>
 
 #include "nefsim/core/parameters.hpp"
-#include "nefsim/models/node_model_types.hpp"
+#include "nefsim/core/node_model_registry.hpp"
 
 namespace nefsim::models {
 

@@ -8,7 +8,7 @@
 
 #include <cstddef>
 
-#include "nefsim/models/node_model_types.hpp"
+#include "nefsim/core/node_model_registry.hpp"
 
 namespace nefsim::models {
 

@@ -25,7 +25,7 @@
 
 #include "nefsim/core/neuron_types.hpp"
 #include "nefsim/core/rng.hpp"
-#include "nefsim/models/node_model_types.hpp"
+#include "nefsim/core/node_model_registry.hpp"
 
 namespace nefsim::models {
 

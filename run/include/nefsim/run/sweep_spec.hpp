@@ -24,7 +24,7 @@
 
 #include "nefsim/frontend/overrides.hpp"
 
-namespace nefsim::cli {
+namespace nefsim {
 
 struct SweepAxis {
   std::vector<std::string> paths;                // one path, or a zip group's paths
@@ -76,4 +76,4 @@ std::vector<std::string> axis_columns(const SweepSpec& spec);
 /// paper tables, {"spec", "axes", "paper_tables": [{"file", "key", "axis"}]}.
 std::string sweep_json(const SweepSpec& spec);
 
-}  // namespace nefsim::cli
+}  // namespace nefsim

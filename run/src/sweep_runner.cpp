@@ -1,4 +1,4 @@
-#include "sweep_runner.hpp"
+#include "nefsim/run/sweep_runner.hpp"
 
 #include <fcntl.h>
 #include <spawn.h>
@@ -12,15 +12,14 @@
 #include <fstream>
 #include <map>
 
-#include <yaml-cpp/yaml.h>
+#include <nlohmann/json.hpp>
 
 #include "nefsim/core/errors.hpp"
 #include "nefsim/core/format.hpp"
-#include "resources.hpp"
 
 extern char** environ;
 
-namespace nefsim::cli {
+namespace nefsim {
 namespace {
 
 namespace fs = std::filesystem;
@@ -44,6 +43,8 @@ pid_t spawn_row(const std::string& exe, const std::vector<std::string>& args, co
   std::error_code ec;
   fs::create_directories(dir, ec);
   if (ec) throw Error("sweep: cannot create '" + dir + "': " + ec.message());
+  // A summary left by an earlier sweep into this folder must not pass for this row's.
+  fs::remove(dir + "/summary.json", ec);
   const std::string log = dir + "/log.txt";
   posix_spawn_file_actions_t actions;
   posix_spawn_file_actions_init(&actions);
@@ -69,24 +70,29 @@ std::string error_from_log(const std::string& dir) {
   return last;
 }
 
-void add_object(const YAML::Node& object, const std::string& prefix, RowResult& r) {
-  for (const auto& kv : object)
-    if (kv.second.IsScalar() || kv.second.IsNull())
-      r.fields.emplace_back(prefix + kv.first.Scalar(), kv.second.IsNull() ? "" : kv.second.Scalar());
+using Json = nlohmann::json;
+
+// A summary value as the table's text: numbers in their shortest exact form, null as empty.
+std::string cell(const Json& v) {
+  if (v.is_null()) return "";
+  if (v.is_string()) return v.get<std::string>();
+  if (v.is_boolean()) return v.get<bool>() ? "true" : "false";
+  if (v.is_number_unsigned()) return std::to_string(v.get<std::uint64_t>());
+  if (v.is_number_integer()) return std::to_string(v.get<std::int64_t>());
+  return format_number(v.get<double>());
 }
 
-// Reads the row's summary (JSON is YAML's flow syntax, so yaml-cpp reads it).
+void add_object(const Json& object, const std::string& prefix, RowResult& r) {
+  if (!object.is_object()) return;
+  for (const auto& [key, value] : object.items())
+    if (value.is_primitive()) r.fields.emplace_back(prefix + key, cell(value));
+}
+
+// Reads the row's summary.json.
 RowResult read_row(const std::string& dir, const std::string& backend, int wait_status) {
   RowResult r;
-  YAML::Node s;
-  const bool written = fs::exists(dir + "/summary.json");
-  try {
-    if (written) s = YAML::LoadFile(dir + "/summary.json");
-  } catch (const YAML::Exception& e) {
-    r.status = "unreadable summary.json: " + e.msg;
-    return r;
-  }
-  if (!written) {
+  const std::string path = dir + "/summary.json";
+  if (!fs::exists(path)) {
     if (WIFSIGNALED(wait_status))
       r.status = "crashed: signal " + std::to_string(WTERMSIG(wait_status)) + " (" + strsignal(WTERMSIG(wait_status)) + ")";
     else
@@ -94,14 +100,22 @@ RowResult read_row(const std::string& dir, const std::string& backend, int wait_
     if (r.status.empty()) r.status = "failed without a message (exit status " + std::to_string(WEXITSTATUS(wait_status)) + ")";
     return r;
   }
-  r.status = s["status"] ? s["status"].Scalar() : "ok";
-  if (s["seed"]) r.seed = s["seed"].Scalar();
-  if (s["metrics"])
-    for (const auto& m : s["metrics"]) add_object(m.second, m.first.Scalar() + ".", r);
+  Json s;
+  try {
+    std::ifstream in(path);
+    s = Json::parse(in);
+  } catch (const Json::exception& e) {
+    r.status = std::string("unreadable summary.json: ") + e.what();
+    return r;
+  }
+  r.status = s.contains("status") ? cell(s["status"]) : "ok";
+  if (s.contains("seed")) r.seed = cell(s["seed"]);
+  if (s.contains("metrics") && s["metrics"].is_object())
+    for (const auto& [name, m] : s["metrics"].items()) add_object(m, name + ".", r);
   for (const char* key : {"simulated_seconds", "build_seconds", "run_seconds", "real_time_factor"})
-    if (s[key]) r.fields.emplace_back(key, s[key].Scalar());
-  if (s["cpu"]) add_object(s["cpu"], "", r);
-  if (s[backend] && s[backend].IsMap()) add_object(s[backend], backend + ".", r);
+    if (s.contains(key)) r.fields.emplace_back(key, cell(s[key]));
+  if (s.contains("cpu")) add_object(s["cpu"], "", r);
+  if (s.contains(backend)) add_object(s[backend], backend + ".", r);
   return r;
 }
 
@@ -116,8 +130,7 @@ std::string row_dir(const std::string& out_dir, std::size_t i) {
 }
 
 std::vector<RowResult> run_rows(const SweepSpec& spec, const std::vector<SweepRow>& rows, const std::string& out_dir,
-                                std::size_t jobs, bool keep_runs) {
-  const std::string exe = self_executable("sweep");
+                                std::size_t jobs, bool keep_runs, const std::string& exe) {
   const auto t0 = std::chrono::steady_clock::now();
   std::vector<RowResult> results(rows.size());
   std::map<pid_t, std::size_t> running;
@@ -155,4 +168,4 @@ std::vector<RowResult> run_rows(const SweepSpec& spec, const std::vector<SweepRo
   return results;
 }
 
-}  // namespace nefsim::cli
+}  // namespace nefsim

@@ -1,12 +1,12 @@
-#include "sweep_outputs.hpp"
+#include "nefsim/run/sweep_table.hpp"
 
 #include <algorithm>
 #include <charconv>
 #include <cmath>
 
-#include "outputs.hpp"
+#include "json_text.hpp"
 
-namespace nefsim::cli {
+namespace nefsim {
 namespace {
 
 // A finite number, written as JSON can hold it ("nan" and "inf" are not).
@@ -14,6 +14,16 @@ bool is_number(const std::string& s) {
   double v = 0;
   const auto [ptr, ec] = std::from_chars(s.data(), s.data() + s.size(), v);
   return !s.empty() && ec == std::errc() && ptr == s.data() + s.size() && std::isfinite(v);
+}
+
+// A cell that is_number as a JSON number: whole numbers written as such stay integers.
+nlohmann::ordered_json number_value(const std::string& s) {
+  long long i = 0;
+  const auto [ptr, ec] = std::from_chars(s.data(), s.data() + s.size(), i);
+  if (ec == std::errc() && ptr == s.data() + s.size()) return i;
+  double v = 0;
+  std::from_chars(s.data(), s.data() + s.size(), v);
+  return v;
 }
 
 std::string csv_cell(const std::string& s) {
@@ -67,46 +77,51 @@ SweepTable make_table(const SweepSpec& spec, const std::vector<SweepRow>& rows, 
   return t;
 }
 
+// Appends the cells as one line, each through `cell`, between `open`, `separator` and `close`.
+// (Appending piece by piece also keeps GCC 12's false -Wstringop-overflow on string sums away.)
+template <class F>
+void append_line(std::string& out, const std::vector<std::string>& cells, const char* open, const char* separator,
+                 const char* close, F cell) {
+  out += open;
+  for (std::size_t c = 0; c < cells.size(); ++c) {
+    if (c) out += separator;
+    out += cell(cells[c]);
+  }
+  out += close;
+}
+
 std::string table_csv(const SweepTable& t) {
   std::string out;
-  for (std::size_t c = 0; c < t.columns.size(); ++c) out += (c ? "," : "") + csv_cell(t.columns[c]);
-  out += "\n";
-  for (const auto& row : t.rows) {
-    for (std::size_t c = 0; c < row.size(); ++c) out += (c ? "," : "") + csv_cell(row[c]);
-    out += "\n";
-  }
+  append_line(out, t.columns, "", ",", "\n", csv_cell);
+  for (const auto& row : t.rows) append_line(out, row, "", ",", "\n", csv_cell);
   return out;
 }
 
 std::string table_markdown(const SweepTable& t) {
-  std::string out = "|";
-  for (const auto& c : t.columns) out += " " + md_cell(c) + " |";
-  out += "\n|";
+  std::string out;
+  append_line(out, t.columns, "| ", " | ", " |\n|", md_cell);
   for (std::size_t c = 0; c < t.columns.size(); ++c) out += "---|";
   out += "\n";
-  for (const auto& row : t.rows) {
-    out += "|";
-    for (const auto& cell : row) out += " " + md_cell(cell) + " |";
-    out += "\n";
-  }
+  for (const auto& row : t.rows) append_line(out, row, "| ", " | ", " |\n", md_cell);
   return out;
 }
 
 std::string table_json(const SweepTable& t) {
-  std::vector<std::string> items;
+  using Json = nlohmann::ordered_json;
+  Json items = Json::array();
   for (const auto& row : t.rows) {
-    JsonObject o;
+    Json o = Json::object();
     for (std::size_t c = 0; c < row.size(); ++c) {
       if (row[c].empty())
-        o.add_raw(t.columns[c], "null");
+        o[t.columns[c]] = nullptr;
       else if (is_number(row[c]))
-        o.add_raw(t.columns[c], row[c]);
+        o[t.columns[c]] = number_value(row[c]);
       else
-        o.add(t.columns[c], row[c]);
+        o[t.columns[c]] = row[c];
     }
-    items.push_back(o.str());
+    items.push_back(std::move(o));
   }
-  return json_array(items) + "\n";
+  return detail::json_text(items) + "\n";
 }
 
-}  // namespace nefsim::cli
+}  // namespace nefsim

@@ -1,4 +1,4 @@
-#include "sweep_spec.hpp"
+#include "nefsim/run/sweep_spec.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -9,9 +9,9 @@
 #include "nefsim/backends/backend.hpp"
 #include "nefsim/core/errors.hpp"
 #include "nefsim/core/format.hpp"
-#include "outputs.hpp"
+#include "json_text.hpp"
 
-namespace nefsim::cli {
+namespace nefsim {
 namespace {
 
 class SpecReader {
@@ -78,6 +78,12 @@ class SpecReader {
 
   SweepSpec read(const YAML::Node& root) {
     if (!root.IsMap()) fail(root, "", "a sweep spec is a mapping with 'model', 'axes', 'seeds', ...");
+    // A model file given where a sweep spec belongs gets a message that says so.
+    if (!root["model"])
+      for (const char* key : {"nodes", "ensembles", "connections"})
+        if (root[key])
+          fail(root[key], "", "this is a model file (it has '" + std::string(key) + "'), not a sweep spec; run it with `nefsim run " +
+                                  file_ + "`, or sweep it from a spec whose 'model' names it");
     const std::vector<std::string> known{"model", "axes", "zip", "seeds", "backends", "duration", "columns",
                                          "keep_runs", "tdp", "chip", "paper_tables"};
     SweepSpec s;
@@ -210,18 +216,14 @@ std::vector<SweepRow> expand_rows(const SweepSpec& spec) {
 }
 
 std::string sweep_json(const SweepSpec& spec) {
-  std::vector<std::string> axes, tables;
-  for (const auto& a : axis_columns(spec)) axes.push_back(json_string(a));
-  for (const auto& t : spec.paper_tables) {
-    JsonObject o;
-    o.add("file", std::filesystem::absolute(t.file).lexically_normal().string()).add("key", t.key).add("axis", t.axis);
-    tables.push_back(o.str());
-  }
-  JsonObject s;
-  s.add("spec", std::filesystem::absolute(spec.file).lexically_normal().string())
-      .add_raw("axes", json_array(axes))
-      .add_raw("paper_tables", json_array(tables));
-  return s.str() + "\n";
+  using Json = nlohmann::ordered_json;
+  Json tables = Json::array();
+  for (const auto& t : spec.paper_tables)
+    tables.push_back(Json{{"file", std::filesystem::absolute(t.file).lexically_normal().string()}, {"key", t.key}, {"axis", t.axis}});
+  const Json s{{"spec", std::filesystem::absolute(spec.file).lexically_normal().string()},
+               {"axes", axis_columns(spec)},
+               {"paper_tables", std::move(tables)}};
+  return detail::json_text(s) + "\n";
 }
 
 std::vector<std::string> axis_columns(const SweepSpec& spec) {
@@ -231,4 +233,4 @@ std::vector<std::string> axis_columns(const SweepSpec& spec) {
   return out;
 }
 
-}  // namespace nefsim::cli
+}  // namespace nefsim

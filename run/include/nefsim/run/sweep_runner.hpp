@@ -1,5 +1,5 @@
 #pragma once
-// Running a sweep's rows: each row is one `nefsim run` child process (the same executable,
+// Running a sweep's rows: each row is one `nefsim run` child process (a nefsim executable,
 // with --set, --seed and --backend), at most `jobs` at a time. A child per row isolates the
 // rows (one that crashes or runs out of memory fails alone), gives each row its own peak
 // RSS, CPU time and heap figures, and makes a row's numbers independent of the job count.
@@ -10,9 +10,9 @@
 #include <utility>
 #include <vector>
 
-#include "sweep_spec.hpp"
+#include "nefsim/run/sweep_spec.hpp"
 
-namespace nefsim::cli {
+namespace nefsim {
 
 struct RowResult {
   std::string status = "ok";  // "ok", or why the row failed
@@ -22,10 +22,11 @@ struct RowResult {
   std::vector<std::pair<std::string, std::string>> fields;
 };
 
-/// Runs every row into out_dir/runs/<row> and reads its summary, printing progress (rows
-/// done, failed, ETA) to stderr. Throws nefsim::Error only when a child cannot be started.
+/// Runs every row into out_dir/runs/<row> as a child `executable run ...` (a nefsim
+/// executable) and reads its summary, printing progress (rows done, failed, ETA) to stderr.
+/// Throws nefsim::Error only when a child cannot be started.
 std::vector<RowResult> run_rows(const SweepSpec& spec, const std::vector<SweepRow>& rows, const std::string& out_dir,
-                                std::size_t jobs, bool keep_runs);
+                                std::size_t jobs, bool keep_runs, const std::string& executable);
 
 /// The folder of row i under out_dir.
 std::string row_dir(const std::string& out_dir, std::size_t i);
@@ -33,4 +34,4 @@ std::string row_dir(const std::string& out_dir, std::size_t i);
 /// end: it is only valid for this executable.
 std::string decoder_cache_dir(const std::string& out_dir);
 
-}  // namespace nefsim::cli
+}  // namespace nefsim

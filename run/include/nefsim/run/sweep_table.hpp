@@ -6,10 +6,10 @@
 #include <string>
 #include <vector>
 
-#include "sweep_runner.hpp"
-#include "sweep_spec.hpp"
+#include "nefsim/run/sweep_runner.hpp"
+#include "nefsim/run/sweep_spec.hpp"
 
-namespace nefsim::cli {
+namespace nefsim {
 
 struct SweepTable {
   std::vector<std::string> columns;
@@ -25,4 +25,4 @@ std::string table_csv(const SweepTable& t);
 std::string table_markdown(const SweepTable& t);
 std::string table_json(const SweepTable& t);
 
-}  // namespace nefsim::cli
+}  // namespace nefsim
