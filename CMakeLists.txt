@@ -16,6 +16,7 @@ option(NEFSIM_BUILD_BENCH "Build the Google Benchmark programs" ON)
 # -march=native, whose AVX-512 paths trip GCC 12 false-positive warnings inside Eigen.
 set(NEFSIM_ARCH "auto" CACHE STRING "Target CPU for -march (auto: x86-64-v3 when this CPU has AVX2 and FMA; empty: compiler default)")
 set(NEFSIM_SANITIZE "" CACHE STRING "Sanitizers to build with, e.g. address,undefined")
+option(NEFSIM_FUZZ "Build the libFuzzer targets (fuzz/; clang++ with NEFSIM_SANITIZE=address,undefined, as ./dev.sh fuzz does)" OFF)
 
 # No FMA contraction and no fast-math: the same source gives the same bits whether or
 # not the compiler vectorises a loop, which keeps runs reproducible across thread counts.
@@ -79,4 +80,7 @@ if(NEFSIM_BUILD_TESTS)
 endif()
 if(NEFSIM_BUILD_BENCH)
   add_subdirectory(bench)
+endif()
+if(NEFSIM_FUZZ)
+  add_subdirectory(fuzz)
 endif()

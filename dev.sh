@@ -6,6 +6,8 @@
 #                            tests/package/check_installed_package.sh)
 #   ./dev.sh test-sanitize   the same under AddressSanitizer and UndefinedBehaviorSanitizer
 #   ./dev.sh bench           build and run the benchmarks (bench/README.md)
+#   ./dev.sh fuzz [SECONDS]  build the libFuzzer targets (fuzz/) with clang++ under ASan and UBSan
+#                            into build-fuzz/ and run each for SECONDS (default 60)
 set -euo pipefail
 cd "$(dirname "$0")"
 
@@ -68,8 +70,40 @@ case "${1:-}" in
     install_missing
     bench/run_benchmarks.sh
     ;;
+  fuzz)
+    packages+=(clang libclang-rt-14-dev)  # libFuzzer; only this command needs them
+    install_missing
+    seconds=${2:-60}
+    # -O1 with line tables, as for test-sanitize: reports keep file:line, the build stays short.
+    configure build-fuzz -DCMAKE_CXX_COMPILER=clang++ -DNEFSIM_FUZZ=ON -DNEFSIM_SANITIZE=address,undefined \
+      -DNEFSIM_BUILD_TESTS=OFF -DNEFSIM_BUILD_BENCH=OFF -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+      -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g1 -DNDEBUG"
+    cmake --build build-fuzz -j "$jobs" --target fuzz_all
+    # Each target over its corpus (which keeps what earlier runs found) and the inputs of the bugs
+    # it found before. A crash, leak, timeout or huge allocation leaves its input in
+    # build-fuzz/artifacts/<target>/; the command fails once every target has run.
+    failed=()
+    for t in model_file sweep_spec chip_profile decoder_cache; do
+      dirs=("build-fuzz/corpus/$t")
+      [ -d "fuzz/regressions/$t" ] && dirs+=("fuzz/regressions/$t")
+      dict=()
+      [ "$t" = decoder_cache ] || dict=(-dict=fuzz/yaml.dict)
+      mkdir -p "build-fuzz/artifacts/$t"
+      log="build-fuzz/fuzz_$t.log"
+      if ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1 "build-fuzz/bin/fuzz_$t" \
+           -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 -print_final_stats=1 "${dict[@]}" \
+           -artifact_prefix="build-fuzz/artifacts/$t/" "${dirs[@]}" >"$log" 2>&1; then
+        echo "dev.sh: fuzz_$t: $(grep -o 'stat::number_of_executed_units: [0-9]*' "$log" | grep -o '[0-9]*$') runs in ${seconds} s, no failure"
+      else
+        tail -n 40 "$log"
+        echo "dev.sh: fuzz_$t FAILED (log: $log, input: build-fuzz/artifacts/$t/)"
+        failed+=("$t")
+      fi
+    done
+    ((${#failed[@]} == 0))
+    ;;
   *)
-    echo "usage: ./dev.sh example|test|test-sanitize|bench" >&2
+    echo "usage: ./dev.sh example|test|test-sanitize|bench|fuzz [SECONDS]" >&2
     exit 2
     ;;
 esac

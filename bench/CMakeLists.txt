@@ -10,3 +10,8 @@ target_compile_definitions(bench_engine PRIVATE NEFSIM_SOURCE_DIR="${PROJECT_SOU
 add_executable(bench_control bench_control.cpp)
 target_link_libraries(bench_control PRIVATE nefsim_run benchmark::benchmark)
 target_compile_definitions(bench_control PRIVATE NEFSIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+# The soak (bench/run_soak.sh): an hour simulated of the flagship, RSS read after each chunk.
+add_executable(soak_run soak_run.cpp)
+target_link_libraries(soak_run PRIVATE nefsim_run)
+target_compile_definitions(soak_run PRIVATE NEFSIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -11,9 +11,12 @@ nodes:
   - name: mpc
     model: {type: mpc, plant: plant, Q: [1, 1, 1.0e4, 1.0e3], R: 20, horizon: 20, sample_time: 0.01,
             force_limit: 10}
+# Both connections are unfiltered (synapse: null): the controller reads the state of the step's
+# start and its command is held over the step, the paper's non-spiking baseline u = f(x). The
+# default 5 ms synapse would put two low-pass filters in the loop.
 connections:
-  - {pre: plant, post: mpc}
-  - {pre: mpc, post: plant}
+  - {pre: plant, post: mpc, synapse: null}
+  - {pre: mpc, post: plant, synapse: null}
 probes:
   - {name: state, target: plant}
   - {name: force, target: mpc}

@@ -11,9 +11,12 @@ nodes:
             gravity: 9.81, initial_angles: [0.2]}
   - name: pid
     model: {type: pid, size_in: 4, index: 2, rate_index: 3, kp: -56.16, ki: -10.0, kd: -19.14}
+# Both connections are unfiltered (synapse: null): the controller reads the state of the step's
+# start and its command is held over the step, the paper's non-spiking baseline u = f(x). The
+# default 5 ms synapse would put two low-pass filters in the loop.
 connections:
-  - {pre: plant, post: pid}
-  - {pre: pid, post: plant}
+  - {pre: plant, post: pid, synapse: null}
+  - {pre: pid, post: plant, synapse: null}
 probes:
   - {name: state, target: plant}
   - {name: force, target: pid}

@@ -11,9 +11,12 @@ nodes:
   - name: smc
     model: {type: sliding_mode, plant: plant, Q: [1, 1, 1.0e4, 1.0e3], eta: 5.0, boundary_layer: 0.05,
             force_limit: 50}
+# Both connections are unfiltered (synapse: null): the controller reads the state of the step's
+# start and its command is held over the step, the paper's non-spiking baseline u = f(x). The
+# default 5 ms synapse would put two low-pass filters in the loop.
 connections:
-  - {pre: plant, post: smc}
-  - {pre: smc, post: plant}
+  - {pre: plant, post: smc, synapse: null}
+  - {pre: smc, post: plant, synapse: null}
 probes:
   - {name: state, target: plant}
   - {name: force, target: smc}

@@ -11,9 +11,12 @@ nodes:
             gravity: 9.81, initial_angles: [0.2, 0.18, 0.16]}
   - name: lqr
     model: {type: lqr, plant: plant, Q: [1, 1, 1.0e4, 1.0e3, 1.0e4, 1.0e3, 1.0e4, 1.0e3], R: 20}
+# Both connections are unfiltered (synapse: null): the controller reads the state of the step's
+# start and its command is held over the step, the paper's non-spiking baseline u = f(x). The
+# default 5 ms synapse would put two low-pass filters in the loop.
 connections:
-  - {pre: plant, post: lqr}
-  - {pre: lqr, post: plant}
+  - {pre: plant, post: lqr, synapse: null}
+  - {pre: lqr, post: plant, synapse: null}
 probes:
   - {name: state, target: plant}
   - {name: force, target: lqr}

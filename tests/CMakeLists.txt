@@ -27,6 +27,10 @@ add_executable(nefsim_tests
   unit/test_sweep.cpp
   unit/test_few_neuron.cpp
   unit/test_run_api.cpp
+  unit/test_limits.cpp
+  unit/test_decoder_cache.cpp
+  unit/test_fuzz_regressions.cpp
+  ${PROJECT_SOURCE_DIR}/fuzz/entries.cpp
 )
 target_link_libraries(nefsim_tests PRIVATE nefsim_run yaml-cpp GTest::gtest_main)
 # The Loihi backend's private headers (loihi/discretize.hpp, ...), for its unit tests.
@@ -34,6 +38,9 @@ target_include_directories(nefsim_tests PRIVATE ${PROJECT_SOURCE_DIR}/backends)
 # And core's (lif_kernels.hpp), so that every LIF kernel the CPU runs is tested, not only the one
 # in use.
 target_include_directories(nefsim_tests PRIVATE ${PROJECT_SOURCE_DIR}/core/src)
+# And the frontend's (decoder_store.hpp), for the decoder cache's tests, and the fuzz targets'
+# entry functions (fuzz/entries.hpp), which replay the inputs the fuzzers found.
+target_include_directories(nefsim_tests PRIVATE ${PROJECT_SOURCE_DIR}/frontend/src ${PROJECT_SOURCE_DIR}/fuzz)
 # And the C++ examples' flagship network (examples/cpp/flagship.hpp), which the run API's tests
 # compare with the model file.
 target_include_directories(nefsim_tests PRIVATE ${PROJECT_SOURCE_DIR}/examples/cpp)

@@ -5,6 +5,7 @@
 #include <vector>
 
 #include <yaml-cpp/yaml.h>
+#include <yaml-cpp/depthguard.h>
 
 #include "nefsim/core/errors.hpp"
 #include "nefsim/core/format.hpp"
@@ -59,6 +60,10 @@ ChipProfile load_chip_profile(const std::string& name_or_path) {
     root = YAML::LoadFile(name_or_path);
   } catch (const YAML::BadFile&) {
     throw Error("cannot read chip profile '" + name_or_path + "'");
+  } catch (const YAML::DeepRecursion& e) {
+    throw ModelFileError(name_or_path, e.mark.line + 1, e.mark.column + 1, "",
+                         "YAML error: lists and mappings nested " + std::to_string(e.depth()) +
+                             " deep, more than the YAML reader takes");
   } catch (const YAML::ParserException& e) {
     throw ModelFileError(name_or_path, e.mark.line + 1, e.mark.column + 1, "", e.msg);
   }
@@ -66,7 +71,12 @@ ChipProfile load_chip_profile(const std::string& name_or_path) {
   ChipProfile p;
   p.name = name_or_path;
   for (const auto& entry : root) {
-    const std::string key = entry.first.as<std::string>();
+    if (!entry.first.IsScalar()) {
+      const YAML::Mark km = entry.first.Mark();
+      throw ModelFileError(name_or_path, km.line + 1, km.column + 1, "",
+                           "a chip profile's keys are names, not lists or mappings (known: " + join(key_names()) + ")");
+    }
+    const std::string key = entry.first.Scalar();
     const YAML::Mark mark = entry.second.Mark();
     const auto fail = [&](const std::string& msg) {
       throw ModelFileError(name_or_path, mark.line + 1, mark.column + 1, key, msg);
@@ -92,6 +102,17 @@ ChipProfile load_chip_profile(const std::string& name_or_path) {
       throw ModelFileError(name_or_path, km.line + 1, km.column + 1, key,
                            "unknown chip profile key (known: " + join(key_names()) + ")");
     }
+  }
+  // The mesh lays out every core of a chip: one that does not would put cores on tiles that
+  // do not exist, and their spikes' hops (and energy) would be made up.
+  if (p.tiles_x * p.tiles_y * p.cores_per_tile != p.cores_per_chip) {
+    const YAML::Node at = root["tiles_y"] ? root["tiles_y"] : root["tiles_x"] ? root["tiles_x"] : root["cores_per_chip"] ? root["cores_per_chip"] : root;
+    const YAML::Mark mark = at.Mark();
+    throw ModelFileError(name_or_path, mark.line + 1, mark.column + 1, "",
+                         "the mesh tiles_x x tiles_y x cores_per_tile = " + format_number(p.tiles_x) + " x " +
+                             format_number(p.tiles_y) + " x " + format_number(p.cores_per_tile) + " = " +
+                             format_number(p.tiles_x * p.tiles_y * p.cores_per_tile) + " cores must equal cores_per_chip (" +
+                             format_number(p.cores_per_chip) + ")");
   }
   return p;
 }

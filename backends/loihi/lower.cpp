@@ -319,9 +319,9 @@ class Lowering {
     const BuiltEnsemble& pre = m_.ensembles[c.source_index];
     const double per_spike = ens_[c.source_index].amplitude / m_.dt;
     const std::size_t d = learn.rows.size(), n = pre.n_neurons;
-    Eigen::MatrixXd T(static_cast<Eigen::Index>(d), c.problem->transform.cols());
-    for (std::size_t r = 0; r < d; ++r)
-      T.row(static_cast<Eigen::Index>(r)) = c.problem->transform.row(static_cast<Eigen::Index>(learn.rows[r]));
+    const Eigen::MatrixXd transform(c.problem->transform);  // small: the learned rows x d
+    Eigen::MatrixXd T(static_cast<Eigen::Index>(d), transform.cols());
+    for (std::size_t r = 0; r < d; ++r) T.row(static_cast<Eigen::Index>(r)) = transform.row(static_cast<Eigen::Index>(learn.rows[r]));
     const Eigen::MatrixXd initial = T * resolve(ci);  // L at t = 0, on the chip's curves
     // The readout's scale: the largest target, the pre's radius or a post ensemble's, so that
     // learned values within it keep the readout well below its threshold.
@@ -467,7 +467,7 @@ class Lowering {
     h.source_index = npos;
     h.source_slice.resize(mid);
     for (std::size_t k = 0; k < mid; ++k) h.source_slice[k] = slot + k;
-    h.weights = c.problem->transform.sparseView(1.0, 0.0);
+    h.weights = c.problem->transform;
     h.decoders.resize(0, 0);
     chip_.host.connections.push_back(std::move(h));
   }

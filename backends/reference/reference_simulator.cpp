@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <deque>
 #include <span>
 #include <string>
@@ -112,6 +113,9 @@ struct NodeRun {
   std::unique_ptr<NodeModel> model;
   std::vector<double> in, out;
   std::vector<Conn*> inputs, outputs;
+  /// Probes of a stateful node without direct feedthrough (a plant): fed with its output
+  /// after it advances, the state at the step's end (NodeModel::stateful).
+  std::vector<Conn*> probes_after_advance;
 };
 
 struct ProbeRun {
@@ -202,7 +206,8 @@ class ReferenceSimulator final : public Simulator {
       ens_[b.source_index].out.push_back(&c);
     } else {
       NodeRun& src = nodes_[b.source_index];
-      src.outputs.push_back(&c);
+      const bool after_advance = b.sink == SinkKind::probe && !src.built->direct_feedthrough && src.model->stateful();
+      (after_advance ? src.probes_after_advance : src.outputs).push_back(&c);
       c.node_identity = b.function.empty() && b.source_slice.size() == src.out.size();
       for (std::size_t i = 0; c.node_identity && i < b.source_slice.size(); ++i)
         c.node_identity = b.source_slice[i] == i;
@@ -241,6 +246,10 @@ class ReferenceSimulator final : public Simulator {
     for (NodeRun& n : nodes_) {
       if (!n.built->direct_feedthrough) gather(n);
       call_node(n, t, [&] { n.model->advance(t, n.in); });
+      if (!n.probes_after_advance.empty()) {
+        compute_output(n, t, {});
+        deliver(n, n.probes_after_advance);
+      }
     }
     for (Conn& c : conns_)
       if (c.filter) c.filter->step(c.current_slot(), c.filtered.data());
@@ -268,6 +277,7 @@ class ReferenceSimulator final : public Simulator {
       for (std::size_t i = 0; i < n; ++i) e.J[i] += col[i] * xj;
     }
     for (const Conn* c : e.in_current) add_into(e.J.data(), c->visible(), n);
+    require_finite_currents(e);
     e.n_active = e.group->step(e.J.data(), e.active.data(), e.value.data());
     if (e.spikes_per_value > 0) {
       // A step may hold several spikes of one neuron (spiking_rectified_linear, membrane_lif).
@@ -330,6 +340,22 @@ class ReferenceSimulator final : public Simulator {
     for (std::size_t a = 0; a < e.n_active; ++a) l.spikes[e.active[a]] = 0.0;
   }
 
+  // A non-finite current (an input that overflowed through a huge transform) would leave NaN
+  // voltages that never fire again: the run stops, saying where and when. The AND of compares
+  // vectorizes, so the check costs a small fraction of the step.
+  void require_finite_currents(const EnsembleRun& e) const {
+    const double* J = e.J.data();
+    const std::size_t n = e.built->n_neurons;
+    bool finite = true;
+    for (std::size_t i = 0; i < n; ++i) finite &= std::abs(J[i]) <= std::numeric_limits<double>::max();
+    if (finite) return;
+    std::size_t i = 0;
+    while (std::abs(J[i]) <= std::numeric_limits<double>::max()) ++i;
+    throw SimulationError("ensemble '" + e.built->name + "' at t = " + format_number(static_cast<double>(steps_ + 1) * model_.dt) +
+                          " s: the input current of neuron " + std::to_string(i) + " is not finite (" + format_number(J[i]) +
+                          "); an input or transform is too large");
+  }
+
   void gather(NodeRun& n) {
     std::fill(n.in.begin(), n.in.end(), 0.0);
     for (const Conn* c : n.inputs) add_into(n.in.data(), c->visible(), n.in.size());
@@ -355,12 +381,21 @@ class ReferenceSimulator final : public Simulator {
       gather(n);
       in = n.in;
     }
+    compute_output(n, t, in);
+    deliver(n, n.outputs);
+  }
+
+  void compute_output(NodeRun& n, double t, std::span<const double> in) {
     call_node(n, t, [&] { n.model->output(t, in, n.out); });
     for (std::size_t i = 0; i < n.out.size(); ++i)
       if (!std::isfinite(n.out[i]))
         throw SimulationError("node '" + n.built->name + "' output[" + std::to_string(i) +
                               "] is not finite at t = " + std::to_string(t) + " s");
-    for (Conn* c : n.outputs) {
+  }
+
+  // The node's output (n.out) into the arrival slots of `conns`, sliced and mapped per connection.
+  static void deliver(NodeRun& n, const std::vector<Conn*>& conns) {
+    for (Conn* c : conns) {
       const double* src = n.out.data();
       if (!c->node_identity) {
         const auto& slice = c->built->source_slice;

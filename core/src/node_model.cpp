@@ -26,6 +26,7 @@ class Stateless : public NodeModel {
   std::unique_ptr<NodeModel> clone() const override {
     return std::make_unique<Derived>(static_cast<const Derived&>(*this));
   }
+  bool stateful() const final { return false; }
 };
 
 class ConstantNode final : public Stateless<ConstantNode> {

@@ -6,3 +6,5 @@ axes:
 seeds: [0]
 backends: [reference]
 paper_tables: [paper_tables/tab_NengoMetricTable.csv, paper_tables/tab_sim_perf.csv]
+# The 2-neuron row's pole falls (as in the paper): an expected failure.
+allow_failures: true

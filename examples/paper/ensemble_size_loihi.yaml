@@ -6,3 +6,5 @@ axes:
 seeds: [0]
 backends: [loihi]
 paper_tables: [paper_tables/tab_core_area_metrics.csv]
+# The 2-neuron row's pole falls (as in the paper): an expected failure.
+allow_failures: true

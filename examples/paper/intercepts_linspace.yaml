@@ -9,3 +9,5 @@ axes:
     - {linspace: [-0.25, 0.25]}
     - {linspace: [-0.1, 0.1]}
 seeds: [0]
+# The first row fails by design (see above): an expected failure.
+allow_failures: true

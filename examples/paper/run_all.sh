@@ -30,7 +30,8 @@ for spec in examples/paper/*.yaml; do
   name=$(basename "$spec" .yaml)
   echo "== $name"
   start=$(date +%s.%N)
-  "$NEFSIM" sweep "$spec" --jobs "$JOBS" --out "$OUT/$name"
+  # --restart: every row runs again, so that the wall time is the whole sweep's, not a resume's.
+  "$NEFSIM" sweep "$spec" --jobs "$JOBS" --out "$OUT/$name" --restart
   end=$(date +%s.%N)
   seconds=$(awk -v a="$start" -v b="$end" 'BEGIN { printf "%.3f", b - a }')
   echo "$name $seconds" >>"$timing"

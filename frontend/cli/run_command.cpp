@@ -31,8 +31,9 @@ void print_summary(const RunReport& r) {
                   d.solve.rmses.size() ? d.solve.rmses.mean() : 0.0, d.solve.n_eval_points, d.solve.seconds,
                   d.by_backend ? ", solved for the backend's tuning curves" : "",
                   d.learning_rule.empty() ? "" : (", then learned by " + d.learning_rule).c_str());
-  std::printf("  ran %zu steps (%.4g s simulated at dt %g) in %.4f s: %.0fx real time\n", r.steps, r.simulated_seconds,
-              r.dt, r.run_seconds, r.real_time_factor);
+  // Whole factors when large ("1670x"), two digits when small ("0.15x", not "0x").
+  std::printf("  ran %zu steps (%.4g s simulated at dt %g) in %.4f s: %.*fx real time\n", r.steps, r.simulated_seconds,
+              r.dt, r.run_seconds, r.real_time_factor >= 10 ? 0 : 2, r.real_time_factor);
   for (const EnsembleReport& e : r.ensembles)
     std::printf("  ensemble %s: %llu spikes, %.1f Hz per neuron\n", e.name.c_str(), static_cast<unsigned long long>(e.spikes),
                 r.simulated_seconds > 0 ? e.spikes_per_neuron / r.simulated_seconds : 0.0);
@@ -83,6 +84,7 @@ int run_command(const RunArguments& a) {
   o.backend = a.backend;
   o.chip = a.chip;
   o.decoder_cache = a.decoder_cache;
+  o.sweep_row = a.sweep_row;
   o.tdp_watts = a.tdp_watts;
   o.measure_from = start;
   const RunReport report = run(file.network, o);

@@ -23,6 +23,7 @@ struct RunArguments {
   /// default, 65 W, is a desktop processor's; pass your CPU's.
   double tdp_watts = 65.0;
   std::string decoder_cache;  // --decoder-cache DIR: reuse decoders solved by earlier runs
+  std::string sweep_row;      // --sweep-row ID (hidden; nefsim sweep passes it): into summary.json
   bool probe_files = true;    // false with --summary-only: DIR gets summary.json and tuning/ only
 };
 

@@ -71,6 +71,35 @@ void explicit_gain_bias(const Ensemble& e, BuiltEnsemble& b, const std::string& 
   e.neuron()->max_rates_intercepts(b.gain, b.bias, b.max_rates, b.intercepts);
 }
 
+// What every object will cost, checked before anything is allocated: the graph check alone
+// lists an ensemble's neurons and a node's values, and a size such as n_neurons: 1e9 must be
+// refused with what it needs, not end in bad_alloc minutes later.
+void check_sizes(const Network& net) {
+  for (const Ensemble& e : net.ensembles()) {
+    const double n = static_cast<double>(e.n_neurons()), d = static_cast<double>(e.dimensions());
+    // Encoders, scaled encoders, five per-neuron vectors, the eval points and the targets of
+    // one decode of its value, all doubles.
+    require_memory(8.0 * (2.0 * n * d + 2.0 * static_cast<double>(e.n_eval_points()) * d + 5.0 * n),
+                   ens_where(e) + "sampling " + std::to_string(e.n_neurons()) + " neurons in " +
+                       std::to_string(e.dimensions()) + " dimensions with " + std::to_string(e.n_eval_points()) +
+                       " eval points");
+  }
+  for (const Node& node : net.nodes())
+    // Its input and output, and a connection's buffers of each.
+    require_memory(8.0 * 4.0 * static_cast<double>(node.size_in() + node.size_out()),
+                   node.location().prefix() + "node '" + node.name() + "': " + std::to_string(node.size_in()) +
+                       " inputs and " + std::to_string(node.size_out()) + " outputs");
+}
+
+// Non-finite numbers would pass silently into a run (NaN currents never spike): refused where
+// they arise, naming what.
+void require_finite(const Eigen::Ref<const Eigen::MatrixXd>& values, const std::string& what) {
+  if (values.allFinite()) return;
+  Eigen::Index i = 0;
+  while (std::isfinite(values.data()[i])) ++i;
+  throw BuildError(what + ": not finite (" + format_number(values.data()[i]) + " at entry " + std::to_string(i) + ")");
+}
+
 BuiltEnsemble build_ensemble(const Ensemble& e, std::uint64_t network_seed) {
   BuiltEnsemble b;
   b.name = e.name();
@@ -81,9 +110,6 @@ BuiltEnsemble build_ensemble(const Ensemble& e, std::uint64_t network_seed) {
   b.seed = e.seed().value_or(derive_seed(network_seed, "ensemble/" + e.name()));
   const std::string where = ens_where(e);
   const std::size_t n = b.n_neurons, d = b.dimensions;
-  // Encoders, scaled encoders, eval points, and five per-neuron vectors, all doubles.
-  require_memory(8.0 * (2.0 * n * d + static_cast<double>(e.n_eval_points()) * d + 5.0 * n),
-                 where + "sampling " + std::to_string(n) + " neurons in " + std::to_string(d) + " dimensions");
 
   Rng enc_rng = stream(b.seed, "encoders");
   b.encoders = sample_or_explain(*e.encoders(), n, d, enc_rng, where, "encoders");
@@ -106,26 +132,18 @@ BuiltEnsemble build_ensemble(const Ensemble& e, std::uint64_t network_seed) {
       throw BuildError(where + err.attr() + ": " + err.message());
     }
   }
+  require_finite(b.gain, where + "gain");
+  require_finite(b.bias, where + "bias");
   b.scaled_encoders = b.encoders.array().colwise() * (b.gain.array() / b.radius);
+  require_finite(b.scaled_encoders, where + "encoders scaled by gain / radius (radius " + format_number(b.radius) + ")");
 
   Rng eval_rng = stream(b.seed, "eval_points");
   b.eval_points = sample_or_explain(*e.eval_points(), e.n_eval_points(), d, eval_rng, where, "eval_points");
   // Sampled eval points live in the unit ball and are scaled to the radius; explicit ones are
   // already in represented units (as in Nengo).
   if (!dynamic_cast<const Samples*>(e.eval_points().get())) b.eval_points *= b.radius;
+  require_finite(b.eval_points, where + "eval_points (radius " + format_number(b.radius) + ")");
   return b;
-}
-
-// The transform as a dense post x mid matrix (it is small wherever it follows a decoder).
-Eigen::MatrixXd dense_transform(const Transform& t, std::size_t mid) {
-  switch (t.kind) {
-    case Transform::Kind::scalar: return t.scalar * Eigen::MatrixXd::Identity(mid, mid);
-    case Transform::Kind::diagonal: return t.diagonal.asDiagonal();
-    case Transform::Kind::dense: return t.dense;
-    case Transform::Kind::sparse: return Eigen::MatrixXd(t.sparse);
-    case Transform::Kind::designed: break;  // designed before any use (designed_transform)
-  }
-  throw InternalError("a designed transform reached the build undesigned");
 }
 
 // A designed transform (LQR gains on a plant) as the matrix it designs, with its gains
@@ -204,6 +222,22 @@ void transform_triplets(const Transform& t, std::size_t mid, const std::vector<s
   }
 }
 
+std::vector<std::size_t> iota(std::size_t n) {
+  std::vector<std::size_t> v(n);
+  for (std::size_t i = 0; i < n; ++i) v[i] = i;
+  return v;
+}
+
+// T (post slice x mid) as a sparse rows x mid matrix whose row r is post row `post_rows[r]`.
+Eigen::SparseMatrix<double> sparse_transform(const Transform& t, std::size_t mid, const std::vector<std::size_t>& post_rows,
+                                             std::size_t rows) {
+  Triplets trip;
+  transform_triplets(t, mid, post_rows, iota(mid), nullptr, trip);
+  Eigen::SparseMatrix<double> T(static_cast<Eigen::Index>(rows), static_cast<Eigen::Index>(mid));
+  T.setFromTriplets(trip.begin(), trip.end());
+  return T;
+}
+
 struct SinkSpec {
   SinkKind kind;
   std::size_t index, size;
@@ -234,22 +268,25 @@ void build_decoded(BuiltConnection& bc, DecoderCache& cache, const DecoderStore*
     Rng rng(seed);
     eval_points = sample_or_explain(*eval_dist, pre.eval_points.rows(), pre.dimensions, rng, where, "eval_points");
     if (!dynamic_cast<const Samples*>(eval_dist.get())) eval_points *= pre.radius;
+    require_finite(eval_points, where + "eval_points");
   }
   const std::size_t m = static_cast<std::size_t>(eval_points.rows());
   Eigen::MatrixXd targets(m, mid);
-  std::vector<double> x(pre_dims.size()), y(mid);
-  for (std::size_t i = 0; i < m; ++i) {
-    for (std::size_t k = 0; k < pre_dims.size(); ++k)
-      x[k] = eval_points(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(pre_dims[k]));
-    if (function.empty()) {
-      y = x;
-    } else {
+  if (function.empty()) {
+    // The identity: the sliced columns themselves, copied whole (eval points are finite).
+    for (std::size_t k = 0; k < mid; ++k)
+      targets.col(static_cast<Eigen::Index>(k)) = eval_points.col(static_cast<Eigen::Index>(pre_dims[k]));
+  } else {
+    std::vector<double> x(pre_dims.size()), y(mid);
+    for (std::size_t i = 0; i < m; ++i) {
+      for (std::size_t k = 0; k < pre_dims.size(); ++k)
+        x[k] = eval_points(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(pre_dims[k]));
       function.fn(x, y);
-    }
-    for (std::size_t k = 0; k < mid; ++k) {
-      if (!std::isfinite(y[k]))
-        throw BuildError(where + "function '" + function.name + "' is not finite at an eval point");
-      targets(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(k)) = y[k];
+      for (std::size_t k = 0; k < mid; ++k) {
+        if (!std::isfinite(y[k]))
+          throw BuildError(where + "function '" + function.name + "' is not finite at an eval point");
+        targets(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(k)) = y[k];
+      }
     }
   }
   check_solve_fits(pre.n_neurons, m, where);
@@ -258,7 +295,7 @@ void build_decoded(BuiltConnection& bc, DecoderCache& cache, const DecoderStore*
   const TuningCurves tuning{pre.encoders, pre.intercepts, pre.scaled_encoders, pre.bias,
                             [&](const double* J, double* out, std::size_t k) { neuron.rates(J, out, k); }};
   const std::string key = store ? DecoderStore::key(pre, *solver, eval_points, targets) : std::string();
-  std::optional<Eigen::MatrixXd> stored = store ? store->load(key, info) : std::nullopt;
+  std::optional<Eigen::MatrixXd> stored = store ? store->load(key, targets.cols(), static_cast<Eigen::Index>(pre.n_neurons), info) : std::nullopt;
   if (stored) {
     bc.decoders = std::move(*stored);
   } else {
@@ -269,21 +306,24 @@ void build_decoded(BuiltConnection& bc, DecoderCache& cache, const DecoderStore*
     }
     if (store) store->save(key, bc.decoders, info);
   }
+  require_finite(bc.decoders, where + "decoders, for targets up to " + format_number(targets.cwiseAbs().maxCoeff()));
+  // Finite decoders can still miss by more than a double holds (targets near 1e308, from a
+  // radius or a function that large): an infinite RMSE says the solve means nothing.
+  require_finite(info.rmses, where + "decoders' RMSE over the eval points (are the targets within a double's range?)");
   bc.solve = SolveReport{info.rmses, info.seconds, m, solver->describe(), info.method};
 
-  // The transform with its rows scattered into the post slice; weights are its product with
-  // the decoders, scaled by the gains of a neuron sink.
-  const Eigen::MatrixXd T = dense_transform(transform, mid);  // post slice x mid
-  Eigen::MatrixXd sink_transform = Eigen::MatrixXd::Zero(static_cast<Eigen::Index>(sink.size), T.cols());
-  for (Eigen::Index r = 0; r < T.rows(); ++r) sink_transform.row(static_cast<Eigen::Index>(sink.rows[static_cast<std::size_t>(r)])) += T.row(r);
+  // The transform with its rows scattered into the post slice, kept sparse (a scalar on 10,000
+  // dimensions is 10,000 entries, not 10^8); weights are its product with the decoders, scaled
+  // by the gains of a neuron sink.
+  Eigen::SparseMatrix<double> sink_transform = sparse_transform(transform, mid, sink.rows, sink.size);
   Eigen::MatrixXd W = sink_transform * bc.decoders;  // sink x n
   if (sink.gain) {
     W = sink.gain->asDiagonal() * W;
     sink_transform = sink.gain->asDiagonal() * sink_transform;
   }
   bc.weights = W.sparseView(1.0, 0.0);
-  bc.problem = BuiltConnection::DecodeProblem{std::move(eval_points), std::move(targets), solver,
-                                              std::move(sink_transform)};
+  bc.problem = std::make_shared<const BuiltConnection::DecodeProblem>(BuiltConnection::DecodeProblem{std::move(eval_points), std::move(targets), solver,
+                                              std::move(sink_transform)});
 }
 
 // A connection whose source entries feed the transform directly: neurons (sliced) or a node's
@@ -294,12 +334,6 @@ void build_direct(BuiltConnection& bc, std::size_t source_size, const std::vecto
   transform_triplets(transform, mid, sink.rows, columns, sink.gain, trip);
   bc.weights.resize(static_cast<Eigen::Index>(sink.size), static_cast<Eigen::Index>(source_size));
   bc.weights.setFromTriplets(trip.begin(), trip.end());
-}
-
-std::vector<std::size_t> iota(std::size_t n) {
-  std::vector<std::size_t> v(n);
-  for (std::size_t i = 0; i < n; ++i) v[i] = i;
-  return v;
 }
 
 std::size_t period_steps(const Probe& p, double dt) {
@@ -319,6 +353,7 @@ BuiltModel build(const Network& net, const BuildOptions& options) {
   const auto t0 = std::chrono::steady_clock::now();
   if (!(options.dt > 0) || !std::isfinite(options.dt))
     throw ValidationError("build", "dt", "must be > 0 (got " + std::to_string(options.dt) + ")");
+  check_sizes(net);
   const GraphCheck graph = check_graph(net);
 
   BuiltModel m;
@@ -360,7 +395,8 @@ BuiltModel build(const Network& net, const BuildOptions& options) {
         for (std::size_t r = 0; sink.gain && r < sink.rows.size(); ++r)
           scale[static_cast<Eigen::Index>(r)] = (*sink.gain)[static_cast<Eigen::Index>(sink.rows[r])];
         bc.learning = BuiltConnection::Learning{*conn.learning_rule(), sink.rows, std::move(scale),
-                                                dense_transform(transform, graph.mid[c]) * bc.decoders};
+                                                sparse_transform(transform, graph.mid[c], iota(sink.rows.size()), sink.rows.size()) *
+                                                    bc.decoders};
       }
     } else if (pre.kind == Endpoint::Kind::neurons) {
       bc.source = SourceKind::neurons;

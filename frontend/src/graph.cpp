@@ -98,23 +98,21 @@ ResolvedEnd resolve(const Network& net, const Endpoint& end, bool as_post, const
     }
     found = true;
   }
-  for (std::size_t i = 0; i < net.ensembles().size() && !found; ++i) {
-    const Ensemble& e = net.ensembles()[i];
-    if (e.name() != end.name) continue;
+  if (const auto i = found ? std::nullopt : net.ensemble_index(end.name)) {
+    const Ensemble& e = net.ensembles()[*i];
     found = true;
-    r.index = i;
+    r.index = *i;
     if (end.kind == Endpoint::Kind::node)
       r.kind = Endpoint::Kind::ensemble;  // a name resolves to whatever it names
     r.full_size = r.kind == Endpoint::Kind::neurons ? e.n_neurons() : e.dimensions();
   }
-  for (std::size_t i = 0; i < net.nodes().size() && !found; ++i) {
-    const Node& n = net.nodes()[i];
-    if (n.name() != end.name) continue;
+  if (const auto i = found ? std::nullopt : net.node_index(end.name)) {
+    const Node& n = net.nodes()[*i];
     found = true;
     if (end.kind == Endpoint::Kind::neurons)
       throw BuildError(where + "'" + end.describe() + "': '" + n.name() + "' is a node and has no neurons");
     r.kind = Endpoint::Kind::node;
-    r.index = i;
+    r.index = *i;
     r.full_size = as_post ? n.size_in() : n.size_out();
   }
   if (!found)
@@ -123,11 +121,11 @@ ResolvedEnd resolve(const Network& net, const Endpoint& end, bool as_post, const
     r.indices.resize(r.full_size);
     for (std::size_t i = 0; i < r.full_size; ++i) r.indices[i] = i;
   } else {
-    for (std::size_t i : end.slice.indices)
-      if (i >= r.full_size)
-        throw BuildError(where + "'" + end.describe() + "': index " + std::to_string(i) +
-                         " is out of range for size " + std::to_string(r.full_size));
-    r.indices = end.slice.indices;
+    // Checked before a range is expanded, so that its size is that of the object.
+    if (const std::size_t last = end.slice.last(); last >= r.full_size)
+      throw BuildError(where + "'" + end.describe() + "': index " + std::to_string(last) +
+                       " is out of range for size " + std::to_string(r.full_size));
+    r.indices = end.slice.expand();
   }
   return r;
 }

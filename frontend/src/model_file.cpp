@@ -14,7 +14,11 @@
 #include <optional>
 #include <set>
 #include <span>
+#include <sstream>
 #include <vector>
+
+#include <yaml-cpp/depthguard.h>
+#include <yaml-cpp/eventhandler.h>
 
 #include "model_values.hpp"
 #include "node_params.hpp"
@@ -159,10 +163,11 @@ class Loader {
     // before any is made, and each is made when first needed.
     const std::vector<Value> nodes = section(f, "nodes");
     for (const Value& v : nodes) declare_node(v);
-    for (const auto& name : node_order_) node_model(name);
+    for (const auto& name : make_order()) node_model(name);
     for (const auto& name : node_order_)
       network_.node(name, made_.at(name)).location(declared_.at(name).self().location());
     for (const Value& v : section(f, "ensembles")) ensemble(v);
+    largest_ = largest_object();
     for (const Value& v : section(f, "connections")) connection(v);
     check_learning_rule_posts();
     for (const Value& v : section(f, "probes")) probe(v);
@@ -230,6 +235,51 @@ class Loader {
       f.require("model").fail("a node has either a 'model' or an 'output'/'size_in', not both");
     node_order_.push_back(name);
     declared_.emplace(name, std::move(f));
+  }
+
+  /// The nodes a declared node's model names in its text parameters (an LQR's plant), which
+  /// must be made before it.
+  std::vector<std::string> named_nodes(const std::string& name) const {
+    std::vector<std::string> out;
+    const auto spec = declared_.at(name).get("model");
+    if (!spec || !spec->node.IsMap() || !spec->node["type"] || !spec->node["type"].IsScalar()) return out;
+    const NodeModelType* t = registry_.find_node_model(spec->node["type"].Scalar());
+    if (!t) return out;
+    for (const ParamSpec& p : t->schema) {
+      const YAML::Node v = spec->node[p.name];
+      if (p.kind == ParamKind::text && v && v.IsScalar() && declared_.count(v.Scalar())) out.push_back(v.Scalar());
+    }
+    return out;
+  }
+
+  /// Every declared node after the nodes its model names, found without recursion, so that a
+  /// chain of references of any length costs no stack; a cycle is refused at a node on it.
+  std::vector<std::string> make_order() const {
+    std::vector<std::string> order;
+    std::map<std::string, int> state;  // absent: unseen, 1: on the path, 2: ordered
+    for (const std::string& root : node_order_) {
+      if (state.count(root)) continue;
+      std::vector<std::pair<std::string, std::vector<std::string>>> path{{root, named_nodes(root)}};
+      state[root] = 1;
+      while (!path.empty()) {
+        auto& [node, pending] = path.back();
+        if (pending.empty()) {
+          state[node] = 2;
+          order.push_back(node);
+          path.pop_back();
+          continue;
+        }
+        const std::string next = pending.back();
+        pending.pop_back();
+        const auto it = state.find(next);
+        if (it != state.end() && it->second == 1)
+          declared_.at(next).self().fail("node models name each other in a cycle through node '" + next + "'");
+        if (it != state.end()) continue;
+        state[next] = 1;
+        path.emplace_back(next, named_nodes(next));
+      }
+    }
+    return order;
   }
 
   /// The model of declared node `name`, made on first use.
@@ -357,7 +407,7 @@ class Loader {
     const std::vector<std::string> designs = registry_.transform_design_names();
     if (!v.node.IsMap() || v.node.size() != 1 ||
         std::find(designs.begin(), designs.end(), v.node.begin()->first.Scalar()) == designs.end())
-      return yaml::read_transform(v);
+      return yaml::read_transform(v, largest_);
     const auto [kind, arg] = yaml::single_entry(v, designs, "computed transform");
     const TransformDesignType& t = *registry_.find_transform_design(kind);
     const ParamValues params = yaml::read_params(arg, kind, t.schema);
@@ -417,6 +467,15 @@ class Loader {
     });
   }
 
+  /// The most values any declared object has (neurons, dimensions, a node's input or output).
+  std::size_t largest_object() const {
+    std::size_t n = 1;
+    for (const Ensemble& e : network_.ensembles()) n = std::max({n, e.n_neurons(), e.dimensions()});
+    for (const Node& node : network_.nodes()) n = std::max({n, node.size_in(), node.size_out()});
+    return n;
+  }
+  std::size_t largest_ = 1;  // largest_object(), once nodes and ensembles are read
+
   const std::string& file_;
   const NodeModelRegistry& registry_;
   Network network_;
@@ -430,29 +489,86 @@ class Loader {
   std::set<std::string> making_;
 };
 
+// Where documents and their top nodes start, and nothing else.
+class DocumentMarks : public YAML::EventHandler {
+ public:
+  struct Document {
+    YAML::Mark start, root;
+  };
+  std::vector<Document> documents;
+
+  void OnDocumentStart(const YAML::Mark& mark) override {
+    documents.push_back({mark, mark});
+    root_pending_ = true;
+  }
+  void OnDocumentEnd() override {}
+  void OnNull(const YAML::Mark& mark, YAML::anchor_t) override { node(mark); }
+  void OnAlias(const YAML::Mark& mark, YAML::anchor_t) override { node(mark); }
+  void OnScalar(const YAML::Mark& mark, const std::string&, YAML::anchor_t, const std::string&) override { node(mark); }
+  void OnSequenceStart(const YAML::Mark& mark, const std::string&, YAML::anchor_t, YAML::EmitterStyle::value) override {
+    node(mark);
+  }
+  void OnSequenceEnd() override {}
+  void OnMapStart(const YAML::Mark& mark, const std::string&, YAML::anchor_t, YAML::EmitterStyle::value) override {
+    node(mark);
+  }
+  void OnMapEnd() override {}
+
+ private:
+  void node(const YAML::Mark& mark) {
+    if (root_pending_) documents.back().root = mark;
+    root_pending_ = false;
+  }
+  bool root_pending_ = false;
+};
+
+/// The text's first two documents (fewer when it has fewer). Not YAML::LoadAll, which never
+/// returns on a ',' outside a flow collection: yaml-cpp 0.7 reads an empty document at it and
+/// again at it, forever, without moving on. Stopping at two documents ends that, and a second
+/// document that starts where the first did is that token.
+std::vector<DocumentMarks::Document> first_documents(const std::string& text) {
+  std::istringstream in(text);
+  YAML::Parser parser(in);
+  DocumentMarks marks;
+  while (marks.documents.size() < 2 && parser.HandleNextDocument(marks)) {
+  }
+  return marks.documents;
+}
+
 }  // namespace
 
 ModelFile parse_model_text(const std::string& text, const std::string& file_name, const NodeModelRegistry& registry,
                            const std::vector<Override>& overrides) {
-  std::vector<YAML::Node> documents;
+  std::vector<DocumentMarks::Document> documents;
+  YAML::Node root;
   try {
-    documents = YAML::LoadAll(text);
+    documents = first_documents(text);
+    root = YAML::Load(text);
+  } catch (const YAML::DeepRecursion& e) {
+    throw ModelFileError(file_name, e.mark.line + 1, e.mark.column + 1, "",
+                         "YAML error: lists and mappings nested " + std::to_string(e.depth()) +
+                             " deep, more than the YAML reader takes");
   } catch (const YAML::Exception& e) {
     // yaml-cpp marks are 0-based; an exception without a position reports 0:0.
     const bool known = !e.mark.is_null();
     throw ModelFileError(file_name, known ? e.mark.line + 1 : 0, known ? e.mark.column + 1 : 0, "",
                          "YAML syntax error: " + e.msg);
   }
-  if (documents.empty() || documents[0].IsNull())
+  if (documents.size() > 1 && documents[1].start.pos == documents[0].start.pos) {
+    const YAML::Mark m = documents[0].start;
+    throw ModelFileError(file_name, m.line + 1, m.column + 1, "",
+                         std::string("YAML syntax error: unexpected '") + text[static_cast<std::size_t>(m.pos)] +
+                             "' outside a flow collection ([...] or {...})");
+  }
+  if (documents.empty() || root.IsNull())
     throw ModelFileError(file_name, 1, 1, "",
                          "the model file is empty; expected a mapping with 'ensembles', "
                          "'nodes', 'connections', 'probes', ...");
   if (documents.size() > 1) {
-    const YAML::Mark m = documents[1].Mark();
+    const YAML::Mark m = documents[1].root;
     throw ModelFileError(file_name, m.line + 1, m.column + 1, "",
                          "a model file holds one YAML document, but a second one starts here");
   }
-  YAML::Node root = documents[0];
   const yaml::OverrideOrigins origins(apply_overrides(root, overrides));
   ModelFile file = Loader(file_name, registry).load(root);
   file.overrides = overrides;

@@ -83,8 +83,8 @@ std::size_t read_index(const Value& v, long long low, long long high, const std:
   return static_cast<std::size_t>(i);
 }
 
-/// {shape: [rows, cols], indices: [[i, j], ...], data: [...]}.
-Transform read_sparse(const Value& v) {
+/// {shape: [rows, cols], indices: [[i, j], ...], data: [...]}, no side longer than `largest`.
+Transform read_sparse(const Value& v, std::size_t largest) {
   const Fields f(v);
   f.check_known({"shape", "indices", "data"});
   const Value shape_value = f.require("shape");
@@ -94,6 +94,12 @@ Transform read_sparse(const Value& v) {
   const long long max = std::numeric_limits<int>::max();
   const std::size_t rows = read_index(shape[0], 1, max, "rows");
   const std::size_t cols = read_index(shape[1], 1, max, "cols");
+  // Refused before the matrix is made: its column index alone would take 4 bytes a column.
+  for (const auto& [side, n] : {std::pair{0, rows}, std::pair{1, cols}})
+    if (n > largest)
+      shape[static_cast<std::size_t>(side)].fail(std::string(side ? "cols " : "rows ") + std::to_string(n) +
+                                                 " is more than any object of the model has (the largest has " +
+                                                 std::to_string(largest) + " values)");
 
   const Value data_value = f.require("data");
   const Eigen::VectorXd data = read_vector(data_value);
@@ -158,12 +164,13 @@ DistributionPtr read_distribution(const Value& v) {
   }
   if (kind == "gaussian") {
     const auto [mean, std] = read_pair(arg, "mean", "std");
-    return arg.guard([&] { return std::make_shared<Gaussian>(mean, std); });
+    // Structured bindings are copied into the lambdas: clang before 16 cannot capture them.
+    return arg.guard([m = mean, s = std] { return std::make_shared<Gaussian>(m, s); });
   }
   const auto [low, high] = read_pair(arg, "low", "high");
-  return arg.guard([&]() -> DistributionPtr {
-    if (kind == "uniform") return std::make_shared<Uniform>(low, high);
-    return std::make_shared<LinSpace>(low, high);
+  return arg.guard([uniform = kind == "uniform", lo = low, hi = high]() -> DistributionPtr {
+    if (uniform) return std::make_shared<Uniform>(lo, hi);
+    return std::make_shared<LinSpace>(lo, hi);
   });
 }
 
@@ -178,7 +185,7 @@ Synapse read_synapse(const Value& v) {
            describe(v.node));
   const auto [kind, arg] = single_entry(v, {"lowpass", "alpha"}, "synapse");
   const double tau = read_double(arg);
-  return arg.guard([&] { return kind == "lowpass" ? Synapse::lowpass(tau) : Synapse::alpha(tau); });
+  return arg.guard([&, lowpass = kind == "lowpass"] { return lowpass ? Synapse::lowpass(tau) : Synapse::alpha(tau); });
 }
 
 SolverPtr read_solver(const Value& v) {
@@ -190,10 +197,10 @@ SolverPtr read_solver(const Value& v) {
   if (!v.node.IsMap())
     v.fail("expected a solver name or {name: {parameters}}, got " + describe(v.node));
   const auto [name, arg] = single_entry(v, solver_names(), "solver");
-  if (is_null(arg)) return arg.guard([&] { return make_solver(name); });
+  if (is_null(arg)) return arg.guard([n = name] { return make_solver(n); });
   const Fields f(arg);
   const auto params = read_params(f, make_solver(name)->params(), "");
-  return f.guard([&] { return make_solver(name, params); });
+  return f.guard([&, n = name] { return make_solver(n, params); });
 }
 
 NeuronTypePtr read_neuron(const Value& v) {
@@ -222,13 +229,13 @@ ValueFunction read_function(const Value& v) {
   return v.guard([&] { return named_function(name); });
 }
 
-Transform read_transform(const Value& v) {
+Transform read_transform(const Value& v, std::size_t largest) {
   if (v.node.IsScalar()) return Transform::of(read_double(v));
   if (is_nested_list(v)) return Transform::matrix(read_matrix(v));
   if (v.node.IsSequence()) return Transform::diag(read_vector(v));
   if (!v.node.IsMap())
     v.fail("expected a number, a list, a list of rows or {sparse: ...}, got " + describe(v.node));
-  return read_sparse(single_entry(v, {"sparse"}, "transform").second);
+  return read_sparse(single_entry(v, {"sparse"}, "transform").second, largest);
 }
 
 Slice read_slice(const Value& v, const std::string& text) {

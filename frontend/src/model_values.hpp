@@ -28,7 +28,9 @@ NeuronTypePtr read_neuron(const Value& v);
 /// One of the named functions of value_function.hpp, or {zero: n} (n zeros).
 ValueFunction read_function(const Value& v);
 /// A number (scalar), a list (diagonal), a list of rows (post x pre) or {sparse: ...}.
-Transform read_transform(const Value& v);
+/// A number, a list (diagonal), a list of rows or {sparse: ...}; a sparse side may be no longer
+/// than `largest`, the size of the model's largest object.
+Transform read_transform(const Value& v, std::size_t largest);
 /// The index part of an endpoint string, `text` such as "", "[1]", "[0, 2]", "[0:4]" or
 /// "[0:8:2]"; failures are reported at v, the whole endpoint string.
 Slice read_slice(const Value& v, const std::string& text);

@@ -31,16 +31,33 @@ std::string SourceLocation::prefix() const {
 
 Slice Slice::range(std::size_t start, std::size_t stop, std::size_t step) {
   if (step == 0) throw ValidationError("slice", "step", "must be >= 1 (got 0)");
-  Slice s;
-  for (std::size_t i = start; i < stop; i += step) s.indices.push_back(i);
-  if (s.indices.empty())
+  if (start >= stop)
     throw ValidationError("slice", "range",
                           "selects nothing (" + std::to_string(start) + ":" + std::to_string(stop) + ")");
+  Slice s;
+  s.interval = Range{start, stop, step};
   return s;
+}
+
+std::size_t Slice::last() const {
+  if (interval) return interval->start + (interval->stop - 1 - interval->start) / interval->step * interval->step;
+  return indices.empty() ? 0 : *std::max_element(indices.begin(), indices.end());
+}
+
+std::vector<std::size_t> Slice::expand() const {
+  if (!interval) return indices;
+  // Counted rather than stepped, so that a step near SIZE_MAX cannot wrap around.
+  const std::size_t n = (interval->stop - 1 - interval->start) / interval->step + 1;
+  std::vector<std::size_t> out(n);
+  for (std::size_t k = 0; k < n; ++k) out[k] = interval->start + k * interval->step;
+  return out;
 }
 
 std::string Slice::describe() const {
   if (all()) return {};
+  if (interval)
+    return "[" + std::to_string(interval->start) + ":" + std::to_string(interval->stop) +
+           (interval->step == 1 ? "" : ":" + std::to_string(interval->step)) + "]";
   std::string out = "[";
   for (std::size_t i = 0; i < indices.size(); ++i) {
     if (i) out += ", ";
@@ -397,27 +414,29 @@ void Network::check_new_name(const std::string& kind, const std::string& name) c
     throw ValidationError(kind + " '" + name + "'", "name",
                           "must start with a letter or '_' and hold only letters, digits, '_' and '-'");
   if (kind == "probe") {
-    for (const auto& p : probes_)
-      if (p.name() == name) throw ValidationError("probe '" + name + "'", "name", "a probe with this name already exists");
+    if (probe_names_.count(name)) throw ValidationError("probe '" + name + "'", "name", "a probe with this name already exists");
     return;
   }
   if (kind == "metric") {
-    for (const auto& m : metrics_)
-      if (m.name() == name) throw ValidationError("metric '" + name + "'", "name", "a metric with this name already exists");
+    if (metric_names_.count(name)) throw ValidationError("metric '" + name + "'", "name", "a metric with this name already exists");
     return;
   }
-  if (find_ensemble(name) || find_node(name))
+  if (ensemble_at_.count(name) || node_at_.count(name))
     throw ValidationError(kind + " '" + name + "'", "name", "an ensemble or node with this name already exists");
 }
 
 Ensemble& Network::ensemble(std::string name, int n_neurons, int dimensions) {
   check_new_name("ensemble", name);
-  return ensembles_.emplace_back(std::move(name), n_neurons, dimensions);
+  Ensemble& e = ensembles_.emplace_back(name, n_neurons, dimensions);
+  ensemble_at_.emplace(std::move(name), ensembles_.size() - 1);
+  return e;
 }
 
 Node& Network::node(std::string name, NodeModelPtr model) {
   check_new_name("node", name);
-  return nodes_.emplace_back(std::move(name), std::move(model));
+  Node& n = nodes_.emplace_back(name, std::move(model));
+  node_at_.emplace(std::move(name), nodes_.size() - 1);
+  return n;
 }
 
 Connection& Network::connect(Endpoint pre, Endpoint post) {
@@ -426,24 +445,34 @@ Connection& Network::connect(Endpoint pre, Endpoint post) {
 
 Probe& Network::probe(std::string name, Endpoint target) {
   check_new_name("probe", name);
+  probe_names_.insert(name);
   return probes_.emplace_back(std::move(name), std::move(target));
 }
 
 Metric& Network::metric(std::string name, std::string signal) {
   check_new_name("metric", name);
+  metric_names_.insert(name);
   return metrics_.emplace_back(std::move(name), std::move(signal));
 }
 
+std::optional<std::size_t> Network::ensemble_index(const std::string& name) const {
+  const auto it = ensemble_at_.find(name);
+  return it == ensemble_at_.end() ? std::nullopt : std::optional(it->second);
+}
+
+std::optional<std::size_t> Network::node_index(const std::string& name) const {
+  const auto it = node_at_.find(name);
+  return it == node_at_.end() ? std::nullopt : std::optional(it->second);
+}
+
 const Ensemble* Network::find_ensemble(const std::string& name) const {
-  for (const auto& e : ensembles_)
-    if (e.name() == name) return &e;
-  return nullptr;
+  const auto i = ensemble_index(name);
+  return i ? &ensembles_[*i] : nullptr;
 }
 
 const Node* Network::find_node(const std::string& name) const {
-  for (const auto& n : nodes_)
-    if (n.name() == name) return &n;
-  return nullptr;
+  const auto i = node_index(name);
+  return i ? &nodes_[*i] : nullptr;
 }
 
 }  // namespace nefsim::frontend

@@ -3,6 +3,8 @@
 #include <charconv>
 #include <optional>
 
+#include <yaml-cpp/depthguard.h>
+
 #include "nefsim/core/errors.hpp"
 #include "nefsim/core/format.hpp"
 #include "yaml_overrides.hpp"
@@ -70,6 +72,9 @@ std::vector<std::pair<YAML::Node, std::string>> apply_overrides(YAML::Node& root
     YAML::Node value;
     try {
       value = YAML::Load(o.value);
+    } catch (const YAML::DeepRecursion& e) {
+      throw Error(where + ": the value nests lists and mappings " + std::to_string(e.depth()) +
+                  " deep, more than the YAML reader takes");
     } catch (const YAML::Exception& e) {
       throw Error(where + ": the value is not valid YAML: " + e.msg);
     }

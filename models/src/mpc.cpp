@@ -14,6 +14,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 
 #include <unsupported/Eigen/MatrixFunctions>
@@ -150,8 +151,19 @@ NodeModelPtr make_mpc(const ParamValues& p, const NodeResolver& resolve) {
   } catch (const Error& e) {
     p.fail("plant", std::string("MPC terminal cost (the CARE) failed: ") + e.what());
   }
+  // Over a long horizon an unstable plant's open-loop growth makes H numerically singular,
+  // and the QP would fail at its first step blaming Q and R: refused here, at the horizon.
+  const Eigen::LLT<Eigen::MatrixXd> llt(d->H);
+  if (llt.info() != Eigen::Success || !(llt.rcond() > 1e-13)) {
+    const double growth = std::exp(eigenvalues(model.A).real().maxCoeff() * static_cast<double>(horizon) * h);
+    char why[96];
+    std::snprintf(why, sizeof why, "the open-loop plant grows by a factor of %.3g over it", growth);
+    p.fail("horizon", std::to_string(horizon) + " samples of " + format_number(h) +
+                          " s make the condensed QP singular in double precision (" + why +
+                          "); shorten the horizon or lengthen sample_time");
+  }
   // Reported gains: the unconstrained first move, u0 = -K x0 with K the first rows of H^-1 F.
-  d->first_move = d->H.llt().solve(d->F).topRows(m);
+  d->first_move = llt.solve(d->F).topRows(m);
   return std::make_shared<Mpc>(std::move(d));
 }
 

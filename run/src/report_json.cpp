@@ -3,6 +3,7 @@
 
 #include "nefsim/run/report_json.hpp"
 
+#include <array>
 #include <cmath>
 
 #include "json_text.hpp"
@@ -94,6 +95,21 @@ Json plants_json(const std::vector<PlantInfo>& plants) {
 
 }  // namespace
 
+std::uint32_t crc32(const std::string& text) {
+  static const auto table = [] {
+    std::array<std::uint32_t, 256> t{};
+    for (std::uint32_t i = 0; i < 256; ++i) {
+      std::uint32_t c = i;
+      for (int k = 0; k < 8; ++k) c = c & 1 ? 0xEDB88320u ^ (c >> 1) : c >> 1;
+      t[i] = c;
+    }
+    return t;
+  }();
+  std::uint32_t c = 0xFFFFFFFFu;
+  for (const unsigned char b : text) c = table[(c ^ b) & 0xFFu] ^ (c >> 8);
+  return c ^ 0xFFFFFFFFu;
+}
+
 std::string summary_json(const RunReport& r, const SummaryOptions& options) {
   Json ensembles = Json::object();
   for (const EnsembleReport& e : r.ensembles)
@@ -149,6 +165,12 @@ std::string summary_json(const RunReport& r, const SummaryOptions& options) {
          {"plants", plants_json(r.plants)},
          {"metric_specs", metric_specs_json(r.metrics)},
          {"tuning", std::move(tuning)}};
+  if (!options.files.empty()) {
+    Json files = Json::object();
+    for (const RunFile& f : options.files) files[f.path] = Json{{"bytes", f.bytes}, {"crc32", f.crc32}};
+    s["files"] = std::move(files);
+  }
+  if (!r.sweep_row.empty()) s["sweep_row"] = r.sweep_row;
   if (!r.backend_figures.empty()) {
     Json figures = Json::object();
     for (const auto& [key, value] : r.backend_figures) figures[key] = number(value);

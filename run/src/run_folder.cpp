@@ -23,8 +23,8 @@ void create_folder(const std::string& dir) {
   if (ec) throw Error("cannot create output folder '" + dir + "': " + ec.message());
 }
 
-// DIR/tuning/<ensemble>.csv: header "x,n<i>,...", one row per input.
-void write_tuning_csv(const std::string& dir, const TuningCurveTable& t) {
+// tuning/<ensemble>.csv: header "x,n<i>,...", one row per input.
+std::string tuning_csv(const TuningCurveTable& t) {
   std::string csv = "x";
   for (const std::size_t i : t.neurons) csv += ",n" + std::to_string(i);
   csv += "\n";
@@ -36,7 +36,29 @@ void write_tuning_csv(const std::string& dir, const TuningCurveTable& t) {
     }
     csv += "\n";
   }
-  write_file_atomically(dir + "/" + t.ensemble + ".csv", csv);
+  return csv;
+}
+
+// probes/<name>.csv: header "t,<name>[0],...", one row per sample.
+std::string probe_csv(const ProbeData& probe) {
+  std::string text = "t";
+  for (std::size_t i = 0; i < probe.size; ++i) text += "," + probe.name + "[" + std::to_string(i) + "]";
+  text += "\n";
+  text.reserve(text.size() + probe.samples() * (probe.size * 2 + 8));
+  char buf[32];
+  std::vector<double> row(probe.size);
+  for (std::size_t s = 0; s < probe.samples(); ++s) {
+    probe.row(s, row.data());
+    // Sample times are k * dt; 12 significant digits drop the rounding noise of that product
+    // ("0.009", not "0.009000000000000001") and still resolve a million steps of any dt.
+    text.append(buf, std::to_chars(buf, buf + sizeof buf, probe.t[s], std::chars_format::general, 12).ptr);
+    for (std::size_t i = 0; i < probe.size; ++i) {
+      text += ',';
+      text.append(buf, std::to_chars(buf, buf + sizeof buf, row[i]).ptr);
+    }
+    text += '\n';
+  }
+  return text;
 }
 
 }  // namespace
@@ -79,37 +101,27 @@ void write_file_atomically(const std::string& path, const std::string& text) {
 }
 
 void write_probe_csv(const std::string& dir, const ProbeData& probe) {
-  std::string text = "t";
-  for (std::size_t i = 0; i < probe.size; ++i) text += "," + probe.name + "[" + std::to_string(i) + "]";
-  text += "\n";
-  text.reserve(text.size() + probe.samples() * (probe.size * 2 + 8));
-  char buf[32];
-  std::vector<double> row(probe.size);
-  for (std::size_t s = 0; s < probe.samples(); ++s) {
-    probe.row(s, row.data());
-    // Sample times are k * dt; 12 significant digits drop the rounding noise of that product
-    // ("0.009", not "0.009000000000000001") and still resolve a million steps of any dt.
-    text.append(buf, std::to_chars(buf, buf + sizeof buf, probe.t[s], std::chars_format::general, 12).ptr);
-    for (std::size_t i = 0; i < probe.size; ++i) {
-      text += ',';
-      text.append(buf, std::to_chars(buf, buf + sizeof buf, row[i]).ptr);
-    }
-    text += '\n';
-  }
-  write_file_atomically(dir + "/" + probe.name + ".csv", text);
+  write_file_atomically(dir + "/" + probe.name + ".csv", probe_csv(probe));
 }
 
 void write_run_folder(const std::string& dir, const RunReport& report, const SummaryOptions& options) {
   create_folder(dir);
+  // summary.json last, listing what this run wrote: it is what readers trust.
+  SummaryOptions summary = options;
+  summary.files.clear();
+  const auto write = [&](const std::string& path, const std::string& text) {
+    write_file_atomically(dir + "/" + path, text);
+    summary.files.push_back({path, text.size(), crc32(text)});
+  };
   if (options.probe_files) {
     create_folder(dir + "/probes");
-    for (const ProbeData& p : report.probes) write_probe_csv(dir + "/probes", p);
+    for (const ProbeData& p : report.probes) write("probes/" + p.name + ".csv", probe_csv(p));
   }
   if (!report.tuning.empty()) {
     create_folder(dir + "/tuning");
-    for (const TuningCurveTable& t : report.tuning) write_tuning_csv(dir + "/tuning", t);
+    for (const TuningCurveTable& t : report.tuning) write("tuning/" + t.ensemble + ".csv", tuning_csv(t));
   }
-  write_file_atomically(dir + "/summary.json", summary_json(report, options));
+  write_file_atomically(dir + "/summary.json", summary_json(report, summary));
 }
 
 }  // namespace nefsim

@@ -104,6 +104,7 @@ RunReport Simulation::report_with(std::vector<ProbeData> probes) const {
   RunReport r;
   r.model = s_->options.model;
   r.overrides = s_->options.overrides;
+  r.sweep_row = s_->options.sweep_row;
   r.backend = s_->options.backend;
   if (s_->failure) r.status = "failed: " + *s_->failure;
   r.seed = m.seed;

@@ -1,40 +1,317 @@
 #include "nefsim/run/sweep.hpp"
 
+#include <fcntl.h>
+#include <sys/file.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
 #include <chrono>
+#include <cmath>
+#include <cstdint>
+#include <cstdio>
+#include <cstring>
 #include <filesystem>
+#include <fstream>
+#include <map>
+#include <sstream>
+#include <string_view>
+
+#include <nlohmann/json.hpp>
 
 #include "nefsim/core/errors.hpp"
+#include "nefsim/core/format.hpp"
 #include "nefsim/run/run_folder.hpp"
 
 namespace nefsim {
+namespace {
+
+namespace fs = std::filesystem;
+using Json = nlohmann::ordered_json;
+using Clock = std::chrono::steady_clock;
+
+constexpr const char* kStateFile = "sweep-state.jsonl";
+constexpr int kStateVersion = 1;
+
+// An exclusive lock on the output folder while the sweep runs: two sweeps into one folder
+// would take each other's rows for their own. The kernel drops it when the process ends,
+// however it ends.
+class FolderLock {
+ public:
+  explicit FolderLock(const std::string& dir) : fd_(open(dir.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC)) {
+    if (fd_ < 0) throw Error("sweep: cannot open '" + dir + "': " + std::strerror(errno));
+    if (flock(fd_, LOCK_EX | LOCK_NB) != 0) {
+      close(fd_);
+      throw Error("sweep: another sweep is running into '" + dir + "'; wait for it to end, or give this one another --out");
+    }
+  }
+  ~FolderLock() { close(fd_); }
+  FolderLock(const FolderLock&) = delete;
+  FolderLock& operator=(const FolderLock&) = delete;
+
+ private:
+  int fd_;
+};
+
+// FNV-1a 64 of `text` and a NUL after it, so that the parts ("a", "bc") and ("ab", "c") differ.
+std::uint64_t mix(std::uint64_t h, std::string_view text) {
+  for (const unsigned char c : text) h = (h ^ c) * 0x100000001b3ULL;
+  return h * 0x100000001b3ULL;
+}
+
+std::string hex(std::uint64_t v) {
+  char s[17];
+  std::snprintf(s, sizeof s, "%016llx", static_cast<unsigned long long>(v));
+  return s;
+}
+
+// The executable that runs the rows, as its path, size and modification time: a rebuilt
+// nefsim may give other numbers, so an earlier sweep's rows are kept only for the same one.
+std::string build_identity(const std::string& exe) {
+  struct stat st {};
+  if (stat(exe.c_str(), &st) != 0) throw Error("sweep: cannot read the nefsim executable '" + exe + "': " + std::strerror(errno));
+  return exe + ", " + std::to_string(st.st_size) + " bytes, modified " + std::to_string(st.st_mtim.tv_sec) + "." +
+         std::to_string(st.st_mtim.tv_nsec);
+}
+
+std::string file_text(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) return "(unreadable)";
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+// Each row's identity: a hash of everything its result depends on, the executable, the model
+// file's text and the row's command (overrides, seed, backend, duration, TDP, chip). Not its
+// index, so that a row whose values stay keeps its result when an axis gains a value.
+std::vector<std::string> row_keys(const SweepSpec& spec, const std::vector<SweepRow>& rows, const std::string& build) {
+  std::vector<std::uint64_t> models;
+  for (const std::string& m : spec.models) models.push_back(mix(0xcbf29ce484222325ULL, file_text(m)));
+  std::vector<std::string> keys;
+  for (const SweepRow& row : rows) {
+    std::uint64_t h = mix(models[row.model], build);
+    for (const std::string& a : row_command(spec, row)) h = mix(h, a);
+    keys.push_back(hex(h));
+  }
+  return keys;
+}
+
+Json row_json(std::size_t i, const std::string& key, const RowResult& r) {
+  Json fields = Json::object();
+  for (const auto& [name, value] : r.fields) fields[name] = value;
+  return Json{{"row", i}, {"key", key}, {"status", r.status}, {"seed", r.seed}, {"fields", std::move(fields)}};
+}
+
+// One line of JSON; bytes that are not UTF-8 (a row's error message may carry any) replaced.
+std::string json_line(const Json& j) { return j.dump(-1, ' ', false, Json::error_handler_t::replace) + "\n"; }
+
+// What an earlier sweep into the folder left in sweep-state.jsonl.
+struct EarlierSweep {
+  std::string build;                          // empty: no earlier sweep (or an unreadable state)
+  std::map<std::string, RowResult> by_key;    // its finished rows, by row key
+};
+
+EarlierSweep read_state(const std::string& path) {
+  EarlierSweep e;
+  std::ifstream in(path);
+  std::string line;
+  if (!std::getline(in, line)) return e;
+  try {
+    const Json header = Json::parse(line);
+    if (header.value("nefsim_sweep_state", 0) != kStateVersion) return e;
+    e.build = header.at("build").get<std::string>();
+  } catch (const Json::exception&) {
+    return e;
+  }
+  while (std::getline(in, line)) {
+    // A line cut short (the sweep killed while writing it, a full disk) is skipped: its row
+    // runs again.
+    try {
+      const Json j = Json::parse(line);
+      RowResult r;
+      r.done = r.kept = true;
+      r.status = j.at("status").get<std::string>();
+      r.seed = j.at("seed").get<std::string>();
+      for (const auto& [name, value] : j.at("fields").items()) r.fields.emplace_back(name, value.get<std::string>());
+      e.by_key[j.at("key").get<std::string>()] = std::move(r);
+    } catch (const Json::exception&) {
+    }
+  }
+  return e;
+}
+
+// The sweep_row a row folder's summary.json was written for; empty if none.
+std::string summary_row_id(const std::string& dir) {
+  try {
+    std::ifstream in(dir + "/summary.json");
+    if (!in) return "";
+    const nlohmann::json s = nlohmann::json::parse(in);
+    return s.contains("sweep_row") && s["sweep_row"].is_string() ? s["sweep_row"].get<std::string>() : "";
+  } catch (const nlohmann::json::exception&) {
+    return "";
+  }
+}
+
+// Takes the earlier sweep's result of every row it ran. With keep_runs the row's folder must
+// hold that row's summary too: a row whose index moved, or whose folder was not kept, runs again.
+void keep_earlier_rows(const EarlierSweep& earlier, const std::vector<std::string>& keys, const std::vector<std::string>& ids,
+                       const std::string& out, bool keep_runs, std::vector<RowResult>& results) {
+  for (std::size_t i = 0; i < keys.size(); ++i) {
+    const auto it = earlier.by_key.find(keys[i]);
+    if (it == earlier.by_key.end()) continue;
+    if (keep_runs && summary_row_id(row_dir(out, i)) != ids[i]) continue;
+    results[i] = it->second;
+  }
+}
+
+// sweep-state.jsonl: a header line (the spec and the executable), then one line per finished
+// row, appended as the row finishes in one write, so that a kill leaves at most a cut-off last
+// line, which a resume skips. Rows whose result is transient are not recorded: they run again.
+class StateLog {
+ public:
+  // Starts the file afresh (through a temporary file and a rename) with the rows kept.
+  StateLog(std::string path, const Json& header, const std::vector<RowResult>& results, const std::vector<std::string>& keys)
+      : path_(std::move(path)) {
+    std::string text = json_line(header);
+    for (std::size_t i = 0; i < results.size(); ++i)
+      if (results[i].done) text += json_line(row_json(i, keys[i], results[i]));
+    write_file_atomically(path_, text);
+    fd_ = open(path_.c_str(), O_WRONLY | O_APPEND | O_CLOEXEC);
+    if (fd_ < 0) throw Error("sweep: cannot write '" + path_ + "': " + std::strerror(errno));
+  }
+  ~StateLog() { close(fd_); }
+  StateLog(const StateLog&) = delete;
+  StateLog& operator=(const StateLog&) = delete;
+
+  void append(std::size_t i, const std::string& key, const RowResult& r) {
+    const std::string line = json_line(row_json(i, key, r));
+    const ssize_t n = write(fd_, line.data(), line.size());
+    if (n != static_cast<ssize_t>(line.size()))
+      throw Error("sweep: cannot write '" + path_ + "': " + (n < 0 ? std::strerror(errno) : "the disk is full") +
+                  "; make room, then run the same command again to resume");
+  }
+
+ private:
+  std::string path_;
+  int fd_ = -1;
+};
+
+// results.csv, results.md and results.json of the finished rows, each rewritten through a
+// temporary file and a rename after every row, so that a killed sweep leaves them all. Only a
+// table of more than kAlwaysRewrittenRows rows, whose rewrites would add up (their cost grows
+// with the rows), is rewritten less often: at most a tenth of the sweep's time goes to it.
+// sweep-state.jsonl has every row at once, and a resume rewrites the tables from it.
+constexpr std::size_t kAlwaysRewrittenRows = 1000;
+
+class TableWriter {
+ public:
+  TableWriter(const SweepSpec& spec, SweepResult& result, std::string out) : spec_(spec), r_(result), out_(std::move(out)) {}
+
+  void row_finished() {
+    if (r_.table.rows.size() < kAlwaysRewrittenRows || Clock::now() - last_ >= 10 * cost_) write();
+  }
+  void write() {
+    const auto t0 = Clock::now();
+    r_.missing_columns.clear();
+    r_.table = make_table(spec_, r_.rows, r_.results, r_.missing_columns);
+    write_file_atomically(out_ + "/results.csv", table_csv(r_.table));
+    write_file_atomically(out_ + "/results.md", table_markdown(r_.table));
+    write_file_atomically(out_ + "/results.json", table_json(r_.table));
+    last_ = Clock::now();
+    cost_ = last_ - t0;
+  }
+
+ private:
+  const SweepSpec& spec_;
+  SweepResult& r_;
+  std::string out_;
+  Clock::time_point last_{};
+  Clock::duration cost_{};
+};
+
+std::optional<double> row_timeout(const SweepSpec& spec, const SweepOptions& options) {
+  const std::optional<double> t = options.timeout_seconds ? options.timeout_seconds : spec.timeout_seconds;
+  if (t && !(*t > 0 && std::isfinite(*t))) throw Error("sweep: the timeout must be > 0 seconds (got " + format_number(*t) + ")");
+  return t;
+}
+
+// --restart: what an earlier sweep left for a resume goes.
+void forget_earlier_sweep(const std::string& out) {
+  std::error_code ec;
+  fs::remove(out + "/" + kStateFile, ec);
+  fs::remove_all(out + "/runs", ec);
+  fs::remove_all(decoder_cache_dir(out), ec);
+}
+
+void report_resume(const std::string& out, std::size_t kept, std::size_t rows) {
+  std::fprintf(stderr,
+               "nefsim sweep: resuming the sweep in %s: %zu of %zu rows kept (the same row, model file and nefsim "
+               "executable), %zu to run; --restart runs every row\n",
+               out.c_str(), kept, rows, rows - kept);
+}
+
+}  // namespace
 
 std::size_t SweepResult::failed() const {
   std::size_t n = 0;
-  for (const RowResult& r : results) n += r.status != "ok";
+  for (const RowResult& r : results) n += r.done && r.status != "ok";
+  return n;
+}
+
+std::size_t SweepResult::finished() const {
+  std::size_t n = 0;
+  for (const RowResult& r : results) n += r.done;
+  return n;
+}
+
+std::size_t SweepResult::kept() const {
+  std::size_t n = 0;
+  for (const RowResult& r : results) n += r.kept;
   return n;
 }
 
 SweepResult run_sweep(const SweepSpec& spec, const SweepOptions& options) {
   if (options.jobs < 1) throw Error("sweep: jobs must be >= 1");
   if (options.executable.empty()) throw Error("sweep: no nefsim executable to run the rows with");
-  namespace fs = std::filesystem;
+  const std::optional<double> timeout = row_timeout(spec, options);
   const std::string& out = options.out_dir;
   prepare_output_folder(out);
+  const FolderLock lock(out);
+  const auto t0 = Clock::now();
   SweepResult r;
   r.rows = expand_rows(spec);
+  r.results.resize(r.rows.size());
+  const std::string build = build_identity(options.executable);
+  const std::vector<std::string> keys = row_keys(spec, r.rows, build);
+  std::vector<std::string> ids;
+  for (std::size_t i = 0; i < keys.size(); ++i) ids.push_back(keys[i] + ":" + std::to_string(i));
   const bool keep_runs = options.keep_runs || spec.keep_runs;
-  const auto t0 = std::chrono::steady_clock::now();
-  r.results = run_rows(spec, r.rows, out, options.jobs, keep_runs, options.executable);
-  r.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 
-  r.table = make_table(spec, r.rows, r.results, r.missing_columns);
-  write_file_atomically(out + "/results.csv", table_csv(r.table));
-  write_file_atomically(out + "/results.md", table_markdown(r.table));
-  write_file_atomically(out + "/results.json", table_json(r.table));
-  write_file_atomically(out + "/sweep.json", sweep_json(spec));
+  if (options.restart) forget_earlier_sweep(out);
+  const EarlierSweep earlier = read_state(out + "/" + kStateFile);
   std::error_code ec;
+  // Decoders solved by another executable, or by one unknown, may not be this one's.
+  if (earlier.build != build) fs::remove_all(decoder_cache_dir(out), ec);
+  keep_earlier_rows(earlier, keys, ids, out, keep_runs, r.results);
+  if (!earlier.build.empty()) report_resume(out, r.kept(), r.rows.size());
+  const Json header{{"nefsim_sweep_state", kStateVersion},
+                    {"spec", fs::absolute(spec.file).lexically_normal().string()},
+                    {"build", build}};
+  StateLog log(out + "/" + kStateFile, header, r.results, keys);
+  write_file_atomically(out + "/sweep.json", sweep_json(spec));
+  TableWriter tables(spec, r, out);
+  tables.write();
+
+  const RowRunOptions run{out, options.jobs, keep_runs, options.executable, timeout, ids};
+  r.interrupted_by = run_rows(spec, r.rows, r.results, run, [&](std::size_t i) {
+    if (!r.results[i].transient) log.append(i, keys[i], r.results[i]);
+    tables.row_finished();
+  });
+  tables.write();
+  r.wall_seconds = std::chrono::duration<double>(Clock::now() - t0).count();
   if (!keep_runs) fs::remove_all(out + "/runs", ec);
-  fs::remove_all(decoder_cache_dir(out), ec);
+  // An interrupted sweep keeps its decoders for the resume (sweep-state.jsonl names their executable).
+  if (!r.interrupted_by) fs::remove_all(decoder_cache_dir(out), ec);
   return r;
 }
 

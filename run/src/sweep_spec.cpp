@@ -5,6 +5,7 @@
 #include <filesystem>
 
 #include <yaml-cpp/yaml.h>
+#include <yaml-cpp/depthguard.h>
 
 #include "nefsim/backends/backend.hpp"
 #include "nefsim/core/errors.hpp"
@@ -42,6 +43,14 @@ class SpecReader {
     } catch (const YAML::Exception&) {
     }
     fail(n, path, "expected a number > 0");
+  }
+
+  bool flag(const YAML::Node& n, const std::string& path) const {
+    try {
+      return n.as<bool>();
+    } catch (const YAML::Exception&) {
+      fail(n, path, "expected true or false");
+    }
   }
 
   // A value for an axis, as YAML text for an override: scalars as written, documents in flow.
@@ -85,7 +94,7 @@ class SpecReader {
           fail(root[key], "", "this is a model file (it has '" + std::string(key) + "'), not a sweep spec; run it with `nefsim run " +
                                   file_ + "`, or sweep it from a spec whose 'model' names it");
     const std::vector<std::string> known{"model", "axes", "zip", "seeds", "backends", "duration", "columns",
-                                         "keep_runs", "tdp", "chip", "paper_tables"};
+                                         "keep_runs", "tdp", "chip", "paper_tables", "timeout", "allow_failures"};
     SweepSpec s;
     s.file = file_;
     for (const auto& kv : root) {
@@ -138,19 +147,16 @@ class SpecReader {
     if (const YAML::Node d = root["duration"]) s.duration = number(d, "duration");
     if (const YAML::Node c = root["columns"])
       for (const YAML::Node& n : list(c, "columns")) s.columns.push_back(text(n, "columns"));
-    if (const YAML::Node k = root["keep_runs"]) {
-      try {
-        s.keep_runs = k.as<bool>();
-      } catch (const YAML::Exception&) {
-        fail(k, "keep_runs", "expected true or false");
-      }
-    }
+    if (const YAML::Node k = root["keep_runs"]) s.keep_runs = flag(k, "keep_runs");
+    if (const YAML::Node t = root["timeout"]) s.timeout_seconds = number(t, "timeout");
+    if (const YAML::Node a = root["allow_failures"]) s.allow_failures = flag(a, "allow_failures");
     if (const YAML::Node t = root["tdp"]) s.tdp_watts = number(t, "tdp");
     if (const YAML::Node c = root["chip"]) s.chip = text(c, "chip");
     if (const YAML::Node t = root["paper_tables"]) {
       const std::vector<YAML::Node> items = list(t, "paper_tables");
       for (std::size_t i = 0; i < items.size(); ++i) s.paper_tables.push_back(paper_table(items[i], s, i));
     }
+    row_count(s);  // a spec too large to run is refused here, before anything is expanded
     return s;
   }
 
@@ -188,6 +194,10 @@ SweepSpec load_sweep_spec(const std::string& path) {
     root = YAML::LoadFile(path);
   } catch (const YAML::BadFile&) {
     throw Error("cannot read sweep spec '" + path + "'");
+  } catch (const YAML::DeepRecursion& e) {
+    throw ModelFileError(path, e.mark.line + 1, e.mark.column + 1, "",
+                         "YAML error: lists and mappings nested " + std::to_string(e.depth()) +
+                             " deep, more than the YAML reader takes");
   } catch (const YAML::Exception& e) {
     const bool known = !e.mark.is_null();
     throw ModelFileError(path, known ? e.mark.line + 1 : 0, known ? e.mark.column + 1 : 0, "", "YAML syntax error: " + e.msg);
@@ -195,23 +205,60 @@ SweepSpec load_sweep_spec(const std::string& path) {
   return SpecReader(path).read(root);
 }
 
-std::vector<SweepRow> expand_rows(const SweepSpec& spec) {
-  std::vector<SweepRow> rows;
-  for (std::size_t model = 0; model < spec.models.size(); ++model) {
-    // Odometer over the axes, the last varying fastest; then seeds, then backends.
-    std::vector<std::size_t> at(spec.axes.size(), 0);
-    while (true) {
-      std::vector<frontend::Override> overrides;
-      for (std::size_t a = 0; a < spec.axes.size(); ++a)
-        for (std::size_t p = 0; p < spec.axes[a].paths.size(); ++p)
-          overrides.push_back({spec.axes[a].paths[p], spec.axes[a].values[at[a]][p]});
-      for (const auto& seed : spec.seeds)
-        for (const auto& backend : spec.backends) rows.push_back({rows.size(), model, overrides, seed, backend});
-      std::size_t a = spec.axes.size();
-      while (a > 0 && ++at[a - 1] == spec.axes[a - 1].values.size()) at[--a] = 0;
-      if (a == 0) break;
-    }
+namespace {
+
+// The numbers of values along each dimension of the rows, the slowest first: the models, each
+// axis, the seeds, the backends.
+std::vector<std::size_t> row_dimensions(const SweepSpec& spec) {
+  std::vector<std::size_t> d{spec.models.size()};
+  for (const SweepAxis& a : spec.axes) d.push_back(a.values.size());
+  d.push_back(spec.seeds.size());
+  d.push_back(spec.backends.size());
+  return d;
+}
+
+}  // namespace
+
+std::size_t row_count(const SweepSpec& spec) {
+  const std::vector<std::size_t> dims = row_dimensions(spec);
+  // In double, so that the count is known (for the message) however far past the limit it is.
+  double n = 1;
+  std::string factors;
+  for (const std::size_t d : dims) {
+    n *= static_cast<double>(d);
+    factors += (factors.empty() ? "" : " x ") + std::to_string(d);
   }
+  if (n > static_cast<double>(kMaxSweepRows))
+    throw Error(spec.file + ": the spec expands to " + format_number(n) + " rows (models x axes x seeds x backends: " +
+                factors + "), more than the " + std::to_string(kMaxSweepRows) +
+                " a sweep takes; shorten the axes or split the study into several specs");
+  return static_cast<std::size_t>(n);
+}
+
+SweepRow row_at(const SweepSpec& spec, std::size_t i) {
+  SweepRow row;
+  row.index = i;
+  const std::vector<std::size_t> dims = row_dimensions(spec);
+  // Mixed radix, the last dimension (the backends) varying fastest.
+  std::vector<std::size_t> at(dims.size());
+  for (std::size_t d = dims.size(); d-- > 0;) {
+    at[d] = i % dims[d];
+    i /= dims[d];
+  }
+  row.model = at.front();
+  for (std::size_t a = 0; a < spec.axes.size(); ++a)
+    for (std::size_t p = 0; p < spec.axes[a].paths.size(); ++p)
+      row.overrides.push_back({spec.axes[a].paths[p], spec.axes[a].values[at[a + 1]][p]});
+  row.seed = spec.seeds[at[at.size() - 2]];
+  row.backend = spec.backends[at.back()];
+  return row;
+}
+
+std::vector<SweepRow> expand_rows(const SweepSpec& spec) {
+  const std::size_t n = row_count(spec);
+  std::vector<SweepRow> rows;
+  rows.reserve(n);
+  for (std::size_t i = 0; i < n; ++i) rows.push_back(row_at(spec, i));
   return rows;
 }
 

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <charconv>
 #include <cmath>
+#include <unordered_map>
+#include <unordered_set>
 
 #include "json_text.hpp"
 
@@ -47,31 +49,35 @@ SweepTable make_table(const SweepSpec& spec, const std::vector<SweepRow>& rows, 
   t.columns = axis_columns(spec);
   const std::size_t fixed = t.columns.size() + 3;
   t.columns.insert(t.columns.end(), {"seed", "backend", "status"});
+  // The fields in the order the rows first have them. The table is rewritten as rows finish,
+  // so lookups go through maps rather than searches along the columns.
   std::vector<std::string> found;
+  std::unordered_set<std::string> seen;
   for (const RowResult& r : results)
-    for (const auto& [key, value] : r.fields)
-      if (std::find(found.begin(), found.end(), key) == found.end()) found.push_back(key);
+    for (const auto& field : r.fields)
+      if (r.done && seen.insert(field.first).second) found.push_back(field.first);
   if (spec.columns.empty()) {
     t.columns.insert(t.columns.end(), found.begin(), found.end());
   } else {
     for (const std::string& c : spec.columns) {
       t.columns.push_back(c);
-      if (std::find(found.begin(), found.end(), c) == found.end()) missing.push_back(c);
+      if (!seen.count(c)) missing.push_back(c);
     }
   }
+  std::unordered_map<std::string, std::vector<std::size_t>> columns;  // a column may be asked for twice
+  for (std::size_t c = fixed; c < t.columns.size(); ++c) columns[t.columns[c]].push_back(c);
   for (std::size_t i = 0; i < rows.size(); ++i) {
+    if (!results[i].done) continue;  // not run yet: listed once it has finished
     std::vector<std::string> cells;
     if (spec.models.size() > 1) cells.push_back(spec.model_names[rows[i].model]);
     for (const auto& o : rows[i].overrides) cells.push_back(o.value);
     cells.push_back(rows[i].seed ? std::to_string(*rows[i].seed) : results[i].seed);
     cells.push_back(rows[i].backend);
     cells.push_back(results[i].status);
-    for (std::size_t c = fixed; c < t.columns.size(); ++c) {
-      std::string v;
-      for (const auto& [key, value] : results[i].fields)
-        if (key == t.columns[c]) v = value;
-      cells.push_back(v);
-    }
+    cells.resize(t.columns.size());
+    for (const auto& [key, value] : results[i].fields)
+      if (const auto at = columns.find(key); at != columns.end())
+        for (const std::size_t c : at->second) cells[c] = value;
     t.rows.push_back(std::move(cells));
   }
   return t;

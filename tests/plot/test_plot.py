@@ -448,6 +448,26 @@ class RealFolders(FigureChecks):
         self.assertEqual(bad.returncode, 2)
         self.assertIn("nefsim plot: error:", bad.stderr)
 
+    def test_a_folder_that_mixes_runs_is_refused(self):
+        """summary.json lists the files its run wrote (size and CRC-32), and is written last: a
+        probe file from another run, or one cut short, is refused; a file another run left
+        that this run did not write is not drawn."""
+        model = os.path.join(EXAMPLES, "cartpole_spiking_lqr.yaml")
+        mixed = self.run_model("mixed", model, "--duration", "1")
+        other = self.run_model("other", model, "--duration", "0.5")
+        shutil.copy(os.path.join(other, "probes", "state.csv"), os.path.join(mixed, "probes", "state.csv"))
+        self.assert_error(plot(mixed), "state.csv", "the folder mixes two runs")
+        cut = self.run_model("cut", model, "--duration", "1")
+        force = os.path.join(cut, "probes", "force.csv")
+        with open(force, "r+") as f:
+            f.truncate(os.path.getsize(force) // 2)
+        self.assert_error(plot(cut), "force.csv", "cut short")
+        stale = self.run_model("stale", model, "--duration", "1")
+        nefsim("run", model, "--duration", "0.5", "--summary-only", "--out", stale)
+        proc = plot(stale)
+        self.assert_ok(proc)
+        self.assert_says(proc, "skipped states: missing probe file")
+
     def test_run_without_spikes_probe(self):
         # The flagship's probes without its spikes probe (if it has one).
         run = self.run_model("nospikes", os.path.join(EXAMPLES, "cartpole_spiking_lqr.yaml"),

@@ -17,6 +17,7 @@
 #include "nefsim/frontend/builder.hpp"
 #include "nefsim/frontend/model_file.hpp"
 #include "nefsim/run/load.hpp"
+#include "nefsim/run/simulation.hpp"
 #include "nefsim/models/cart_pendulum.hpp"
 #include "nefsim/models/gate.hpp"
 #include "nefsim/models/lqr.hpp"
@@ -101,18 +102,53 @@ TEST(ControlExamples, TheSpikingTransformIsMinusTheLqrGainOfTheNodeExample) {
   EXPECT_EQ(c.transform().design->design().matrix, -K);
 }
 
-TEST(ControlExamples, ThePlantRecordsItsStateBeforeEachStep) {
+// A probe's sample at t holds the plant's state at t (as Nengo's probe at t holds the value at
+// t), though the loop reads the state of the step's start. Against the textbook upright
+// pendulum on a free cart, linearized for a tiny angle (the cubic terms are 1e-12 of it):
+// theta'' = (M + m) g / (M l) theta, so theta(t) = theta0 cosh(w t) with no force.
+// The non-spiking baselines are what their name says: u = -K x of the state the step starts
+// from, with no filter between (issue 17: they were seen through two 5 ms synapses). With the
+// probes at the right time, the force recorded at t_k is -K times the state recorded at t_k-1.
+TEST(ControlExamples, TheNonSpikingLqrAppliesMinusKxUnfiltered) {
+  for (const char* example : {"cartpole_lqr.yaml", "double_pendulum_lqr.yaml"}) {
+    const ModelFile file = load_model_file(std::string(NEFSIM_SOURCE_DIR) + "/examples/" + example);
+    nefsim::RunOptions o = nefsim::run_options(file);
+    o.duration = 1.0;
+    const nefsim::RunReport r = nefsim::run(file.network, o);
+    ASSERT_TRUE(r.ok()) << r.status;
+    ASSERT_EQ(r.gains.size(), 1u);
+    const Eigen::MatrixXd& K = r.gains[0].second;
+    const ProbeData& state = r.probe("state");
+    const ProbeData& force = r.probe("force");
+    const auto K_times = [&](std::size_t k) {
+      double u = 0;
+      for (Eigen::Index j = 0; j < K.cols(); ++j) u -= K(0, j) * state.at(k, static_cast<std::size_t>(j));
+      return u;
+    };
+    for (std::size_t k = 1; k < force.samples(); ++k)
+      ASSERT_NEAR(force.at(k, 0), K_times(k - 1), 1e-12 * (1 + std::abs(force.at(k, 0)))) << example << " step " << k;
+  }
+}
+
+TEST(ControlExamples, APlantsProbeAtTHoldsItsStateAtT) {
   FinishedRun r = run_file(parse_model_text(R"(
 dt: 0.001
-duration: 0.003
+duration: 1.0
 nodes:
-  - {name: plant, model: {type: cart_pendulum, links: [{mass: 1, length: 1}], initial_angles: [0.1]}}
+  - {name: plant, model: {type: cart_pendulum, cart_mass: 1, gravity: 9.81, links: [{mass: 1, length: 1}], initial_angles: [1.0e-6]}}
 probes:
   - {name: state, target: plant}
 )", "m.yaml"));
   const ProbeData& s = probe(r, "state");
-  EXPECT_EQ(s.at(0, 2), 0.1);  // the initial angle, recorded in the first step
-  EXPECT_GT(s.at(2, 2), s.at(1, 2));
+  const double w = std::sqrt((1.0 + 1.0) * 9.81 / (1.0 * 1.0));
+  ASSERT_EQ(s.samples(), 1000u);
+  EXPECT_NEAR(s.t[0], 0.001, 1e-15);  // the first sample is the first step's end, as in Nengo
+  for (const std::size_t k : {0u, 499u, 999u}) {
+    const double t = s.t[k], exact = 1e-6 * std::cosh(w * t);
+    EXPECT_NEAR(s.at(k, 2), exact, 1e-9 * exact) << "t = " << t;
+  }
+  // One step late would be off by w dt tanh(w t) of it, 4e-3 at 1 s.
+  EXPECT_GT(std::abs(s.at(999, 2) - 1e-6 * std::cosh(w * 0.999)), 1e-3 * s.at(999, 2));
 }
 
 std::string fails_with(const std::string& text) {

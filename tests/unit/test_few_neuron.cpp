@@ -242,13 +242,13 @@ TEST(LuiBoard, TheLoopDecodesMinusKzForEverySign) {
     SCOPED_TRACE(std::string(c.K) + " . " + c.z);
     const SimRun r = run_text(lui_open_loop(c.K, c.z), 0.012);
     const ProbeData& f = probe(r, "f");
-    EXPECT_EQ(f.at(0, 0), 0.0);  // the force of step 1 is held from before any inference
-    EXPECT_NE(f.at(1, 0), 0.0);  // the first inference, at step 1, shows from step 2
-    // Held for a period: steps 2-6 show the first inference, steps 7-11 the second.
-    for (std::size_t s = 2; s <= 5; ++s) EXPECT_EQ(f.at(s, 0), f.at(1, 0)) << s;
-    EXPECT_NE(f.at(6, 0), f.at(5, 0));
-    for (std::size_t s = 7; s <= 10; ++s) EXPECT_EQ(f.at(s, 0), f.at(6, 0)) << s;
-    EXPECT_NEAR(f.at(6, 0), c.expected, 0.005 * std::abs(c.expected) + 0.005);
+    // The node's force after each step (its state at t, as probes record a stateful node):
+    // the first inference, at step 1, held through step 5; the second from step 6 to 10.
+    EXPECT_NE(f.at(0, 0), 0.0);
+    for (std::size_t s = 1; s <= 4; ++s) EXPECT_EQ(f.at(s, 0), f.at(0, 0)) << s;
+    EXPECT_NE(f.at(5, 0), f.at(4, 0));
+    for (std::size_t s = 6; s <= 9; ++s) EXPECT_EQ(f.at(s, 0), f.at(5, 0)) << s;
+    EXPECT_NEAR(f.at(5, 0), c.expected, 0.005 * std::abs(c.expected) + 0.005);
   }
 }
 

@@ -288,7 +288,7 @@ TEST(ModelFile, ConnectionOptions) {
 )"));
   const auto& c = m.network.connections();
   ASSERT_EQ(c.size(), 7u);
-  EXPECT_EQ(c[0].post().slice.indices, std::vector<std::size_t>{0});
+  EXPECT_EQ(c[0].post().slice.expand(), std::vector<std::size_t>{0});
   EXPECT_DOUBLE_EQ(c[0].transform().scalar, 2.0);
   EXPECT_EQ(c[0].function().name, "square");
   EXPECT_EQ(c[0].synapse(), Synapse::alpha(0.01));
@@ -306,9 +306,9 @@ TEST(ModelFile, ConnectionOptions) {
   EXPECT_EQ(c[2].label(), "recurrent");
 
   EXPECT_EQ(c[3].pre().kind, Endpoint::Kind::neurons);
-  EXPECT_EQ(c[3].pre().slice.indices, (std::vector<std::size_t>{0, 3, 6, 9}));
+  EXPECT_EQ(c[3].pre().slice.expand(), (std::vector<std::size_t>{0, 3, 6, 9}));
   EXPECT_EQ(c[3].post().kind, Endpoint::Kind::neurons);
-  EXPECT_EQ(c[3].post().slice.indices, (std::vector<std::size_t>{1, 2}));
+  EXPECT_EQ(c[3].post().slice.expand(), (std::vector<std::size_t>{1, 2}));
   EXPECT_TRUE(c[3].synapse().is_none());
   EXPECT_EQ(c[3].solver()->name(), "lstsq_l2");
 
@@ -319,12 +319,12 @@ TEST(ModelFile, ConnectionOptions) {
   EXPECT_EQ(sparse.nonZeros(), 2);
   EXPECT_DOUBLE_EQ(sparse.coeff(4, 0), -1);
 
-  EXPECT_EQ(c[5].pre().slice.indices, (std::vector<std::size_t>{0, 1}));
+  EXPECT_EQ(c[5].pre().slice.expand(), (std::vector<std::size_t>{0, 1}));
   EXPECT_EQ(c[5].synapse(), Synapse::lowpass(0.1));
   EXPECT_DOUBLE_EQ(c[5].solver()->params().at("reg"), 0.01);
 
-  EXPECT_EQ(c[6].pre().slice.indices, std::vector<std::size_t>{0});
-  EXPECT_EQ(c[6].post().slice.indices, std::vector<std::size_t>{0});
+  EXPECT_EQ(c[6].pre().slice.expand(), std::vector<std::size_t>{0});
+  EXPECT_EQ(c[6].post().slice.expand(), std::vector<std::size_t>{0});
 }
 
 TEST(ModelFile, ProbeOptions) {
@@ -340,7 +340,7 @@ TEST(ModelFile, ProbeOptions) {
   EXPECT_EQ(p[1].attr(), Probe::Attr::output);
   EXPECT_EQ(p[1].synapse(), Synapse::lowpass(0.02));
   EXPECT_EQ(p[2].attr(), Probe::Attr::decoded);
-  EXPECT_EQ(p[2].target().slice.indices, std::vector<std::size_t>{1});
+  EXPECT_EQ(p[2].target().slice.expand(), std::vector<std::size_t>{1});
   EXPECT_DOUBLE_EQ(p[2].solver()->params().at("reg"), 0.2);
 }
 

@@ -128,7 +128,8 @@ class Integrator final : public NodeModel {
 };
 
 TEST(ReferenceSimulator, LoopThroughANodeWithoutFeedthroughRuns) {
-  // dx/dt = -x through a passthrough gain of -1 and no synapses: x(t) = (1 - dt)^steps.
+  // dx/dt = -x through a passthrough gain of -1 and no synapses: x(t) = (1 - dt)^steps, and
+  // the probe's sample at t = k dt is the state after k steps (NodeModel::stateful).
   Network net;
   net.node("int", std::make_shared<Integrator>());
   net.node("neg", passthrough_node(1));
@@ -137,7 +138,8 @@ TEST(ReferenceSimulator, LoopThroughANodeWithoutFeedthroughRuns) {
   net.probe("x", *net.find_node("int"));
   const auto sim = run(net, 1000);
   const ProbeData& p = probe(*sim, "x");
-  EXPECT_NEAR(p.at(999, 0), std::pow(1 - 0.001, 999), 1e-12);
+  EXPECT_NEAR(p.at(0, 0), 1 - 0.001, 1e-15);
+  EXPECT_NEAR(p.at(999, 0), std::pow(1 - 0.001, 1000), 1e-12);
 }
 
 TEST(ReferenceSimulator, NonFiniteNodeOutputStopsWithDataKept) {

@@ -1,21 +1,30 @@
 // `nefsim sweep` and `nefsim run --set`, through the command line: spec expansion (grids,
 // zipped axes, seeds), key-path overrides and their errors, the same numbers whatever
 // --jobs, a failing row recorded without stopping the sweep, the CSV and Markdown tables,
-// and the CPU figures of a run's summary.
+// the CPU figures of a run's summary, and sweeps that survive: resume, --restart, SIGTERM
+// and kill -9 keeping the finished rows and leaving no row running, timeouts, the exit status.
 
 #include <gtest/gtest.h>
+#include <signal.h>
+#include <spawn.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
+#include <chrono>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include <yaml-cpp/yaml.h>
 
 #include "cli_runner.hpp"
+#include "nefsim/run/sweep.hpp"
 #include "test_files.hpp"
+
+extern char** environ;
 
 namespace nefsim::test {
 namespace {
@@ -198,8 +207,8 @@ columns: [x.iae, x.itae, spikes_per_neuron, wall_seconds, peak_allocated_mib]
   for (const char* jobs : {"1", "2"}) {
     const fs::path out = dir.path / (std::string("out") + jobs);
     const CliResult r = run_cli("sweep " + (dir.path / "spec.yaml").string() + " --jobs " + jobs + " --out " + out.string());
-    ASSERT_EQ(r.code, 0) << r.output;
-    EXPECT_NE(r.output.find("8 rows, 4 failed"), std::string::npos) << r.output;
+    ASSERT_EQ(r.code, 3) << r.output;  // rows failed
+    EXPECT_NE(r.output.find("8 rows (0 kept from the earlier sweep), 4 failed"), std::string::npos) << r.output;
     EXPECT_NE(r.output.find("rows done, 4 failed"), std::string::npos) << r.output;
     tables.push_back(csv_rows(read_file(out / "results.csv")));
     EXPECT_FALSE(fs::exists(out / "runs"));
@@ -243,7 +252,7 @@ TEST(Sweep, ARowWhosePoleFallsIsRecordedWithItsReason) {
                                     "\naxes:\n  ensembles.ctrl.n_neurons: [2, 16]\nseeds: [0]\nduration: 2.0\n"
                                     "columns: [theta.iae]\n");
   const CliResult r = run_cli("sweep " + (dir.path / "spec.yaml").string() + " --out " + (dir.path / "out").string());
-  ASSERT_EQ(r.code, 0) << r.output;
+  ASSERT_EQ(r.code, 3) << r.output;
   const auto t = csv_rows(read_file(dir.path / "out" / "results.csv"));
   ASSERT_EQ(t.size(), 3u);
   EXPECT_EQ(t[1][3].rfind("failed: node 'plant' at t = ", 0), 0u) << t[1][3];
@@ -295,6 +304,292 @@ TEST(Sweep, RunSummariesCarryTheCpuFigures) {
   const YAML::Node ens = YAML::LoadFile((dir.path / "o" / "summary.json").string())["ensembles"]["a"];
   EXPECT_DOUBLE_EQ(cpu["spikes_per_neuron"].as<double>(), ens["spikes_per_neuron"].as<double>());
   EXPECT_NE(run_cli("run " + (dir.path / "m.yaml").string() + " --tdp 0").output.find("--tdp must be > 0"), std::string::npos);
+}
+
+
+// --- Sweeps that survive and resume.
+
+// kModel with its probe sampled every 10 ms, so that a row of a long duration does not fill
+// the memory before it is killed.
+const std::string kSampledModel = R"(
+seed: 3
+dt: 0.001
+duration: 1.0
+nodes:
+  - {name: stim, output: {sine: {frequency: 1.0, amplitude: 0.5}}}
+  - {name: sink, size_in: 1}
+ensembles:
+  - {name: a, n_neurons: 20, dimensions: 1}
+connections:
+  - {pre: stim, post: a}
+  - {pre: a, post: sink}
+probes:
+  - {name: x, target: sink, sample_every: 0.01}
+metrics:
+  - {name: x, type: control, signal: x, reference: 1.0}
+)";
+
+// A spec over kSampledModel's duration (written to m.yaml): a 0.1 s row runs in a blink, a
+// 1e6 s one outlasts any test (it is killed first).
+std::string duration_spec(const fs::path& dir, const std::string& durations, const std::string& more = "") {
+  write(dir / "m.yaml", kSampledModel);
+  return "model: m.yaml\naxes:\n  duration: " + durations + "\nseeds: [0]\ncolumns: [x.iae]\n" + more;
+}
+
+// The rows of results.csv, without its header.
+std::size_t data_rows(const fs::path& csv) {
+  const std::size_t n = csv_rows(read_file(csv)).size();
+  return n ? n - 1 : 0;
+}
+
+// The command line started in the background with its output in `log`, for the tests that
+// signal a sweep while it runs.
+pid_t start_cli(const std::string& args, const fs::path& log) {
+  const std::string command = "exec " + std::string(NEFSIM_CLI) + " " + args + " >" + log.string() + " 2>&1";
+  const char* argv[] = {"sh", "-c", command.c_str(), nullptr};
+  pid_t pid = 0;
+  EXPECT_EQ(posix_spawn(&pid, "/bin/sh", nullptr, nullptr, const_cast<char**>(argv), environ), 0);
+  return pid;
+}
+
+// The processes running a row of the sweep into `out`: their command lines name out/runs/.
+// (A zombie's command line is empty: only processes still running count.)
+std::vector<pid_t> row_processes(const fs::path& out) {
+  const std::string needle = (out / "runs").string() + "/";
+  std::vector<pid_t> pids;
+  std::error_code ec;
+  for (const auto& e : fs::directory_iterator("/proc", ec)) {
+    const std::string name = e.path().filename().string();
+    if (name.find_first_not_of("0123456789") != std::string::npos) continue;
+    if (read_file(e.path() / "cmdline").find(needle) != std::string::npos) pids.push_back(std::stoi(name));
+  }
+  return pids;
+}
+
+template <class Condition>
+bool eventually(Condition done, double seconds = 30) {
+  const auto end = std::chrono::steady_clock::now() + std::chrono::duration<double>(seconds);
+  while (!done()) {
+    if (std::chrono::steady_clock::now() > end) return false;
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  return true;
+}
+
+// Row folders an earlier sweep left (kept with keep_runs) never lend their summaries to this
+// sweep's rows: row 0, once ok, now fails before it writes a summary, and is reported so.
+TEST(Sweep, AnEarlierSweepsRowFolderIsNotTakenForThisSweepsRow) {
+  TempDir dir;
+  write(dir.path / "m.yaml", kModel);
+  const fs::path out = dir.path / "out";
+  const std::string args = "sweep " + (dir.path / "spec.yaml").string() + " --out " + out.string();
+  write(dir.path / "spec.yaml", "model: m.yaml\naxes: {ensembles.a.n_neurons: [5]}\nduration: 0.1\nkeep_runs: true\n");
+  ASSERT_EQ(run_cli(args).code, 0);
+  ASSERT_TRUE(fs::exists(out / "runs" / "0000" / "summary.json"));
+  write(dir.path / "spec.yaml", "model: m.yaml\naxes: {ensembles.a.n_neurons: [0]}\nduration: 0.1\nkeep_runs: true\n");
+  const CliResult r = run_cli(args);
+  EXPECT_EQ(r.code, 3) << r.output;
+  const auto t = csv_rows(read_file(out / "results.csv"));
+  ASSERT_EQ(t.size(), 2u);
+  EXPECT_NE(t[1][3].find("ensemble 'a': must be >= 1 (got 0)"), std::string::npos) << t[1][3];
+}
+
+// A summary that was not written for its row (here by a stand-in for nefsim that ignores
+// --sweep-row) is refused, and not recorded as finished: the next sweep runs the row again.
+TEST(Sweep, ASummaryWrittenForAnotherRowIsRefused) {
+  TempDir dir;
+  write(dir.path / "m.yaml", kModel);
+  write(dir.path / "spec.yaml", "model: m.yaml\naxes: {ensembles.a.n_neurons: [5]}\n");
+  const fs::path fake = dir.path / "fake-nefsim";
+  write(fake, "#!/bin/sh\nwhile [ $# -gt 0 ]; do [ \"$1\" = --out ] && out=$2; shift; done\n"
+              "mkdir -p \"$out\" && echo '{\"status\": \"ok\", \"sweep_row\": \"another:0\"}' > \"$out/summary.json\"\n");
+  fs::permissions(fake, fs::perms::owner_all);
+  SweepOptions o;
+  o.out_dir = (dir.path / "out").string();
+  o.executable = fake.string();
+  const SweepResult r = run_sweep(load_sweep_spec((dir.path / "spec.yaml").string()), o);
+  ASSERT_EQ(r.results.size(), 1u);
+  EXPECT_NE(r.results[0].status.find("written for sweep row 'another:0', not for this one"), std::string::npos)
+      << r.results[0].status;
+  EXPECT_TRUE(r.results[0].transient);
+  EXPECT_EQ(read_file(dir.path / "out" / "sweep-state.jsonl").find("\"row\""), std::string::npos);
+}
+
+// The same spec into the same folder runs nothing again; a changed axis value runs only the
+// rows that have it; --restart and another executable run every row.
+TEST(Sweep, ASecondSweepIntoTheFolderResumes) {
+  TempDir dir;
+  write(dir.path / "m.yaml", kModel);
+  const fs::path spec = dir.path / "spec.yaml", out = dir.path / "out";
+  const std::string args = "sweep " + spec.string() + " --jobs 2 --out " + out.string();
+  const auto spec_text = [](const std::string& sizes) {
+    return "model: m.yaml\naxes:\n  ensembles.a.n_neurons: " + sizes + "\nseeds: [0, 1]\nduration: 0.1\n"
+           "columns: [x.iae, wall_seconds]\n";
+  };
+  write(spec, spec_text("[5, 10]"));
+  CliResult r = run_cli(args);
+  ASSERT_EQ(r.code, 0) << r.output;
+  EXPECT_NE(r.output.find("4 rows (0 kept from the earlier sweep), 0 failed"), std::string::npos) << r.output;
+  const std::string first = read_file(out / "results.csv");
+
+  r = run_cli(args);
+  ASSERT_EQ(r.code, 0) << r.output;
+  EXPECT_NE(r.output.find("4 of 4 rows kept"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("0/0 rows done"), std::string::npos) << r.output;
+  EXPECT_EQ(read_file(out / "results.csv"), first);  // the wall times too: nothing ran again
+
+  write(spec, spec_text("[5, 12]"));
+  r = run_cli(args);
+  ASSERT_EQ(r.code, 0) << r.output;
+  EXPECT_NE(r.output.find("2 of 4 rows kept"), std::string::npos) << r.output;
+  const auto before = csv_rows(first), after = csv_rows(read_file(out / "results.csv"));
+  ASSERT_EQ(after.size(), 5u);
+  EXPECT_EQ(after[1], before[1]);  // n_neurons 5: kept
+  EXPECT_EQ(after[2], before[2]);
+  EXPECT_EQ(after[3][0], "12");
+  EXPECT_EQ(after[3][3], "ok");
+
+  r = run_cli(args + " --restart");
+  ASSERT_EQ(r.code, 0) << r.output;
+  EXPECT_NE(r.output.find("4 rows (0 kept from the earlier sweep)"), std::string::npos) << r.output;
+  EXPECT_EQ(r.output.find("resuming"), std::string::npos) << r.output;
+
+  // A rebuilt nefsim may give other numbers: a copy of the executable counts as another one.
+  const fs::path copy = dir.path / "nefsim-copy";
+  fs::copy_file(NEFSIM_CLI, copy);
+  SweepOptions o;
+  o.out_dir = out.string();
+  o.executable = copy.string();
+  const SweepResult other = run_sweep(load_sweep_spec(spec.string()), o);
+  EXPECT_EQ(other.kept(), 0u);
+  EXPECT_EQ(other.finished(), 4u);
+  EXPECT_EQ(other.failed(), 0u);
+}
+
+// SIGTERM ends the running row with the sweep, which exits on the signal; the table, which
+// grows as rows finish, keeps the finished ones. A second sweep into the folder meanwhile is
+// refused.
+TEST(Sweep, SigtermEndsTheRowsAndKeepsTheFinishedOnes) {
+  TempDir dir;
+  write(dir.path / "spec.yaml", duration_spec(dir.path, "[0.1, 0.1, 1e6, 1e6]"));
+  const fs::path out = dir.path / "out", log = dir.path / "log.txt";
+  const std::string args = "sweep " + (dir.path / "spec.yaml").string() + " --jobs 1 --out " + out.string();
+  const pid_t sweep = start_cli(args, log);
+  ASSERT_TRUE(eventually([&] { return data_rows(out / "results.csv") == 2 && !row_processes(out).empty(); }))
+      << read_file(log);
+  const CliResult second = run_cli(args);
+  EXPECT_EQ(second.code, 1);
+  EXPECT_NE(second.output.find("another sweep is running into '" + out.string() + "'"), std::string::npos) << second.output;
+
+  ASSERT_EQ(::kill(sweep, SIGTERM), 0);
+  int status = 0;
+  ASSERT_EQ(waitpid(sweep, &status, 0), sweep);
+  EXPECT_TRUE(WIFSIGNALED(status) && WTERMSIG(status) == SIGTERM) << status;
+  EXPECT_TRUE(row_processes(out).empty());  // ended and waited for before the sweep ended
+  EXPECT_NE(read_file(log).find("interrupted by signal 15"), std::string::npos) << read_file(log);
+  const auto t = csv_rows(read_file(out / "results.csv"));
+  ASSERT_EQ(t.size(), 3u);
+  EXPECT_EQ(t[1][3], "ok");
+  EXPECT_EQ(t[2][3], "ok");
+}
+
+// kill -9 of the sweep: its rows die with it (they asked for SIGKILL when their parent dies),
+// the table keeps the finished rows, and the same command resumes from them.
+TEST(Sweep, KillNineKeepsTheFinishedRowsAndLeavesNoRowRunning) {
+  TempDir dir;
+  write(dir.path / "spec.yaml", duration_spec(dir.path, "[0.1, 0.1, 1e6]"));
+  const fs::path out = dir.path / "out", log = dir.path / "log.txt";
+  const std::string args = "sweep " + (dir.path / "spec.yaml").string() + " --jobs 1 --out " + out.string();
+  const pid_t sweep = start_cli(args, log);
+  ASSERT_TRUE(eventually([&] { return data_rows(out / "results.csv") == 2 && !row_processes(out).empty(); }))
+      << read_file(log);
+  ASSERT_EQ(::kill(sweep, SIGKILL), 0);
+  ASSERT_EQ(waitpid(sweep, nullptr, 0), sweep);
+  EXPECT_TRUE(eventually([&] { return row_processes(out).empty(); }, 5));
+  EXPECT_EQ(data_rows(out / "results.csv"), 2u);
+
+  // The slow row runs again, this time into a timeout.
+  const CliResult r = run_cli(args + " --timeout 0.5");
+  EXPECT_EQ(r.code, 3) << r.output;
+  EXPECT_NE(r.output.find("2 of 3 rows kept"), std::string::npos) << r.output;
+  const auto t = csv_rows(read_file(out / "results.csv"));
+  ASSERT_EQ(t.size(), 4u);
+  EXPECT_EQ(t[3][3].rfind("timed out", 0), 0u) << t[3][3];
+}
+
+// A row past its timeout is killed and recorded as failed; the others run. A timed-out row is
+// the moment's result, not the row's, so a resume runs it again; --timeout overrides the spec.
+TEST(Sweep, ARowThatRunsTooLongIsKilledAtItsTimeout) {
+  TempDir dir;
+  write(dir.path / "spec.yaml", duration_spec(dir.path, "[0.1, 1e6]", "timeout: 0.5\n"));
+  const fs::path out = dir.path / "out";
+  const std::string args = "sweep " + (dir.path / "spec.yaml").string() + " --jobs 2 --out " + out.string();
+  const auto t0 = std::chrono::steady_clock::now();
+  CliResult r = run_cli(args);
+  EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), 20.0);
+  EXPECT_EQ(r.code, 3) << r.output;
+  auto t = csv_rows(read_file(out / "results.csv"));
+  ASSERT_EQ(t.size(), 3u);
+  EXPECT_EQ(t[1][3], "ok");
+  EXPECT_EQ(t[2][3], "timed out: killed after 0.5 s (raise --timeout or the spec's timeout)");
+  EXPECT_TRUE(row_processes(out).empty());
+
+  r = run_cli(args + " --timeout 0.3");
+  EXPECT_NE(r.output.find("1 of 2 rows kept"), std::string::npos) << r.output;
+  t = csv_rows(read_file(out / "results.csv"));
+  ASSERT_EQ(t.size(), 3u);
+  EXPECT_EQ(t[2][3], "timed out: killed after 0.3 s (raise --timeout or the spec's timeout)");
+}
+
+// Failed rows make the exit status 3, unless --allow-failures or the spec's allow_failures.
+TEST(Sweep, FailedRowsMakeTheExitStatusThreeUnlessAllowed) {
+  TempDir dir;
+  write(dir.path / "m.yaml", kModel);
+  const std::string spec = "model: m.yaml\naxes: {ensembles.a.n_neurons: [0, 5]}\nduration: 0.1\n";
+  write(dir.path / "spec.yaml", spec);
+  const std::string args = "sweep " + (dir.path / "spec.yaml").string() + " --out " + (dir.path / "out").string();
+  CliResult r = run_cli(args);
+  EXPECT_EQ(r.code, 3) << r.output;
+  EXPECT_NE(r.output.find("exit status 3: 1 row failed"), std::string::npos) << r.output;
+  r = run_cli(args + " --allow-failures");
+  EXPECT_EQ(r.code, 0) << r.output;
+  write(dir.path / "spec.yaml", spec + "allow_failures: true\n");
+  r = run_cli(args);
+  EXPECT_EQ(r.code, 0) << r.output;
+}
+
+// Negative counts are refused, not read as 2^64 - 1.
+TEST(Sweep, NegativeJobsAndSeedsAreRefused) {
+  TempDir dir;
+  write(dir.path / "m.yaml", kModel);
+  write(dir.path / "spec.yaml", "model: m.yaml\n");
+  const std::string m = (dir.path / "m.yaml").string(), spec = (dir.path / "spec.yaml").string();
+  for (const std::string& args : {"sweep " + spec + " --jobs -1", "sweep " + spec + " -j 0"}) {
+    const CliResult r = run_cli(args);
+    EXPECT_EQ(r.code, 1);
+    EXPECT_NE(r.output.find("nefsim: error: --jobs must be a whole number >= 1 (got "), std::string::npos) << r.output;
+  }
+  for (const std::string& args : {"run " + m + " --seed -1", "map " + m + " --seed=-1", "run " + m + " --seed 1.5"}) {
+    const CliResult r = run_cli(args);
+    EXPECT_EQ(r.code, 1);
+    EXPECT_NE(r.output.find("nefsim: error: --seed must be a whole number >= 0 (got "), std::string::npos) << r.output;
+  }
+  EXPECT_NE(run_cli("sweep " + spec + " --timeout 0").output.find("--timeout must be > 0 seconds (got 0)"), std::string::npos);
+}
+
+// A spec of 1e10 rows is refused from its row count, before any row is made.
+TEST(Sweep, ASpecOfTooManyRowsIsRefusedBeforeItsRowsAreMade) {
+  TempDir dir;
+  write(dir.path / "m.yaml", kModel);
+  std::string spec = "model: m.yaml\naxes:\n";
+  for (int a = 0; a < 10; ++a) spec += "  nodes.stim.p" + std::to_string(a) + ": [0, 1, 2, 3, 4, 5, 6, 7, 8, 9]\n";
+  write(dir.path / "spec.yaml", spec);
+  const CliResult r = run_cli("sweep " + (dir.path / "spec.yaml").string() + " --list");
+  EXPECT_EQ(r.code, 1);
+  EXPECT_NE(r.output.find("spec.yaml: the spec expands to 1e+10 rows (models x axes x seeds x backends: 1 x 10 x 10"),
+            std::string::npos)
+      << r.output;
+  EXPECT_NE(r.output.find("more than the 10000000 a sweep takes"), std::string::npos) << r.output;
 }
 
 }  // namespace

@@ -9,7 +9,9 @@
 # same gains, as the two LQRs do (controllers/spiking_pid.yaml has Ki = 0.5). With ki = -10 it
 # also balances (theta IAE 0.169 against 0.187 at -0.5, 22.9 % overshoot against 16.3 %, 10 s).
 # Signs: e = setpoint - y, so the gains are the LQR's K (u = -K x) as printed. Both derivatives
-# use the measured rates (rate_index), as the LQR does.
+# use the measured rates (rate_index), as the LQR does. Every connection is unfiltered
+# (synapse: null), as in the other non-spiking controllers: u = f(x) of the step's start, held
+# over the step.
 seed: 0
 dt: 0.001
 duration: 10.0
@@ -23,11 +25,11 @@ nodes:
     model: {type: pid, size_in: 4, index: 0, rate_index: 1, kp: -0.2236, kd: -1.310}
   - {name: force, size_in: 1}  # the sum of the two commands
 connections:
-  - {pre: plant, post: pid_theta}
-  - {pre: plant, post: pid_x}
+  - {pre: plant, post: pid_theta, synapse: null}
+  - {pre: plant, post: pid_x, synapse: null}
   - {pre: pid_theta, post: force, synapse: null}
   - {pre: pid_x, post: force, synapse: null}
-  - {pre: force, post: plant}
+  - {pre: force, post: plant, synapse: null}
 probes:
   - {name: state, target: plant}
   - {name: force, target: force}

@@ -7,6 +7,7 @@ import math
 import os
 import re
 import warnings
+import zlib
 
 import numpy as np
 
@@ -133,13 +134,20 @@ class Run:
             rel = os.path.join("probes", name + ".csv")
         return os.path.join(self.folder, rel)
 
+    def owns(self, path):
+        """False when summary.json lists the files its run wrote and `path` is not one of them
+        (a file another run left in the folder), which readers then take as missing."""
+        files = self.summary.get("files")
+        rel = os.path.relpath(path, self.folder).replace(os.sep, "/")
+        return not isinstance(files, dict) or rel in files
+
     def read_probe(self, name, columns=None):
         """(t, values) of a probe, or None when its file is missing.
 
         ``columns`` selects value columns (0-based, without t). Values is samples x columns.
         """
         path = self.probe_path(name)
-        if not os.path.isfile(path):
+        if not os.path.isfile(path) or not self.owns(path):
             return None
         size = self.probe_info.get(name, {}).get("size")
         header, data = read_series_csv(path, "t", columns, size)
@@ -147,7 +155,7 @@ class Run:
 
     def probe_header(self, name):
         path = self.probe_path(name)
-        if not os.path.isfile(path):
+        if not os.path.isfile(path) or not self.owns(path):
             return None
         return read_header(path)
 
@@ -158,7 +166,36 @@ def load_run(folder):
     run = Run(folder, summary)
     # Touch every part once so a corrupt summary fails before anything is drawn.
     run.probes, run.probe_info, run.plants, run.ensembles, run.metric_specs, run.tuning
+    check_files(run)
     return run
+
+
+def file_crc32(path):
+    crc = 0
+    with open(path, "rb") as f:
+        for block in iter(lambda: f.read(1 << 20), b""):
+            crc = zlib.crc32(block, crc)
+    return crc
+
+
+def check_files(run):
+    """Every file summary.json lists (its `files`, written last by the run) must be the one the
+    run wrote: a folder whose probes come from one run and summary from another (a run killed
+    while writing), or whose file was cut short, is refused rather than drawn. Folders written
+    before summaries listed their files are taken as they are."""
+    files = run._part("files", dict, None, of_objects=True)
+    if files is None:
+        return
+    for rel, entry in files.items():
+        path = os.path.join(run.folder, rel)
+        if not os.path.isfile(path):
+            raise PlotError("%s: missing, though %s lists it: the run folder is incomplete; run the model again"
+                            % (path, run.path))
+        size, crc = os.path.getsize(path), file_crc32(path)
+        if size != entry.get("bytes") or crc != entry.get("crc32"):
+            raise PlotError("%s: not the file the run of %s wrote (%d bytes, CRC-32 %d; it wrote %s bytes, CRC-32 %s): "
+                            "the folder mixes two runs, or the file was cut short; run the model again"
+                            % (path, run.path, size, crc, entry.get("bytes"), entry.get("crc32")))
 
 
 def model_stem(path):
@@ -249,7 +286,7 @@ def read_tuning(run, ensemble):
     rel = entry.get("file") if isinstance(entry, dict) else None
     path = os.path.join(run.folder, rel if isinstance(rel, str) and rel else
                         os.path.join("tuning", ensemble + ".csv"))
-    if not os.path.isfile(path):
+    if not os.path.isfile(path) or not run.owns(path):
         return None, path
     header, data = read_series_csv(path, "x")
     return (data[:, 0], data[:, 1:], header[1:]), path

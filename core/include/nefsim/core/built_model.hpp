@@ -5,6 +5,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <memory>
 #include <optional>
 #include <string>
 #include <utility>
@@ -88,9 +89,11 @@ struct BuiltConnection {
     Eigen::MatrixXd eval_points;  // m x d_pre, in represented units
     Eigen::MatrixXd targets;      // m x d_function
     SolverPtr solver;
-    Eigen::MatrixXd transform;    // sink_size x d_function: post rows scattered, neuron sinks' gains applied
+    Eigen::SparseMatrix<double> transform;  // sink_size x d_function: post rows scattered, neuron sinks' gains applied
   };
-  std::optional<DecodeProblem> problem;
+  /// Shared, not copied, by the copies a backend keeps of the model (it is m x d eval points and
+  /// targets: hundreds of MB for a high-dimensional ensemble).
+  std::shared_ptr<const DecodeProblem> problem;
   /// Decoded connections that learn: the rule and the weights it starts from. The learned
   /// matrix L (post slice x n) is the transform times the decoders; row r reaches sink entry
   /// rows[r] scaled by row_scale[r] (the gain of a neuron sink, else 1). `weights` holds the

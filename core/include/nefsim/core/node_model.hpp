@@ -34,6 +34,12 @@ class NodeModel {
   /// Called once at the end of every step with that step's input, to advance internal
   /// state. Stateless models keep the default.
   virtual void advance(double /*t*/, std::span<const double> /*in*/) {}
+  /// Whether advance() changes what output() gives (a plant's state does; a function of time
+  /// does not). A probe of a model with state and no direct feedthrough records its output
+  /// after it advances, so that the sample at t holds the state at t, while connections keep
+  /// reading the output of the step's start (the state at t - dt). output() must therefore not
+  /// change the model.
+  virtual bool stateful() const { return true; }
   /// A fresh copy in its initial state: each simulator runs its own instance.
   virtual std::unique_ptr<NodeModel> clone() const = 0;
   /// A short description such as "sine(frequency=1, amplitude=1)".

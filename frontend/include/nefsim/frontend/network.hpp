@@ -11,6 +11,8 @@
 #include <deque>
 #include <optional>
 #include <string>
+#include <unordered_map>
+#include <unordered_set>
 #include <vector>
 
 #include <Eigen/Dense>
@@ -40,10 +42,21 @@ struct SourceLocation {
 
 /// A selection of indices (Nengo's ens[0:2]); empty means all.
 struct Slice {
-  std::vector<std::size_t> indices;
-  bool all() const { return indices.empty(); }
+  /// start:stop:step, kept unexpanded until it is checked against the size of what it
+  /// slices: a range such as [0:4000000000] costs nothing before it is refused.
+  struct Range {
+    std::size_t start = 0, stop = 0, step = 1;
+  };
+  std::vector<std::size_t> indices;  // an explicit list
+  std::optional<Range> interval;     // or a range
+  bool all() const { return indices.empty() && !interval; }
+  /// Throws ValidationError on step 0 or an empty range.
   static Slice range(std::size_t start, std::size_t stop, std::size_t step = 1);
-  /// "", "[0]", "[0, 2, 3]".
+  /// The largest index selected (not for all()).
+  std::size_t last() const;
+  /// The selected indices, in order (empty for all()).
+  std::vector<std::size_t> expand() const;
+  /// "", "[0]", "[0, 2, 3]", "[0:10]", "[1:10:2]".
   std::string describe() const;
 };
 
@@ -308,8 +321,11 @@ class Network {
   std::deque<Probe>& probes() { return probes_; }
   std::deque<Metric>& metrics() { return metrics_; }
 
+  /// By name, in constant time (a model of 100,000 nodes builds in linear time).
   const Ensemble* find_ensemble(const std::string& name) const;
   const Node* find_node(const std::string& name) const;
+  std::optional<std::size_t> ensemble_index(const std::string& name) const;
+  std::optional<std::size_t> node_index(const std::string& name) const;
 
  private:
   void check_new_name(const std::string& kind, const std::string& name) const;
@@ -320,6 +336,9 @@ class Network {
   std::deque<Connection> connections_;
   std::deque<Probe> probes_;
   std::deque<Metric> metrics_;
+  // Name lookups; objects are added only through ensemble(), node(), probe() and metric().
+  std::unordered_map<std::string, std::size_t> ensemble_at_, node_at_;
+  std::unordered_set<std::string> probe_names_, metric_names_;
 };
 
 }  // namespace nefsim::frontend

@@ -91,6 +91,7 @@ struct CpuFigures {
 struct RunReport {
   std::string model;  // what ran: a model file's path, or the name a program gave
   std::vector<std::string> overrides;  // "path=value", as applied to the model file
+  std::string sweep_row;               // RunOptions::sweep_row: the sweep row it ran as, or ""
   std::string backend, status = "ok";  // "ok", or "failed: <why>"
   std::uint64_t seed = 0;
   double dt = 0.001;

@@ -44,6 +44,9 @@ struct RunOptions {
   /// For the report: what ran (a model file's path, or a name) and the overrides applied.
   std::string model = "network";
   std::vector<std::string> overrides;
+  /// The sweep row this run is, for its summary's "sweep_row" (a sweep checks that a row's
+  /// summary is its own); empty: not a sweep's row.
+  std::string sweep_row;
   /// Wall and CPU time are counted from here; default: when the Simulation is made.
   /// `nefsim run` passes the moment it started, so its figures cover loading the file.
   std::optional<ProcessMark> measure_from;

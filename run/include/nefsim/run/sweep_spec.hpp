@@ -13,10 +13,13 @@
 //   backends: [reference, loihi]
 //   columns: [theta.iae, wall_seconds]
 //   paper_tables: [paper_tables/tab_NengoMetricTable.csv]
+//   timeout: 600          # seconds a row may run before it is killed and recorded as failed
+//   allow_failures: true  # failed rows do not make `nefsim sweep` exit non-zero
 // Rows are the product of the model files (when `model` is a list), the axes (the first
 // varies slowest), then each zip group, then the seeds, then the backends, in that order
 // whatever the number of jobs.
 
+#include <cstddef>
 #include <cstdint>
 #include <optional>
 #include <string>
@@ -55,6 +58,8 @@ struct SweepSpec {
   std::optional<double> tdp_watts;
   std::string chip;
   std::vector<PaperTable> paper_tables;
+  std::optional<double> timeout_seconds;  // per row; none: rows run as long as they take
+  bool allow_failures = false;            // failed rows are expected (the exit status stays 0)
 };
 
 struct SweepRow {
@@ -65,9 +70,18 @@ struct SweepRow {
   std::string backend;
 };
 
+/// The most rows a spec may expand to: more is a mistake (an axis too many), and its rows
+/// alone would take gigabytes.
+constexpr std::size_t kMaxSweepRows = 10'000'000;
+
 /// Reads and checks a spec; errors name the spec's file, line and field. Key paths are
 /// checked against the model when the rows run (each row reports its own failure).
 SweepSpec load_sweep_spec(const std::string& path);
+/// The number of rows, computed without expanding them; throws nefsim::Error naming the
+/// spec's file when it is more than kMaxSweepRows.
+std::size_t row_count(const SweepSpec& spec);
+/// Row i (< row_count), made alone: `--list` prints any spec's rows without holding them all.
+SweepRow row_at(const SweepSpec& spec, std::size_t i);
 /// Every row, in order.
 std::vector<SweepRow> expand_rows(const SweepSpec& spec);
 /// The axis columns: "model" when there are several, then every path of every axis, in order.

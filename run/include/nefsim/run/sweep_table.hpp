@@ -16,8 +16,9 @@ struct SweepTable {
   std::vector<std::vector<std::string>> rows;  // empty cell: no value
 };
 
-/// The table; with spec.columns, only those after the fixed ones (axes, seed, backend,
-/// status), in the spec's order. `missing` gets each requested column that no row has.
+/// The table of the rows that are done, in row order; with spec.columns, only those after the
+/// fixed ones (axes, seed, backend, status), in the spec's order. `missing` gets each
+/// requested column that no row has.
 SweepTable make_table(const SweepSpec& spec, const std::vector<SweepRow>& rows, const std::vector<RowResult>& results,
                       std::vector<std::string>& missing);
 
