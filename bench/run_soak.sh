@@ -13,8 +13,11 @@ set -u
 ROOT=$(cd "$(dirname "$0")/.." && pwd)
 BUILD=${BUILD_DIR:-$ROOT/build}
 
-cmake -S "$ROOT" -B "$BUILD" -DCMAKE_BUILD_TYPE=Release -DNEFSIM_BUILD_BENCH=ON >/dev/null &&
-  cmake --build "$BUILD" -j2 --target soak_run nefsim || { echo "run_soak.sh: build failed" >&2; exit 2; }
+if ! { cmake -S "$ROOT" -B "$BUILD" -DCMAKE_BUILD_TYPE=Release -DNEFSIM_BUILD_BENCH=ON >/dev/null &&
+        cmake --build "$BUILD" -j2 --target soak_run nefsim; }; then
+  echo "run_soak.sh: build failed" >&2
+  exit 2
+fi
 
 echo "== soak_run: 3600 simulated s of examples/cartpole_spiking_lqr.yaml, 60 chunks of 60 s"
 "$BUILD/bin/soak_run"

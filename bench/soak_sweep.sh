@@ -33,7 +33,7 @@ pid=$!
 while kill -0 "$pid" 2>/dev/null; do
   rss=$(awk '/^VmRSS:/ { print $2 }' "/proc/$pid/status" 2>/dev/null || true)
   cpu=$(awk '{ print $14 + $15 }' "/proc/$pid/stat" 2>/dev/null || true)
-  lines=$(cat "$TMP/out/sweep-state.jsonl" 2>/dev/null | wc -l)
+  lines=$(wc -l 2>/dev/null <"$TMP/out/sweep-state.jsonl" || echo 0)
   [ -n "$rss" ] && [ -n "$cpu" ] && echo "$EPOCHREALTIME $((lines > 0 ? lines - 1 : 0)) $rss $cpu" >>"$TMP/samples"
   sleep 0.2
 done

@@ -77,6 +77,22 @@ TEST(RunApi, ASimulationRunInPiecesEqualsOneRun) {
   EXPECT_EQ(pieces.report().probes, run(net, seconds(0.5)).probes);
 }
 
+// A program that drives a simulation a step at a time pays amortised constant time per
+// sample: probe storage grows geometrically, so it moves a logarithmic number of times.
+TEST(RunApi, ProbeStorageGrowsGeometricallyWhenRunStepByStep) {
+  Simulation sim(flagship_in_code(), seconds(1.0));
+  std::size_t moves = 0;
+  const double* last = nullptr;
+  for (int k = 0; k < 4000; ++k) {
+    sim.run_steps(1);
+    const double* now = sim.probe_data()[0].t.data();
+    moves += now != last;
+    last = now;
+  }
+  EXPECT_EQ(sim.probe_data()[0].samples(), 4000u);
+  EXPECT_LE(moves, 16u);
+}
+
 TEST(RunApi, AFailedRunReportsItsFailureAndKeepsItsData) {
   frontend::Network net(0);
   models::CartPendulumParams p;

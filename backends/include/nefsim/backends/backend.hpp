@@ -49,15 +49,20 @@ struct ProbeData {
   }
   /// Reserves room for `samples` samples in all, so recording them does not allocate. A
   /// sparse probe guesses that a neuron fires about 1 step in 8; beyond that its entries grow
-  /// geometrically, never once per step.
+  /// geometrically, never once per step. Storage grows at least geometrically, so a program
+  /// that runs a few steps at a time (a Simulation driven step by step) pays amortised
+  /// constant time per sample, not a copy of everything recorded at each call.
   void reserve(std::size_t samples) {
-    t.reserve(samples);
+    const auto grow = [](auto& v, std::size_t n) {
+      if (n > v.capacity()) v.reserve(std::max(n, 2 * v.capacity()));
+    };
+    grow(t, samples);
     if (sparse) {
-      row_start.reserve(samples + 1);
-      index.reserve(index.size() + (samples - this->samples()) * size / 8);
-      nonzero.reserve(index.capacity());
+      grow(row_start, samples + 1);
+      grow(index, index.size() + (samples - this->samples()) * size / 8);
+      grow(nonzero, index.capacity());
     } else {
-      values.reserve(samples * size);
+      grow(values, samples * size);
     }
   }
   /// The samples as a samples x size matrix (a copy; dense for sparse probes too).
