@@ -167,7 +167,9 @@ std::size_t entry_bytes(Eigen::Index rows, Eigen::Index cols, std::size_t method
   return sizeof(Header) + values * sizeof(double) + method_bytes + kChecksumBytes;
 }
 
-decoder_entry::Identity checksum(std::string_view bytes) {
+using Digest = std::array<std::uint64_t, 2>;
+
+Digest checksum(std::string_view bytes) {
   Hash128 h;
   h.bytes(bytes.data(), bytes.size());
   return {h.a, h.b};
@@ -248,7 +250,7 @@ std::string encode(const Eigen::MatrixXd& d, const SolveInfo& info, const Identi
   out.append(reinterpret_cast<const char*>(d.data()), static_cast<std::size_t>(d.size()) * sizeof(double));
   out.append(reinterpret_cast<const char*>(info.rmses.data()), static_cast<std::size_t>(info.rmses.size()) * sizeof(double));
   out.append(info.method);
-  const Identity sum = checksum(out);
+  const Digest sum = checksum(out);
   out.append(reinterpret_cast<const char*>(sum.data()), kChecksumBytes);
   return out;
 }
@@ -275,7 +277,7 @@ Entry decode(std::string_view bytes, const std::string& name, Eigen::Index rows,
   if (bytes.size() != expected)
     fail("is " + std::to_string(bytes.size()) + " bytes; its header describes " + std::to_string(expected));
   const std::string_view body = bytes.substr(0, expected - kChecksumBytes);
-  Identity stored;
+  Digest stored;
   std::memcpy(stored.data(), bytes.data() + body.size(), kChecksumBytes);
   if (stored != checksum(body)) fail("its checksum does not match its contents (altered or torn)");
   Entry e;

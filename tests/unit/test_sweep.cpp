@@ -521,7 +521,9 @@ TEST(Sweep, KillNineKeepsTheFinishedRowsAndLeavesNoRowRunning) {
 // the moment's result, not the row's, so a resume runs it again; --timeout overrides the spec.
 TEST(Sweep, ARowThatRunsTooLongIsKilledAtItsTimeout) {
   TempDir dir;
-  write(dir.path / "spec.yaml", duration_spec(dir.path, "[0.1, 1e6]", "timeout: 0.5\n"));
+  // Timeouts well above the short row's run time, which under a sanitizer on a loaded machine
+  // can take a second.
+  write(dir.path / "spec.yaml", duration_spec(dir.path, "[0.1, 1e6]", "timeout: 5\n"));
   const fs::path out = dir.path / "out";
   const std::string args = "sweep " + (dir.path / "spec.yaml").string() + " --jobs 2 --out " + out.string();
   const auto t0 = std::chrono::steady_clock::now();
@@ -531,14 +533,14 @@ TEST(Sweep, ARowThatRunsTooLongIsKilledAtItsTimeout) {
   auto t = csv_rows(read_file(out / "results.csv"));
   ASSERT_EQ(t.size(), 3u);
   EXPECT_EQ(t[1][3], "ok");
-  EXPECT_EQ(t[2][3], "timed out: killed after 0.5 s (raise --timeout or the spec's timeout)");
+  EXPECT_EQ(t[2][3], "timed out: killed after 5 s (raise --timeout or the spec's timeout)");
   EXPECT_TRUE(row_processes(out).empty());
 
-  r = run_cli(args + " --timeout 0.3");
+  r = run_cli(args + " --timeout 3");
   EXPECT_NE(r.output.find("1 of 2 rows kept"), std::string::npos) << r.output;
   t = csv_rows(read_file(out / "results.csv"));
   ASSERT_EQ(t.size(), 3u);
-  EXPECT_EQ(t[2][3], "timed out: killed after 0.3 s (raise --timeout or the spec's timeout)");
+  EXPECT_EQ(t[2][3], "timed out: killed after 3 s (raise --timeout or the spec's timeout)");
 }
 
 // Failed rows make the exit status 3, unless --allow-failures or the spec's allow_failures.
