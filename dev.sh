@@ -7,7 +7,8 @@
 #   ./dev.sh test-sanitize   the same under AddressSanitizer and UndefinedBehaviorSanitizer
 #   ./dev.sh bench           build and run the benchmarks (bench/README.md)
 #   ./dev.sh fuzz [SECONDS]  build the libFuzzer targets (fuzz/) with clang++ under ASan and UBSan
-#                            into build-fuzz/ and run each for SECONDS (default 60)
+#                            into build-fuzz/ and run each for SECONDS (default 60; 0: replay
+#                            the corpus and saved bug inputs only, as CI does)
 set -euo pipefail
 cd "$(dirname "$0")"
 
@@ -90,8 +91,12 @@ case "${1:-}" in
       [ "$t" = decoder_cache ] || dict=(-dict=fuzz/yaml.dict)
       mkdir -p "build-fuzz/artifacts/$t"
       log="build-fuzz/fuzz_$t.log"
+      # 0 seconds: replay the corpus and the saved bug inputs only, the same inputs every time
+      # (what CI runs); otherwise explore for that long.
+      budget=(-max_total_time="$seconds")
+      [ "$seconds" = 0 ] && budget=(-runs=0)
       if ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1 "build-fuzz/bin/fuzz_$t" \
-           -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 -print_final_stats=1 "${dict[@]}" \
+           "${budget[@]}" -timeout=10 -rss_limit_mb=2048 -print_final_stats=1 "${dict[@]}" \
            -artifact_prefix="build-fuzz/artifacts/$t/" "${dirs[@]}" >"$log" 2>&1; then
         echo "dev.sh: fuzz_$t: $(grep -o 'stat::number_of_executed_units: [0-9]*' "$log" | grep -o '[0-9]*$') runs in ${seconds} s, no failure"
       else
