@@ -13,7 +13,8 @@ add_library(nefsim_run
   src/map.cpp
   src/sweep_spec.cpp
   src/sweep_runner.cpp
-  src/sweep_table.cpp
+  src/sweep_state.cpp
+  src/sweep_tables.cpp
   src/sweep.cpp
 )
 target_include_directories(nefsim_run PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)

@@ -25,6 +25,7 @@ add_executable(nefsim_tests
   unit/test_loihi_mapping.cpp
   unit/test_learning.cpp
   unit/test_sweep.cpp
+  unit/test_sweep_tables.cpp
   unit/test_few_neuron.cpp
   unit/test_run_api.cpp
   unit/test_limits.cpp
@@ -41,6 +42,8 @@ target_include_directories(nefsim_tests PRIVATE ${PROJECT_SOURCE_DIR}/core/src)
 # And the frontend's (decoder_store.hpp), for the decoder cache's tests, and the fuzz targets'
 # entry functions (fuzz/entries.hpp), which replay the inputs the fuzzers found.
 target_include_directories(nefsim_tests PRIVATE ${PROJECT_SOURCE_DIR}/frontend/src ${PROJECT_SOURCE_DIR}/fuzz)
+# And the run API's (sweep_tables.hpp), for the sweep tables' own tests.
+target_include_directories(nefsim_tests PRIVATE ${PROJECT_SOURCE_DIR}/run/src)
 # And the C++ examples' flagship network (examples/cpp/flagship.hpp), which the run API's tests
 # compare with the model file.
 target_include_directories(nefsim_tests PRIVATE ${PROJECT_SOURCE_DIR}/examples/cpp)

@@ -8,6 +8,7 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <utility>
 
 #include "nefsim/core/errors.hpp"
 #include "nefsim/core/format.hpp"
@@ -77,27 +78,34 @@ void prepare_output_folder(const std::string& dir) {
   if (!written || !closed) throw Error("cannot write in output folder '" + dir + "': " + std::strerror(errno));
 }
 
-void write_file_atomically(const std::string& path, const std::string& text) {
-  // The process id keeps two runs writing into one folder off each other's temporary files.
-  const std::string tmp = path + ".tmp." + std::to_string(::getpid());
-  {
-    std::ofstream f(tmp, std::ios::binary | std::ios::trunc);
-    if (!f) throw Error("cannot write '" + tmp + "': " + std::strerror(errno));
-    f << text;
-    f.flush();
-    if (!f) {
-      const int error = errno;
-      f.close();
-      std::remove(tmp.c_str());
-      throw Error("cannot write '" + tmp + "': " + std::strerror(error));
-    }
+AtomicFile::AtomicFile(std::string path)
+    // The process id keeps two runs writing into one folder off each other's temporary files.
+    : path_(std::move(path)), tmp_(path_ + ".tmp." + std::to_string(::getpid())),
+      file_(tmp_, std::ios::binary | std::ios::trunc) {
+  if (!file_) throw Error("cannot write '" + tmp_ + "': " + std::strerror(errno));
+}
+
+AtomicFile::~AtomicFile() {
+  if (!committed_) {
+    file_.close();
+    std::remove(tmp_.c_str());
   }
+}
+
+void AtomicFile::commit() {
+  file_.flush();
+  if (!file_) throw Error("cannot write '" + tmp_ + "': " + std::strerror(errno));
+  file_.close();
   std::error_code ec;
-  fs::rename(tmp, path, ec);
-  if (ec) {
-    std::remove(tmp.c_str());
-    throw Error("cannot move '" + tmp + "' to '" + path + "': " + ec.message());
-  }
+  fs::rename(tmp_, path_, ec);
+  if (ec) throw Error("cannot move '" + tmp_ + "' to '" + path_ + "': " + ec.message());
+  committed_ = true;
+}
+
+void write_file_atomically(const std::string& path, const std::string& text) {
+  AtomicFile f(path);
+  f.out() << text;
+  f.commit();
 }
 
 void write_probe_csv(const std::string& dir, const ProbeData& probe) {

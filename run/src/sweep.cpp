@@ -12,7 +12,6 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
-#include <map>
 #include <sstream>
 #include <string_view>
 
@@ -21,16 +20,15 @@
 #include "nefsim/core/errors.hpp"
 #include "nefsim/core/format.hpp"
 #include "nefsim/run/run_folder.hpp"
+#include "sweep_state.hpp"
+#include "sweep_tables.hpp"
 
 namespace nefsim {
 namespace {
 
 namespace fs = std::filesystem;
-using Json = nlohmann::ordered_json;
 using Clock = std::chrono::steady_clock;
 
-constexpr const char* kStateFile = "sweep-state.jsonl";
-constexpr int kStateVersion = 1;
 
 // An exclusive lock on the output folder while the sweep runs: two sweeps into one folder
 // would take each other's rows for their own. The kernel drops it when the process ends,
@@ -96,50 +94,6 @@ std::vector<std::string> row_keys(const SweepSpec& spec, const std::vector<Sweep
   return keys;
 }
 
-Json row_json(std::size_t i, const std::string& key, const RowResult& r) {
-  Json fields = Json::object();
-  for (const auto& [name, value] : r.fields) fields[name] = value;
-  return Json{{"row", i}, {"key", key}, {"status", r.status}, {"seed", r.seed}, {"fields", std::move(fields)}};
-}
-
-// One line of JSON; bytes that are not UTF-8 (a row's error message may carry any) replaced.
-std::string json_line(const Json& j) { return j.dump(-1, ' ', false, Json::error_handler_t::replace) + "\n"; }
-
-// What an earlier sweep into the folder left in sweep-state.jsonl.
-struct EarlierSweep {
-  std::string build;                          // empty: no earlier sweep (or an unreadable state)
-  std::map<std::string, RowResult> by_key;    // its finished rows, by row key
-};
-
-EarlierSweep read_state(const std::string& path) {
-  EarlierSweep e;
-  std::ifstream in(path);
-  std::string line;
-  if (!std::getline(in, line)) return e;
-  try {
-    const Json header = Json::parse(line);
-    if (header.value("nefsim_sweep_state", 0) != kStateVersion) return e;
-    e.build = header.at("build").get<std::string>();
-  } catch (const Json::exception&) {
-    return e;
-  }
-  while (std::getline(in, line)) {
-    // A line cut short (the sweep killed while writing it, a full disk) is skipped: its row
-    // runs again.
-    try {
-      const Json j = Json::parse(line);
-      RowResult r;
-      r.done = r.kept = true;
-      r.status = j.at("status").get<std::string>();
-      r.seed = j.at("seed").get<std::string>();
-      for (const auto& [name, value] : j.at("fields").items()) r.fields.emplace_back(name, value.get<std::string>());
-      e.by_key[j.at("key").get<std::string>()] = std::move(r);
-    } catch (const Json::exception&) {
-    }
-  }
-  return e;
-}
-
 // The sweep_row a row folder's summary.json was written for; empty if none.
 std::string summary_row_id(const std::string& dir) {
   try {
@@ -154,7 +108,7 @@ std::string summary_row_id(const std::string& dir) {
 
 // Takes the earlier sweep's result of every row it ran. With keep_runs the row's folder must
 // hold that row's summary too: a row whose index moved, or whose folder was not kept, runs again.
-void keep_earlier_rows(const EarlierSweep& earlier, const std::vector<std::string>& keys, const std::vector<std::string>& ids,
+void keep_earlier_rows(const detail::EarlierSweep& earlier, const std::vector<std::string>& keys, const std::vector<std::string>& ids,
                        const std::string& out, bool keep_runs, std::vector<RowResult>& results) {
   for (std::size_t i = 0; i < keys.size(); ++i) {
     const auto it = earlier.by_key.find(keys[i]);
@@ -163,71 +117,6 @@ void keep_earlier_rows(const EarlierSweep& earlier, const std::vector<std::strin
     results[i] = it->second;
   }
 }
-
-// sweep-state.jsonl: a header line (the spec and the executable), then one line per finished
-// row, appended as the row finishes in one write, so that a kill leaves at most a cut-off last
-// line, which a resume skips. Rows whose result is transient are not recorded: they run again.
-class StateLog {
- public:
-  // Starts the file afresh (through a temporary file and a rename) with the rows kept.
-  StateLog(std::string path, const Json& header, const std::vector<RowResult>& results, const std::vector<std::string>& keys)
-      : path_(std::move(path)) {
-    std::string text = json_line(header);
-    for (std::size_t i = 0; i < results.size(); ++i)
-      if (results[i].done) text += json_line(row_json(i, keys[i], results[i]));
-    write_file_atomically(path_, text);
-    fd_ = open(path_.c_str(), O_WRONLY | O_APPEND | O_CLOEXEC);
-    if (fd_ < 0) throw Error("sweep: cannot write '" + path_ + "': " + std::strerror(errno));
-  }
-  ~StateLog() { close(fd_); }
-  StateLog(const StateLog&) = delete;
-  StateLog& operator=(const StateLog&) = delete;
-
-  void append(std::size_t i, const std::string& key, const RowResult& r) {
-    const std::string line = json_line(row_json(i, key, r));
-    const ssize_t n = write(fd_, line.data(), line.size());
-    if (n != static_cast<ssize_t>(line.size()))
-      throw Error("sweep: cannot write '" + path_ + "': " + (n < 0 ? std::strerror(errno) : "the disk is full") +
-                  "; make room, then run the same command again to resume");
-  }
-
- private:
-  std::string path_;
-  int fd_ = -1;
-};
-
-// results.csv, results.md and results.json of the finished rows, each rewritten through a
-// temporary file and a rename after every row, so that a killed sweep leaves them all. Only a
-// table of more than kAlwaysRewrittenRows rows, whose rewrites would add up (their cost grows
-// with the rows), is rewritten less often: at most a tenth of the sweep's time goes to it.
-// sweep-state.jsonl has every row at once, and a resume rewrites the tables from it.
-constexpr std::size_t kAlwaysRewrittenRows = 1000;
-
-class TableWriter {
- public:
-  TableWriter(const SweepSpec& spec, SweepResult& result, std::string out) : spec_(spec), r_(result), out_(std::move(out)) {}
-
-  void row_finished() {
-    if (r_.table.rows.size() < kAlwaysRewrittenRows || Clock::now() - last_ >= 10 * cost_) write();
-  }
-  void write() {
-    const auto t0 = Clock::now();
-    r_.missing_columns.clear();
-    r_.table = make_table(spec_, r_.rows, r_.results, r_.missing_columns);
-    write_file_atomically(out_ + "/results.csv", table_csv(r_.table));
-    write_file_atomically(out_ + "/results.md", table_markdown(r_.table));
-    write_file_atomically(out_ + "/results.json", table_json(r_.table));
-    last_ = Clock::now();
-    cost_ = last_ - t0;
-  }
-
- private:
-  const SweepSpec& spec_;
-  SweepResult& r_;
-  std::string out_;
-  Clock::time_point last_{};
-  Clock::duration cost_{};
-};
 
 std::optional<double> row_timeout(const SweepSpec& spec, const SweepOptions& options) {
   const std::optional<double> t = options.timeout_seconds ? options.timeout_seconds : spec.timeout_seconds;
@@ -238,7 +127,7 @@ std::optional<double> row_timeout(const SweepSpec& spec, const SweepOptions& opt
 // --restart: what an earlier sweep left for a resume goes.
 void forget_earlier_sweep(const std::string& out) {
   std::error_code ec;
-  fs::remove(out + "/" + kStateFile, ec);
+  fs::remove(out + "/" + detail::kSweepStateFile, ec);
   fs::remove_all(out + "/runs", ec);
   fs::remove_all(decoder_cache_dir(out), ec);
 }
@@ -288,26 +177,34 @@ SweepResult run_sweep(const SweepSpec& spec, const SweepOptions& options) {
   const bool keep_runs = options.keep_runs || spec.keep_runs;
 
   if (options.restart) forget_earlier_sweep(out);
-  const EarlierSweep earlier = read_state(out + "/" + kStateFile);
+  const std::string state_file = out + "/" + detail::kSweepStateFile;
   std::error_code ec;
-  // Decoders solved by another executable, or by one unknown, may not be this one's.
-  if (earlier.build != build) fs::remove_all(decoder_cache_dir(out), ec);
-  keep_earlier_rows(earlier, keys, ids, out, keep_runs, r.results);
-  if (!earlier.build.empty()) report_resume(out, r.kept(), r.rows.size());
-  const Json header{{"nefsim_sweep_state", kStateVersion},
-                    {"spec", fs::absolute(spec.file).lexically_normal().string()},
-                    {"build", build}};
-  StateLog log(out + "/" + kStateFile, header, r.results, keys);
+  {
+    const detail::EarlierSweep earlier = detail::read_sweep_state(state_file);
+    // Decoders solved by another executable, or by one unknown, may not be this one's.
+    if (earlier.build != build) fs::remove_all(decoder_cache_dir(out), ec);
+    keep_earlier_rows(earlier, keys, ids, out, keep_runs, r.results);
+    if (!earlier.build.empty()) report_resume(out, r.kept(), r.rows.size());
+  }
+  detail::SweepStateLog log(state_file, fs::absolute(spec.file).lexically_normal().string(), build, r.results, keys);
+  // A row's values live in the state log from here on, not in memory: a long sweep's memory
+  // stays flat. Only a transient result (not logged: the row runs again on a resume) is kept.
+  const auto drop_fields = [](RowResult& row) { std::vector<std::pair<std::string, std::string>>().swap(row.fields); };
+  for (RowResult& row : r.results) drop_fields(row);
   write_file_atomically(out + "/sweep.json", sweep_json(spec));
-  TableWriter tables(spec, r, out);
-  tables.write();
+  detail::SweepTables tables(spec, r.rows, out, [&](std::size_t i) { return r.results[i].transient ? r.results[i] : log.read(i); });
+  tables.rewrite(r.results);
 
   const RowRunOptions run{out, options.jobs, keep_runs, options.executable, timeout, ids};
   r.interrupted_by = run_rows(spec, r.rows, r.results, run, [&](std::size_t i) {
-    if (!r.results[i].transient) log.append(i, keys[i], r.results[i]);
-    tables.row_finished();
+    RowResult& row = r.results[i];
+    if (!row.transient) log.append(i, keys[i], row);
+    tables.append(i, row, r.results);
+    if (!row.transient) drop_fields(row);
   });
-  tables.write();
+  // In row order (rows running at once finish in any order), with every column.
+  tables.rewrite(r.results);
+  r.missing_columns = tables.missing_columns();
   r.wall_seconds = std::chrono::duration<double>(Clock::now() - t0).count();
   if (!keep_runs) fs::remove_all(out + "/runs", ec);
   // An interrupted sweep keeps its decoders for the resume (sweep-state.jsonl names their executable).

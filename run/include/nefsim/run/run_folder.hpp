@@ -3,6 +3,7 @@
 // written under a temporary name and renamed into place, so a failed or interrupted run never
 // leaves a half-written file where a good one was.
 
+#include <fstream>
 #include <string>
 
 #include "nefsim/run/report_json.hpp"
@@ -23,5 +24,24 @@ void write_run_folder(const std::string& dir, const RunReport& report, const Sum
 void write_probe_csv(const std::string& dir, const ProbeData& probe);
 /// Writes `text` to `path` through a temporary file and a rename; throws nefsim::Error.
 void write_file_atomically(const std::string& path, const std::string& text);
+
+/// A file written in pieces under a temporary name beside `path` and renamed into place by
+/// commit(); one that is never committed is removed, and `path` keeps what it held.
+class AtomicFile {
+ public:
+  explicit AtomicFile(std::string path);  // throws nefsim::Error when it cannot be opened
+  ~AtomicFile();
+  AtomicFile(const AtomicFile&) = delete;
+  AtomicFile& operator=(const AtomicFile&) = delete;
+
+  std::ostream& out() { return file_; }
+  /// Flushes and renames into place; throws nefsim::Error naming the file.
+  void commit();
+
+ private:
+  std::string path_, tmp_;
+  std::ofstream file_;
+  bool committed_ = false;
+};
 
 }  // namespace nefsim

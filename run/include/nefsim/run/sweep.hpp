@@ -4,7 +4,8 @@
 // results.json and sweep.json in the output folder. For a loop over runs held in memory, call
 // nefsim::run in a loop instead (examples/cpp/seed_sweep.cpp).
 //
-// The tables grow as rows finish (only finished rows are listed), and sweep-state.jsonl in the
+// The tables grow as rows finish (only finished rows are listed; rows running at once are in
+// the order they finish until the sweep ends, then in row order), and sweep-state.jsonl in the
 // folder records each finished row's identity and result, so a sweep that is killed keeps its
 // rows and the same spec run into the same folder resumes: a row is kept when an earlier
 // sweep there ran the same row (model file text, --set values, seed, backend, duration, TDP,
@@ -17,7 +18,6 @@
 
 #include "nefsim/run/sweep_runner.hpp"
 #include "nefsim/run/sweep_spec.hpp"
-#include "nefsim/run/sweep_table.hpp"
 
 namespace nefsim {
 
@@ -32,8 +32,9 @@ struct SweepOptions {
 
 struct SweepResult {
   std::vector<SweepRow> rows;
-  std::vector<RowResult> results;  // per row; not done when the sweep was interrupted first
-  SweepTable table;                // the finished rows
+  /// Per row (not done when the sweep was interrupted first): status and seed. Their fields
+  /// are in results.csv/.json, not here, so that a long sweep's memory does not grow with it.
+  std::vector<RowResult> results;
   std::vector<std::string> missing_columns;  // requested columns no row's summary has
   double wall_seconds = 0;
   /// The signal (SIGTERM, SIGINT, SIGHUP) that ended the sweep before every row ran; 0: none.
