@@ -236,15 +236,15 @@ void BM_DecoderSolve(benchmark::State& state) {
       state.SkipWithError(e.what());
       break;
     }
-    const auto& solve = m.connections.at(0).solve;
-    if (!solve) {
+    const DecodedConnection* decoded = m.connections.at(0).decoded();
+    if (!decoded) {
       state.SkipWithError("the connection has no decoder solve report");
       break;
     }
-    solve_seconds += solve->seconds;
-    rmse = solve->rmses.size() ? solve->rmses.mean() : 0.0;
-    eval_points = solve->n_eval_points;
-    benchmark::DoNotOptimize(m.connections[0].decoders.data());
+    solve_seconds += decoded->solve.seconds;
+    rmse = decoded->solve.rmses.size() ? decoded->solve.rmses.mean() : 0.0;
+    eval_points = decoded->solve.n_eval_points;
+    benchmark::DoNotOptimize(decoded->decoders.data());
   }
   const double iters = static_cast<double>(state.iterations());
   // The solver's own wall time (SolveInfo::seconds); the benchmark time adds sampling,

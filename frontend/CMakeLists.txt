@@ -2,6 +2,17 @@ add_library(nefsim_frontend
   src/network.cpp
   src/graph.cpp
   src/builder.cpp
+  src/build/context.cpp
+  src/build/sizes.cpp
+  src/build/ensemble.cpp
+  src/build/node.cpp
+  src/build/transform.cpp
+  src/build/decoded.cpp
+  src/build/direct.cpp
+  src/build/learning.cpp
+  src/build/connection.cpp
+  src/build/probe.cpp
+  src/build/metric.cpp
   src/model_file.cpp
   src/model_values.cpp
   src/yaml_values.cpp
@@ -10,7 +21,7 @@ add_library(nefsim_frontend
   src/node_params.cpp
 )
 target_include_directories(nefsim_frontend PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
-target_include_directories(nefsim_frontend PRIVATE ${Boost_INCLUDE_DIRS})
+target_include_directories(nefsim_frontend PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src ${Boost_INCLUDE_DIRS})
 target_link_libraries(nefsim_frontend PUBLIC nefsim_core PRIVATE yaml-cpp)
 
 add_executable(nefsim

@@ -7,12 +7,14 @@
 #include <algorithm>
 #include <cmath>
 #include <map>
+#include <typeindex>
 
 #include "chip_model.hpp"
 #include "loihi_rates.hpp"
 #include "nefsim/core/decoder_solve.hpp"
 #include "nefsim/core/errors.hpp"
 #include "nefsim/core/format.hpp"
+#include "nefsim/core/overloaded.hpp"
 
 namespace nefsim::loihi {
 namespace {
@@ -47,6 +49,45 @@ struct ChipEnsemble {
   std::size_t decode_synapse = npos;  // the shared decode-neuron encoder synapse, once made
   std::size_t spike_readout = npos;   // the shared spike readout, once made
 };
+
+// The neuron types the chip runs, each lowered to its compartments by its own function: a
+// table keyed by type, so that a type the chip cannot run is refused by name.
+using NeuronLowering = ChipNeuron (*)(const NeuronType& type, Block& block, double dt, const std::string& where);
+
+ChipNeuron lower_lif(const NeuronType& type, Block& block, double dt, const std::string& where) {
+  const Lif& lif = static_cast<const Lif&>(type);
+  if (lif.min_voltage() != 0.0)
+    throw BuildError("loihi: " + where + ": min_voltage " + format_number(lif.min_voltage()) +
+                     " cannot be mapped (the chip's LIF floor is 0); use min_voltage 0");
+  block.kind = CompartmentKind::lif;
+  block.tau_rc = lif.tau_rc();
+  block.tau_ref = lif.tau_ref();
+  return chip_lif(block.tau_rc, block.tau_ref, dt, where);
+}
+
+ChipNeuron lower_spiking_rectified_linear(const NeuronType&, Block& block, double dt, const std::string&) {
+  block.kind = CompartmentKind::integrate_and_fire;
+  return chip_integrate_and_fire(dt);
+}
+
+struct ChipNeuronType {
+  std::type_index type;
+  const char* name;  // for the refusal of the others
+  NeuronLowering lower;
+};
+const ChipNeuronType kChipNeuronTypes[] = {
+    {typeid(Lif), "lif", lower_lif},
+    {typeid(SpikingRectifiedLinear), "spiking_rectified_linear", lower_spiking_rectified_linear},
+};
+
+ChipNeuron lower_neuron(const NeuronType& type, Block& block, double dt, const std::string& where) {
+  std::string names;
+  for (const ChipNeuronType& t : kChipNeuronTypes) {
+    if (t.type == std::type_index(typeid(type))) return t.lower(type, block, dt, where);
+    names += (names.empty() ? "" : " and ") + std::string(t.name);
+  }
+  throw BuildError("loihi: " + where + ": neuron type '" + type.name() + "' cannot run on the chip (it runs " + names + ")");
+}
 
 class Lowering {
  public:
@@ -88,33 +129,14 @@ class Lowering {
 
   void ensemble(std::size_t e) {
     const BuiltEnsemble& b = m_.ensembles[e];
-    const auto params = b.neuron->params();
-    const auto param = [&](const char* k, double dflt) {
-      const auto it = params.find(k);
-      return it == params.end() ? dflt : it->second;
-    };
     ChipEnsemble ce;
-    ce.amplitude = param("amplitude", 1.0);
+    ce.amplitude = b.neuron->amplitude();
     Block blk;
     blk.name = b.name;
     blk.object = b.name;
     blk.ensemble = e;
     const std::string where = ens_name(e);
-    if (b.neuron->name() == "lif") {
-      if (param("min_voltage", 0.0) != 0.0)
-        throw BuildError("loihi: " + where + ": min_voltage " + format_number(param("min_voltage", 0)) +
-                         " cannot be mapped (the chip's LIF floor is 0); use min_voltage 0");
-      blk.kind = CompartmentKind::lif;
-      blk.tau_rc = param("tau_rc", 0.02);
-      blk.tau_ref = param("tau_ref", 0.002);
-      ce.neuron = chip_lif(blk.tau_rc, blk.tau_ref, m_.dt, where);
-    } else if (b.neuron->name() == "spiking_rectified_linear") {
-      blk.kind = CompartmentKind::integrate_and_fire;
-      ce.neuron = chip_integrate_and_fire(m_.dt);
-    } else {
-      throw BuildError("loihi: " + where + ": neuron type '" + b.neuron->name() +
-                       "' cannot run on the chip (it runs lif and spiking_rectified_linear)");
-    }
+    ce.neuron = lower_neuron(*b.neuron, blk, m_.dt, where);
     // nengo-loihi limits intercepts to 0.95 so that gains stay within the weights' range.
     ce.intercepts = b.intercepts.cwiseMin(kInterceptLimit);
     const auto clipped = (b.intercepts.array() > kInterceptLimit).count();
@@ -207,12 +229,30 @@ class Lowering {
     }
   }
 
-  // The host's copy of a connection, with a probe sink renumbered.
+  std::size_t host_sink_index(const BuiltConnection& c) const {
+    return c.sink == SinkKind::probe ? chip_.host_probe_of[c.sink_index] : c.sink_index;
+  }
+
+  // The host's copy of a connection from a node, with a probe sink renumbered.
   BuiltConnection host_copy(const BuiltConnection& c) const {
     BuiltConnection h = c;
-    h.problem.reset();
-    h.learning.reset();  // the chip learns; the host only carries values
-    if (h.sink == SinkKind::probe) h.sink_index = chip_.host_probe_of[c.sink_index];
+    h.sink_index = host_sink_index(c);
+    return h;
+  }
+
+  // The host's side of a connection that reads the chip's outputs [slot, slot + size): from
+  // the chip node (numbered in finish_host) through W, with the connection's sink and synapse.
+  BuiltConnection from_chip(const BuiltConnection& c, std::size_t slot, std::size_t size, Eigen::SparseMatrix<double> W) const {
+    NodeConnection source{npos, std::vector<std::size_t>(size), {}};
+    for (std::size_t k = 0; k < size; ++k) source.slice[k] = slot + k;
+    BuiltConnection h;
+    h.label = c.label;
+    h.kind = std::move(source);
+    h.sink = c.sink;
+    h.sink_index = host_sink_index(c);
+    h.weights = std::move(W);
+    h.synapse = c.synapse;
+    h.delay_steps = c.delay_steps;
     return h;
   }
 
@@ -223,8 +263,9 @@ class Lowering {
     learning_of_.assign(m_.connections.size(), npos);
     for (std::size_t ci = 0; ci < m_.connections.size(); ++ci) {
       const BuiltConnection& c = m_.connections[ci];
-      if (!c.learning) continue;
-      const Synapse& pre_synapse = c.learning->rule.pre_synapse;
+      const LearnedConnection* learned = c.learned();
+      if (!learned) continue;
+      const Synapse& pre_synapse = learned->rule.pre_synapse;
       if (pre_synapse.kind != Synapse::Kind::lowpass)
         throw BuildError("loihi: " + conn_name(c) + ": PES on the chip needs a Lowpass pre_synapse (the chip's trace is a "
                          "first-order filter), got " + pre_synapse.describe());
@@ -237,7 +278,7 @@ class Lowering {
       LearningSynapse ls;
       ls.label = conn_name(c);
       ls.connection = ci;
-      ls.dims = c.learning->rows.size();
+      ls.dims = learned->rows.size();
       ls.error_slot = chip_.error_in_size;
       chip_.error_in_size += ls.dims;
       ls.trace_tau_steps = pre_synapse.tau / m_.dt;
@@ -246,66 +287,104 @@ class Lowering {
     }
   }
 
+  // Each kind of connection is lowered by its own function, chosen here once.
   void connection(std::size_t ci) {
     const BuiltConnection& c = m_.connections[ci];
     if (c.sink == SinkKind::learning_rule) return error_input(ci);
-    if (c.learning) return learned_connection(ci);
-    const bool chip_sink = c.sink == SinkKind::ensemble || c.sink == SinkKind::neurons;
-    if (c.source == SourceKind::node) {
-      if (!chip_sink) {
-        chip_.host.connections.push_back(host_copy(c));
-      } else {
-        host_input(c);
-      }
-      return;
-    }
-    const ChipEnsemble& pre = ens_[c.source_index];
-    // Spikes carry no 1/dt height on the chip: weights absorb it (and the amplitude).
-    const double per_spike = pre.amplitude / m_.dt;
-    if (c.problem) {
-      const Eigen::MatrixXd D = resolve(ci);  // mid x n_pre
-      if (!chip_sink) {
-        decoded_readout(c, D, per_spike);
-      } else if (c.sink == SinkKind::ensemble) {
-        decoded_to_ensemble(c, c.problem->transform * D, per_spike);
-      } else {
-        const Eigen::MatrixXd W = ens_[c.sink_index].gain_ratio.asDiagonal() * (c.problem->transform * D);
-        direct_weights(c, W, per_spike);
-      }
-      return;
-    }
-    const Eigen::MatrixXd W(c.weights);
-    if (!chip_sink) {
-      spike_readout(c);
+    std::visit(Overloaded{
+                   [&](const DecodedConnection& d) { decoded_connection(ci, d); },
+                   [&](const NeuronConnection& n) { neuron_connection(c, n); },
+                   [&](const LearnedConnection&) { learned_connection(ci); },
+                   [&](const NodeConnection&) { node_connection(c); },
+               },
+               c.kind);
+  }
+
+  static bool chip_sink(const BuiltConnection& c) { return c.sink == SinkKind::ensemble || c.sink == SinkKind::neurons; }
+  // Spikes carry no 1/dt height on the chip: weights absorb it (and the amplitude).
+  double per_spike(std::size_t ensemble) const { return ens_[ensemble].amplitude / m_.dt; }
+
+  void node_connection(const BuiltConnection& c) {
+    if (chip_sink(c))
+      host_input(c);
+    else
+      chip_.host.connections.push_back(host_copy(c));
+  }
+
+  void decoded_connection(std::size_t ci, const DecodedConnection& d) {
+    const BuiltConnection& c = m_.connections[ci];
+    const Eigen::MatrixXd D = resolve(ci, d);  // mid x n_pre
+    if (!chip_sink(c)) {
+      decoded_readout(c, d, D);
     } else if (c.sink == SinkKind::ensemble) {
-      direct_weights(c, ens_[c.sink_index].scaled_encoders * W, per_spike);
+      decoded_to_ensemble(c, d.ensemble, d.problem->transform * D);
     } else {
-      direct_weights(c, ens_[c.sink_index].gain_ratio.asDiagonal() * W, per_spike);
+      const Eigen::MatrixXd W = ens_[c.sink_index].gain_ratio.asDiagonal() * (d.problem->transform * D);
+      direct_weights(c, d.ensemble, W);
+    }
+  }
+
+  void neuron_connection(const BuiltConnection& c, const NeuronConnection& n) {
+    const Eigen::MatrixXd W(c.weights);
+    if (!chip_sink(c)) {
+      spike_readout(c, n.ensemble);
+    } else if (c.sink == SinkKind::ensemble) {
+      direct_weights(c, n.ensemble, ens_[c.sink_index].scaled_encoders * W);
+    } else {
+      direct_weights(c, n.ensemble, ens_[c.sink_index].gain_ratio.asDiagonal() * W);
     }
   }
 
   // Decoders for the chip: the connection's own problem solved against the chip's rates.
-  Eigen::MatrixXd resolve(std::size_t ci) {
-    const BuiltConnection& c = m_.connections[ci];
-    const auto& prob = *c.problem;
+  Eigen::MatrixXd resolve(std::size_t ci, const DecodedConnection& d) {
+    const auto& prob = *d.problem;
     SolveInfo info;
-    const Eigen::MatrixXd D = chip_decoders(c, prob.targets, info);
+    const Eigen::MatrixXd D = chip_decoders(m_.connections[ci], d, prob.targets, info);
     chip_.solves[ci] = SolveReport{info.rmses, info.seconds, static_cast<std::size_t>(prob.eval_points.rows()),
                                    prob.solver->describe(), info.method};
     return D;
   }
 
-  // Decoders of connection c's pre for `targets` at its eval points, on the chip's curves.
-  Eigen::MatrixXd chip_decoders(const BuiltConnection& c, const Eigen::MatrixXd& targets, SolveInfo& info) {
-    const ChipEnsemble& pre = ens_[c.source_index];
-    const auto& prob = *c.problem;
-    const TuningCurves tuning{m_.ensembles[c.source_index].encoders, pre.intercepts, pre.scaled_encoders, pre.bias,
+  // Decoders of the connection's pre for `targets` at its eval points, on the chip's curves.
+  Eigen::MatrixXd chip_decoders(const BuiltConnection& c, const DecodedConnection& d, const Eigen::MatrixXd& targets,
+                                SolveInfo& info) {
+    const ChipEnsemble& pre = ens_[d.ensemble];
+    const auto& prob = *d.problem;
+    const TuningCurves tuning{m_.ensembles[d.ensemble].encoders, pre.intercepts, pre.scaled_encoders, pre.bias,
                               [&](const double* J, double* out, std::size_t k) { pre.neuron.rates(J, out, k); }};
     try {
-      return cache_.solve(c.source_index, *prob.solver, tuning, prob.eval_points, targets, info);
+      return cache_.solve(d.ensemble, *prob.solver, tuning, prob.eval_points, targets, info);
     } catch (const Error& e) {
       throw BuildError("loihi: " + conn_name(c) + ": decoder solve against the chip's tuning curves failed: " + e.what());
     }
+  }
+
+  // A non-spiking readout block of 2 d compartments, on and off, whose voltages are D's
+  // decoded values (d x n, per Nengo spike output) over `scale`, fed by the pre's neurons
+  // through synapse `syn` (its weights filled here), and d slots in the chip's host output.
+  // Returns the block; its slot is readouts.back().slot.
+  std::size_t readout(const std::string& name, std::size_t pre_ensemble, const Eigen::MatrixXd& D, double scale,
+                      BlockSynapse syn) {
+    const std::size_t d = static_cast<std::size_t>(D.rows()), n = static_cast<std::size_t>(D.cols());
+    const double per = per_spike(pre_ensemble);
+    Block blk;
+    blk.name = name;
+    blk.object = m_.ensembles[pre_ensemble].name;
+    blk.kind = CompartmentKind::nonspiking;
+    blk.bias = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(2 * d));
+    blk.vth = kReadoutThreshold;
+    blk.tau_s_source = "its readout";
+    syn.weights.resize(static_cast<Eigen::Index>(n), static_cast<Eigen::Index>(2 * d));
+    for (std::size_t k = 0; k < d; ++k) {
+      syn.weights.col(static_cast<Eigen::Index>(2 * k)) = D.row(static_cast<Eigen::Index>(k)).transpose() * (per / scale);
+      syn.weights.col(static_cast<Eigen::Index>(2 * k + 1)) = -syn.weights.col(static_cast<Eigen::Index>(2 * k));
+    }
+    blk.synapses.push_back(std::move(syn));
+    const std::size_t b = add_block(std::move(blk));
+    add_axon(ens_[pre_ensemble].block, b, 0, identity_rows(n));
+    chip_.readouts.push_back({Readout::Kind::decoded, chip_.blocks[b].name, b, chip_.host_out_size, d, scale});
+    chip_.host_out_size += d;
+    return b;
   }
 
   // A learning connection (PES): a non-spiking readout like decoded_readout's, whose synapse
@@ -315,69 +394,47 @@ class Lowering {
   // relay that adds the host input's delay and decode filter).
   void learned_connection(std::size_t ci) {
     const BuiltConnection& c = m_.connections[ci];
-    const BuiltConnection::Learning& learn = *c.learning;
-    const BuiltEnsemble& pre = m_.ensembles[c.source_index];
-    const double per_spike = ens_[c.source_index].amplitude / m_.dt;
+    const LearnedConnection& learn = *c.learned();
+    const DecodedConnection& dec = learn.decoded;
+    const BuiltEnsemble& pre = m_.ensembles[dec.ensemble];
+    const double per = per_spike(dec.ensemble);
     const std::size_t d = learn.rows.size(), n = pre.n_neurons;
-    const Eigen::MatrixXd transform(c.problem->transform);  // small: the learned rows x d
+    const Eigen::MatrixXd transform(dec.problem->transform);  // small: the learned rows x d
     Eigen::MatrixXd T(static_cast<Eigen::Index>(d), transform.cols());
     for (std::size_t r = 0; r < d; ++r) T.row(static_cast<Eigen::Index>(r)) = transform.row(static_cast<Eigen::Index>(learn.rows[r]));
-    const Eigen::MatrixXd initial = T * resolve(ci);  // L at t = 0, on the chip's curves
+    const Eigen::MatrixXd initial = T * resolve(ci, dec);  // L at t = 0, on the chip's curves
     // The readout's scale: the largest target, the pre's radius or a post ensemble's, so that
     // learned values within it keep the readout well below its threshold.
     double scale = pre.radius;
-    if (c.problem->targets.size()) scale = std::max(scale, (c.problem->targets * T.transpose()).cwiseAbs().maxCoeff());
+    if (dec.problem->targets.size()) scale = std::max(scale, (dec.problem->targets * T.transpose()).cwiseAbs().maxCoeff());
     if (c.sink == SinkKind::ensemble) scale = std::max(scale, m_.ensembles[c.sink_index].radius);
     // Learned weights must fit the 8-bit mantissa: it covers twice the weights that decode
     // the pre's value at full scale (its identity decoders), or the initial ones if larger.
     SolveInfo info;
-    const Eigen::MatrixXd unit = chip_decoders(c, c.problem->eval_points / pre.radius, info);
-    const double limit = std::max(2.0 * unit.cwiseAbs().maxCoeff(), initial.cwiseAbs().maxCoeff() / scale) * per_spike;
-
-    Block blk;
-    blk.name = c.label + ": learning readout";
-    blk.object = pre.name;
-    blk.kind = CompartmentKind::nonspiking;
-    blk.bias = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(2 * d));
-    blk.vth = kReadoutThreshold;
-    blk.tau_s_source = "its readout";
-    Eigen::MatrixXd w(static_cast<Eigen::Index>(n), static_cast<Eigen::Index>(2 * d));
-    for (std::size_t k = 0; k < d; ++k) {
-      w.col(static_cast<Eigen::Index>(2 * k)) = initial.row(static_cast<Eigen::Index>(k)).transpose() * (per_spike / scale);
-      w.col(static_cast<Eigen::Index>(2 * k + 1)) = -w.col(static_cast<Eigen::Index>(2 * k));
-    }
-    BlockSynapse syn{c.label + " (learning decoders)", ci, std::move(w)};
-    syn.weight_limit = limit;
+    const Eigen::MatrixXd unit = chip_decoders(c, dec, dec.problem->eval_points / pre.radius, info);
+    BlockSynapse syn{c.label + " (learning decoders)", ci, {}};
+    syn.weight_limit = std::max(2.0 * unit.cwiseAbs().maxCoeff(), initial.cwiseAbs().maxCoeff() / scale) * per;
     syn.learning = true;
-    blk.synapses.push_back(std::move(syn));
-    const std::size_t b = add_block(std::move(blk));
-    add_axon(ens_[c.source_index].block, b, 0, identity_rows(n));
-    const std::size_t slot = chip_.host_out_size;
-    chip_.host_out_size += d;
-    chip_.readouts.push_back({Readout::Kind::decoded, chip_.blocks[b].name, b, slot, d, scale});
+    const std::size_t b = readout(c.label + ": learning readout", dec.ensemble, initial, scale, std::move(syn));
+    const std::size_t slot = chip_.readouts.back().slot;
 
     LearningSynapse& ls = chip_.learning[learning_of_[ci]];
     ls.block = b;
     ls.synapse = 0;
-    ls.pre_block = ens_[c.source_index].block;
+    ls.pre_block = ens_[dec.ensemble].block;
     ls.scale = scale;
-    ls.per_spike = per_spike;
+    ls.per_spike = per;
     // Nengo's step: delta L = -(learning_rate dt / n) e a; in readout weights (L x per_spike /
     // scale) and over the 4 steps of a learning epoch.
-    ls.rate = 4.0 * learn.rule.learning_rate * m_.dt / static_cast<double>(n) * per_spike / scale;
+    ls.rate = 4.0 * learn.rule.learning_rate * m_.dt / static_cast<double>(n) * per / scale;
 
     // On the host: readout slot r goes to the post's row rows[r].
-    BuiltConnection h = host_copy(c);
-    h.source = SourceKind::node;
-    h.source_index = npos;
-    h.source_slice.resize(d);
-    for (std::size_t r = 0; r < d; ++r) h.source_slice[r] = slot + r;
     const std::size_t sink_size = static_cast<std::size_t>(c.weights.rows());
     std::vector<Eigen::Triplet<double>> trip;
     for (std::size_t r = 0; r < d; ++r) trip.emplace_back(static_cast<int>(learn.rows[r]), static_cast<int>(r), learn.row_scale[static_cast<Eigen::Index>(r)]);
-    h.weights.resize(static_cast<Eigen::Index>(sink_size), static_cast<Eigen::Index>(d));
-    h.weights.setFromTriplets(trip.begin(), trip.end());
-    h.decoders.resize(0, 0);
+    Eigen::SparseMatrix<double> W(static_cast<Eigen::Index>(sink_size), static_cast<Eigen::Index>(d));
+    W.setFromTriplets(trip.begin(), trip.end());
+    BuiltConnection h = from_chip(c, slot, d, std::move(W));
     if (c.sink == SinkKind::ensemble)
       host_input(h, ci);
     else
@@ -388,12 +445,14 @@ class Lowering {
   // through a readout) and sent into the rule's error slots of the chip node's input.
   void error_input(std::size_t ci) {
     const BuiltConnection& c = m_.connections[ci];
-    if (c.source == SourceKind::node)
-      chip_.host.connections.push_back(host_copy(c));
-    else if (c.problem)
-      decoded_readout(c, resolve(ci), ens_[c.source_index].amplitude / m_.dt);
-    else
-      spike_readout(c);
+    std::visit(Overloaded{
+                   [&](const NodeConnection&) { chip_.host.connections.push_back(host_copy(c)); },
+                   [&](const DecodedConnection& d) { decoded_readout(c, d, resolve(ci, d)); },
+                   [&](const NeuronConnection& n) { spike_readout(c, n.ensemble); },
+                   // The graph check refuses a learning connection as an error.
+                   [&](const LearnedConnection&) { throw InternalError("a learning connection feeds a learning rule"); },
+               },
+               c.kind);
     BuiltConnection& h = chip_.host.connections.back();
     h.sink = SinkKind::node;
     h.sink_index = npos;
@@ -434,70 +493,39 @@ class Lowering {
     return static_cast<std::size_t>(&c - m_.connections.data());
   }
 
-  // Ensemble -> host (a node or a probe): a non-spiking readout of 2 mid compartments, on
-  // and off, whose voltage is the decoded value over `scale`; the host applies the transform
-  // and the connection's synapse.
-  void decoded_readout(const BuiltConnection& c, const Eigen::MatrixXd& D, double per_spike) {
-    const ChipEnsemble& pre = ens_[c.source_index];
-    const std::size_t mid = static_cast<std::size_t>(D.rows()), n = static_cast<std::size_t>(D.cols());
+  // Ensemble -> host (a node or a probe): a readout of the decoded value; the host applies
+  // the transform and the connection's synapse.
+  void decoded_readout(const BuiltConnection& c, const DecodedConnection& d, const Eigen::MatrixXd& D) {
     // The readout's values stay near +-1 whatever the function's range (nengo-loihi divides
     // by the radius, which a function such as x^2 can exceed).
-    const double max_target = c.problem->targets.size() ? c.problem->targets.cwiseAbs().maxCoeff() : 0.0;
+    const double max_target = d.problem->targets.size() ? d.problem->targets.cwiseAbs().maxCoeff() : 0.0;
     const double scale = max_target > 0 ? max_target : 1.0;
-    Block blk;
-    blk.name = (c.sink == SinkKind::probe ? "probe " + m_.probes[c.sink_index].name : c.label) + ": readout";
-    blk.object = m_.ensembles[c.source_index].name;
-    blk.kind = CompartmentKind::nonspiking;
-    blk.bias = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(2 * mid));
-    blk.vth = kReadoutThreshold;
-    blk.tau_s_source = "its readout";
-    Eigen::MatrixXd w(n, 2 * mid);
-    for (std::size_t k = 0; k < mid; ++k) {
-      w.col(static_cast<Eigen::Index>(2 * k)) = D.row(static_cast<Eigen::Index>(k)).transpose() * (per_spike / scale);
-      w.col(static_cast<Eigen::Index>(2 * k + 1)) = -w.col(static_cast<Eigen::Index>(2 * k));
-    }
-    blk.synapses.push_back({c.label + " (decoders)", connection_index(c), std::move(w)});
-    const std::size_t b = add_block(std::move(blk));
-    add_axon(pre.block, b, 0, identity_rows(n));
-    const std::size_t slot = chip_.host_out_size;
-    chip_.host_out_size += mid;
-    chip_.readouts.push_back({Readout::Kind::decoded, chip_.blocks[b].name, b, slot, mid, scale});
-    BuiltConnection h = host_copy(c);
-    h.source = SourceKind::node;
-    h.source_index = npos;
-    h.source_slice.resize(mid);
-    for (std::size_t k = 0; k < mid; ++k) h.source_slice[k] = slot + k;
-    h.weights = c.problem->transform;
-    h.decoders.resize(0, 0);
-    chip_.host.connections.push_back(std::move(h));
+    const std::string name = (c.sink == SinkKind::probe ? "probe " + m_.probes[c.sink_index].name : c.label) + ": readout";
+    readout(name, d.ensemble, D, scale, {c.label + " (decoders)", connection_index(c), {}});
+    chip_.host.connections.push_back(from_chip(c, chip_.readouts.back().slot, static_cast<std::size_t>(D.rows()), d.problem->transform));
   }
 
   // Neurons -> host: the ensemble's spikes (1/dt each) sent to the host once per ensemble,
   // where each such connection applies its weights and synapse.
-  void spike_readout(const BuiltConnection& c) {
-    ChipEnsemble& pre = ens_[c.source_index];
-    const std::size_t n = m_.ensembles[c.source_index].n_neurons;
+  void spike_readout(const BuiltConnection& c, std::size_t ensemble) {
+    ChipEnsemble& pre = ens_[ensemble];
+    const std::size_t n = m_.ensembles[ensemble].n_neurons;
     if (pre.spike_readout == npos) {
       pre.spike_readout = chip_.readouts.size();
-      chip_.readouts.push_back({Readout::Kind::spikes, m_.ensembles[c.source_index].name + " spikes", pre.block,
+      chip_.readouts.push_back({Readout::Kind::spikes, m_.ensembles[ensemble].name + " spikes", pre.block,
                                 chip_.host_out_size, n, pre.amplitude / m_.dt});
       chip_.host_out_size += n;
     }
-    const Readout& r = chip_.readouts[pre.spike_readout];
-    BuiltConnection h = host_copy(c);
-    h.source = SourceKind::node;
-    h.source_index = npos;
-    h.source_slice.resize(n);
-    for (std::size_t k = 0; k < n; ++k) h.source_slice[k] = r.slot + k;
-    chip_.host.connections.push_back(std::move(h));
+    chip_.host.connections.push_back(from_chip(c, chip_.readouts[pre.spike_readout].slot, n, c.weights));
   }
 
   // Pre spikes straight into the post compartments: W (n_post x n_pre, in current units of
   // the post neurons per unit of Nengo spike output) times the spike's worth.
-  void direct_weights(const BuiltConnection& c, const Eigen::MatrixXd& W, double per_spike) {
+  void direct_weights(const BuiltConnection& c, std::size_t pre_ensemble, const Eigen::MatrixXd& W) {
     const double tau = chip_tau(c);
-    const std::size_t post = ens_[c.sink_index].block, pre = ens_[c.source_index].block;
-    const std::size_t syn = add_synapse(post, {c.label + " (weights)", connection_index(c), W.transpose() * per_spike});
+    const std::size_t post = ens_[c.sink_index].block, pre = ens_[pre_ensemble].block;
+    const std::size_t syn =
+        add_synapse(post, {c.label + " (weights)", connection_index(c), W.transpose() * per_spike(pre_ensemble)});
     set_filter(post, tau, conn_name(c));
     add_axon(pre, post, syn, identity_rows(static_cast<std::size_t>(W.cols())));
   }
@@ -506,9 +534,10 @@ class Lowering {
   // used dimension, filtered by the connection's synapse) represent value / post radius;
   // all on neurons of a dimension share one axon into the post's encoder synapse, and all
   // off neurons another (filtered by decode_tau).
-  void decoded_to_ensemble(const BuiltConnection& c, const Eigen::MatrixXd& W, double per_spike) {
+  void decoded_to_ensemble(const BuiltConnection& c, std::size_t e_pre, const Eigen::MatrixXd& W) {
     const double tau = chip_tau(c);
-    const std::size_t e_post = c.sink_index, e_pre = c.source_index;
+    const double per_spike = this->per_spike(e_pre);
+    const std::size_t e_post = c.sink_index;
     const BuiltEnsemble& post = m_.ensembles[e_post];
     std::vector<std::size_t> dims;
     for (Eigen::Index k = 0; k < W.rows(); ++k)
@@ -570,7 +599,7 @@ class Lowering {
       W = rows_moved(W, chip_.host_in_size + slot, in_size);
     }
     for (BuiltConnection& c : h.connections) {
-      if (c.source_index == npos) c.source_index = chip_.chip_node;
+      if (auto* source = std::get_if<NodeConnection>(&c.kind); source && source->node == npos) source->node = chip_.chip_node;
       if (c.sink_index == npos) {
         c.sink_index = chip_.chip_node;
         c.weights.conservativeResize(static_cast<Eigen::Index>(in_size), c.weights.cols());

@@ -44,7 +44,7 @@ MapReport map_report(const BuiltModel& model, const std::string& chip) {
     const LearningSynapse& ls = m.chip.learning[k];
     const DiscreteSynapse& ds = m.discrete[m.block_first_piece[ls.block]].synapses[ls.synapse];
     const double step = ds.unit / ds.q_per_weight;
-    r.learning.push_back({ls.label, model.connections[ls.connection].learning->rule.describe(), ls.scale, step,
+    r.learning.push_back({ls.label, model.connections[ls.connection].learned()->rule.describe(), ls.scale, step,
                           127.0 * step, mags[k]});
   }
   r.warnings = m.warnings;

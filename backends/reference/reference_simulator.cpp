@@ -10,6 +10,7 @@
 #include "nefsim/core/errors.hpp"
 #include "nefsim/core/format.hpp"
 #include "nefsim/core/memory.hpp"
+#include "nefsim/core/overloaded.hpp"
 
 namespace nefsim::reference {
 namespace {
@@ -41,7 +42,7 @@ struct Conn;
 // row-major: the update, which touches every weight every step, runs along contiguous rows
 // and vectorizes; a spike reads one weight per row (few rows: the post's dimensions).
 struct Learner {
-  const BuiltConnection::Learning* spec;
+  const LearnedConnection* spec;
   Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> L;
   double alpha;                     // -learning_rate * dt / n
   const EnsembleRun* pre = nullptr;
@@ -50,7 +51,7 @@ struct Learner {
   std::vector<const Conn*> errors;
   std::vector<double> error;
 
-  Learner(const BuiltConnection::Learning& l, double dt)
+  Learner(const LearnedConnection& l, double dt)
       : spec(&l),
         L(l.initial),
         alpha(-l.rule.learning_rate * dt / static_cast<double>(l.initial.cols())),
@@ -67,7 +68,9 @@ struct Conn {
   std::vector<double> arrivals;  // slots x size ring of per-step arrivals
   std::unique_ptr<FilterState> filter;
   std::vector<double> filtered;  // the synapse output, read in the step after it is computed
-  // Node sources: the sliced output and the function's result, when not the output itself.
+  // Node sources: the node's record, the sliced output and the function's result, when not
+  // the output itself.
+  const NodeConnection* node = nullptr;
   bool node_identity = true;
   std::vector<double> gathered, mapped;
   std::unique_ptr<Learner> learner;
@@ -83,7 +86,7 @@ struct Conn {
       filter = std::make_unique<FilterState>(discretize(c.synapse, dt), size);
       filtered.assign(size, 0.0);
     }
-    if (c.learning) learner = std::make_unique<Learner>(*c.learning, dt);
+    if (const LearnedConnection* l = c.learned()) learner = std::make_unique<Learner>(*l, dt);
   }
   // The ring slots of the current step k (k % slots) and of its arrivals ((k + delay) % slots),
   // kept as cursors rather than recomputed: a division per use costs more than the delivery.
@@ -145,7 +148,7 @@ class ReferenceSimulator final : public Simulator {
       r.value.assign(e.n_neurons, 0.0);
       r.active.assign(e.n_neurons, 0);
       if (e.neuron->spiking() && e.neuron->multiple_spikes_per_step())
-        r.spikes_per_value = model_.dt / e.neuron->params().at("amplitude");
+        r.spikes_per_value = model_.dt / e.neuron->amplitude();
     }
     for (const auto& n : model_.nodes) {
       NodeRun& r = nodes_.emplace_back();
@@ -155,11 +158,6 @@ class ReferenceSimulator final : public Simulator {
       r.out.assign(n.size_out, 0.0);
     }
     for (Conn& c : conns_) wire(c);
-    for (Conn& c : conns_)
-      if (c.learner) {
-        c.learner->pre = &ens_[c.built->source_index];
-        learners_.push_back(c.learner.get());
-      }
     for (const auto& p : model_.probes) {
       if (p.kind == BuiltProbe::Kind::voltage && !ens_[p.ensemble_index].group->voltage())
         throw BuildError("probe '" + p.name + "': neuron type '" +
@@ -200,20 +198,20 @@ class ReferenceSimulator final : public Simulator {
   }
 
  private:
+  // Each kind of connection joins its source here, the one place that tells them apart.
   void wire(Conn& c) {
     const BuiltConnection& b = *c.built;
-    if (b.source == SourceKind::neurons) {
-      ens_[b.source_index].out.push_back(&c);
-    } else {
-      NodeRun& src = nodes_[b.source_index];
-      const bool after_advance = b.sink == SinkKind::probe && !src.built->direct_feedthrough && src.model->stateful();
-      (after_advance ? src.probes_after_advance : src.outputs).push_back(&c);
-      c.node_identity = b.function.empty() && b.source_slice.size() == src.out.size();
-      for (std::size_t i = 0; c.node_identity && i < b.source_slice.size(); ++i)
-        c.node_identity = b.source_slice[i] == i;
-      c.gathered.assign(b.source_slice.size(), 0.0);
-      c.mapped.assign(static_cast<std::size_t>(b.weights.cols()), 0.0);
-    }
+    std::visit(Overloaded{
+                   [&](const DecodedConnection& d) { ens_[d.ensemble].out.push_back(&c); },
+                   [&](const NeuronConnection& n) { ens_[n.ensemble].out.push_back(&c); },
+                   [&](const LearnedConnection& l) {
+                     ens_[l.decoded.ensemble].out.push_back(&c);
+                     c.learner->pre = &ens_[l.decoded.ensemble];
+                     learners_.push_back(c.learner.get());
+                   },
+                   [&](const NodeConnection& n) { wire_node_source(c, n); },
+               },
+               b.kind);
     switch (b.sink) {
       case SinkKind::ensemble: ens_[b.sink_index].in_value.push_back(&c); break;
       case SinkKind::neurons: ens_[b.sink_index].in_current.push_back(&c); break;
@@ -221,6 +219,17 @@ class ReferenceSimulator final : public Simulator {
       case SinkKind::probe: break;
       case SinkKind::learning_rule: conns_[b.sink_index].learner->errors.push_back(&c); break;
     }
+  }
+
+  void wire_node_source(Conn& c, const NodeConnection& n) {
+    NodeRun& src = nodes_[n.node];
+    const bool after_advance = c.built->sink == SinkKind::probe && !src.built->direct_feedthrough && src.model->stateful();
+    (after_advance ? src.probes_after_advance : src.outputs).push_back(&c);
+    c.node = &n;
+    c.node_identity = n.function.empty() && n.slice.size() == src.out.size();
+    for (std::size_t i = 0; c.node_identity && i < n.slice.size(); ++i) c.node_identity = n.slice[i] == i;
+    c.gathered.assign(n.slice.size(), 0.0);
+    c.mapped.assign(static_cast<std::size_t>(c.built->weights.cols()), 0.0);
   }
 
   void reserve_probes(std::size_t n) {
@@ -398,11 +407,11 @@ class ReferenceSimulator final : public Simulator {
     for (Conn* c : conns) {
       const double* src = n.out.data();
       if (!c->node_identity) {
-        const auto& slice = c->built->source_slice;
+        const auto& slice = c->node->slice;
         for (std::size_t i = 0; i < slice.size(); ++i) c->gathered[i] = n.out[slice[i]];
         src = c->gathered.data();
-        if (!c->built->function.empty()) {
-          c->built->function.fn(c->gathered, c->mapped);
+        if (!c->node->function.empty()) {
+          c->node->function.fn(c->gathered, c->mapped);
           src = c->mapped.data();
         }
       }

@@ -118,9 +118,7 @@ void NeuronType::max_rates_intercepts(const Eigen::VectorXd& gain, const Eigen::
   const double j_th = threshold_current();
   intercepts = (j_th - bias.array()) / gain.array();
   // gain_bias ignores the amplitude (as Nengo does), so its inverse leaves it out too.
-  const Params p = params();
-  const auto amplitude = p.find("amplitude");
-  const double scale = amplitude != p.end() ? 1.0 / amplitude->second : 1.0;
+  const double scale = 1.0 / amplitude();
   max_rates.resize(gain.size());
   for (Eigen::Index i = 0; i < gain.size(); ++i) max_rates[i] = scale * rate(gain[i] + bias[i]);
 }

@@ -44,7 +44,7 @@ std::vector<ProbeInfo> probe_info(const BuiltModel& m) {
     if (p.kind == BuiltProbe::Kind::spikes || p.kind == BuiltProbe::Kind::voltage)
       info.ensemble = m.ensembles[p.ensemble_index].name;
     if (p.kind == BuiltProbe::Kind::weights) {  // L, row-major: [rows, pre neurons]
-      const Eigen::MatrixXd& L = m.connections[p.connection_index].learning->initial;
+      const Eigen::MatrixXd& L = m.connections[p.connection_index].learned()->initial;
       info.shape = {static_cast<std::size_t>(L.rows()), static_cast<std::size_t>(L.cols())};
     }
     out.push_back(std::move(info));

@@ -128,10 +128,12 @@ RunReport Simulation::report_with(std::vector<ProbeData> probes) const {
   const auto* backend_solves = sim.decoder_solves();
   for (std::size_t i = 0; i < m.connections.size(); ++i) {
     const BuiltConnection& c = m.connections[i];
-    const std::optional<SolveReport>& solve = backend_solves ? (*backend_solves)[i] : c.solve;
+    const DecodedConnection* decoded = c.decoded();
+    const SolveReport* solve = backend_solves ? ((*backend_solves)[i] ? &*(*backend_solves)[i] : nullptr)
+                                              : (decoded ? &decoded->solve : nullptr);
     if (!solve) continue;
     r.decoders.push_back({c.label, *solve, c.sink == SinkKind::probe, backend_solves != nullptr,
-                          c.learning ? c.learning->rule.describe() : ""});
+                          c.learned() ? c.learned()->rule.describe() : ""});
   }
   r.gains = m.gains;
   r.probes = std::move(probes);

@@ -85,9 +85,9 @@ TEST(Builder, HundredLifNeuronsDecodeIdentityWithinTwoPercentOfRadius) {
     net.node("sink", passthrough_node(1));
     net.connect(*net.find_ensemble("a"), *net.find_node("sink"));
     const BuiltModel m = build(net, {0.001});
-    ASSERT_TRUE(m.connections[0].solve.has_value());
-    EXPECT_LT(m.connections[0].solve->rmses[0], 0.02 * radius) << "radius " << radius;
-    EXPECT_EQ(m.connections[0].solve->n_eval_points, 750u);  // Nengo's default for 1-D, 100 neurons
+    ASSERT_NE(m.connections[0].decoded(), nullptr);
+    EXPECT_LT(m.connections[0].decoded()->solve.rmses[0], 0.02 * radius) << "radius " << radius;
+    EXPECT_EQ(m.connections[0].decoded()->solve.n_eval_points, 750u);  // Nengo's default for 1-D, 100 neurons
   }
 }
 
@@ -108,10 +108,10 @@ TEST(Builder, DecodersEqualADenseNormalEquationSolveInNeuronOrder) {
     Eigen::MatrixXd G = A.transpose() * A;
     G.diagonal().array() += static_cast<double>(A.rows()) * sigma * sigma;
     const Eigen::MatrixXd expected = G.llt().solve(A.transpose() * a.eval_points).transpose();
-    const Eigen::MatrixXd& got = m.connections[0].decoders;
+    const Eigen::MatrixXd& got = m.connections[0].decoded()->decoders;
     EXPECT_LT((got - expected).norm() / expected.norm(), 1e-9) << "d = " << d;
     const Eigen::VectorXd rmse = ((A * expected.transpose() - a.eval_points).array().square().colwise().mean()).sqrt();
-    EXPECT_LT((m.connections[0].solve->rmses - rmse).cwiseAbs().maxCoeff(), 1e-12) << "d = " << d;
+    EXPECT_LT((m.connections[0].decoded()->solve.rmses - rmse).cwiseAbs().maxCoeff(), 1e-12) << "d = " << d;
   }
 }
 
@@ -128,7 +128,7 @@ TEST(Builder, DecodedFunctionIsSolvedForItsTargets) {
     Eigen::VectorXd J = a.scaled_encoders.col(0) * x + a.bias;
     Eigen::VectorXd r(J.size());
     a.neuron->rates(J.data(), r.data(), static_cast<std::size_t>(J.size()));
-    EXPECT_NEAR((c.decoders * r)(0), x * x, 0.03) << "x = " << x;
+    EXPECT_NEAR((c.decoded()->decoders * r)(0), x * x, 0.03) << "x = " << x;
   }
 }
 

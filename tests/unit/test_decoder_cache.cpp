@@ -42,13 +42,15 @@ std::string model(int n_neurons) {
          "  - {pre: a, post: sink}\n";
 }
 
-const BuiltConnection& decoded(const BuiltModel& m) {
+const BuiltConnection& decoded_connection(const BuiltModel& m) {
   for (const BuiltConnection& c : m.connections)
-    if (c.solve) return c;
+    if (c.decoded()) return c;
   throw std::logic_error("the model has no decoded connection");
 }
 
-bool from_cache(const BuiltModel& m) { return decoded(m).solve->method.ends_with("(from the decoder cache)"); }
+const DecodedConnection& decoded(const BuiltModel& m) { return *decoded_connection(m).decoded(); }
+
+bool from_cache(const BuiltModel& m) { return decoded(m).solve.method.ends_with("(from the decoder cache)"); }
 
 class DecoderCacheTest : public ::testing::Test {
  protected:
@@ -95,7 +97,7 @@ class DecoderCacheTest : public ::testing::Test {
     EXPECT_EQ(std::count(err.begin(), err.end(), '\n'), 1) << err;
     EXPECT_FALSE(from_cache(again));
     EXPECT_EQ(decoded(again).decoders, decoded(fresh).decoders);
-    EXPECT_EQ(decoded(again).solve->rmses, decoded(fresh).solve->rmses);
+    EXPECT_EQ(decoded(again).solve.rmses, decoded(fresh).solve.rmses);
 
     ::testing::internal::CaptureStderr();
     const BuiltModel third = build_cached();
@@ -119,8 +121,8 @@ TEST_F(DecoderCacheTest, GoodEntryIsReusedWithIdenticalDecoders) {
   EXPECT_FALSE(from_cache(first));
   EXPECT_TRUE(from_cache(second));
   EXPECT_EQ(decoded(second).decoders, decoded(fresh).decoders);
-  EXPECT_EQ(decoded(second).solve->rmses, decoded(fresh).solve->rmses);
-  EXPECT_EQ(decoded(second).weights.toDense(), decoded(fresh).weights.toDense());
+  EXPECT_EQ(decoded(second).solve.rmses, decoded(fresh).solve.rmses);
+  EXPECT_EQ(decoded_connection(second).weights.toDense(), decoded_connection(fresh).weights.toDense());
   EXPECT_EQ(entry().extension(), ".decoders");
 }
 

@@ -94,7 +94,7 @@ TEST(Pes, LearningRateZeroLeavesTheDecodersUnchanged) {
                               "learning_rule: {pes: {learning_rate: 0}}");
   const LearningRun r = run_text(text, 1.0);
   const ProbeData& w = probe(r, "weights");
-  const Eigen::MatrixXd& decoders = r.model.connections[1].decoders;
+  const Eigen::MatrixXd& decoders = r.model.connections[1].decoded()->decoders;
   ASSERT_EQ(decoders.cols(), 100);
   ASSERT_GT(decoders.norm(), 0.0);
   for (std::size_t s = 0; s < w.samples(); ++s)
@@ -194,7 +194,7 @@ TEST(Pes, TheCppApiBuildsLearningConnectionsAndChecksTheirLoops) {
     return net;
   };
   const BuiltModel model = build(channel(true), {0.001});
-  ASSERT_TRUE(model.connections[1].learning);
+  ASSERT_NE(model.connections[1].learned(), nullptr);
   EXPECT_EQ(model.connections[4].sink, SinkKind::learning_rule);
   EXPECT_EQ(model.connections[4].sink_index, 1u);
   auto sim = backend("reference").compile(model);

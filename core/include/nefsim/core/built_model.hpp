@@ -9,6 +9,7 @@
 #include <optional>
 #include <string>
 #include <utility>
+#include <variant>
 #include <vector>
 
 #include <Eigen/Dense>
@@ -42,12 +43,6 @@ struct BuiltNode {
   NodeModelPtr model;  // cloned by each simulator
 };
 
-/// Where a connection reads from.
-enum class SourceKind {
-  neurons,  // the outputs of an ensemble's neurons (spikes or rates), source_size = n
-  node,     // a node's output, sliced and passed through `function`
-};
-
 /// Where a connection writes to.
 enum class SinkKind {
   ensemble,  // an ensemble's represented value (d dims), encoded into currents by the sink
@@ -65,47 +60,85 @@ struct SolveReport {
   std::string method;
 };
 
+/// The problem a decoded connection's decoders solve, kept so that a backend whose neurons
+/// have other tuning curves (Loihi's discretized ones) can solve it again with the same eval
+/// points, targets and solver. Then weights = transform * decoders.
+struct DecodeProblem {
+  Eigen::MatrixXd eval_points;  // m x d_pre, in represented units
+  Eigen::MatrixXd targets;      // m x d_function
+  SolverPtr solver;
+  Eigen::SparseMatrix<double> transform;  // sink_size x d_function: post rows scattered, neuron sinks' gains applied
+};
+
+// The kinds of connection, by what feeds the weights. Each is its own record, and a backend
+// dispatches on the kind once (std::visit on BuiltConnection::kind).
+
+/// An ensemble's decoded value: its neurons' outputs through decoders solved at build time.
+struct DecodedConnection {
+  std::size_t ensemble = 0;
+  Eigen::MatrixXd decoders;  // d_function x n, before the transform
+  SolveReport solve;
+  /// Shared, not copied, by the copies a backend keeps of the model (it is m x d eval points
+  /// and targets: hundreds of MB for a high-dimensional ensemble).
+  std::shared_ptr<const DecodeProblem> problem;
+};
+
+/// An ensemble's neurons (sliced) straight through the weights: `.neurons` endpoints.
+struct NeuronConnection {
+  std::size_t ensemble = 0;
+};
+
+/// A decoded connection whose decoders learn, with its rule's record. The learned matrix L
+/// (post slice x n) is the transform times the decoders; row r reaches sink entry rows[r]
+/// scaled by row_scale[r] (the gain of a neuron sink, else 1). The connection's `weights`
+/// hold the same initial values, for backends that only read them.
+struct LearnedConnection {
+  DecodedConnection decoded;
+  Pes rule;
+  std::vector<std::size_t> rows;
+  Eigen::VectorXd row_scale;
+  Eigen::MatrixXd initial;
+};
+
+/// A node's output: sliced, through `function` (empty: the identity), then the weights.
+struct NodeConnection {
+  std::size_t node = 0;
+  std::vector<std::size_t> slice;  // the outputs fed to `function`
+  ValueFunction function;
+};
+
 /// A linear map from a source vector to a sink vector, filtered and delayed:
 ///   sink += filter(delay(W s)), where s is the neuron output vector or f(node output[slice]).
 struct BuiltConnection {
   std::string label;  // "a -> b", or the user's name
-  SourceKind source = SourceKind::node;
-  std::size_t source_index = 0;            // into ensembles or nodes
-  std::vector<std::size_t> source_slice;   // node sources: outputs fed to `function` (all if empty)
-  ValueFunction function;                  // node sources only; empty means identity
+  std::variant<DecodedConnection, NeuronConnection, LearnedConnection, NodeConnection> kind;
   SinkKind sink = SinkKind::node;
-  std::size_t sink_index = 0;              // into ensembles, nodes or probes
+  std::size_t sink_index = 0;  // into ensembles, nodes or probes
   /// sink_size x source_size, column-major: column j lists the sink entries that source entry
   /// j reaches (its fan-out) with their weights. Post slices are already scattered into rows.
   Eigen::SparseMatrix<double> weights;
   Synapse synapse;
-  std::size_t delay_steps = 0;             // whole steps between emission and arrival
-  std::optional<SolveReport> solve;        // set for decoded connections
-  Eigen::MatrixXd decoders;                // decoded connections: d_function x n, before transform
-  /// Decoded connections: the problem the decoders solve, kept so that a backend whose neurons
-  /// have other tuning curves (Loihi's discretized ones) can solve it again with the same eval
-  /// points, targets and solver. Then weights = transform * decoders.
-  struct DecodeProblem {
-    Eigen::MatrixXd eval_points;  // m x d_pre, in represented units
-    Eigen::MatrixXd targets;      // m x d_function
-    SolverPtr solver;
-    Eigen::SparseMatrix<double> transform;  // sink_size x d_function: post rows scattered, neuron sinks' gains applied
-  };
-  /// Shared, not copied, by the copies a backend keeps of the model (it is m x d eval points and
-  /// targets: hundreds of MB for a high-dimensional ensemble).
-  std::shared_ptr<const DecodeProblem> problem;
-  /// Decoded connections that learn: the rule and the weights it starts from. The learned
-  /// matrix L (post slice x n) is the transform times the decoders; row r reaches sink entry
-  /// rows[r] scaled by row_scale[r] (the gain of a neuron sink, else 1). `weights` holds the
-  /// same initial values, for backends that only read them.
-  struct Learning {
-    Pes rule;
-    std::vector<std::size_t> rows;
-    Eigen::VectorXd row_scale;
-    Eigen::MatrixXd initial;
-  };
-  std::optional<Learning> learning;
+  std::size_t delay_steps = 0;  // whole steps between emission and arrival
+
+  /// The decoders of a decoded or learned connection; nullptr for the other kinds.
+  const DecodedConnection* decoded() const;
+  const LearnedConnection* learned() const { return std::get_if<LearnedConnection>(&kind); }
+  const NodeConnection* node_source() const { return std::get_if<NodeConnection>(&kind); }
+  /// The ensemble whose neurons feed it; nullopt for a node's output.
+  std::optional<std::size_t> pre_ensemble() const;
 };
+
+inline const DecodedConnection* BuiltConnection::decoded() const {
+  if (const auto* d = std::get_if<DecodedConnection>(&kind)) return d;
+  if (const auto* l = learned()) return &l->decoded;
+  return nullptr;
+}
+
+inline std::optional<std::size_t> BuiltConnection::pre_ensemble() const {
+  if (const auto* d = decoded()) return d->ensemble;
+  if (const auto* n = std::get_if<NeuronConnection>(&kind)) return n->ensemble;
+  return std::nullopt;
+}
 
 struct BuiltProbe {
   std::string name;

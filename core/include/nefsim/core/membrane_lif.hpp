@@ -49,7 +49,7 @@ class MembraneLif final : public NeuronType {
   double v_reset() const { return v_reset_; }
   double v_min() const { return v_min_; }
   double tau_ref() const { return tau_ref_; }
-  double amplitude() const { return amplitude_; }
+  double amplitude() const override { return amplitude_; }
   double tau_mem() const { return c_mem_ / g_leak_; }
 
  private:

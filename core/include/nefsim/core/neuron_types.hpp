@@ -45,8 +45,9 @@ class NeuronType {
   virtual bool spiking() const = 0;
   /// True when one step may hold several spikes of a neuron (its output value is then a
   /// multiple of amplitude / dt), so spike counts must be read from the values, not the events.
-  /// Such a type has an "amplitude" parameter, by which the simulators count its spikes.
   virtual bool multiple_spikes_per_step() const { return false; }
+  /// Nengo's amplitude: the output's scale (a spike is amplitude / dt; a rate is multiplied by it).
+  virtual double amplitude() const { return 1.0; }
   /// Steady-state output rate (Hz) for a constant input current J.
   virtual double rate(double J) const = 0;
   /// out[i] = rate(J[i]) for i < n; overridden where a loop without virtual calls is faster.
@@ -91,7 +92,7 @@ class Lif final : public NeuronType {
   double tau_rc() const { return tau_rc_; }
   double tau_ref() const { return tau_ref_; }
   double min_voltage() const { return min_voltage_; }
-  double amplitude() const { return amplitude_; }
+  double amplitude() const override { return amplitude_; }
 
  private:
   double tau_rc_, tau_ref_, min_voltage_, amplitude_;
@@ -109,6 +110,7 @@ class LifRate final : public NeuronType {
                  Eigen::VectorXd& gain, Eigen::VectorXd& bias) const override;
   double threshold_current() const override { return 1.0; }
   std::unique_ptr<NeuronGroup> make_group(std::size_t n, double dt, Rng& rng) const override;
+  double amplitude() const override { return lif_.amplitude(); }
 
  private:
   Lif lif_;  // shares the rate curve and gain/bias
@@ -126,6 +128,7 @@ class RectifiedLinear final : public NeuronType {
                  Eigen::VectorXd& gain, Eigen::VectorXd& bias) const override;
   double threshold_current() const override { return 0.0; }
   std::unique_ptr<NeuronGroup> make_group(std::size_t n, double dt, Rng& rng) const override;
+  double amplitude() const override { return amplitude_; }
 
  private:
   double amplitude_;
@@ -145,6 +148,7 @@ class SpikingRectifiedLinear final : public NeuronType {
                  Eigen::VectorXd& gain, Eigen::VectorXd& bias) const override;
   double threshold_current() const override { return 0.0; }
   std::unique_ptr<NeuronGroup> make_group(std::size_t n, double dt, Rng& rng) const override;
+  double amplitude() const override { return amplitude_; }
 
  private:
   double amplitude_;
