@@ -160,81 +160,82 @@ struct CycleFinder : boost::dfs_visitor<> {
   }
 };
 
-}  // namespace
+// A learning connection needs a name (its error's address) and a decoded pre.
+void check_learning(const Connection& conn, const ResolvedEnd& pre, const std::string& where) {
+  if (!conn.learning_rule()) return;
+  if (conn.name().empty())
+    throw BuildError(where + "a learning connection needs a name (its error arrives at '<name>.learning_rule')");
+  if (pre.kind != Endpoint::Kind::ensemble)
+    throw BuildError(where + "PES learns decoders, so pre must be an ensemble's decoded value (got '" +
+                     conn.pre().describe() + "')");
+}
 
-GraphCheck check_graph(const Network& net) {
-  GraphCheck out;
-  const std::size_t n_units = net.ensembles().size() + net.nodes().size();
-  Graph g(n_units);
+// A connection's ends resolved, and its kinds and sizes checked: pre slice -> function ->
+// transform -> post slice. Returns the values after the pre slice and function (mid).
+std::size_t check_connection(const Network& net, const Connection& conn, const std::string& where, ResolvedEnd& pre,
+                             ResolvedEnd& post) {
+  pre = resolve(net, conn.pre(), false, where + "pre ");
+  post = resolve(net, conn.post(), true, where + "post ");
+  if (pre.kind == Endpoint::Kind::neurons && !conn.function().empty())
+    throw BuildError(where + "a function needs a decoded value; it cannot apply to '" +
+                     conn.pre().describe() + "'");
+  if (post.kind == Endpoint::Kind::node && post.full_size == 0)
+    throw BuildError(where + "node '" + conn.post().name +
+                     "' takes no input (size_in 0); give it size_in or connect elsewhere");
+  if (pre.kind == Endpoint::Kind::node && pre.full_size == 0)
+    throw BuildError(where + "node '" + conn.pre().name + "' has no output (size_out 0)");
 
-  for (std::size_t c = 0; c < net.connections().size(); ++c) {
-    const Connection& conn = net.connections()[c];
-    const std::string where = conn.location().prefix() + "connection '" + conn.label() + "': ";
-    ResolvedEnd pre = resolve(net, conn.pre(), false, where + "pre ");
-    ResolvedEnd post = resolve(net, conn.post(), true, where + "post ");
+  std::size_t mid = pre.indices.size();
+  if (!conn.function().empty()) mid = conn.function().size_out(mid);
+  const Transform& t = conn.transform();
+  const auto t_in = t.size_in(), t_out = t.size_out();
+  const std::size_t in_expected = t_in.value_or(mid);
+  const std::size_t out_size = t_out.value_or(mid);
+  if (in_expected != mid)
+    throw BuildError(where + "transform " + t.describe() + " takes " + std::to_string(in_expected) +
+                     " inputs but pre '" + conn.pre().describe() + "'" +
+                     (conn.function().empty() ? "" : " through function '" + conn.function().name + "'") +
+                     " gives " + std::to_string(mid));
+  if (out_size != post.indices.size())
+    throw BuildError(where + "dimension mismatch: the connection gives " + std::to_string(out_size) +
+                     " values but post '" + conn.post().describe() + "' takes " +
+                     std::to_string(post.indices.size()) +
+                     " (set a transform of shape " + std::to_string(post.indices.size()) + "x" +
+                     std::to_string(mid) + ", or slice pre or post)");
 
-    if (pre.kind == Endpoint::Kind::neurons && !conn.function().empty())
-      throw BuildError(where + "a function needs a decoded value; it cannot apply to '" +
-                       conn.pre().describe() + "'");
-    if (post.kind == Endpoint::Kind::node && post.full_size == 0)
-      throw BuildError(where + "node '" + conn.post().name +
-                       "' takes no input (size_in 0); give it size_in or connect elsewhere");
-    if (pre.kind == Endpoint::Kind::node && pre.full_size == 0)
-      throw BuildError(where + "node '" + conn.pre().name + "' has no output (size_out 0)");
+  if (pre.kind == Endpoint::Kind::learning_rule || pre.kind == Endpoint::Kind::connection)
+    throw BuildError(where + "pre '" + conn.pre().describe() + "' is not a value a connection can read");
+  check_learning(conn, pre, where);
+  return mid;
+}
 
-    // Sizes along the connection: pre slice -> function -> transform -> post slice.
-    std::size_t mid = pre.indices.size();
-    if (!conn.function().empty()) mid = conn.function().size_out(mid);
-    const Transform& t = conn.transform();
-    const auto t_in = t.size_in(), t_out = t.size_out();
-    const std::size_t in_expected = t_in.value_or(mid);
-    const std::size_t out_size = t_out.value_or(mid);
-    if (in_expected != mid)
-      throw BuildError(where + "transform " + t.describe() + " takes " + std::to_string(in_expected) +
-                       " inputs but pre '" + conn.pre().describe() + "'" +
-                       (conn.function().empty() ? "" : " through function '" + conn.function().name + "'") +
-                       " gives " + std::to_string(mid));
-    if (out_size != post.indices.size())
-      throw BuildError(where + "dimension mismatch: the connection gives " + std::to_string(out_size) +
-                       " values but post '" + conn.post().describe() + "' takes " +
-                       std::to_string(post.indices.size()) +
-                       " (set a transform of shape " + std::to_string(post.indices.size()) + "x" +
-                       std::to_string(mid) + ", or slice pre or post)");
-
-    if (pre.kind == Endpoint::Kind::learning_rule || pre.kind == Endpoint::Kind::connection)
-      throw BuildError(where + "pre '" + conn.pre().describe() + "' is not a value a connection can read");
-    if (conn.learning_rule() && conn.name().empty())
-      throw BuildError(where + "a learning connection needs a name (its error arrives at '<name>.learning_rule')");
-    if (conn.learning_rule() && pre.kind != Endpoint::Kind::ensemble)
-      throw BuildError(where + "PES learns decoders, so pre must be an ensemble's decoded value (got '" +
-                       conn.pre().describe() + "')");
-
-    const bool orders = conn.synapse().is_none() && conn.delay_steps() == 0 &&
-                        !(post.kind == Endpoint::Kind::node &&
-                          !net.nodes()[post.index].model()->direct_feedthrough());
-    if (orders) boost::add_edge(unit_vertex(net, pre), reader_vertex(net, post), c, g);
-    out.mid.push_back(mid);
-    out.pre.push_back(std::move(pre));
-    out.post.push_back(std::move(post));
-  }
-
-  for (const Probe& p : net.probes()) {
-    const std::string where = p.location().prefix() + "probe '" + p.name() + "': target ";
-    Endpoint target = p.target();
-    ResolvedEnd r = resolve(net, target, false, where);
-    if (r.kind != target.kind) {
-      // The target named another kind of object than the probe was made for; re-check attr.
-      Probe check(p.name(), Endpoint{r.kind, target.name, target.slice});
-      try {
-        check.attr(p.attr());
-      } catch (const ValidationError& e) {
-        throw BuildError(p.location().prefix() + e.what());
-      }
+// A probe's target resolved; a target that names another kind of object than the probe was
+// made for has its attribute checked again.
+ResolvedEnd check_probe(const Network& net, const Probe& p) {
+  const std::string where = p.location().prefix() + "probe '" + p.name() + "': target ";
+  const Endpoint& target = p.target();
+  ResolvedEnd r = resolve(net, target, false, where);
+  if (r.kind != target.kind) {
+    Probe check(p.name(), Endpoint{r.kind, target.name, target.slice});
+    try {
+      check.attr(p.attr());
+    } catch (const ValidationError& e) {
+      throw BuildError(p.location().prefix() + e.what());
     }
-    out.probe.push_back(std::move(r));
   }
+  return r;
+}
 
-  // Find a cycle of ordering edges (an algebraic loop), naming its connections.
+// A connection without synapse or delay must be computed before its reader in the same step,
+// unless its post is a node without direct feedthrough.
+bool orders(const Network& net, const Connection& conn, const ResolvedEnd& post) {
+  return conn.synapse().is_none() && conn.delay_steps() == 0 &&
+         !(post.kind == Endpoint::Kind::node && !net.nodes()[post.index].model()->direct_feedthrough());
+}
+
+// A cycle of ordering edges (an algebraic loop) is refused, naming its connections.
+void refuse_algebraic_loops(const Network& net, const Graph& g, const std::vector<ResolvedEnd>& posts) {
+  const std::size_t n_units = boost::num_vertices(g);
   std::vector<Vertex> parent(n_units);
   std::vector<std::size_t> parent_edge(n_units);
   std::optional<Edge> back;
@@ -245,32 +246,55 @@ GraphCheck check_graph(const Network& net) {
   std::vector<boost::default_color_type> colors(n_units);
   boost::depth_first_search(g, boost::visitor(finder).color_map(boost::make_iterator_property_map(
                                    colors.begin(), boost::get(boost::vertex_index, g))));
-  if (back) {
-    const Vertex from = boost::source(*back, g), to = boost::target(*back, g);
-    std::vector<std::size_t> edges{boost::get(boost::edge_index, g, *back)};
-    for (Vertex v = from; v != to; v = parent[v]) edges.push_back(parent_edge[v]);
-    std::reverse(edges.begin(), edges.end());
-    std::string cycle = unit_name(net, to), conns;
-    for (std::size_t e : edges) {
-      const Connection& c = net.connections()[e];
-      cycle += " -> " + unit_name(net, reader_vertex(net, out.post[e]));
-      conns += (conns.empty() ? "'" : ", '") + c.label() + "'";
-    }
-    const Connection& first = net.connections()[edges.front()];
-    throw BuildError(first.location().prefix() + "algebraic loop " + cycle + ": connections " + conns +
-                     " have no synapse and no delay, so each needs the others' value in the same step; "
-                     "give one of them a synapse or delay_steps >= 1");
+  if (!back) return;
+  const Vertex from = boost::source(*back, g), to = boost::target(*back, g);
+  std::vector<std::size_t> edges{boost::get(boost::edge_index, g, *back)};
+  for (Vertex v = from; v != to; v = parent[v]) edges.push_back(parent_edge[v]);
+  std::reverse(edges.begin(), edges.end());
+  std::string cycle = unit_name(net, to), conns;
+  for (std::size_t e : edges) {
+    const Connection& c = net.connections()[e];
+    cycle += " -> " + unit_name(net, reader_vertex(net, posts[e]));
+    conns += (conns.empty() ? "'" : ", '") + c.label() + "'";
   }
+  const Connection& first = net.connections()[edges.front()];
+  throw BuildError(first.location().prefix() + "algebraic loop " + cycle + ": connections " + conns +
+                   " have no synapse and no delay, so each needs the others' value in the same step; "
+                   "give one of them a synapse or delay_steps >= 1");
+}
 
+// The units in an order in which every ordering edge's source comes before its reader.
+std::vector<BuiltModel::Unit> evaluation_order(const Network& net, const Graph& g) {
   std::vector<Vertex> reversed;
   boost::topological_sort(g, std::back_inserter(reversed));
+  std::vector<BuiltModel::Unit> order;
   for (auto it = reversed.rbegin(); it != reversed.rend(); ++it) {
     const std::size_t v = *it;
     if (v < net.ensembles().size())
-      out.order.push_back({BuiltModel::Unit::Kind::ensemble, v});
+      order.push_back({BuiltModel::Unit::Kind::ensemble, v});
     else
-      out.order.push_back({BuiltModel::Unit::Kind::node, v - net.ensembles().size()});
+      order.push_back({BuiltModel::Unit::Kind::node, v - net.ensembles().size()});
   }
+  return order;
+}
+
+}  // namespace
+
+GraphCheck check_graph(const Network& net) {
+  GraphCheck out;
+  Graph g(net.ensembles().size() + net.nodes().size());
+  for (std::size_t c = 0; c < net.connections().size(); ++c) {
+    const Connection& conn = net.connections()[c];
+    const std::string where = conn.location().prefix() + "connection '" + conn.label() + "': ";
+    ResolvedEnd pre, post;
+    out.mid.push_back(check_connection(net, conn, where, pre, post));
+    if (orders(net, conn, post)) boost::add_edge(unit_vertex(net, pre), reader_vertex(net, post), c, g);
+    out.pre.push_back(std::move(pre));
+    out.post.push_back(std::move(post));
+  }
+  for (const Probe& p : net.probes()) out.probe.push_back(check_probe(net, p));
+  refuse_algebraic_loops(net, g, out.post);
+  out.order = evaluation_order(net, g);
   return out;
 }
 
