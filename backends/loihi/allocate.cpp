@@ -8,8 +8,7 @@
 namespace nefsim::loihi {
 
 void allocate_cores(Mapping& m) {
-  m.core.resize(m.pieces.size());
-  for (std::size_t p = 0; p < m.pieces.size(); ++p) m.core[p] = p;
+  for (std::size_t p = 0; p < m.pieces.size(); ++p) m.pieces[p].core = p;
   m.cores = m.pieces.size();
   const auto per_chip = static_cast<std::size_t>(m.profile.cores_per_chip);
   m.chips = (m.cores + per_chip - 1) / per_chip;

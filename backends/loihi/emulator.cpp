@@ -57,7 +57,7 @@ Emulator::Emulator(const Mapping& m) : EmulatorBase(m, true) {
   weights_.resize(routes_.pool_size);
   for (std::size_t p = 0; p < m.pieces.size(); ++p) {
     const Piece& pc = m.pieces[p];
-    const DiscretePiece& d = m.discrete[p];
+    const DiscretePiece& d = m.pieces[p].discrete;
     PieceParams pp{};
     pp.begin = static_cast<std::uint32_t>(compartment(pc.block, pc.first));
     pp.end = static_cast<std::uint32_t>(pp.begin + pc.count);
@@ -125,7 +125,7 @@ FloatEmulator::FloatEmulator(const Mapping& m) : EmulatorBase(m, false) {
     pp.gain_u = ideal(b.tau_s);
     pp.retain_u = 1.0 - pp.gain_u;
     pp.vth = b.vth;
-    pp.refract_delay = m.discrete[p].refract_delay;
+    pp.refract_delay = m.pieces[p].discrete.refract_delay;
     switch (b.kind) {
       case CompartmentKind::lif: pp.gain_v = ideal(b.tau_rc); pp.retain_v = 1.0 - pp.gain_v; break;
       case CompartmentKind::integrate_and_fire: pp.gain_v = dt; pp.retain_v = 1.0; break;

@@ -25,7 +25,7 @@ double rate_increment(const LearningSynapse& ls, double dt) {
 // trace e_int / 1024 per update, which is rate x Hz x e mantissas when the trace is
 // Hz x rate x mantissas-per-weight x 1024 / 100.
 double exact_increment(const Mapping& m, const LearningSynapse& ls) {
-  const DiscreteSynapse& ds = m.discrete[m.block_first_piece[ls.block]].synapses[ls.synapse];
+  const DiscreteSynapse& ds = m.pieces[m.block_first_piece[ls.block]].discrete.synapses[ls.synapse];
   const double per_hz = ls.rate * (ds.q_per_weight / static_cast<double>(ds.unit)) * 1024.0 / kErrorScale;
   return rate_increment(ls, m.chip.dt) * per_hz;
 }
@@ -76,7 +76,7 @@ PesLearning::PesLearning(const Mapping& m, const RouteTable& routes, bool intege
     r.offset = routes.synapse_offset[p][ls.synapse];
     r.mag = rate_increment(ls, dt);
     if (integer_) {
-      const DiscreteSynapse& ds = m.discrete[p].synapses[ls.synapse];
+      const DiscreteSynapse& ds = m.pieces[p].discrete.synapses[ls.synapse];
       r.q_per_weight = ds.q_per_weight;
       r.unit = ds.unit;
       r.mag = std::min(mags[rules_.size()], kMagMax);

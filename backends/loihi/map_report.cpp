@@ -27,12 +27,12 @@ MapReport map_report(const BuiltModel& model, const std::string& chip) {
   for (std::size_t i = 0; i < m.pieces.size(); ++i) {
     const Piece& pc = m.pieces[i];
     const Block& b = m.chip.blocks[pc.block];
-    const PieceResources& res = m.resources[i];
+    const PieceResources& res = m.pieces[i].resources;
     r.blocks.push_back({b.name, b.object, pc.index + 1, pc.of, res.compartments, res.input_axons,
-                        res.output_axon_slots, res.synapse_bits, m.core[i]});
+                        res.output_axon_slots, res.synapse_bits, m.pieces[i].core});
     const std::string where = pc.of > 1 ? b.name + " " + std::to_string(pc.index + 1) + "/" + std::to_string(pc.of) : b.name;
     for (std::size_t s = 0; s < b.synapses.size(); ++s) {
-      const DiscreteSynapse& ds = m.discrete[i].synapses[s];
+      const DiscreteSynapse& ds = m.pieces[i].discrete.synapses[s];
       r.synapses.push_back({b.synapses[s].label, where, ds.weight_exp, ds.rmse, ds.max_abs, ds.zeroed});
     }
   }
@@ -42,7 +42,7 @@ MapReport map_report(const BuiltModel& model, const std::string& chip) {
   const std::vector<double> mags = pes_trace_increments(m);
   for (std::size_t k = 0; k < m.chip.learning.size(); ++k) {
     const LearningSynapse& ls = m.chip.learning[k];
-    const DiscreteSynapse& ds = m.discrete[m.block_first_piece[ls.block]].synapses[ls.synapse];
+    const DiscreteSynapse& ds = m.pieces[m.block_first_piece[ls.block]].discrete.synapses[ls.synapse];
     const double step = ds.unit / ds.q_per_weight;
     r.learning.push_back({ls.label, model.connections[ls.connection].learned()->rule.describe(), ls.scale, step,
                           127.0 * step, mags[k]});

@@ -8,7 +8,7 @@ namespace nefsim::loihi {
 
 std::size_t Mapping::compartments() const {
   std::size_t n = 0;
-  for (const PieceResources& r : resources) n += r.compartments;
+  for (const MappedPiece& p : pieces) n += p.resources.compartments;
   return n;
 }
 

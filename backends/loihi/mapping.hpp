@@ -17,14 +17,20 @@ struct PieceResources {
   std::size_t synapse_bits = 0;
 };
 
+/// A piece of a block, one core's worth, as the passes fill it in: split_blocks cuts it and
+/// counts its resources, discretize_pieces gives its integer parameters, allocate_cores its
+/// core (one piece per core).
+struct MappedPiece : Piece {
+  PieceResources resources;
+  DiscretePiece discrete;
+  std::size_t core = 0;
+};
+
 struct Mapping {
   ChipProfile profile;
   ChipModel chip;
-  std::vector<Piece> pieces;                  // block order; a block's pieces are consecutive
+  std::vector<MappedPiece> pieces;            // block order; a block's pieces are consecutive
   std::vector<std::size_t> block_first_piece;  // per block, and one past the end
-  std::vector<PieceResources> resources;      // per piece
-  std::vector<DiscretePiece> discrete;        // per piece
-  std::vector<std::size_t> core;              // per piece: its core (one piece per core)
   std::size_t cores = 0, chips = 0;
   double map_seconds = 0.0;
   std::vector<std::string> warnings;

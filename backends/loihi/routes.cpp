@@ -18,7 +18,7 @@ void add_routes(const Mapping& m, RouteTable& t, std::vector<std::vector<Route>>
     if (source_core == npos) {
       r.kind = RouteKind::from_host;
     } else {
-      const std::size_t a = source_core, b = m.core[p];
+      const std::size_t a = source_core, b = m.pieces[p].core;
       const std::size_t ta = (a % per_chip) / per_tile, tb = (b % per_chip) / per_tile;
       if (a / per_chip != b / per_chip) {
         r.kind = RouteKind::between_chips;
@@ -60,7 +60,7 @@ RouteTable build_routes(const Mapping& m) {
   std::vector<std::size_t> core_of(n, npos);
   for (std::size_t p = 0; p < m.pieces.size(); ++p) {
     const std::size_t first = t.block_base[m.pieces[p].block] + m.pieces[p].first;
-    for (std::size_t i = 0; i < m.pieces[p].count; ++i) core_of[first + i] = m.core[p];
+    for (std::size_t i = 0; i < m.pieces[p].count; ++i) core_of[first + i] = m.pieces[p].core;
   }
   std::vector<std::vector<Route>> per_source(n), per_host(2 * chip.host_in_size);
   for (const Axon& a : chip.axons)

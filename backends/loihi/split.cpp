@@ -33,10 +33,10 @@ std::size_t synapse_bits_per_axon(std::size_t n) {
 // Resources of every piece, given the current cut of every block.
 static void count_resources(Mapping& m) {
   const ChipModel& chip = m.chip;
-  m.resources.assign(m.pieces.size(), {});
+  for (MappedPiece& p : m.pieces) p.resources = {};
   for (std::size_t p = 0; p < m.pieces.size(); ++p) {
     const Piece& pc = m.pieces[p];
-    PieceResources& r = m.resources[p];
+    PieceResources& r = m.pieces[p].resources;
     r.compartments = pc.count;
     for (const BlockSynapse& s : chip.blocks[pc.block].synapses) {
       const auto rows = static_cast<std::size_t>(s.weights.rows());
@@ -51,7 +51,7 @@ static void count_resources(Mapping& m) {
       const Piece& pc = m.pieces[p];
       std::size_t used = 0;
       for (std::size_t i = pc.first; i < pc.first + pc.count; ++i) used += a.row_of[i] >= 0;
-      m.resources[p].output_axon_slots += used * target_pieces;
+      m.pieces[p].resources.output_axon_slots += used * target_pieces;
     }
   }
 }
@@ -60,7 +60,7 @@ static void rebuild(Mapping& m, const std::vector<std::size_t>& pieces_of) {
   m.pieces.clear();
   m.block_first_piece.assign(1, 0);
   for (std::size_t b = 0; b < m.chip.blocks.size(); ++b) {
-    for (const Piece& p : cut(b, m.chip.blocks[b].size(), pieces_of[b])) m.pieces.push_back(p);
+    for (const Piece& p : cut(b, m.chip.blocks[b].size(), pieces_of[b])) m.pieces.push_back({p});
     m.block_first_piece.push_back(m.pieces.size());
   }
   count_resources(m);
@@ -81,7 +81,7 @@ void split_blocks(Mapping& m) {
       const std::size_t n = m.chip.blocks[b].size();
       double over = 1.0;  // the worst piece's use over its limit
       for (std::size_t p = m.block_first_piece[b]; p < m.block_first_piece[b + 1]; ++p) {
-        const PieceResources& r = m.resources[p];
+        const PieceResources& r = m.pieces[p].resources;
         over = std::max({over, r.compartments / prof.compartments_per_core,
                          r.output_axon_slots / prof.output_axon_slots_per_core,
                          r.synapse_bits / prof.synapse_bits_per_core});

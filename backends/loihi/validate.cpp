@@ -11,7 +11,7 @@ namespace nefsim::loihi {
 void validate_mapping(const Mapping& m) {
   const ChipProfile& prof = m.profile;
   for (std::size_t p = 0; p < m.pieces.size(); ++p) {
-    const PieceResources& r = m.resources[p];
+    const PieceResources& r = m.pieces[p].resources;
     const auto fail = [&](const char* quantity, std::size_t used, double limit, const std::string& fix) {
       throw BuildError("loihi: " + m.describe_piece(p) + ": " + quantity + " " + std::to_string(used) + " exceed " +
                        std::to_string(static_cast<std::size_t>(limit)) + " per core (" + prof.name + "); " + fix);

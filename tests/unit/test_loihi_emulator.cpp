@@ -157,11 +157,9 @@ struct HandNet {
         d.synapses.push_back(std::move(ds));
       }
       m.chip.blocks.push_back(std::move(blk));
-      m.pieces.push_back({b, 0, n, 0, 1});
+      MappedPiece piece{{b, 0, n, 0, 1}, {n, 0, 0, 0}, std::move(d), b};
+      m.pieces.push_back(std::move(piece));
       m.block_first_piece.push_back(m.pieces.size());
-      m.resources.push_back({n, 0, 0, 0});
-      m.discrete.push_back(std::move(d));
-      m.core.push_back(b);
       ref.add_block(prm);
     }
     m.cores = params.size();
@@ -332,14 +330,12 @@ TEST(LoihiRates, IntegerEmulatorFiresAtTheRateModelsPeriod) {
   b.tau_ref = 0.002;
   Mapping m;
   m.chip.blocks.push_back(b);
-  m.pieces.push_back({0, 0, 1, 0, 1});
+  m.pieces.push_back({{0, 0, 1, 0, 1}, {1, 0, 0, 0}, {}, 0});
   m.block_first_piece = {0, 1};
-  m.resources.push_back({1, 0, 0, 0});
-  m.discrete.push_back(discretize_piece(b, m.pieces[0], 0.001));
-  m.core = {0};
+  m.pieces[0].discrete = discretize_piece(b, m.pieces[0], 0.001);
   m.cores = m.chips = 1;
-  EXPECT_EQ(m.discrete[0].vth, 1048576);
-  EXPECT_EQ(m.discrete[0].bias[0], 102400);
+  EXPECT_EQ(m.pieces[0].discrete.vth, 1048576);
+  EXPECT_EQ(m.pieces[0].discrete.bias[0], 102400);
   Emulator emu(m);
   std::vector<int> at;
   for (int t = 1; t <= 100; ++t) {

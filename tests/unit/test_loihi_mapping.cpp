@@ -36,8 +36,8 @@ TEST(LoihiMapping, ThousandTwentyFourNeuronsFitOneCore) {
   EXPECT_EQ(m.pieces[0].of, 1u);
   EXPECT_EQ(m.cores, 1u);
   EXPECT_EQ(m.chips, 1u);
-  EXPECT_EQ(m.resources[0].compartments, 1024u);
-  EXPECT_EQ(m.resources[0].input_axons, 0u);
+  EXPECT_EQ(m.pieces[0].resources.compartments, 1024u);
+  EXPECT_EQ(m.pieces[0].resources.input_axons, 0u);
   EXPECT_DOUBLE_EQ(m.utilization(), 1.0);
   EXPECT_EQ(m.describe_piece(0), "ensemble 'big'");
 }
@@ -55,9 +55,9 @@ TEST(LoihiMapping, ThousandTwentyFiveNeuronsTakeTwoPieces) {
   EXPECT_EQ(m.block_first_piece, (std::vector<std::size_t>{0, 2}));
   EXPECT_EQ(m.cores, 2u);
   EXPECT_EQ(m.compartments(), 1025u);
-  ASSERT_EQ(m.discrete.size(), 2u);
-  EXPECT_EQ(m.discrete[0].bias.size(), 513u);
-  EXPECT_EQ(m.discrete[1].bias.size(), 512u);
+  ASSERT_EQ(m.pieces.size(), 2u);
+  EXPECT_EQ(m.pieces[0].discrete.bias.size(), 513u);
+  EXPECT_EQ(m.pieces[1].discrete.bias.size(), 512u);
   EXPECT_EQ(m.describe_piece(1), "ensemble 'big' piece 2/2");
 }
 
@@ -89,11 +89,11 @@ TEST(LoihiMapping, FanInOfExactlyFourThousandNinetySixFits) {
   net.connect(pre.neurons(), post.neurons()).transform(Transform::matrix(Eigen::MatrixXd::Constant(3, 4096, 1e-3)));
   const Mapping m = map_model(frontend::build(net, {0.001}), ChipProfile{});
   ASSERT_EQ(m.pieces.size(), 5u);
-  EXPECT_EQ(m.resources[4].input_axons, 4096u);
-  EXPECT_EQ(m.resources[4].synapse_bits, 4096u * 64u);
+  EXPECT_EQ(m.pieces[4].resources.input_axons, 4096u);
+  EXPECT_EQ(m.pieces[4].resources.synapse_bits, 4096u * 64u);
   for (std::size_t p = 0; p < 4; ++p) {
     EXPECT_EQ(m.pieces[p].count, 1024u);
-    EXPECT_EQ(m.resources[p].output_axon_slots, 1024u);  // one per neuron, one target piece
+    EXPECT_EQ(m.pieces[p].resources.output_axon_slots, 1024u);  // one per neuron, one target piece
   }
 }
 
