@@ -91,7 +91,9 @@ int run_command(const RunArguments& a) {
 
   print_summary(report);
   if (a.out_dir) {
-    write_run_folder(*a.out_dir, report, {a.probe_files});
+    SummaryOptions summary;
+    summary.probe_files = a.probe_files;
+    write_run_folder(*a.out_dir, report, summary);
     if (a.probe_files)
       std::printf("  wrote %s/summary.json and %zu probe files in %s/probes\n", a.out_dir->c_str(), report.probes.size(),
                   a.out_dir->c_str());
