@@ -6,6 +6,7 @@ add_library(nefsim_core
   src/neuron_types.cpp
   src/lif_kernels.cpp
   src/membrane_lif.cpp
+  src/adaptive_lif.cpp
   src/synapse.cpp
   src/learning_rule.cpp
   src/solvers.cpp

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <limits>
 
+#include "nefsim/core/adaptive_lif.hpp"
 #include "nefsim/core/errors.hpp"
 #include "nefsim/core/format.hpp"
 #include "nefsim/core/membrane_lif.hpp"
@@ -267,6 +268,16 @@ const RegistryEntry<NeuronTypePtr> kRegistry[] = {
        return std::make_shared<MembraneLif>(p.at("c_mem"), p.at("g_leak"), p.at("v_leak"), p.at("v_th"),
                                             p.at("v_reset"), p.at("v_min"), p.at("tau_ref"),
                                             p.at("amplitude"));
+     }},
+    {"adaptive_lif", make_default<AdaptiveLif>,
+     [](const Params& p) -> NeuronTypePtr {
+       return std::make_shared<AdaptiveLif>(p.at("tau_n"), p.at("inc_n"), p.at("tau_rc"), p.at("tau_ref"),
+                                            p.at("min_voltage"), p.at("amplitude"));
+     }},
+    {"adaptive_lif_rate", make_default<AdaptiveLifRate>,
+     [](const Params& p) -> NeuronTypePtr {
+       return std::make_shared<AdaptiveLifRate>(p.at("tau_n"), p.at("inc_n"), p.at("tau_rc"), p.at("tau_ref"),
+                                                p.at("amplitude"));
      }},
 };
 

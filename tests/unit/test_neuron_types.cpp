@@ -406,7 +406,8 @@ TEST(NeuronTypes, ConstructorValidation) {
 
 TEST(NeuronTypes, RegistryAndDescribe) {
   EXPECT_EQ(neuron_type_names(), (std::vector<std::string>{"lif", "lif_rate", "rectified_linear",
-                                                           "spiking_rectified_linear", "membrane_lif"}));
+                                                           "spiking_rectified_linear", "membrane_lif",
+                                                           "adaptive_lif", "adaptive_lif_rate"}));
   const auto lif = make_neuron_type("lif", {{"tau_rc", 0.05}});
   ASSERT_NE(dynamic_cast<const Lif*>(lif.get()), nullptr);
   EXPECT_EQ(lif->params().at("tau_rc"), 0.05);
@@ -423,7 +424,7 @@ TEST(NeuronTypes, RegistryAndDescribe) {
   EXPECT_EQ(e.attr(), "type");
   EXPECT_EQ(e.message(),
             "unknown neuron type 'izhikevich'; known: lif, lif_rate, rectified_linear, "
-            "spiking_rectified_linear, membrane_lif");
+            "spiking_rectified_linear, membrane_lif, adaptive_lif, adaptive_lif_rate");
   e = validation_error([] { make_neuron_type("lif", {{"tau", 0.1}}); });
   EXPECT_EQ(e.attr(), "tau");
   EXPECT_TRUE(contains(e.message(), "amplitude, min_voltage, tau_rc, tau_ref")) << e.what();
