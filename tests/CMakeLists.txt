@@ -5,6 +5,7 @@ add_executable(nefsim_tests
   unit/allocation_counter.cpp
   unit/test_rng_distributions.cpp
   unit/test_neuron_types.cpp
+  unit/test_adaptive_lif.cpp
   unit/test_synapse.cpp
   unit/test_node_models.cpp
   unit/test_solvers.cpp
