@@ -346,6 +346,16 @@ TEST(NeuronTypes, ConstructorValidation) {
   EXPECT_THROW(Lif().make_group(3, 0.0, rng), ValidationError);
 }
 
+// Every registered type reports the amplitude it was made with: the simulators count spikes,
+// and the inverse of gain_bias scales max rates, by amplitude(), not by a parameter's name.
+TEST(NeuronTypes, EveryTypeReportsItsAmplitude) {
+  for (const std::string& name : neuron_type_names()) {
+    EXPECT_EQ(make_neuron_type(name)->amplitude(), 1.0) << name;
+    if (make_neuron_type(name)->params().count("amplitude"))
+      EXPECT_EQ(make_neuron_type(name, {{"amplitude", 2.5}})->amplitude(), 2.5) << name;
+  }
+}
+
 TEST(NeuronTypes, RegistryAndDescribe) {
   EXPECT_EQ(neuron_type_names(), (std::vector<std::string>{"lif", "lif_rate", "rectified_linear",
                                                            "spiking_rectified_linear", "membrane_lif",

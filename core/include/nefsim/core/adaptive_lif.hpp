@@ -26,6 +26,7 @@ class AdaptiveLif final : public NeuronType {
   void gain_bias(const Eigen::VectorXd& max_rates, const Eigen::VectorXd& intercepts,
                  Eigen::VectorXd& gain, Eigen::VectorXd& bias) const override;
   double threshold_current() const override { return 1.0; }
+  double amplitude() const override { return lif_.amplitude(); }
   /// LIF's initial voltages (~ U(0, 1), from rng as Lif draws them), no adaptation.
   std::unique_ptr<NeuronGroup> make_group(std::size_t n, double dt, Rng& rng) const override;
   double tau_n() const { return tau_n_; }
@@ -47,6 +48,7 @@ class AdaptiveLifRate final : public NeuronType {
   void gain_bias(const Eigen::VectorXd& max_rates, const Eigen::VectorXd& intercepts,
                  Eigen::VectorXd& gain, Eigen::VectorXd& bias) const override;
   double threshold_current() const override { return 1.0; }
+  double amplitude() const override { return lif_rate_.amplitude(); }
   std::unique_ptr<NeuronGroup> make_group(std::size_t n, double dt, Rng& rng) const override;
   double tau_n() const { return tau_n_; }
   double inc_n() const { return inc_n_; }
