@@ -19,6 +19,7 @@ add_executable(nefsim_tests
   unit/test_sliding_mode.cpp
   unit/test_mpc.cpp
   unit/test_control_models.cpp
+  unit/test_param_defaults.cpp
   unit/test_loihi_backend.cpp
   unit/test_loihi_discretize.cpp
   unit/test_loihi_emulator.cpp

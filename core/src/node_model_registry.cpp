@@ -12,6 +12,13 @@ const T* find(const std::vector<T>& types, const std::string& name) {
   return nullptr;
 }
 
+template <class Factory>
+Factory reading_defaults(const ParamSchema& schema, Factory make) {
+  return [schema, make = std::move(make)](const ParamValues& p, const NodeResolver& resolve) {
+    return make(p.with_schema(schema), resolve);
+  };
+}
+
 template <class T>
 std::vector<std::string> names(const std::vector<T>& types) {
   std::vector<std::string> out;
@@ -20,6 +27,17 @@ std::vector<std::string> names(const std::vector<T>& types) {
 }
 
 }  // namespace
+
+NodeModelType node_model_type(std::string name, std::string doc, ParamSchema schema, NodeModelFactory make) {
+  NodeModelFactory reading = reading_defaults(schema, std::move(make));
+  return {std::move(name), std::move(doc), std::move(schema), std::move(reading)};
+}
+
+TransformDesignType transform_design_type(std::string name, std::string doc, ParamSchema schema,
+                                          TransformDesignFactory make) {
+  TransformDesignFactory reading = reading_defaults(schema, std::move(make));
+  return {std::move(name), std::move(doc), std::move(schema), std::move(reading)};
+}
 
 NodeModelRegistry& NodeModelRegistry::add(NodeModelType type) {
   if (find(node_models_, type.name)) throw Error("node model type '" + type.name + "' is registered twice");

@@ -14,16 +14,61 @@ const T& as(const ParamValues& p, const ParamValue& v, const std::string& name, 
   p.fail(name, std::string("expected ") + what);
 }
 
+// Whether v holds what a model file gives for `kind` (what the reader stores for it).
+bool of_kind(const ParamValue& v, ParamKind kind) {
+  switch (kind) {
+    case ParamKind::number: return std::holds_alternative<double>(v);
+    case ParamKind::integer: return std::holds_alternative<long long>(v);
+    case ParamKind::boolean: return std::holds_alternative<bool>(v);
+    case ParamKind::text: return std::holds_alternative<std::string>(v);
+    case ParamKind::vector: return std::holds_alternative<Eigen::VectorXd>(v);
+    case ParamKind::weights:
+    case ParamKind::matrix: return std::holds_alternative<Eigen::MatrixXd>(v);
+    case ParamKind::records: return false;  // a list of records has no default
+  }
+  return false;
+}
+
 }  // namespace
+
+ParamSpec::ParamSpec(std::string name_, ParamKind kind_, bool required_, std::string doc_, std::vector<ParamSpec> fields_)
+    : name(std::move(name_)), kind(kind_), required(required_), doc(std::move(doc_)), fields(std::move(fields_)) {}
+
+ParamSpec::ParamSpec(std::string name_, ParamKind kind_, Default d, std::string doc_)
+    : name(std::move(name_)), kind(kind_), default_value(std::move(d.value)), doc(std::move(doc_)) {
+  if (!of_kind(*default_value, kind)) throw Error("parameter '" + name + "': its default is not of its kind");
+}
+
+ParamSpec::ParamSpec(std::string name_, ParamKind kind_, WhenAbsent absent_, std::string doc_)
+    : name(std::move(name_)), kind(kind_), absent(std::move(absent_.meaning)), doc(std::move(doc_)) {}
+
+ParamValues ParamValues::with_schema(const ParamSchema& schema) const {
+  ParamValues out = *this;
+  out.schema_ = schema;
+  for (const ParamSpec& s : schema) {
+    const auto it = out.values_.find(s.name);
+    if (s.kind != ParamKind::records || it == out.values_.end()) continue;
+    if (auto* items = std::get_if<std::vector<ParamValues>>(&it->second))
+      for (ParamValues& item : *items) item = item.with_schema(s.fields);
+  }
+  return out;
+}
 
 void ParamValues::fail(const std::string& name, const std::string& message) const {
   throw ValidationError(object_, prefix_ + name, message);
 }
 
+const ParamValue* ParamValues::find(const std::string& name) const {
+  if (const auto it = values_.find(name); it != values_.end()) return &it->second;
+  for (const ParamSpec& s : schema_)
+    if (s.name == name && s.default_value) return &*s.default_value;
+  return nullptr;
+}
+
 const ParamValue& ParamValues::get(const std::string& name) const {
-  const auto it = values_.find(name);
-  if (it == values_.end()) fail(name, "is required");
-  return it->second;
+  const ParamValue* v = find(name);
+  if (!v) fail(name, "is required");
+  return *v;
 }
 
 double ParamValues::number(const std::string& name) const {
@@ -31,18 +76,10 @@ double ParamValues::number(const std::string& name) const {
   if (const long long* i = std::get_if<long long>(&v)) return static_cast<double>(*i);
   return as<double>(*this, v, name, "a number");
 }
-double ParamValues::number(const std::string& name, double fallback) const {
-  return has(name) ? number(name) : fallback;
-}
 long long ParamValues::integer(const std::string& name) const {
   return as<long long>(*this, get(name), name, "a whole number");
 }
-long long ParamValues::integer(const std::string& name, long long fallback) const {
-  return has(name) ? integer(name) : fallback;
-}
-bool ParamValues::boolean(const std::string& name, bool fallback) const {
-  return has(name) ? as<bool>(*this, get(name), name, "true or false") : fallback;
-}
+bool ParamValues::boolean(const std::string& name) const { return as<bool>(*this, get(name), name, "true or false"); }
 const std::string& ParamValues::text(const std::string& name) const {
   return as<std::string>(*this, get(name), name, "a name");
 }
@@ -52,7 +89,7 @@ Eigen::VectorXd ParamValues::vector(const std::string& name) const {
   return as<Eigen::VectorXd>(*this, v, name, "a list of numbers");
 }
 std::optional<Eigen::VectorXd> ParamValues::optional_vector(const std::string& name) const {
-  if (!has(name)) return std::nullopt;
+  if (!find(name)) return std::nullopt;
   return vector(name);
 }
 Eigen::MatrixXd ParamValues::matrix(const std::string& name) const {
@@ -69,11 +106,8 @@ double ParamValues::positive(const std::string& name) const {
   if (!(x > 0)) fail(name, "must be > 0 (got " + format_number(x) + ")");
   return x;
 }
-double ParamValues::positive(const std::string& name, double fallback) const {
-  return has(name) ? positive(name) : fallback;
-}
-double ParamValues::non_negative(const std::string& name, double fallback) const {
-  const double x = number(name, fallback);
+double ParamValues::non_negative(const std::string& name) const {
+  const double x = number(name);
   if (!(x >= 0)) fail(name, "must be >= 0 (got " + format_number(x) + ")");
   return x;
 }

@@ -91,23 +91,27 @@ class WheelPendulum final : public nefsim::models::Plant {
 };
 
 /// `model: {type: wheel_pendulum, ...}` in a model file.
+/// An absent parameter reads as its schema default, which here is WheelPendulumParams'.
 nefsim::NodeModelType wheel_pendulum_type() {
   using K = nefsim::ParamKind;
-  return {"wheel_pendulum", "a reaction-wheel pendulum; output [theta, theta_dot, wheel_speed], input the wheel torque",
-          {{"mass", K::number, false, "kg (default 1)"},
-           {"length", K::number, false, "pivot to centre of mass, m (default 0.5)"},
-           {"inertia", K::number, false, "about the pivot, kg m^2 (default 0.3)"},
-           {"wheel_inertia", K::number, false, "kg m^2 (default 0.01)"},
-           {"initial_angle", K::number, false, "rad (default 0.1)"}},
-          [](const nefsim::ParamValues& p, const nefsim::NodeResolver&) -> nefsim::NodeModelPtr {
-            WheelPendulumParams w;
-            w.mass = p.positive("mass", w.mass);
-            w.length = p.positive("length", w.length);
-            w.inertia = p.positive("inertia", w.inertia);
-            w.wheel_inertia = p.positive("wheel_inertia", w.wheel_inertia);
-            w.initial_angle = p.number("initial_angle", w.initial_angle);
-            return std::make_shared<WheelPendulum>(w);
-          }};
+  using nefsim::Default;
+  const WheelPendulumParams d;
+  return nefsim::node_model_type(
+      "wheel_pendulum", "a reaction-wheel pendulum; output [theta, theta_dot, wheel_speed], input the wheel torque",
+      {{"mass", K::number, Default{d.mass}, "kg"},
+       {"length", K::number, Default{d.length}, "pivot to centre of mass, m"},
+       {"inertia", K::number, Default{d.inertia}, "about the pivot, kg m^2"},
+       {"wheel_inertia", K::number, Default{d.wheel_inertia}, "kg m^2"},
+       {"initial_angle", K::number, Default{d.initial_angle}, "rad"}},
+      [](const nefsim::ParamValues& p, const nefsim::NodeResolver&) -> nefsim::NodeModelPtr {
+        WheelPendulumParams w;
+        w.mass = p.positive("mass");
+        w.length = p.positive("length");
+        w.inertia = p.positive("inertia");
+        w.wheel_inertia = p.positive("wheel_inertia");
+        w.initial_angle = p.number("initial_angle");
+        return std::make_shared<WheelPendulum>(w);
+      });
 }
 
 // Q weighs theta, theta_dot and the wheel speed; the radius covers the largest torque.

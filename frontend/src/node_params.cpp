@@ -57,7 +57,7 @@ ParamValues read_params_at(const Value& v, const std::string& object, const Para
 
 ParamValues read_params(const Value& v, const std::string& object, const ParamSchema& schema,
                         const std::vector<std::string>& also_allowed) {
-  return read_params_at(v, object, schema, also_allowed, "");
+  return read_params_at(v, object, schema, also_allowed, "").with_schema(schema);
 }
 
 Value locate(const Value& v, const std::string& path) {

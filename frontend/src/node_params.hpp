@@ -9,8 +9,9 @@
 
 namespace nefsim::frontend::yaml {
 
-/// The keys of mapping v read by `schema` (plus any keys in `also_allowed`, such as "type").
-/// Unknown keys, wrong kinds and missing required keys fail at their field.
+/// The keys of mapping v read by `schema` (plus any keys in `also_allowed`, such as "type"); an
+/// absent key reads as its default. Unknown keys, wrong kinds and missing required keys fail
+/// at their field.
 ParamValues read_params(const Value& v, const std::string& object, const ParamSchema& schema,
                         const std::vector<std::string>& also_allowed = {});
 

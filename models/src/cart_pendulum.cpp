@@ -266,12 +266,11 @@ namespace {
 
 NodeModelPtr make_cart_pendulum(const ParamValues& p, const NodeResolver&) {
   CartPendulumParams c;
-  c.cart_mass = p.number("cart_mass", c.cart_mass);
-  c.cart_damping = p.number("cart_damping", c.cart_damping);
-  c.gravity = p.number("gravity", c.gravity);
+  c.cart_mass = p.number("cart_mass");
+  c.cart_damping = p.number("cart_damping");
+  c.gravity = p.number("gravity");
   c.links.clear();
-  for (const ParamValues& l : p.records("links"))
-    c.links.push_back({l.number("mass", 1.0), l.number("length", 1.0), l.number("damping", 0.0)});
+  for (const ParamValues& l : p.records("links")) c.links.push_back({l.number("mass"), l.number("length"), l.number("damping")});
   const std::size_t n = c.links.size();
   if (p.has("initial_state") && (p.has("initial_angles") || p.has("initial_position")))
     p.fail("initial_state", "give either initial_state or initial_angles/initial_position, not both");
@@ -279,7 +278,7 @@ NodeModelPtr make_cart_pendulum(const ParamValues& p, const NodeResolver&) {
     c.initial_state = p.vector("initial_state");
   } else {
     c.initial_state = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(c.state_size()));
-    c.initial_state[0] = p.number("initial_position", 0.0);
+    c.initial_state[0] = p.number("initial_position");
     if (const auto angles = p.optional_vector("initial_angles")) {
       if (static_cast<std::size_t>(angles->size()) != n)
         p.fail("initial_angles", "needs one angle per link (" + std::to_string(n) + "), got " +
@@ -287,12 +286,12 @@ NodeModelPtr make_cart_pendulum(const ParamValues& p, const NodeResolver&) {
       for (std::size_t j = 0; j < n; ++j) c.initial_state[static_cast<Eigen::Index>(2 * (j + 1))] = (*angles)[static_cast<Eigen::Index>(j)];
     }
   }
-  const long long substeps = p.integer("substeps", 1);
+  const long long substeps = p.integer("substeps");
   if (substeps < 1 || substeps > 100000) p.fail("substeps", "must be in 1..100000 (got " + std::to_string(substeps) + ")");
   c.substeps = static_cast<int>(substeps);
   if (p.has("force_limit")) c.force_limit = p.positive("force_limit");
   if (p.has("rail_limit")) c.rail_limit = p.positive("rail_limit");
-  if (p.has("fall_angle")) c.fall_angle = p.positive("fall_angle");
+  c.fall_angle = p.positive("fall_angle");
   return std::make_shared<CartPendulum>(std::move(c));
 }
 
@@ -300,23 +299,28 @@ NodeModelPtr make_cart_pendulum(const ParamValues& p, const NodeResolver&) {
 
 NodeModelType cart_pendulum_node_type() {
   using K = ParamKind;
-  return {"cart_pendulum",
-          "an n-link pendulum on a cart (n = 1: the cartpole), RK4; output [x, x_dot, theta1, theta1_dot, ...], input the cart force",
-          {{"cart_mass", K::number, false, "cart mass in kg (default 1)"},
-           {"cart_damping", K::number, false, "viscous friction of the cart, N s/m (default 0)"},
-           {"gravity", K::number, false, "m/s^2 (default 9.81)"},
-           {"links", K::records, true, "one {mass, length, damping} per link, from the cart outward",
-            {{"mass", K::number, false, "bob mass in kg (default 1)"},
-             {"length", K::number, false, "link length in m (default 1)"},
-             {"damping", K::number, false, "viscous joint damping, N m s/rad (default 0)"}}},
-           {"initial_angles", K::vector, false, "one angle per link in rad, 0 upright (default 0)"},
-           {"initial_position", K::number, false, "initial cart position in m (default 0)"},
-           {"initial_state", K::vector, false, "the whole initial state instead of initial_angles"},
-           {"substeps", K::integer, false, "RK4 steps per simulator step (default 1)"},
-           {"force_limit", K::number, false, "the force is clipped to +-this (N)"},
-           {"rail_limit", K::number, false, "|x| beyond this (m) fails the run"},
-           {"fall_angle", K::number, false, "|theta_i| beyond this (rad) fails the run (default pi/2)"}},
-          &make_cart_pendulum};
+  // The defaults are CartPendulumParams' and Link's, which a C++ program gets.
+  const CartPendulumParams d;
+  const Link link;
+  return node_model_type(
+      "cart_pendulum",
+      "an n-link pendulum on a cart (n = 1: the cartpole), RK4; output [x, x_dot, theta1, theta1_dot, ...], input the cart force",
+      {{"cart_mass", K::number, Default{d.cart_mass}, "cart mass in kg"},
+       {"cart_damping", K::number, Default{d.cart_damping}, "viscous friction of the cart, N s/m"},
+       {"gravity", K::number, Default{d.gravity}, "m/s^2"},
+       {"links", K::records, true, "one {mass, length, damping} per link, from the cart outward",
+        {{"mass", K::number, Default{link.mass}, "bob mass in kg"},
+         {"length", K::number, Default{link.length}, "link length in m"},
+         {"damping", K::number, Default{link.damping}, "viscous joint damping, N m s/rad"}}},
+       {"initial_angles", K::vector, WhenAbsent{"all 0"}, "one angle per link in rad, 0 upright"},
+       {"initial_position", K::number, Default{0.0}, "initial cart position in m"},
+       {"initial_state", K::vector, WhenAbsent{"from initial_angles and initial_position"},
+        "the whole initial state instead of initial_angles"},
+       {"substeps", K::integer, Default{static_cast<long long>(d.substeps)}, "RK4 steps per simulator step"},
+       {"force_limit", K::number, WhenAbsent{"no limit"}, "the force is clipped to +-this (N)"},
+       {"rail_limit", K::number, WhenAbsent{"no limit"}, "|x| beyond this (m) fails the run"},
+       {"fall_angle", K::number, Default{*d.fall_angle}, "|theta_i| beyond this (rad) fails the run"}},
+      &make_cart_pendulum);
 }
 
 }  // namespace nefsim::models

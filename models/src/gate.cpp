@@ -32,10 +32,10 @@ class Gate final : public NodeModel {
 };
 
 NodeModelPtr make_gate(const ParamValues& p, const NodeResolver&) {
-  const long long size = p.integer("size", 1);
+  const long long size = p.integer("size");
   if (size < 1) p.fail("size", "must be >= 1 (got " + std::to_string(size) + ")");
-  const double open_at = p.number("open_at", 0.0);
-  const double close_at = p.number("close_at", std::numeric_limits<double>::infinity());
+  const double open_at = p.number("open_at");
+  const double close_at = p.number("close_at");
   if (!(open_at < close_at))
     p.fail("close_at", "must be after open_at (" + format_number(open_at) + " s), got " + format_number(close_at) + " s");
   return gate_node(static_cast<std::size_t>(size), open_at, close_at);
@@ -51,12 +51,12 @@ NodeModelPtr gate_node(std::size_t size, double open_at, double close_at) {
 
 NodeModelType gate_node_type() {
   using K = ParamKind;
-  return {"gate",
-          "passes its input while open_at <= t < close_at and outputs zeros otherwise",
-          {{"size", K::integer, false, "values passed (default 1)"},
-           {"open_at", K::number, false, "time the gate opens, s (default 0)"},
-           {"close_at", K::number, false, "time the gate closes, s (default never)"}},
-          &make_gate};
+  return node_model_type("gate", "passes its input while open_at <= t < close_at and outputs zeros otherwise",
+                         {{"size", K::integer, Default{1LL}, "values passed"},
+                          {"open_at", K::number, Default{0.0}, "time the gate opens, s"},
+                          {"close_at", K::number, Default{std::numeric_limits<double>::infinity()},
+                           "time the gate closes, s (inf: never)"}},
+                         &make_gate);
 }
 
 }  // namespace nefsim::models

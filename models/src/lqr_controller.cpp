@@ -33,6 +33,15 @@ ParamSchema lqr_design_schema() {
           {"R", K::weights, true, "input cost: a number or a matrix"}};
 }
 
+ParamSchema lqr_design_given_k_instead() {
+  ParamSchema schema = lqr_design_schema();
+  for (ParamSpec& s : schema) {
+    s.required = false;
+    s.absent = "give K instead";
+  }
+  return schema;
+}
+
 LqrDesign design_lqr(const ParamValues& p, const NodeResolver& resolve) {
   const LinearModel model = resolve_plant(p, resolve)->linearize();
   const Eigen::MatrixXd Q = weight_matrix(p, "Q", model.states(), Definiteness::semi);
@@ -128,8 +137,9 @@ TransformDesignPtr lqr_transform(std::shared_ptr<const Plant> plant, const Eigen
 }
 
 TransformDesignType lqr_transform_type() {
-  return {"lqr", "the gains -K of an LQR designed on a plant's linearization, so that the post receives u = -K x",
-          lqr_design_schema(), &make_lqr_transform};
+  return transform_design_type("lqr",
+                               "the gains -K of an LQR designed on a plant's linearization, so that the post receives u = -K x",
+                               lqr_design_schema(), &make_lqr_transform);
 }
 
 NodeModelPtr lqr_node(Eigen::MatrixXd K, Eigen::VectorXd setpoint) {
@@ -139,12 +149,13 @@ NodeModelPtr lqr_node(Eigen::MatrixXd K, Eigen::VectorXd setpoint) {
 }
 
 NodeModelType lqr_node_type() {
-  ParamSchema schema = lqr_design_schema();
-  for (ParamSpec& s : schema) s.required = false;  // K may be given instead
-  schema.push_back({"K", ParamKind::matrix, false, "the gains themselves instead of plant, Q and R"});
-  schema.push_back({"setpoint", ParamKind::vector, false, "the state to regulate to (default 0)"});
-  return {"lqr", "the linear-quadratic regulator u = -K (x - setpoint), K designed on the plant's linearization",
-          std::move(schema), &make_lqr};
+  ParamSchema schema = lqr_design_given_k_instead();
+  schema.push_back({"K", ParamKind::matrix, WhenAbsent{"designed from plant, Q and R"},
+                    "the gains themselves instead of plant, Q and R"});
+  schema.push_back({"setpoint", ParamKind::vector, WhenAbsent{"all 0"}, "the state to regulate to"});
+  return node_model_type("lqr",
+                         "the linear-quadratic regulator u = -K (x - setpoint), K designed on the plant's linearization",
+                         std::move(schema), &make_lqr);
 }
 
 }  // namespace nefsim::models

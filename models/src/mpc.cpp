@@ -122,10 +122,10 @@ NodeModelPtr make_mpc(const ParamValues& p, const NodeResolver& resolve) {
   if (m < 1) p.fail("plant", "has no input to control");
   const Eigen::MatrixXd Q = weight_matrix(p, "Q", n, Definiteness::semi);
   const Eigen::MatrixXd R = weight_matrix(p, "R", m, Definiteness::positive);
-  const long long horizon = p.integer("horizon", 20);
+  const long long horizon = p.integer("horizon");
   if (horizon < 1 || horizon > 1000)
     p.fail("horizon", "must be in 1..1000 samples (got " + std::to_string(horizon) + ")");
-  const double h = p.positive("sample_time", 0.01);
+  const double h = p.positive("sample_time");
 
   double lo = -std::numeric_limits<double>::infinity(), hi = std::numeric_limits<double>::infinity();
   if (p.has("force_limit")) {
@@ -134,8 +134,8 @@ NodeModelPtr make_mpc(const ParamValues& p, const NodeResolver& resolve) {
     hi = p.positive("force_limit");
     lo = -hi;
   }
-  lo = p.number("u_min", lo);
-  hi = p.number("u_max", hi);
+  if (p.has("u_min")) lo = p.number("u_min");
+  if (p.has("u_max")) hi = p.number("u_max");
   if (!(lo < hi)) p.fail("u_max", "must be greater than u_min (" + format_number(lo) + "), got " + format_number(hi));
 
   auto d = std::make_shared<MpcDesign>();
@@ -171,18 +171,19 @@ NodeModelPtr make_mpc(const ParamValues& p, const NodeResolver& resolve) {
 
 NodeModelType mpc_node_type() {
   using K = ParamKind;
-  return {"mpc",
-          "linear MPC on the plant's linearization: re-plans every sample_time by a box-constrained QP over "
-          "the horizon, with the LQR cost-to-go as terminal cost, and applies the first input",
-          {{"plant", K::text, true, "the plant node whose linearization the controller is designed on"},
-           {"Q", K::weights, true, "state cost, as for LQR: a list (the diagonal) or a matrix"},
-           {"R", K::weights, true, "input cost, as for LQR: a number or a matrix"},
-           {"horizon", K::integer, false, "prediction horizon in samples, 1..1000 (default 20)"},
-           {"sample_time", K::number, false, "re-planning period in s, a multiple of the simulation step (default 0.01)"},
-           {"force_limit", K::number, false, "input bounds -force_limit <= u <= force_limit"},
-           {"u_min", K::number, false, "lower input bound, instead of force_limit"},
-           {"u_max", K::number, false, "upper input bound, instead of force_limit"}},
-          &make_mpc};
+  return node_model_type(
+      "mpc",
+      "linear MPC on the plant's linearization: re-plans every sample_time by a box-constrained QP over "
+      "the horizon, with the LQR cost-to-go as terminal cost, and applies the first input",
+      {{"plant", K::text, true, "the plant node whose linearization the controller is designed on"},
+       {"Q", K::weights, true, "state cost, as for LQR: a list (the diagonal) or a matrix"},
+       {"R", K::weights, true, "input cost, as for LQR: a number or a matrix"},
+       {"horizon", K::integer, Default{20LL}, "prediction horizon in samples, 1..1000"},
+       {"sample_time", K::number, Default{0.01}, "re-planning period in s, a multiple of the simulation step"},
+       {"force_limit", K::number, WhenAbsent{"unbounded"}, "input bounds -force_limit <= u <= force_limit"},
+       {"u_min", K::number, WhenAbsent{"-force_limit"}, "lower input bound, instead of force_limit"},
+       {"u_max", K::number, WhenAbsent{"force_limit"}, "upper input bound, instead of force_limit"}},
+      &make_mpc);
 }
 
 }  // namespace nefsim::models

@@ -104,8 +104,8 @@ class Pid final : public NodeModel {
   bool started_ = false;  // false until the first step is committed: no error to difference yet
 };
 
-std::size_t input_index(const ParamValues& p, const std::string& name, long long fallback, std::size_t size_in) {
-  const long long i = p.integer(name, fallback);
+std::size_t input_index(const ParamValues& p, const std::string& name, std::size_t size_in) {
+  const long long i = p.integer(name);
   if (i < 0 || static_cast<unsigned long long>(i) >= size_in)
     p.fail(name, "must be an input index in 0.." + std::to_string(size_in - 1) + " (size_in is " +
                      std::to_string(size_in) + "), got " + std::to_string(i));
@@ -114,19 +114,19 @@ std::size_t input_index(const ParamValues& p, const std::string& name, long long
 
 NodeModelPtr make_pid(const ParamValues& p, const NodeResolver&) {
   PidSettings s;
-  const long long size_in = p.integer("size_in", 1);
+  const long long size_in = p.integer("size_in");
   if (size_in < 1) p.fail("size_in", "must be at least 1 (got " + std::to_string(size_in) + ")");
   s.size_in = static_cast<std::size_t>(size_in);
-  s.index = input_index(p, "index", 0, s.size_in);
-  s.kp = p.number("kp", 0.0);
-  s.ki = p.number("ki", 0.0);
-  s.kd = p.number("kd", 0.0);
-  s.setpoint = p.number("setpoint", 0.0);
+  s.index = input_index(p, "index", s.size_in);
+  s.kp = p.number("kp");
+  s.ki = p.number("ki");
+  s.kd = p.number("kd");
+  s.setpoint = p.number("setpoint");
   if (p.has("rate_index")) {
-    s.rate_index = input_index(p, "rate_index", 0, s.size_in);
+    s.rate_index = input_index(p, "rate_index", s.size_in);
     if (*s.rate_index == s.index) p.fail("rate_index", "must differ from index (it measures dy/dt, not y)");
   }
-  s.derivative_filter = p.non_negative("derivative_filter", s.derivative_filter);
+  s.derivative_filter = p.non_negative("derivative_filter");
   if (p.has("integral_limit")) s.integral_limit = p.positive("integral_limit");
   if (p.has("output_limit")) s.output_limit = p.positive("output_limit");
   return std::make_shared<Pid>(s);
@@ -136,19 +136,23 @@ NodeModelPtr make_pid(const ParamValues& p, const NodeResolver&) {
 
 NodeModelType pid_node_type() {
   using K = ParamKind;
-  return {"pid",
-          "PID on one input: u = kp e + ki integral(e) + kd de/dt with e = setpoint - in[index]",
-          {{"size_in", K::integer, false, "size of the input vector, e.g. 4 for a whole cartpole state (default 1)"},
-           {"index", K::integer, false, "the input that is the controlled variable y (default 0)"},
-           {"kp", K::number, false, "proportional gain (default 0)"},
-           {"ki", K::number, false, "integral gain, 1/s (default 0)"},
-           {"kd", K::number, false, "derivative gain, s (default 0)"},
-           {"setpoint", K::number, false, "the value y is regulated to (default 0)"},
-           {"rate_index", K::integer, false, "an input that measures dy/dt: de/dt = -in[rate_index], no differentiation"},
-           {"derivative_filter", K::number, false, "time constant in s of the low-pass on the differentiated error (default 0.01; 0: none)"},
-           {"integral_limit", K::number, false, "anti-windup: |ki * integral| is clamped to this"},
-           {"output_limit", K::number, false, "|u| is clipped to this; the integrator holds while clipped"}},
-          &make_pid};
+  const PidSettings d;  // its defaults are the schema's
+  return node_model_type(
+      "pid", "PID on one input: u = kp e + ki integral(e) + kd de/dt with e = setpoint - in[index]",
+      {{"size_in", K::integer, Default{static_cast<long long>(d.size_in)},
+        "size of the input vector, e.g. 4 for a whole cartpole state"},
+       {"index", K::integer, Default{static_cast<long long>(d.index)}, "the input that is the controlled variable y"},
+       {"kp", K::number, Default{d.kp}, "proportional gain"},
+       {"ki", K::number, Default{d.ki}, "integral gain, 1/s"},
+       {"kd", K::number, Default{d.kd}, "derivative gain, s"},
+       {"setpoint", K::number, Default{d.setpoint}, "the value y is regulated to"},
+       {"rate_index", K::integer, WhenAbsent{"de/dt by differencing e"},
+        "an input that measures dy/dt: de/dt = -in[rate_index], no differentiation"},
+       {"derivative_filter", K::number, Default{d.derivative_filter},
+        "time constant in s of the low-pass on the differentiated error (0: none)"},
+       {"integral_limit", K::number, WhenAbsent{"no clamp"}, "anti-windup: |ki * integral| is clamped to this"},
+       {"output_limit", K::number, WhenAbsent{"no limit"}, "|u| is clipped to this; the integrator holds while clipped"}},
+      &make_pid);
 }
 
 }  // namespace nefsim::models

@@ -119,12 +119,11 @@ NodeModelPtr make_sliding_mode(const ParamValues& p, const NodeResolver& resolve
                         std::to_string(model.inputs()) + " inputs");
   const Controllability c = check_controllability(model.A, model.B);
   if (!c.controllable) p.fail("plant", "the linearization is not controllable (" + c.uncontrollable_mode + ")");
-  const Eigen::MatrixXd Q =
-      p.has("Q") ? weight_matrix(p, "Q", n, Definiteness::semi) : Eigen::MatrixXd::Identity(n, n);
+  const Eigen::MatrixXd Q = weight_matrix(p, "Q", n, Definiteness::semi);
 
   SlidingModeLaw law;
-  law.eta = p.positive("eta", law.eta);
-  law.phi = p.positive("boundary_layer", law.phi);
+  law.eta = p.positive("eta");
+  law.phi = p.positive("boundary_layer");
   if (p.has("force_limit")) law.force_limit = p.positive("force_limit");
   const Eigen::RowVectorXd C = sliding_surface(p, model, Q);
   law.C = C.transpose();
@@ -137,15 +136,18 @@ NodeModelPtr make_sliding_mode(const ParamValues& p, const NodeResolver& resolve
 
 NodeModelType sliding_mode_node_type() {
   using K = ParamKind;
-  return {"sliding_mode",
-          "sliding-mode control u = -(CB)^-1 (C A x + eta sat(C x / boundary_layer)) on the plant's linearization, "
-          "with the Utkin-Young optimal sliding surface C x = 0",
-          {{"plant", K::text, true, "the single-input plant node whose linearization the surface is designed on"},
-           {"Q", K::weights, false, "state weights of the sliding-surface design (default identity)"},
-           {"eta", K::number, false, "reaching rate: s' = -eta outside the boundary layer (default 1)"},
-           {"boundary_layer", K::number, false, "width phi of the layer where sign(s) becomes s/phi (default 0.05)"},
-           {"force_limit", K::number, false, "|u| is clipped to this"}},
-          &make_sliding_mode};
+  const SlidingModeLaw d;  // its defaults are the schema's
+  return node_model_type(
+      "sliding_mode",
+      "sliding-mode control u = -(CB)^-1 (C A x + eta sat(C x / boundary_layer)) on the plant's linearization, "
+      "with the Utkin-Young optimal sliding surface C x = 0",
+      {{"plant", K::text, true, "the single-input plant node whose linearization the surface is designed on"},
+       {"Q", K::weights, Default{Eigen::MatrixXd(Eigen::MatrixXd::Identity(1, 1))},
+        "state weights of the sliding-surface design (a number: that times the identity)"},
+       {"eta", K::number, Default{d.eta}, "reaching rate: s' = -eta outside the boundary layer"},
+       {"boundary_layer", K::number, Default{d.phi}, "width phi of the layer where sign(s) becomes s/phi"},
+       {"force_limit", K::number, WhenAbsent{"no limit"}, "|u| is clipped to this"}},
+      &make_sliding_mode);
 }
 
 }  // namespace nefsim::models

@@ -45,7 +45,7 @@ class SpikeEncoder final : public NodeModel {
 };
 
 NodeModelPtr make_spike_encoder(const ParamValues& p, const NodeResolver&) {
-  const long long size = p.integer("size", 1);
+  const long long size = p.integer("size");
   if (size < 1) p.fail("size", "must be >= 1 (got " + std::to_string(size) + ")");
   return spike_encoder_node(static_cast<std::size_t>(size), p.positive("rate"));
 }
@@ -61,11 +61,11 @@ NodeModelPtr spike_encoder_node(std::size_t size, double rate) {
 
 NodeModelType spike_encoder_node_type() {
   using K = ParamKind;
-  return {"spike_encoder",
-          "rate-codes each input x as a regular train of rate * |x| spikes per second of sign(x) / dt",
-          {{"size", K::integer, false, "values encoded (default 1)"},
-           {"rate", K::number, true, "spikes per second per unit of input, Hz"}},
-          &make_spike_encoder};
+  return node_model_type("spike_encoder",
+                         "rate-codes each input x as a regular train of rate * |x| spikes per second of sign(x) / dt",
+                         {{"size", K::integer, Default{1LL}, "values encoded"},
+                          {"rate", K::number, true, "spikes per second per unit of input, Hz"}},
+                         &make_spike_encoder);
 }
 
 }  // namespace nefsim::models

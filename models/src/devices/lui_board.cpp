@@ -177,7 +177,7 @@ NodeModelPtr make_lui(const ParamValues& p, const NodeResolver& resolve) {
     // Step 1: the gains of the LQR design, on the three states the dendrites read (the paper
     // leaves out x).
     const Eigen::MatrixXd K = design_lqr(p, resolve).K;
-    const Eigen::VectorXd states = p.optional_vector("states").value_or(Eigen::Vector3d(1, 2, 3));
+    const Eigen::VectorXd states = p.vector("states");
     three(p, "states", states);
     c.size_in = static_cast<std::size_t>(K.cols());
     for (int i = 0; i < 3; ++i) {
@@ -189,11 +189,11 @@ NodeModelPtr make_lui(const ParamValues& p, const NodeResolver& resolve) {
     }
   }
 
-  c.input_rate = p.positive("input_rate", 1e4);
-  c.window = p.positive("window", 0.5);
-  c.period = p.positive("period", 0.005);
-  c.force_scale = p.positive("force_scale", 1.0);
-  const Eigen::VectorXd bias = p.optional_vector("input_bias").value_or(Eigen::Vector3d::Constant(2.0));
+  c.input_rate = p.positive("input_rate");
+  c.window = p.positive("window");
+  c.period = p.positive("period");
+  c.force_scale = p.positive("force_scale");
+  const Eigen::VectorXd bias = p.vector("input_bias");
   c.bias = bias.size() == 1 ? Eigen::Vector3d::Constant(bias[0]) : three(p, "input_bias", bias);
   if ((c.bias.array() < 0).any()) p.fail("input_bias", "must be >= 0 (it makes the input rates positive)");
   if (c.gains.dot(c.bias) == 0 && (c.bias.array() != 0).any())
@@ -201,18 +201,18 @@ NodeModelPtr make_lui(const ParamValues& p, const NodeResolver& resolve) {
   // Step 1: potentiometers in proportion to |K|, the largest at 1 unless weight_scale says.
   const double largest = c.gains.cwiseAbs().maxCoeff();
   if (!(largest > 0)) p.fail(p.has("K") ? "K" : "plant", "all three gains are zero");
-  c.weight_scale = p.positive("weight_scale", 1.0 / largest);
+  c.weight_scale = p.has("weight_scale") ? p.positive("weight_scale") : 1.0 / largest;
   for (int i = 0; i < 3; ++i) {
     c.board.weights[static_cast<std::size_t>(i)] = std::abs(c.gains[i]) * c.weight_scale;
     c.board.signs[static_cast<std::size_t>(i)] = c.gains[i] < 0 ? -1 : 1;
   }
-  c.board.tau_syn = p.non_negative("tau_syn", 0.001);
-  c.board.tau_mem = p.positive("tau_mem", 100.0);
-  c.board.v_leak = p.number("v_leak", 0.0);
-  c.board.dt = p.positive("board_dt", 1e-4);
-  c.board.weight_mismatch = p.non_negative("weight_mismatch", 0.0);
-  c.board.charge_noise = p.non_negative("charge_noise", 0.0);
-  const long long seed = p.integer("seed", 0);
+  c.board.tau_syn = p.non_negative("tau_syn");
+  c.board.tau_mem = p.positive("tau_mem");
+  c.board.v_leak = p.number("v_leak");
+  c.board.dt = p.positive("board_dt");
+  c.board.weight_mismatch = p.non_negative("weight_mismatch");
+  c.board.charge_noise = p.non_negative("charge_noise");
+  const long long seed = p.integer("seed");
   if (seed < 0) p.fail("seed", "must be >= 0");
   c.board.seed = static_cast<std::uint64_t>(seed);
   // The count is decoded as a rate over the window, so the window must be whole board steps.
@@ -235,26 +235,29 @@ NodeModelPtr make_lui(const ParamValues& p, const NodeResolver& resolve) {
 
 NodeModelType lui_board_node_type() {
   using K = ParamKind;
-  ParamSchema schema = lqr_design_schema();
-  for (ParamSpec& s : schema) s.required = false;  // K may be given instead
-  schema.push_back({"K", K::vector, false, "the 3 gains on the node's 3 inputs, instead of plant, Q and R"});
-  schema.push_back({"states", K::vector, false, "with plant: the 3 state indices the dendrites read (default [1, 2, 3]: x_dot, theta, theta_dot)"});
-  schema.push_back({"input_rate", K::number, false, "input spike rate per unit of (biased) state, Hz (default 10000)"});
-  schema.push_back({"input_bias", K::vector, false, "added to each input after the sign so its rate is positive, state units (default 2)"});
-  schema.push_back({"window", K::number, false, "board time counted per inference, s (default 0.5)"});
-  schema.push_back({"period", K::number, false, "simulated time between inferences, the force held, s (default 0.005)"});
-  schema.push_back({"weight_scale", K::number, false, "potentiometer weight per unit of |K| (default 1 / max |K|)"});
-  schema.push_back({"force_scale", K::number, false, "the off-chip output scaling (default 1: F = -K z)"});
-  schema.push_back({"tau_syn", K::number, false, "synaptic time constant, s (default 0.001; 0 is a summing junction)"});
-  schema.push_back({"tau_mem", K::number, false, "membrane time constant, s (default 100)"});
-  schema.push_back({"v_leak", K::number, false, "leak reversal in thresholds above reset (default 0)"});
-  schema.push_back({"board_dt", K::number, false, "the board's integration step, s (default 1e-4)"});
-  schema.push_back({"weight_mismatch", K::number, false, "relative std of each potentiometer, drawn once (default 0)"});
-  schema.push_back({"charge_noise", K::number, false, "membrane noise, thresholds per sqrt(s) (default 0)"});
-  schema.push_back({"seed", K::integer, false, "seed of the mismatch and noise (default 0)"});
-  return {kType,
-          "the Lu.i single-neuron board in the paper's loop: outputs [force, board output rate in Hz]",
-          std::move(schema), &make_lui};
+  const LuiController::Config d;  // its defaults, and its board's, are the schema's
+  ParamSchema schema = lqr_design_given_k_instead();
+  schema.push_back({"K", K::vector, WhenAbsent{"designed from plant, Q and R"},
+                    "the 3 gains on the node's 3 inputs, instead of plant, Q and R"});
+  schema.push_back({"states", K::vector, Default{Eigen::VectorXd(Eigen::Vector3d(1, 2, 3))},
+                    "with plant: the 3 state indices the dendrites read (the default: a cartpole's x_dot, theta, theta_dot)"});
+  schema.push_back({"input_rate", K::number, Default{d.input_rate}, "input spike rate per unit of (biased) state, Hz"});
+  schema.push_back({"input_bias", K::vector, Default{Eigen::VectorXd(Eigen::VectorXd::Constant(1, 2.0))},
+                    "added to each input after the sign so its rate is positive, state units (one number: to each)"});
+  schema.push_back({"window", K::number, Default{d.window}, "board time counted per inference, s"});
+  schema.push_back({"period", K::number, Default{d.period}, "simulated time between inferences, the force held, s"});
+  schema.push_back({"weight_scale", K::number, WhenAbsent{"1 / max |K|"}, "potentiometer weight per unit of |K|"});
+  schema.push_back({"force_scale", K::number, Default{d.force_scale}, "the off-chip output scaling (1: F = -K z)"});
+  schema.push_back({"tau_syn", K::number, Default{d.board.tau_syn}, "synaptic time constant, s (0 is a summing junction)"});
+  schema.push_back({"tau_mem", K::number, Default{d.board.tau_mem}, "membrane time constant, s"});
+  schema.push_back({"v_leak", K::number, Default{d.board.v_leak}, "leak reversal in thresholds above reset"});
+  schema.push_back({"board_dt", K::number, Default{d.board.dt}, "the board's integration step, s"});
+  schema.push_back({"weight_mismatch", K::number, Default{d.board.weight_mismatch},
+                    "relative std of each potentiometer, drawn once"});
+  schema.push_back({"charge_noise", K::number, Default{d.board.charge_noise}, "membrane noise, thresholds per sqrt(s)"});
+  schema.push_back({"seed", K::integer, Default{static_cast<long long>(d.board.seed)}, "seed of the mismatch and noise"});
+  return node_model_type(kType, "the Lu.i single-neuron board in the paper's loop: outputs [force, board output rate in Hz]",
+                         std::move(schema), &make_lui);
 }
 
 }  // namespace nefsim::models

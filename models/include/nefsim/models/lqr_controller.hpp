@@ -20,6 +20,8 @@ Eigen::MatrixXd weight_matrix(const ParamValues& p, const std::string& name, Eig
 
 /// The parameters {plant, Q, R} of an LQR design.
 ParamSchema lqr_design_schema();
+/// The same, all optional, for a node that may take its gains K instead.
+ParamSchema lqr_design_given_k_instead();
 /// Designs K for the named plant's linearization with the given Q and R.
 LqrDesign design_lqr(const ParamValues& p, const NodeResolver& resolve);
 
