@@ -15,6 +15,7 @@ add_library(nefsim_core
   src/value_function.cpp
   src/parameters.cpp
   src/node_model_registry.cpp
+  src/node_model_docs.cpp
 )
 target_include_directories(nefsim_core PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
 

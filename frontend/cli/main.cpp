@@ -7,6 +7,7 @@
 #include <cstdint>
 #include <cstdio>
 #include <iostream>
+#include <optional>
 #include <string>
 #include <thread>
 #include <vector>
@@ -184,6 +185,23 @@ int plot_main(const std::vector<std::string>& args) {
   return nefsim::cli::plot_command(o);
 }
 
+int models_main(const std::vector<std::string>& args) {
+  po::options_description opts("nefsim models [options]");
+  opts.add_options()
+      ("help,h", "show this help")
+      ("update", po::value<std::string>(), "DOC: rewrite the node-model block of DOC (docs/model-files.md) instead of printing it");
+  po::variables_map vm;
+  po::store(po::command_line_parser(args).options(opts).run(), vm);
+  po::notify(vm);
+  if (vm.count("help")) {
+    std::cout << opts;
+    return 0;
+  }
+  std::optional<std::string> update_doc;
+  if (vm.count("update")) update_doc = vm["update"].as<std::string>();
+  return nefsim::cli::models_command(update_doc);
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -203,11 +221,7 @@ int main(int argc, char** argv) {
     if (command == "map") return map_main(args);
     if (command == "sweep") return sweep_main(args);
     if (command == "plot") return plot_main(args);
-    if (command == "models") {
-      if (!args.empty()) throw nefsim::Error("models takes no arguments (got '" + args[0] + "')");
-      std::cout << nefsim::cli::node_model_types_markdown();
-      return 0;
-    }
+    if (command == "models") return models_main(args);
     throw nefsim::Error("unknown command '" + command + "' (commands: run, map, sweep, plot, models; see `nefsim --help`)");
   } catch (const po::error& e) {
     std::fprintf(stderr, "nefsim: error: %s\n", e.what());

@@ -192,6 +192,23 @@ TEST(Cli, TheModelFileDocsListEveryNodeModelTypeAsTheCliPrintsIt) {
       << "docs/model-files.md is out of date: paste the output of `nefsim models` between the markers";
 }
 
+TEST(Cli, ModelsNamesEachParametersDefaultAndUpdatesADocsBlock) {
+  const Result r = nefsim("models");
+  ASSERT_EQ(r.code, 0) << r.output;
+  EXPECT_NE(r.output.find("| `cart_mass` | number | `1` | cart mass in kg |"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("| `links` | list of mappings | required |"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("| `force_limit` | number | none: no limit |"), std::string::npos) << r.output;
+  const fs::path doc = temp_dir("models_update") / "doc.md";
+  std::ofstream(doc) << "# prose\n<!-- nefsim models -->\nstale\n<!-- end nefsim models -->\nmore prose\n";
+  const Result u = nefsim("models --update " + doc.string());
+  ASSERT_EQ(u.code, 0) << u.output;
+  EXPECT_EQ(read_file(doc), "# prose\n<!-- nefsim models -->\n" + r.output + "<!-- end nefsim models -->\nmore prose\n");
+  std::ofstream(doc) << "no markers\n";
+  const Result bad = nefsim("models --update " + doc.string());
+  EXPECT_NE(bad.code, 0);
+  EXPECT_NE(bad.output.find(doc.string() + ": no block between"), std::string::npos) << bad.output;
+}
+
 // `nefsim plot` hands over to its Python package; what it checks itself, before, is the
 // format, the folder argument and that the interpreter exists (the figures' own tests are in
 // tests/plot/).

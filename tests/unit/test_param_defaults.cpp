@@ -1,13 +1,17 @@
 // Parameter defaults live in the schemas: a model built without a parameter behaves as with its
-// default given.
+// default given, and docs/model-files.md's tables of them are the ones the schemas generate.
 
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <fstream>
 #include <functional>
+#include <map>
+#include <sstream>
 
 #include "controller_test_support.hpp"
 #include "nefsim/core/errors.hpp"
+#include "nefsim/core/node_model_docs.hpp"
 #include "nefsim/models/node_model_types.hpp"
 
 namespace nefsim::models {
@@ -105,6 +109,87 @@ TEST(ParamDefaults, ADefaultOfAnotherKindIsRefusedNamingTheParameter) {
     ADD_FAILURE() << "no error";
   } catch (const Error& e) {
     EXPECT_NE(std::string(e.what()).find("'horizon'"), std::string::npos) << e.what();
+  }
+}
+
+TEST(ParamDefaults, TheTableOfASchemaNamesEachDefault) {
+  const std::string table = param_table_markdown({{"rate", ParamKind::number, true, "Hz"},
+                                                  {"size", ParamKind::integer, Default{1LL}, "values"},
+                                                  {"states", ParamKind::vector, Default{test_support::vec({1, 2})}, "indices"},
+                                                  {"limit", ParamKind::number, WhenAbsent{"no limit"}, "|u| at most"}});
+  EXPECT_EQ(table,
+            "| parameter | type | default | meaning |\n|---|---|---|---|\n"
+            "| `rate` | number | required | Hz |\n"
+            "| `size` | integer | `1` | values |\n"
+            "| `states` | list of numbers | `[1, 2]` | indices |\n"
+            "| `limit` | number | none: no limit | \\|u\\| at most |\n");
+}
+
+// The block of a doc between its node-model markers ("" without them).
+std::string block_of(const std::string& doc) {
+  const std::string begin = std::string(kNodeModelsBegin) + "\n";
+  const std::size_t b = doc.find(begin), e = doc.find(kNodeModelsEnd);
+  if (b == std::string::npos || e == std::string::npos || e < b) return "";
+  return doc.substr(b + begin.size(), e - b - begin.size());
+}
+
+// A block as node_models_markdown writes it, split into its sections by type.
+std::map<std::string, std::string> sections(const std::string& block) {
+  std::map<std::string, std::string> out;
+  const std::string heading = "### `";
+  for (std::size_t at = block.find(heading); at != std::string::npos;) {
+    const std::size_t next = block.find(heading, at + 1);
+    const std::size_t name_end = block.find('`', at + heading.size());
+    out[block.substr(at + heading.size(), name_end - at - heading.size())] = block.substr(at, next - at);
+    at = next;
+  }
+  return out;
+}
+
+// "" when equal, else the first line where `doc` and `code` differ.
+std::string first_difference(const std::string& doc, const std::string& code) {
+  std::istringstream d(doc), c(code);
+  std::string dl, cl;
+  for (int line = 1;; ++line) {
+    const bool more_d = static_cast<bool>(std::getline(d, dl)), more_c = static_cast<bool>(std::getline(c, cl));
+    if (!more_d && !more_c) return "";
+    if (!more_d || !more_c || dl != cl)
+      return "line " + std::to_string(line) + " of its section: the doc has\n  " + (more_d ? dl : "(nothing)") +
+             "\nwhere the code gives\n  " + (more_c ? cl : "(nothing)");
+  }
+}
+
+TEST(ParamDefaults, TheModelFileDocsTablesAreTheOnesTheSchemasGenerate) {
+  std::ifstream in(std::string(NEFSIM_SOURCE_DIR) + "/docs/model-files.md", std::ios::binary);
+  std::ostringstream text;
+  text << in.rdbuf();
+  const std::string doc = text.str();
+  const std::string regenerated = with_node_models_markdown(doc, "docs/model-files.md", shipped_node_models());
+  const std::string fix = "\n(regenerate it: nefsim models --update docs/model-files.md)";
+  const std::map<std::string, std::string> in_doc = sections(block_of(doc)), in_code = sections(node_models_markdown(shipped_node_models()));
+  for (const auto& [name, section] : in_code) {
+    const auto it = in_doc.find(name);
+    if (it == in_doc.end()) {
+      ADD_FAILURE() << "docs/model-files.md has no section for node model '" << name << "'" << fix;
+      continue;
+    }
+    const std::string diff = first_difference(it->second, section);
+    EXPECT_EQ(diff, "") << "docs/model-files.md, node model '" << name << "', " << diff << fix;
+  }
+  for (const auto& [name, section] : in_doc)
+    EXPECT_TRUE(in_code.count(name)) << "docs/model-files.md documents node model '" << name << "', which the code has not"
+                                     << fix;
+  // What the sections do not cover: text in the block around them (EXPECT_TRUE: not the whole doc twice).
+  if (!HasFailure())
+    EXPECT_TRUE(regenerated == doc) << "docs/model-files.md's node-model block holds more than the sections" << fix;
+}
+
+TEST(ParamDefaults, TheDocsUpdateNeedsItsMarkers) {
+  try {
+    with_node_models_markdown("# no markers\n", "notes.md", shipped_node_models());
+    ADD_FAILURE() << "no error";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("notes.md"), std::string::npos) << e.what();
   }
 }
 
