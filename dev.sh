@@ -9,6 +9,9 @@
 #   ./dev.sh fuzz [SECONDS]  build the libFuzzer targets (fuzz/) with clang++ under ASan and UBSan
 #                            into build-fuzz/ and run each for SECONDS (default 60; 0: replay
 #                            the corpus and saved bug inputs only, as CI does)
+#   ./dev.sh format          rewrite every C++ file of the project in place with .clang-format
+#   ./dev.sh lint            fail if a C++ file is not formatted (listing them), then run
+#                            clang-tidy's checks (.clang-tidy) over every translation unit
 set -euo pipefail
 cd "$(dirname "$0")"
 
@@ -31,6 +34,17 @@ install_missing() {
 }
 
 jobs=$(nproc 2>/dev/null || echo 2)
+
+# The project's C++ files, tracked or new (git's ignores keep build*/ and out/ out): what
+# `format` rewrites and `lint` checks.
+cpp_files() {
+  local dirs=(core models frontend backends run tests bench examples/cpp fuzz)
+  if git rev-parse --is-inside-work-tree >/dev/null 2>&1; then
+    git ls-files --cached --others --exclude-standard -- "${dirs[@]}" | grep -E '\.(cpp|hpp|h)$'
+  else
+    find "${dirs[@]}" -type f \( -name '*.cpp' -o -name '*.hpp' -o -name '*.h' \) | sort
+  fi
+}
 
 # configure DIR [cmake args...]; each command then builds only the targets it runs.
 configure() {
@@ -107,8 +121,40 @@ case "${1:-}" in
     done
     ((${#failed[@]} == 0))
     ;;
+  format)
+    packages=(clang-format)
+    install_missing
+    cpp_files | xargs -r clang-format -i
+    ;;
+  lint)
+    packages+=(clang-format clang-tidy)
+    install_missing
+    # Formatting first, listing every file the formatter would change; clang-tidy runs either
+    # way, so that one run shows both, and the command fails at the end.
+    failed=()
+    unformatted=()
+    while read -r f; do
+      clang-format --dry-run --Werror "$f" >/dev/null 2>&1 || unformatted+=("$f")
+    done < <(cpp_files)
+    if ((${#unformatted[@]})); then
+      printf '  %s\n' "${unformatted[@]}"
+      echo "dev.sh: ${#unformatted[@]} files are not formatted (./dev.sh format rewrites them)"
+      failed+=(format)
+    fi
+    # clang-tidy reads the compile commands of a build of its own, configured but not built:
+    # build/'s commands include GCC's precompiled headers, which clang cannot read, so this one
+    # turns them off. It has every target but the fuzz targets (clang-only; their entry
+    # functions, fuzz/entries.cpp, are in the tests).
+    configure build-tidy -DNEFSIM_PCH=OFF -DNEFSIM_BUILD_BENCH=ON
+    run-clang-tidy -p build-tidy -j "$jobs" -quiet \
+      "$PWD/(core|models|frontend|backends|run|tests|bench|fuzz|examples)/" || failed+=(clang-tidy)
+    if ((${#failed[@]})); then
+      echo "dev.sh: lint FAILED: ${failed[*]}"
+      exit 1
+    fi
+    ;;
   *)
-    echo "usage: ./dev.sh example|test|test-sanitize|bench|fuzz [SECONDS]" >&2
+    echo "usage: ./dev.sh example|test|test-sanitize|bench|fuzz [SECONDS]|format|lint" >&2
     exit 2
     ;;
 esac
