@@ -7,9 +7,9 @@
 
 namespace nefsim {
 
-Eigen::MatrixXd solve_decoders(const Solver& solver, const TuningCurves& tc, const Eigen::MatrixXd& eval_points,
+Eigen::MatrixXd solve_decoders(const Solver& solver, const TuningCurves& tuning, const Eigen::MatrixXd& eval_points,
                                const Eigen::MatrixXd& targets, SolveInfo& info) {
-  const auto m = static_cast<std::size_t>(eval_points.rows()), n = static_cast<std::size_t>(tc.bias.size());
+  const auto m = static_cast<std::size_t>(eval_points.rows()), n = static_cast<std::size_t>(tuning.bias.size());
   std::vector<Eigen::Index> rows(m), cols(n);
   std::iota(rows.begin(), rows.end(), 0);
   std::iota(cols.begin(), cols.end(), 0);
@@ -17,21 +17,21 @@ Eigen::MatrixXd solve_decoders(const Solver& solver, const TuningCurves& tc, con
     std::stable_sort(rows.begin(), rows.end(),
                      [&](Eigen::Index a, Eigen::Index b) { return eval_points(a, 0) < eval_points(b, 0); });
     const auto key = [&](Eigen::Index j) {
-      const bool positive = tc.encoders(j, 0) > 0;
-      return std::make_pair(positive ? 0 : 1, positive ? -tc.intercepts[j] : tc.intercepts[j]);
+      const bool positive = tuning.encoders(j, 0) > 0;
+      return std::make_pair(positive ? 0 : 1, positive ? -tuning.intercepts[j] : tuning.intercepts[j]);
     };
     std::stable_sort(cols.begin(), cols.end(), [&](Eigen::Index a, Eigen::Index b) { return key(a) < key(b); });
   }
   const Eigen::MatrixXd points = eval_points(rows, Eigen::all);
-  const Eigen::MatrixXd encoders = tc.scaled_encoders(cols, Eigen::all);
-  const Eigen::VectorXd bias = tc.bias(cols);
+  const Eigen::MatrixXd encoders = tuning.scaled_encoders(cols, Eigen::all);
+  const Eigen::VectorXd bias = tuning.bias(cols);
   ActivitySource A;
   A.rows = m;
   A.cols = n;
   A.fill = [&](std::size_t row0, std::size_t count, Eigen::MatrixXd& out) {
     out.noalias() = points.middleRows(static_cast<Eigen::Index>(row0), static_cast<Eigen::Index>(count)) * encoders.transpose();
     out.rowwise() += bias.transpose();
-    tc.rates(out.data(), out.data(), static_cast<std::size_t>(out.size()));
+    tuning.rates(out.data(), out.data(), static_cast<std::size_t>(out.size()));
   };
   const Eigen::MatrixXd X = solver.solve(A, targets(rows, Eigen::all), info);  // n x mid, neurons in cols order
   Eigen::MatrixXd decoders(X.cols(), static_cast<Eigen::Index>(n));

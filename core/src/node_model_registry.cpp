@@ -15,6 +15,7 @@ const T* find(const std::vector<T>& types, const std::string& name) {
 template <class T>
 std::vector<std::string> names(const std::vector<T>& types) {
   std::vector<std::string> out;
+  out.reserve(types.size());
   for (const T& t : types) out.push_back(t.name);
   return out;
 }

@@ -1,6 +1,7 @@
 #include "nefsim/models/lqr_controller.hpp"
 
 #include <algorithm>
+#include <utility>
 
 #include "nefsim/core/errors.hpp"
 #include "nefsim/core/format.hpp"
@@ -123,7 +124,7 @@ TransformDesignPtr lqr_transform(std::shared_ptr<const Plant> plant, const Eigen
   ParamValues p("lqr");
   p.set("Q", Q);
   p.set("R", R);
-  return std::make_shared<LqrTransform>(plant, weight_matrix(p, "Q", model.states(), Definiteness::semi),
+  return std::make_shared<LqrTransform>(std::move(plant), weight_matrix(p, "Q", model.states(), Definiteness::semi),
                                         weight_matrix(p, "R", model.inputs(), Definiteness::positive));
 }
 
