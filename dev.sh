@@ -4,6 +4,8 @@
 #                            draw its figures (writes out/cartpole_spiking_lqr and its figures/)
 #   ./dev.sh test            build and run the whole test suite (with the installed-package check,
 #                            tests/package/check_installed_package.sh)
+#   ./dev.sh test-fast       build and run the unit tests only (CTest label unit: no CLI, sweep,
+#                            every-example, plot or package test)
 #   ./dev.sh test-sanitize   the same under AddressSanitizer and UndefinedBehaviorSanitizer
 #   ./dev.sh bench           build and run the benchmarks (bench/README.md)
 #   ./dev.sh fuzz [SECONDS]  build the libFuzzer targets (fuzz/) with clang++ under ASan and UBSan
@@ -66,6 +68,14 @@ case "${1:-}" in
     configure build -DNEFSIM_BUILD_BENCH=OFF
     cmake --build build -j "$jobs"
     ctest --test-dir build --output-on-failure -j "$jobs"
+    ;;
+  test-fast)
+    install_missing
+    # The unit half only (tests/unit, label unit): the libraries, the unit test executable and
+    # the nefsim executable (two unit tests run it: nefsim map --json, a run under ulimit -v).
+    configure build -DNEFSIM_BUILD_BENCH=OFF
+    cmake --build build -j "$jobs" --target nefsim_unit_tests
+    ctest --test-dir build --output-on-failure -j "$jobs" -L unit
     ;;
   test-sanitize)
     install_missing
@@ -154,7 +164,7 @@ case "${1:-}" in
     fi
     ;;
   *)
-    echo "usage: ./dev.sh example|test|test-sanitize|bench|fuzz [SECONDS]|format|lint" >&2
+    echo "usage: ./dev.sh example|test|test-fast|test-sanitize|bench|fuzz [SECONDS]|format|lint" >&2
     exit 2
     ;;
 esac

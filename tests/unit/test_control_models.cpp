@@ -1,13 +1,11 @@
-// Plants, controllers and metrics in model files: every example runs and (where it has a
-// plant) balances it; computed transforms and gains; errors land on the offending field; a
-// plant that falls stops the run with the cause and keeps what was recorded.
+// Plants, controllers and metrics in model files: computed transforms and gains; errors land on
+// the offending field; a plant that falls stops the run with the cause and keeps what was
+// recorded. (That every example runs and balances its plant is an integration test,
+// tests/integration/test_examples.cpp.)
 
 #include <gtest/gtest.h>
 
-#include <yaml-cpp/yaml.h>
-
 #include <cmath>
-#include <filesystem>
 #include <string>
 #include <vector>
 
@@ -29,8 +27,6 @@ namespace {
 using nefsim::load_model_file;
 using nefsim::parse_model_text;
 
-namespace fs = std::filesystem;
-
 struct FinishedRun {
   ModelFile file;
   std::unique_ptr<Simulator> sim;
@@ -44,43 +40,6 @@ FinishedRun run_file(ModelFile file) {
 }
 
 const ProbeData& probe(const FinishedRun& r, const std::string& name) { return test::probe_named(*r.sim, name); }
-
-// The model files of examples/ and its subfolders (a sweep spec, which names a `model:`, is not
-// one).
-std::vector<fs::path> examples() {
-  std::vector<fs::path> files;
-  for (const auto& e : fs::recursive_directory_iterator(fs::path(NEFSIM_SOURCE_DIR) / "examples"))
-    if (e.path().extension() == ".yaml" && !YAML::LoadFile(e.path().string())["model"]) files.push_back(e.path());
-  std::sort(files.begin(), files.end());
-  return files;
-}
-
-// Every example runs to its end; one with a cart-pendulum plant ends balanced: every angle
-// within 0.02 rad of upright and at rest, over the last second.
-TEST(ControlExamples, EveryExampleRunsAndBalancesItsPlant) {
-  const auto files = examples();
-  ASSERT_GE(files.size(), 9u);
-  for (const auto& path : files) {
-    SCOPED_TRACE(path.filename().string());
-    FinishedRun r = run_file(load_model_file(path.string()));
-    const auto* plant = [&]() -> const models::CartPendulum* {
-      for (const auto& n : r.file.network.nodes())
-        if (auto p = dynamic_cast<const models::CartPendulum*>(n.model().get())) return p;
-      return nullptr;
-    }();
-    if (!plant) continue;
-    const ProbeData& state = probe(r, "state");
-    const std::size_t links = plant->params().links.size();
-    ASSERT_NEAR(state.t.back(), r.sim->time(), 1e-9);
-    for (std::size_t s = 0; s < state.samples(); ++s) {
-      if (state.t[s] < state.t.back() - 1.0) continue;
-      for (std::size_t j = 1; j <= links; ++j) {
-        ASSERT_LT(std::abs(state.at(s, 2 * j)), 0.02) << "theta" << j << " at t = " << state.t[s];
-        ASSERT_LT(std::abs(state.at(s, 2 * j + 1)), 0.1) << "theta" << j << "_dot at t = " << state.t[s];
-      }
-    }
-  }
-}
 
 TEST(ControlExamples, TheSpikingTransformIsMinusTheLqrGainOfTheNodeExample) {
   const std::string dir = std::string(NEFSIM_SOURCE_DIR) + "/examples/";
