@@ -85,7 +85,10 @@ extern "C" const char* nefsim_heap_meter_method() {
 
 #ifndef NEFSIM_HEAP_METER_SANITIZER
 
-// glibc's own implementations, which the interposed functions forward to.
+// glibc's own implementations, which the interposed functions forward to. Their names are
+// glibc's (reserved), and the interposed functions name their parameters as glibc's headers
+// do not, so those two checks are off here.
+// NOLINTBEGIN(bugprone-reserved-identifier, readability-inconsistent-declaration-parameter-name)
 extern "C" {
 void* __libc_malloc(std::size_t);
 void* __libc_calloc(std::size_t, std::size_t);
@@ -129,5 +132,6 @@ int posix_memalign(void** out, std::size_t alignment, std::size_t n) {
   return 0;
 }
 }
+// NOLINTEND(bugprone-reserved-identifier, readability-inconsistent-declaration-parameter-name)
 
 #endif
