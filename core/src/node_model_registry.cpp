@@ -22,6 +22,7 @@ Factory reading_defaults(const ParamSchema& schema, Factory make) {
 template <class T>
 std::vector<std::string> names(const std::vector<T>& types) {
   std::vector<std::string> out;
+  out.reserve(types.size());
   for (const T& t : types) out.push_back(t.name);
   return out;
 }
