@@ -60,7 +60,7 @@ static void rebuild(Mapping& m, const std::vector<std::size_t>& pieces_of) {
   m.pieces.clear();
   m.block_first_piece.assign(1, 0);
   for (std::size_t b = 0; b < m.chip.blocks.size(); ++b) {
-    for (const Piece& p : cut(b, m.chip.blocks[b].size(), pieces_of[b])) m.pieces.push_back({p});
+    for (const Piece& p : cut(b, m.chip.blocks[b].size(), pieces_of[b])) m.pieces.push_back({p, {}, {}, 0});
     m.block_first_piece.push_back(m.pieces.size());
   }
   count_resources(m);

@@ -20,10 +20,19 @@ const char* kind_name(ParamKind k) {
   return "?";
 }
 
+// "[a, b, c]", appended piece by piece: GCC 12 warns falsely (-Wstringop-overflow) on
+// "[" + join(...) + "]".
+std::string bracketed(const std::vector<std::string>& items) {
+  std::string out = "[";
+  out += join(items);
+  out += ']';
+  return out;
+}
+
 std::string numbers(const Eigen::MatrixXd& m, Eigen::Index row) {
   std::vector<std::string> items;
   for (Eigen::Index j = 0; j < m.cols(); ++j) items.push_back(format_number(m(row, j)));
-  return "[" + join(items) + "]";
+  return bracketed(items);
 }
 
 // A '|' inside a Markdown table cell ends the cell unless escaped.
@@ -49,22 +58,30 @@ std::string format_param_value(const ParamValue& v) {
     if (m->size() == 1) return format_number((*m)(0, 0));
     std::vector<std::string> lines;
     for (Eigen::Index i = 0; i < m->rows(); ++i) lines.push_back(numbers(*m, i));
-    return "[" + join(lines) + "]";
+    return bracketed(lines);
   }
   return "(a list of mappings)";
 }
 
 std::string default_cell(const ParamSpec& p) {
   if (p.required) return "required";
-  if (p.default_value) return "`" + format_param_value(*p.default_value) + "`";
+  if (p.default_value) {
+    std::string code = "`";  // appended piece by piece, as in bracketed()
+    code += format_param_value(*p.default_value);
+    code += '`';
+    return code;
+  }
   if (!p.absent.empty()) return "none: " + p.absent;
   return "optional";
 }
 
 void rows(std::string& out, const ParamSchema& schema, const std::string& prefix) {
   for (const ParamSpec& p : schema) {
-    out += "| `" + prefix + p.name + "` | " + kind_name(p.kind) + " | " + cell(default_cell(p)) + " | " + cell(p.doc) +
-           " |\n";
+    // Appended piece by piece, as in bracketed().
+    for (const std::string& piece : {std::string("| `"), prefix, p.name, std::string("` | "), std::string(kind_name(p.kind)),
+                                     std::string(" | "), cell(default_cell(p)), std::string(" | "), cell(p.doc),
+                                     std::string(" |\n")})
+      out += piece;
     rows(out, p.fields, prefix + p.name + "[i].");
   }
 }

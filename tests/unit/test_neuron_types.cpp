@@ -351,8 +351,9 @@ TEST(NeuronTypes, ConstructorValidation) {
 TEST(NeuronTypes, EveryTypeReportsItsAmplitude) {
   for (const std::string& name : neuron_type_names()) {
     EXPECT_EQ(make_neuron_type(name)->amplitude(), 1.0) << name;
-    if (make_neuron_type(name)->params().count("amplitude"))
+    if (make_neuron_type(name)->params().count("amplitude")) {
       EXPECT_EQ(make_neuron_type(name, {{"amplitude", 2.5}})->amplitude(), 2.5) << name;
+    }
   }
 }
 
