@@ -1,12 +1,12 @@
 // Closed-loop control benchmarks: the shipped examples, run as `nefsim run` runs them (load,
 // build, compile outside the timing; the simulated steps timed). bench/README.md has the floors.
 
-#include <benchmark/benchmark.h>
-
 #include <cmath>
 #include <fstream>
 #include <sstream>
 #include <string>
+
+#include <benchmark/benchmark.h>
 
 #include "nefsim/backends/backend.hpp"
 #include "nefsim/backends/loihi_report.hpp"
@@ -56,10 +56,13 @@ void run_model_text(benchmark::State& state, const std::string& text, const std:
     sim.reset();
     state.ResumeTiming();
   }
-  state.counters["real_time_factor"] = Counter(sim_seconds * static_cast<double>(state.iterations()), Counter::kIsRate);
+  state.counters["real_time_factor"] =
+      Counter(sim_seconds * static_cast<double>(state.iterations()), Counter::kIsRate);
 }
 
-void BM_Example(benchmark::State& state, const std::string& name) { run_model_text(state, example_text(name), name); }
+void BM_Example(benchmark::State& state, const std::string& name) {
+  run_model_text(state, example_text(name), name);
+}
 
 /// examples/cartpole_mpc.yaml re-planning every 1 ms step instead of every 10 ms: one 20-step QP
 /// solve per step, the worst case of the MPC floor.
@@ -94,18 +97,25 @@ void BM_LoihiMap2048(benchmark::State& state) {
   text.replace(at, from.size(), to);
   for (auto _ : state) {
     const frontend::ModelFile file = nefsim::parse_model_text(text, "cartpole_spiking_lqr (2048)");
-    const loihi::MapReport report = loihi::map_report(frontend::build(file.network, {file.run.dt}), "");
+    const loihi::MapReport report =
+        loihi::map_report(frontend::build(file.network, {file.run.dt}), "");
     benchmark::DoNotOptimize(report.cores);
   }
 }
 
 BENCHMARK_CAPTURE(BM_LoihiExample, cartpole_spiking_lqr, std::string("cartpole_spiking_lqr"))
-    ->Unit(benchmark::kMillisecond)->UseRealTime();
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
 BENCHMARK(BM_LoihiMap2048)->Unit(benchmark::kMillisecond)->UseRealTime();
-BENCHMARK_CAPTURE(BM_Example, cartpole_lqr, std::string("cartpole_lqr"))->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK_CAPTURE(BM_Example, cartpole_lqr, std::string("cartpole_lqr"))
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
 BENCHMARK_CAPTURE(BM_Example, cartpole_spiking_lqr, std::string("cartpole_spiking_lqr"))
-    ->Unit(benchmark::kMillisecond)->UseRealTime();
-BENCHMARK_CAPTURE(BM_Example, cartpole_mpc, std::string("cartpole_mpc"))->Unit(benchmark::kMillisecond)->UseRealTime();
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
+BENCHMARK_CAPTURE(BM_Example, cartpole_mpc, std::string("cartpole_mpc"))
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
 BENCHMARK(BM_MpcEveryStep)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 }  // namespace

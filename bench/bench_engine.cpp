@@ -27,8 +27,8 @@
 #include "nefsim/core/synapse.hpp"
 #include "nefsim/frontend/builder.hpp"
 #include "nefsim/frontend/model_file.hpp"
-#include "nefsim/run/load.hpp"
 #include "nefsim/frontend/network.hpp"
+#include "nefsim/run/load.hpp"
 
 namespace {
 
@@ -51,7 +51,9 @@ double peak_rss_mib() {
 
 /// The README's example, as shipped.
 frontend::Network channel_model() {
-  return nefsim::load_model_file(std::string(NEFSIM_SOURCE_DIR) + "/examples/communication_channel.yaml").network;
+  return nefsim::load_model_file(std::string(NEFSIM_SOURCE_DIR) +
+                                 "/examples/communication_channel.yaml")
+      .network;
 }
 
 void BM_CommunicationChannel(benchmark::State& state) {
@@ -92,9 +94,9 @@ BENCHMARK(BM_CommunicationChannel)->Unit(benchmark::kMillisecond)->UseRealTime()
 
 // ---------------------------------------------------------------------------------------
 // 1b. PES: examples/learn_communication_channel.yaml (pre and post of 100 LIF, the pre -> post
-// connection learned from zero, error = post - stim), 10 s, against the same model without learning:
-// no learning_rule, no error connection into it, and the solved identity decoders, which is
-// what learning converges to (zero decoders would deliver no spikes at all and flatter the
+// connection learned from zero, error = post - stim), 10 s, against the same model without
+// learning: no learning_rule, no error connection into it, and the solved identity decoders, which
+// is what learning converges to (zero decoders would deliver no spikes at all and flatter the
 // baseline). Arg 1 learns, arg 0 does not; run_benchmarks.sh reports the ratio of their medians.
 
 // The example file, or (learn false) the same text without the learning rule, its error
@@ -106,9 +108,10 @@ std::string pes_model(bool learn) {
   buffer << in.rdbuf();
   std::string text = buffer.str();
   if (learn) return text;
-  for (const std::string& cut : {std::string(", function: zero, learning_rule: {pes: {learning_rate: 1.0e-4}}"),
-                                std::string("  - {pre: error, post: learned.learning_rule}\n"),
-                                std::string("  - {name: weights, target: learned, sample_every: 0.1}\n")}) {
+  for (const std::string& cut :
+       {std::string(", function: zero, learning_rule: {pes: {learning_rate: 1.0e-4}}"),
+        std::string("  - {pre: error, post: learned.learning_rule}\n"),
+        std::string("  - {name: weights, target: learned, sample_every: 0.1}\n")}) {
     const std::size_t at = text.find(cut);
     if (at == std::string::npos) return {};
     text.erase(at, cut.size());
@@ -141,7 +144,8 @@ void BM_PesChannel(benchmark::State& state) {
     sim.reset();
     state.ResumeTiming();
   }
-  state.counters["real_time_factor"] = Counter(10.0 * static_cast<double>(state.iterations()), Counter::kIsRate);
+  state.counters["real_time_factor"] =
+      Counter(10.0 * static_cast<double>(state.iterations()), Counter::kIsRate);
 }
 BENCHMARK(BM_PesChannel)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->UseRealTime();
 
@@ -168,8 +172,8 @@ void BM_NeuronUpdates(benchmark::State& state) {
   sim->run_steps(100);  // warm up: voltages and filter past their initial transient
   for (auto _ : state) sim->run_steps(steps);
   if (sim->spike_counts().at(0) == 0) state.SkipWithError("no neuron spiked");
-  const double updates = static_cast<double>(n) * static_cast<double>(steps) *
-                         static_cast<double>(state.iterations());
+  const double updates =
+      static_cast<double>(n) * static_cast<double>(steps) * static_cast<double>(state.iterations());
   state.counters["neuron_updates_per_second"] = Counter(updates, Counter::kIsRate);
   state.counters["spikes_per_neuron_second"] =
       static_cast<double>(sim->spike_counts()[0]) / (static_cast<double>(n) * sim->time());
@@ -208,8 +212,8 @@ void BM_NeuronGroupStep(benchmark::State& state) {
     benchmark::DoNotOptimize(value.data());
   }
   if (spikes == 0) state.SkipWithError("no neuron spiked");
-  const double updates = static_cast<double>(n) * static_cast<double>(steps) *
-                         static_cast<double>(state.iterations());
+  const double updates =
+      static_cast<double>(n) * static_cast<double>(steps) * static_cast<double>(state.iterations());
   state.counters["neuron_updates_per_second"] = Counter(updates, Counter::kIsRate);
   state.counters["spikes_per_neuron_second"] =
       static_cast<double>(spikes) / (static_cast<double>(n) * static_cast<double>(k) * kDt);

@@ -8,6 +8,8 @@
 //
 // Exit status: 0 when RSS stays flat, 1 when it does not, 2 on an error.
 
+#include <malloc.h>
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -18,8 +20,6 @@
 #include <stdexcept>
 #include <string>
 #include <vector>
-
-#include <malloc.h>
 
 #include "nefsim/run/load.hpp"
 #include "nefsim/run/simulation.hpp"
@@ -42,7 +42,8 @@ double rss_bytes() {
 double probe_bytes(const std::vector<nefsim::ProbeData>& probes) {
   double b = 0;
   for (const nefsim::ProbeData& p : probes)
-    b += 8.0 * (p.t.capacity() + p.values.capacity() + p.row_start.capacity() + p.nonzero.capacity()) +
+    b += 8.0 * (p.t.capacity() + p.values.capacity() + p.row_start.capacity() +
+                p.nonzero.capacity()) +
          4.0 * p.index.capacity();
   return b;
 }
@@ -65,7 +66,8 @@ int main(int argc, char** argv) try {
   std::string model = std::string(NEFSIM_SOURCE_DIR) + "/examples/cartpole_spiking_lqr.yaml";
   int chunks = 60, warmup = 5;
   double chunk_seconds = 60;
-  if (argc % 2 == 0) throw std::runtime_error(std::string("option ") + argv[argc - 1] + " has no value");
+  if (argc % 2 == 0)
+    throw std::runtime_error(std::string("option ") + argv[argc - 1] + " has no value");
   for (int i = 1; i + 1 < argc; i += 2) {
     const std::string flag = argv[i], value = argv[i + 1];
     if (flag == "--model") model = value;
@@ -77,11 +79,14 @@ int main(int argc, char** argv) try {
   if (warmup < 1 || chunks <= warmup) throw std::runtime_error("need 1 <= warmup < chunks");
 
   // One sample a second: at every step, an hour's probes would record hundreds of MB.
-  const nefsim::frontend::ModelFile file = nefsim::load_model_file(
-      model, {{"probes.state.sample_every", "1"}, {"probes.force.sample_every", "1"}, {"probes.ctrl_spikes.sample_every", "1"}});
+  const nefsim::frontend::ModelFile file =
+      nefsim::load_model_file(model, {{"probes.state.sample_every", "1"},
+                                      {"probes.force.sample_every", "1"},
+                                      {"probes.ctrl_spikes.sample_every", "1"}});
   nefsim::Simulation sim(file.network, nefsim::run_options(file));
 
-  std::printf("%8s %9s %11s %17s %18s %7s\n", "sim s", "RSS MiB", "probes MiB", "RSS-probes MiB", "heap-probes MiB", "run s");
+  std::printf("%8s %9s %11s %17s %18s %7s\n", "sim s", "RSS MiB", "probes MiB", "RSS-probes MiB",
+              "heap-probes MiB", "run s");
   double run_wall = 0, reference = 0, worst = 0, heap_reference = 0, heap_worst = 0;
   for (int c = 1; c <= chunks; ++c) {
     const auto t0 = std::chrono::steady_clock::now();
@@ -89,8 +94,8 @@ int main(int argc, char** argv) try {
     run_wall += seconds_since(t0);
     const double rss = rss_bytes(), probes = probe_bytes(sim.probe_data());
     const double rest = rss - probes, heap = live_heap_bytes() - probes;
-    std::printf("%8.0f %9.2f %11.3f %17.2f %18.4f %7.2f\n", sim.time(), rss / kMiB, probes / kMiB, rest / kMiB, heap / kMiB,
-                run_wall);
+    std::printf("%8.0f %9.2f %11.3f %17.2f %18.4f %7.2f\n", sim.time(), rss / kMiB, probes / kMiB,
+                rest / kMiB, heap / kMiB, run_wall);
     std::fflush(stdout);
     if (c == warmup) reference = rest, heap_reference = heap;
     if (c > warmup) {
@@ -99,12 +104,15 @@ int main(int argc, char** argv) try {
     }
   }
   const bool flat = worst <= kTolerance;
-  std::printf("soak_run: %.0f simulated s in %.2f wall s, real-time factor %.0fx\n", sim.time(), run_wall,
-              sim.time() / run_wall);
-  std::printf("soak_run: live heap less probes after chunk %d: %.4f MiB; max deviation after it %.2f %%\n", warmup,
-              heap_reference / kMiB, 100 * heap_worst);
-  std::printf("soak_run: RSS less probes after chunk %d: %.2f MiB; max deviation after it %.2f %% (limit %.0f %%): %s\n",
-              warmup, reference / kMiB, 100 * worst, 100 * kTolerance, flat ? "flat" : "GROWS");
+  std::printf("soak_run: %.0f simulated s in %.2f wall s, real-time factor %.0fx\n", sim.time(),
+              run_wall, sim.time() / run_wall);
+  std::printf(
+      "soak_run: live heap less probes after chunk %d: %.4f MiB; max deviation after it %.2f %%\n",
+      warmup, heap_reference / kMiB, 100 * heap_worst);
+  std::printf(
+      "soak_run: RSS less probes after chunk %d: %.2f MiB; max deviation after it %.2f %% (limit "
+      "%.0f %%): %s\n",
+      warmup, reference / kMiB, 100 * worst, 100 * kTolerance, flat ? "flat" : "GROWS");
   return flat ? 0 : 1;
 } catch (const std::exception& e) {
   std::fprintf(stderr, "soak_run: %s\n", e.what());

@@ -25,7 +25,8 @@ namespace fs = std::filesystem;
 class Scratch {
  public:
   Scratch() {
-    const fs::path base = fs::is_directory("/dev/shm") ? fs::path("/dev/shm") : fs::temp_directory_path();
+    const fs::path base =
+        fs::is_directory("/dev/shm") ? fs::path("/dev/shm") : fs::temp_directory_path();
     dir_ = base / ("nefsim-fuzz-" + std::to_string(::getpid()));
     fs::create_directories(dir_);
   }
@@ -57,7 +58,8 @@ std::vector<frontend::Override> override_lines(std::string_view text) {
   while (!text.empty()) {
     const std::size_t end = std::min(text.find('\n'), text.size());
     const std::string_view line = text.substr(0, end);
-    if (line.starts_with(kPrefix)) overrides.push_back(frontend::parse_override(std::string(line.substr(kPrefix.size()))));
+    if (line.starts_with(kPrefix))
+      overrides.push_back(frontend::parse_override(std::string(line.substr(kPrefix.size()))));
     text.remove_prefix(std::min(end + 1, text.size()));
   }
   return overrides;
@@ -75,12 +77,16 @@ void sweep_spec(std::string_view input) {
   sweep_json(spec);
 }
 
-void chip_profile(std::string_view input) { loihi::load_chip_profile(scratch().write("chip.yaml", input)); }
+void chip_profile(std::string_view input) {
+  loihi::load_chip_profile(scratch().write("chip.yaml", input));
+}
 
 void decoder_cache(std::string_view input) {
   if (input.size() < 2) return;
-  const auto rows = 1 + static_cast<unsigned char>(input[0]) % 4, cols = 1 + static_cast<unsigned char>(input[1]) % 8;
-  const frontend::decoder_entry::Identity identity{kDecoderCacheIdentity[0], kDecoderCacheIdentity[1]};
+  const auto rows = 1 + static_cast<unsigned char>(input[0]) % 4,
+             cols = 1 + static_cast<unsigned char>(input[1]) % 8;
+  const frontend::decoder_entry::Identity identity{kDecoderCacheIdentity[0],
+                                                   kDecoderCacheIdentity[1]};
   frontend::decoder_entry::decode(input.substr(2), "fuzz.decoders", rows, cols, identity);
 }
 

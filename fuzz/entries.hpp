@@ -28,7 +28,8 @@ void chip_profile(std::string_view input);
 /// kDecoderCacheIdentity (which the seed entries carry).
 void decoder_cache(std::string_view input);
 
-inline constexpr unsigned long long kDecoderCacheIdentity[2] = {0x6e656673696d4643ull, 0x66757a7a2d736565ull};
+inline constexpr unsigned long long kDecoderCacheIdentity[2] = {0x6e656673696d4643ull,
+                                                                0x66757a7a2d736565ull};
 
 /// LLVMFuzzerTestOneInput's body: a refusal is an ordinary outcome; any other exception
 /// escapes, and libFuzzer reports it as a crash.

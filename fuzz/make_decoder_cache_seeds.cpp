@@ -12,7 +12,8 @@
 
 namespace {
 
-void write_seed(const std::string& dir, Eigen::Index rows, Eigen::Index cols, const std::string& method) {
+void write_seed(const std::string& dir, Eigen::Index rows, Eigen::Index cols,
+                const std::string& method) {
   Eigen::MatrixXd d(rows, cols);
   for (Eigen::Index i = 0; i < d.size(); ++i) d.data()[i] = 0.001 * static_cast<double>(i) - 0.5;
   nefsim::SolveInfo info;

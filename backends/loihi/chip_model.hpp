@@ -39,27 +39,27 @@ enum class CompartmentKind {
 
 /// One input synapse of a block: weights from its input axons (rows) to its compartments.
 struct BlockSynapse {
-  std::string label;                // what it carries, e.g. "plant -> ctrl (host input)"
-  std::size_t connection = npos;    // the model connection it comes from (npos: shared)
-  Eigen::MatrixXd weights;          // axons x compartments, current per delivered spike
+  std::string label;              // what it carries, e.g. "plant -> ctrl (host input)"
+  std::size_t connection = npos;  // the model connection it comes from (npos: shared)
+  Eigen::MatrixXd weights;        // axons x compartments, current per delivered spike
   /// The largest |weight| the synapse must represent: a learning synapse grows beyond its
   /// initial weights, so discretization sizes its mantissa for this instead (0: the weights').
   double weight_limit = 0.0;
-  bool learning = false;            // a learning synapse takes 2 axon slots per input axon
+  bool learning = false;  // a learning synapse takes 2 axon slots per input axon
 };
 
 struct Block {
-  std::string name;                 // "ctrl", "ctrl -> plant: readout", ...
-  std::string object;               // the frontend object it came from ("ctrl")
+  std::string name;    // "ctrl", "ctrl -> plant: readout", ...
+  std::string object;  // the frontend object it came from ("ctrl")
   CompartmentKind kind = CompartmentKind::lif;
-  Eigen::VectorXd bias;             // per compartment, current units
+  Eigen::VectorXd bias;  // per compartment, current units
   double vth = 1.0;
-  double tau_rc = 0.0;              // lif only
-  double tau_ref = 0.0;             // lif only; integrate-and-fire has no refractory period
-  double tau_s = 0.0;               // the input filter shared by all its synapses (0: none)
-  std::string tau_s_source;         // the connection that set tau_s, for conflict messages
+  double tau_rc = 0.0;       // lif only
+  double tau_ref = 0.0;      // lif only; integrate-and-fire has no refractory period
+  double tau_s = 0.0;        // the input filter shared by all its synapses (0: none)
+  std::string tau_s_source;  // the connection that set tau_s, for conflict messages
   std::vector<BlockSynapse> synapses;
-  std::size_t ensemble = npos;      // the model ensemble whose neurons these are
+  std::size_t ensemble = npos;  // the model ensemble whose neurons these are
   std::size_t size() const { return static_cast<std::size_t>(bias.size()); }
 };
 
@@ -74,7 +74,7 @@ struct Axon {
 /// each on/off spike-encoded, value k driving rows 2k (on) and 2k+1 (off) of a synapse.
 struct HostInput {
   std::string label;
-  std::size_t slot = 0, dims = 0;   // its values in the chip node's input
+  std::size_t slot = 0, dims = 0;  // its values in the chip node's input
   std::size_t target = 0, synapse = 0;
 };
 
@@ -95,30 +95,30 @@ struct Readout {
 /// compartment r) and the error values the host sends every step.
 struct LearningSynapse {
   std::string label;
-  std::size_t connection = 0;       // the model connection that learns
+  std::size_t connection = 0;  // the model connection that learns
   std::size_t block = 0, synapse = 0, pre_block = 0;
   std::size_t dims = 0;
-  std::size_t error_slot = 0;       // its errors in the chip node's input, after the host inputs
+  std::size_t error_slot = 0;  // its errors in the chip node's input, after the host inputs
   /// Every 4 steps, the on weight of row j and dimension k moves by -rate trace_j e_k (the
   /// off weight by the opposite), trace_j being pre neuron j's filtered rate in Hz.
   double rate = 0.0;
-  double trace_tau_steps = 0.0;     // the rule's pre_synapse tau / dt
+  double trace_tau_steps = 0.0;  // the rule's pre_synapse tau / dt
   /// Readout value k = scale (v_2k - v_2k+1); weights are decoders x (amplitude / dt) / scale.
   double scale = 1.0, per_spike = 1000.0;
 };
 
 /// A weights probe of a learning connection, read from the chip's learning synapse.
 struct WeightProbe {
-  std::size_t probe = 0;            // the model's probe index
-  std::size_t learning = 0;         // into ChipModel::learning
+  std::size_t probe = 0;     // the model's probe index
+  std::size_t learning = 0;  // into ChipModel::learning
 };
 
 /// A spike or voltage probe read straight from a block's compartments.
 struct StateProbe {
-  std::size_t probe = 0;            // the model's probe index
+  std::size_t probe = 0;  // the model's probe index
   std::size_t block = 0;
   std::vector<std::size_t> compartments;
-  double spike_value = 1000.0;      // spike probes: amplitude / dt, Nengo's spike height
+  double spike_value = 1000.0;  // spike probes: amplitude / dt, Nengo's spike height
 };
 
 struct ChipModel {

@@ -4,8 +4,8 @@
 #include <utility>
 #include <vector>
 
-#include <yaml-cpp/yaml.h>
 #include <yaml-cpp/depthguard.h>
+#include <yaml-cpp/yaml.h>
 
 #include "nefsim/core/errors.hpp"
 #include "nefsim/core/format.hpp"
@@ -48,12 +48,13 @@ std::vector<std::string> key_names() {
 }  // namespace
 
 ChipProfile load_chip_profile(const std::string& name_or_path) {
-  const bool is_file = name_or_path.find('/') != std::string::npos || name_or_path.ends_with(".yaml") ||
-                       name_or_path.ends_with(".yml");
+  const bool is_file = name_or_path.find('/') != std::string::npos ||
+                       name_or_path.ends_with(".yaml") || name_or_path.ends_with(".yml");
   if (!is_file) {
     if (name_or_path == "loihi1") return {};
-    throw Error("unknown chip profile '" + name_or_path +
-                "' (built in: loihi1; or give a profile file, e.g. backends/loihi/profiles/loihi1.yaml)");
+    throw Error(
+        "unknown chip profile '" + name_or_path +
+        "' (built in: loihi1; or give a profile file, e.g. backends/loihi/profiles/loihi1.yaml)");
   }
   YAML::Node root;
   try {
@@ -67,14 +68,16 @@ ChipProfile load_chip_profile(const std::string& name_or_path) {
   } catch (const YAML::ParserException& e) {
     throw ModelFileError(name_or_path, e.mark.line + 1, e.mark.column + 1, "", e.msg);
   }
-  if (!root.IsMap()) throw ModelFileError(name_or_path, 1, 1, "", "a chip profile is a mapping of keys to numbers");
+  if (!root.IsMap())
+    throw ModelFileError(name_or_path, 1, 1, "", "a chip profile is a mapping of keys to numbers");
   ChipProfile p;
   p.name = name_or_path;
   for (const auto& entry : root) {
     if (!entry.first.IsScalar()) {
       const YAML::Mark km = entry.first.Mark();
       throw ModelFileError(name_or_path, km.line + 1, km.column + 1, "",
-                           "a chip profile's keys are names, not lists or mappings (known: " + join(key_names()) + ")");
+                           "a chip profile's keys are names, not lists or mappings (known: " +
+                               join(key_names()) + ")");
     }
     const std::string key = entry.first.Scalar();
     const YAML::Mark mark = entry.second.Mark();
@@ -91,7 +94,8 @@ ChipProfile load_chip_profile(const std::string& name_or_path) {
       if (key != f.key) continue;
       known = true;
       double v = 0;
-      if (!entry.second.IsScalar() || !YAML::convert<double>::decode(entry.second, v)) fail("must be a number");
+      if (!entry.second.IsScalar() || !YAML::convert<double>::decode(entry.second, v))
+        fail("must be a number");
       if (!(v > 0) || !std::isfinite(v)) fail("must be > 0 (got " + format_number(v) + ")");
       if (f.count && (v < 1 || v != std::floor(v) || v > 1e12))
         fail("must be a whole number >= 1 (got " + format_number(v) + ")");
@@ -106,13 +110,17 @@ ChipProfile load_chip_profile(const std::string& name_or_path) {
   // The mesh lays out every core of a chip: one that does not would put cores on tiles that
   // do not exist, and their spikes' hops (and energy) would be made up.
   if (p.tiles_x * p.tiles_y * p.cores_per_tile != p.cores_per_chip) {
-    const YAML::Node at = root["tiles_y"] ? root["tiles_y"] : root["tiles_x"] ? root["tiles_x"] : root["cores_per_chip"] ? root["cores_per_chip"] : root;
+    const YAML::Node at = root["tiles_y"]          ? root["tiles_y"]
+                          : root["tiles_x"]        ? root["tiles_x"]
+                          : root["cores_per_chip"] ? root["cores_per_chip"]
+                                                   : root;
     const YAML::Mark mark = at.Mark();
-    throw ModelFileError(name_or_path, mark.line + 1, mark.column + 1, "",
-                         "the mesh tiles_x x tiles_y x cores_per_tile = " + format_number(p.tiles_x) + " x " +
-                             format_number(p.tiles_y) + " x " + format_number(p.cores_per_tile) + " = " +
-                             format_number(p.tiles_x * p.tiles_y * p.cores_per_tile) + " cores must equal cores_per_chip (" +
-                             format_number(p.cores_per_chip) + ")");
+    throw ModelFileError(
+        name_or_path, mark.line + 1, mark.column + 1, "",
+        "the mesh tiles_x x tiles_y x cores_per_tile = " + format_number(p.tiles_x) + " x " +
+            format_number(p.tiles_y) + " x " + format_number(p.cores_per_tile) + " = " +
+            format_number(p.tiles_x * p.tiles_y * p.cores_per_tile) +
+            " cores must equal cores_per_chip (" + format_number(p.cores_per_chip) + ")");
   }
   return p;
 }

@@ -16,13 +16,13 @@
 namespace nefsim::loihi {
 
 // Field widths and limits (loihi.md §1d).
-constexpr int kDecayMax = 4095;               // 12-bit decays
+constexpr int kDecayMax = 4095;  // 12-bit decays
 constexpr int kRefractDelayMax = 63;
 constexpr std::int64_t kVthMantissaMax = 131071;  // 17 bits, stored x 2^6
 constexpr std::int64_t kBiasMantissaMax = 4095;   // 12 bits + sign
 constexpr int kBiasExponentMax = 7;
 constexpr std::int32_t kVmax = (1 << 23) - 1;
-constexpr int kWeightMantissaMax = 127;       // 8 bits mixed sign: shift 1
+constexpr int kWeightMantissaMax = 127;  // 8 bits mixed sign: shift 1
 constexpr int kWeightShift = 1;
 constexpr int kWeightExponentMin = -6;
 
@@ -53,16 +53,16 @@ struct DiscreteSynapse {
 /// One piece of a block: compartments [first, first + count).
 struct Piece {
   std::size_t block = 0, first = 0, count = 0;
-  std::size_t index = 0, of = 1;      // piece index/of within its block
+  std::size_t index = 0, of = 1;  // piece index/of within its block
 };
 
 struct DiscretePiece {
   int decay_u = 0, decay_v = 0, refract_delay = 1;
   std::int32_t vth = 0, vmin = 0, vmax = kVmax;
-  std::vector<std::int32_t> bias;     // per compartment, mantissa x 2^exponent
-  int bias_exp = 0;                   // the largest bias exponent used
-  double v_scale = 1.0;               // integer V per unit of float v
-  int weight_exp = 0;                 // the block's exponent (0 down to -7)
+  std::vector<std::int32_t> bias;         // per compartment, mantissa x 2^exponent
+  int bias_exp = 0;                       // the largest bias exponent used
+  double v_scale = 1.0;                   // integer V per unit of float v
+  int weight_exp = 0;                     // the block's exponent (0 down to -7)
   std::vector<DiscreteSynapse> synapses;  // one per block synapse, this piece's columns
 };
 

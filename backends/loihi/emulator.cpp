@@ -127,17 +127,28 @@ FloatEmulator::FloatEmulator(const Mapping& m) : EmulatorBase(m, false) {
     pp.vth = b.vth;
     pp.refract_delay = m.pieces[p].discrete.refract_delay;
     switch (b.kind) {
-      case CompartmentKind::lif: pp.gain_v = ideal(b.tau_rc); pp.retain_v = 1.0 - pp.gain_v; break;
-      case CompartmentKind::integrate_and_fire: pp.gain_v = dt; pp.retain_v = 1.0; break;
-      case CompartmentKind::nonspiking: pp.gain_v = 1.0; pp.retain_v = 0.0; break;
+      case CompartmentKind::lif:
+        pp.gain_v = ideal(b.tau_rc);
+        pp.retain_v = 1.0 - pp.gain_v;
+        break;
+      case CompartmentKind::integrate_and_fire:
+        pp.gain_v = dt;
+        pp.retain_v = 1.0;
+        break;
+      case CompartmentKind::nonspiking:
+        pp.gain_v = 1.0;
+        pp.retain_v = 0.0;
+        break;
     }
     pieces_.push_back(pp);
-    for (std::size_t i = 0; i < pc.count; ++i) bias_[pp.begin + i] = b.bias[static_cast<Eigen::Index>(pc.first + i)];
+    for (std::size_t i = 0; i < pc.count; ++i)
+      bias_[pp.begin + i] = b.bias[static_cast<Eigen::Index>(pc.first + i)];
     for (std::size_t s = 0; s < b.synapses.size(); ++s) {
       const Eigen::MatrixXd& W = b.synapses[s].weights;
       double* out = weights_.data() + routes_.synapse_offset[p][s];
       for (Eigen::Index r = 0; r < W.rows(); ++r)
-        for (std::size_t c = 0; c < pc.count; ++c) *out++ = W(r, static_cast<Eigen::Index>(pc.first + c));
+        for (std::size_t c = 0; c < pc.count; ++c)
+          *out++ = W(r, static_cast<Eigen::Index>(pc.first + c));
     }
   }
 }

@@ -31,11 +31,11 @@ struct ChipCounters {
   std::uint64_t steps = 0;
   std::uint64_t synaptic_ops = 0;
   std::uint64_t active_updates = 0, idle_updates = 0;  // idle: no input and zero u and v
-  std::uint64_t spikes = 0;                             // compartments that fired
-  std::uint64_t routes_within_tile = 0;                 // spike deliveries to a core of the same tile
+  std::uint64_t spikes = 0;                            // compartments that fired
+  std::uint64_t routes_within_tile = 0;  // spike deliveries to a core of the same tile
   std::uint64_t hops_east_west = 0, hops_north_south = 0;
   std::uint64_t routes_between_chips = 0;
-  std::uint64_t host_spikes = 0;                        // host -> chip spikes delivered
+  std::uint64_t host_spikes = 0;  // host -> chip spikes delivered
 };
 
 /// What both emulators share: routes, spike lists, host spikes and counters.
@@ -47,7 +47,9 @@ class EmulatorBase {
   /// The compartments that fired in the last step, ascending.
   const std::vector<std::uint32_t>& spiked() const { return spiked_; }
   /// The global index of compartment i of block b.
-  std::size_t compartment(std::size_t block, std::size_t i) const { return routes_.block_base[block] + i; }
+  std::size_t compartment(std::size_t block, std::size_t i) const {
+    return routes_.block_base[block] + i;
+  }
   std::size_t size() const { return routes_.compartments(); }
   const ChipCounters& counters() const { return counters_; }
   /// The PES errors the next step learns from (ChipModel::error_in_size values).
@@ -79,11 +81,11 @@ class Emulator final : public EmulatorBase {
  private:
   struct PieceParams {
     std::uint32_t begin, end;
-    std::int64_t retain_u, retain_v;        // 4096 - offset - decay
+    std::int64_t retain_u, retain_v;  // 4096 - offset - decay
     std::int32_t vth, vmin, vmax, refract_delay;
   };
   std::vector<PieceParams> pieces_;
-  std::vector<std::int32_t> weights_;       // the pool of routes_
+  std::vector<std::int32_t> weights_;  // the pool of routes_
   std::vector<std::int32_t> u_, v_, bias_, refract_;
   std::vector<std::int64_t> q_;
   std::vector<double> v_scale_;

@@ -10,7 +10,7 @@
 namespace nefsim::loihi {
 namespace {
 
-constexpr double kErrorScale = 100.0;   // nengo-loihi's pes_error_scale
+constexpr double kErrorScale = 100.0;  // nengo-loihi's pes_error_scale
 constexpr double kSevenBits = 127.0;
 // The trace increment: 7 integer and 7 fractional bits (nengo-loihi tracing_mag_int_frac).
 constexpr double kMagMax = 127.0 + 127.0 / 128.0;
@@ -26,7 +26,8 @@ double rate_increment(const LearningSynapse& ls, double dt) {
 // Hz x rate x mantissas-per-weight x 1024 / 100.
 double exact_increment(const Mapping& m, const LearningSynapse& ls) {
   const DiscreteSynapse& ds = m.pieces[m.block_first_piece[ls.block]].discrete.synapses[ls.synapse];
-  const double per_hz = ls.rate * (ds.q_per_weight / static_cast<double>(ds.unit)) * 1024.0 / kErrorScale;
+  const double per_hz =
+      ls.rate * (ds.q_per_weight / static_cast<double>(ds.unit)) * 1024.0 / kErrorScale;
   return rate_increment(ls, m.chip.dt) * per_hz;
 }
 
@@ -34,7 +35,8 @@ double exact_increment(const Mapping& m, const LearningSynapse& ls) {
 
 std::vector<double> pes_trace_increments(const Mapping& m) {
   std::vector<double> out;
-  for (const LearningSynapse& ls : m.chip.learning) out.push_back(std::floor(exact_increment(m, ls) * 128.0) / 128.0);
+  for (const LearningSynapse& ls : m.chip.learning)
+    out.push_back(std::floor(exact_increment(m, ls) * 128.0) / 128.0);
   return out;
 }
 
@@ -45,16 +47,22 @@ void check_learning(Mapping& m) {
     if (ls.rate == 0.0) continue;  // learning rate 0: learning is off on purpose
     const double exact = exact_increment(m, ls);
     if (mags[k] > kMagMax)
-      m.warnings.push_back(ls.label + ": the learning rate needs a trace increment of " + format_number(mags[k]) +
-                           ", above the chip's 7-bit " + format_number(kMagMax) + "; it is clipped, so on the loihi "
-                           "backend learning runs " + format_number(mags[k] / kMagMax) + "x slower than asked");
+      m.warnings.push_back(ls.label + ": the learning rate needs a trace increment of " +
+                           format_number(mags[k]) + ", above the chip's 7-bit " +
+                           format_number(kMagMax) +
+                           "; it is clipped, so on the loihi "
+                           "backend learning runs " +
+                           format_number(mags[k] / kMagMax) + "x slower than asked");
     else if (mags[k] == 0.0)
-      m.warnings.push_back(ls.label + ": the learning rate is below the chip's trace resolution (1/128); on the loihi "
-                           "backend the weights will not change");
+      m.warnings.push_back(
+          ls.label +
+          ": the learning rate is below the chip's trace resolution (1/128); on the loihi "
+          "backend the weights will not change");
     else if (mags[k] < 0.95 * exact)
-      m.warnings.push_back(ls.label + ": the chip's trace resolution (1/128) lowers the learning rate by " +
-                           format_number(100.0 * (1.0 - mags[k] / exact)) + " % on the loihi backend (increment " +
-                           format_number(exact) + " -> " + format_number(mags[k]) + ")");
+      m.warnings.push_back(
+          ls.label + ": the chip's trace resolution (1/128) lowers the learning rate by " +
+          format_number(100.0 * (1.0 - mags[k] / exact)) + " % on the loihi backend (increment " +
+          format_number(exact) + " -> " + format_number(mags[k]) + ")");
   }
 }
 
@@ -93,7 +101,8 @@ void PesLearning::set_errors(const double* errors) {
     for (std::size_t k = 0; k < r.dims; ++k) {
       const double e = errors[r.error_slot + k];
       if (!std::isfinite(e))
-        throw SimulationError("the PES error of " + r.label + " (dimension " + std::to_string(k) + ") is not finite");
+        throw SimulationError("the PES error of " + r.label + " (dimension " + std::to_string(k) +
+                              ") is not finite");
       if (!integer_) {
         r.error[k] = e;
         continue;
@@ -113,8 +122,10 @@ double PesLearning::stochastic_round(double x) {
 void PesLearning::mark_and_trace(std::uint64_t t, const std::vector<std::uint32_t>& delivered) {
   for (Rule& r : rules_) {
     // `delivered` is ascending: the pre block's spikes are one contiguous run of it.
-    auto it = std::lower_bound(delivered.begin(), delivered.end(), static_cast<std::uint32_t>(r.pre_base));
-    for (; it != delivered.end() && *it < r.pre_base + r.n_pre; ++it) r.marked[*it - r.pre_base] = 1;
+    auto it = std::lower_bound(delivered.begin(), delivered.end(),
+                               static_cast<std::uint32_t>(r.pre_base));
+    for (; it != delivered.end() && *it < r.pre_base + r.n_pre; ++it)
+      r.marked[*it - r.pre_base] = 1;
     if (t % 2 != 0) continue;
     for (std::size_t j = 0; j < r.n_pre; ++j) {
       double x = r.decay2 * r.trace[j] + (r.marked[j] ? r.mag : 0.0);
@@ -145,7 +156,8 @@ void PesLearning::step(std::uint64_t t, const std::vector<std::uint32_t>& delive
   }
 }
 
-void PesLearning::step(std::uint64_t t, const std::vector<std::uint32_t>& delivered, std::int32_t* pool) {
+void PesLearning::step(std::uint64_t t, const std::vector<std::uint32_t>& delivered,
+                       std::int32_t* pool) {
   mark_and_trace(t, delivered);
   if (t % 4 != 0) return;
   for (Rule& r : rules_) {
@@ -163,7 +175,8 @@ void PesLearning::step(std::uint64_t t, const std::vector<std::uint32_t>& delive
         for (const auto& [c, delta] : {std::pair{2 * k, on_step}, std::pair{2 * k + 1, -on_step}}) {
           const double moved = static_cast<double>(w[c] / r.unit) + delta;
           double next = stochastic_round(moved);
-          if (std::abs(next) > kSevenBits) ++weight_clips_, next = std::clamp(next, -kSevenBits, kSevenBits);
+          if (std::abs(next) > kSevenBits)
+            ++weight_clips_, next = std::clamp(next, -kSevenBits, kSevenBits);
           w[c] = static_cast<std::int32_t>(next) * static_cast<std::int32_t>(r.unit);
         }
       }
@@ -187,7 +200,8 @@ void PesLearning::learned(std::size_t k, const std::int32_t* pool, double* out) 
   for (std::size_t d = 0; d < r.dims; ++d)
     for (std::size_t j = 0; j < r.n_pre; ++j) {
       const std::int32_t* w = pool + r.offset + j * 2 * r.dims + 2 * d;
-      out[d * r.n_pre + j] = 0.5 * (static_cast<double>(w[0]) - static_cast<double>(w[1])) / r.q_per_weight * r.to_decoder;
+      out[d * r.n_pre + j] = 0.5 * (static_cast<double>(w[0]) - static_cast<double>(w[1])) /
+                             r.q_per_weight * r.to_decoder;
     }
 }
 

@@ -63,17 +63,17 @@ class PesLearning {
   struct Rule {
     std::string label;
     std::size_t pre_base, n_pre, dims, error_slot;
-    double decay2, mag;                // trace: x <- decay2 x + mag per marked window
-    double rate;                       // float: weight per (Hz x error) every 4 steps
-    double to_decoder;                 // decoder per float weight: scale / per_spike
+    double decay2, mag;  // trace: x <- decay2 x + mag per marked window
+    double rate;         // float: weight per (Hz x error) every 4 steps
+    double to_decoder;   // decoder per float weight: scale / per_spike
     // The readout block is one piece (map_model refuses to split a learning block): its
     // weights at pool[offset + j * 2 dims + c], j the pre neuron, c = 2k (on) or 2k + 1 (off).
     std::size_t offset;
-    double q_per_weight = 1.0;         // integer: q per float weight
-    std::int64_t unit = 1;             // integer: q per mantissa unit
+    double q_per_weight = 1.0;  // integer: q per float weight
+    std::int64_t unit = 1;      // integer: q per mantissa unit
     std::vector<std::uint8_t> marked;
     std::vector<double> trace;
-    std::vector<double> error;         // float error, or the integer error (as a double)
+    std::vector<double> error;  // float error, or the integer error (as a double)
   };
 
   void mark_and_trace(std::uint64_t t, const std::vector<std::uint32_t>& delivered);

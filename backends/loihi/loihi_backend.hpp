@@ -20,7 +20,8 @@ class LoihiBackend final : public Backend {
  public:
   explicit LoihiBackend(bool float_model = false) : float_model_(float_model) {}
   std::string name() const override { return float_model_ ? "loihi_float" : "loihi"; }
-  std::unique_ptr<Simulator> compile(const BuiltModel& model, const BackendOptions& options) const override;
+  std::unique_ptr<Simulator> compile(const BuiltModel& model,
+                                     const BackendOptions& options) const override;
   using Backend::compile;
 
  private:

@@ -13,8 +13,8 @@ namespace nefsim::loihi {
 /// Made by chip_lif or chip_integrate_and_fire, which set the derived fields consistently.
 struct ChipNeuron {
   CompartmentKind kind = CompartmentKind::lif;
-  double retention = 1.0;   // lif: (4096 - decay_v) / 4096 per step
-  int held_steps = 0;       // lif: steps v is held at 0 after a spike (refract_delay - 1)
+  double retention = 1.0;  // lif: (4096 - decay_v) / 4096 per step
+  int held_steps = 0;      // lif: steps v is held at 0 after a spike (refract_delay - 1)
   double dt = 0.001;
   double inv_log_retention = 0.0;  // 1 / ln(retention), precomputed
   /// Spikes per second for input current J (threshold 1).

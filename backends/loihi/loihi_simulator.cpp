@@ -19,16 +19,22 @@ template <class Emu>
 class ChipRuntime {
  public:
   ChipRuntime(std::shared_ptr<const Mapping> m, const BuiltModel& model)
-      : m_(std::move(m)), emu_(*m_), encoder_v_(2 * m_->chip.host_in_size, 0.0),
-        ensemble_of_(emu_.size(), npos), readout_of_(emu_.size(), npos), spikes_(model.ensembles.size(), 0),
+      : m_(std::move(m)),
+        emu_(*m_),
+        encoder_v_(2 * m_->chip.host_in_size, 0.0),
+        ensemble_of_(emu_.size(), npos),
+        readout_of_(emu_.size(), npos),
+        spikes_(model.ensembles.size(), 0),
         readout_overflows_(m_->chip.readouts.size(), 0) {
     const ChipModel& chip = m_->chip;
     for (std::size_t b = 0; b < chip.blocks.size(); ++b)
       if (chip.blocks[b].ensemble != npos)
-        for (std::size_t i = 0; i < chip.blocks[b].size(); ++i) ensemble_of_[emu_.compartment(b, i)] = chip.blocks[b].ensemble;
+        for (std::size_t i = 0; i < chip.blocks[b].size(); ++i)
+          ensemble_of_[emu_.compartment(b, i)] = chip.blocks[b].ensemble;
     for (std::size_t r = 0; r < chip.readouts.size(); ++r)
       if (chip.readouts[r].kind == Readout::Kind::decoded)
-        for (std::size_t i = 0; i < 2 * chip.readouts[r].dims; ++i) readout_of_[emu_.compartment(chip.readouts[r].block, i)] = r;
+        for (std::size_t i = 0; i < 2 * chip.readouts[r].dims; ++i)
+          readout_of_[emu_.compartment(chip.readouts[r].block, i)] = r;
     for (const StateProbe& sp : chip.state_probes) {
       const BuiltProbe& bp = model.probes[sp.probe];
       ProbeData d;
@@ -40,7 +46,8 @@ class ChipRuntime {
       period_.push_back(bp.period_steps);
       column_.emplace_back(emu_.size(), -1);
       for (std::size_t k = 0; k < sp.compartments.size(); ++k)
-        column_.back()[emu_.compartment(sp.block, sp.compartments[k])] = static_cast<std::int32_t>(k);
+        column_.back()[emu_.compartment(sp.block, sp.compartments[k])] =
+            static_cast<std::int32_t>(k);
     }
     for (const WeightProbe& wp : chip.weight_probes) {
       const BuiltProbe& bp = model.probes[wp.probe];
@@ -56,11 +63,15 @@ class ChipRuntime {
   void reserve(std::size_t steps) {
     double bytes = 0;
     for (std::size_t p = 0; p < probes_.size(); ++p)
-      bytes += static_cast<double>((emu_.counters().steps + steps) / period_[p]) * 8.0 * (1.0 + probes_[p].size);
+      bytes += static_cast<double>((emu_.counters().steps + steps) / period_[p]) * 8.0 *
+               (1.0 + probes_[p].size);
     for (std::size_t p = 0; p < weight_probes_.size(); ++p)
-      bytes += static_cast<double>((emu_.counters().steps + steps) / weight_period_[p]) * 8.0 * (1.0 + weight_probes_[p].size);
-    require_memory(bytes, "recording the chip's probes for " + std::to_string(steps) + " more steps");
-    for (std::size_t p = 0; p < probes_.size(); ++p) probes_[p].reserve((emu_.counters().steps + steps) / period_[p]);
+      bytes += static_cast<double>((emu_.counters().steps + steps) / weight_period_[p]) * 8.0 *
+               (1.0 + weight_probes_[p].size);
+    require_memory(bytes,
+                   "recording the chip's probes for " + std::to_string(steps) + " more steps");
+    for (std::size_t p = 0; p < probes_.size(); ++p)
+      probes_[p].reserve((emu_.counters().steps + steps) / period_[p]);
     for (std::size_t p = 0; p < weight_probes_.size(); ++p)
       weight_probes_[p].reserve((emu_.counters().steps + steps) / weight_period_[p]);
   }
@@ -178,7 +189,8 @@ class ChipRuntime {
 template <class Emu>
 class ChipNode final : public NodeModel {
  public:
-  ChipNode(std::shared_ptr<ChipRuntime<Emu>> rt, std::size_t in, std::size_t out) : rt_(std::move(rt)), in_(in), out_(out) {}
+  ChipNode(std::shared_ptr<ChipRuntime<Emu>> rt, std::size_t in, std::size_t out)
+      : rt_(std::move(rt)), in_(in), out_(out) {}
   std::size_t size_in() const override { return in_; }
   std::size_t size_out() const override { return out_; }
   bool direct_feedthrough() const override { return false; }
@@ -197,11 +209,12 @@ class LoihiSimulator final : public Simulator {
  public:
   LoihiSimulator(const BuiltModel& model, const ChipProfile& profile)
       : mapping_(std::make_shared<const Mapping>(map_model(model, profile))),
-        runtime_(std::make_shared<ChipRuntime<Emu>>(mapping_, model)), dt_(model.dt) {
+        runtime_(std::make_shared<ChipRuntime<Emu>>(mapping_, model)),
+        dt_(model.dt) {
     const ChipModel& chip = mapping_->chip;
     BuiltModel host = chip.host;
-    host.nodes[chip.chip_node].model =
-        std::make_shared<ChipNode<Emu>>(runtime_, chip.host_in_size + chip.error_in_size, chip.host_out_size);
+    host.nodes[chip.chip_node].model = std::make_shared<ChipNode<Emu>>(
+        runtime_, chip.host_in_size + chip.error_in_size, chip.host_out_size);
     host_ = backend("reference").compile(host);
     merged_.resize(model.probes.size());
     for (std::size_t p = 0; p < model.probes.size(); ++p) merged_[p].name = model.probes[p].name;
@@ -230,24 +243,25 @@ class LoihiSimulator final : public Simulator {
     const EnergyEstimate e = estimate_energy(m.profile, c);
     const auto d = [](std::uint64_t v) { return static_cast<double>(v); };
     const double steps = std::max<double>(1.0, d(c.steps));
-    std::vector<std::pair<std::string, double>> figures{{"cores", d(m.cores)},
-            {"chips", d(m.chips)},
-            {"compartments", d(m.compartments())},
-            {"utilization", m.utilization()},
-            {"synaptic_ops", d(c.synaptic_ops)},
-            {"neuron_updates", d(c.active_updates + c.idle_updates)},
-            {"active_updates", d(c.active_updates)},
-            {"idle_updates", d(c.idle_updates)},
-            {"spikes", d(c.spikes)},
-            {"host_spikes", d(c.host_spikes)},
-            {"routes_within_tile", d(c.routes_within_tile)},
-            {"tile_hops", d(c.hops_east_west + c.hops_north_south)},
-            {"routes_between_chips", d(c.routes_between_chips)},
-            {"energy_total_uj", e.total_pj() * 1e-6},
-            {"energy_per_inference_uj", e.total_pj() * 1e-6 / steps},
-            {"area_theoretical_mm2", m.area_theoretical_mm2()},
-            {"area_experimental_mm2", m.area_experimental_mm2()},
-            {"host_input_saturations", d(runtime_->saturations())}};
+    std::vector<std::pair<std::string, double>> figures{
+        {"cores", d(m.cores)},
+        {"chips", d(m.chips)},
+        {"compartments", d(m.compartments())},
+        {"utilization", m.utilization()},
+        {"synaptic_ops", d(c.synaptic_ops)},
+        {"neuron_updates", d(c.active_updates + c.idle_updates)},
+        {"active_updates", d(c.active_updates)},
+        {"idle_updates", d(c.idle_updates)},
+        {"spikes", d(c.spikes)},
+        {"host_spikes", d(c.host_spikes)},
+        {"routes_within_tile", d(c.routes_within_tile)},
+        {"tile_hops", d(c.hops_east_west + c.hops_north_south)},
+        {"routes_between_chips", d(c.routes_between_chips)},
+        {"energy_total_uj", e.total_pj() * 1e-6},
+        {"energy_per_inference_uj", e.total_pj() * 1e-6 / steps},
+        {"area_theoretical_mm2", m.area_theoretical_mm2()},
+        {"area_experimental_mm2", m.area_experimental_mm2()},
+        {"host_input_saturations", d(runtime_->saturations())}};
     const PesLearning& learning = runtime_->emulator().learning();
     if (!learning.empty()) {
       figures.emplace_back("pes_error_clips", d(learning.error_clips()));
@@ -256,34 +270,45 @@ class LoihiSimulator final : public Simulator {
     return figures;
   }
 
-  const std::vector<std::optional<SolveReport>>* decoder_solves() const override { return &mapping_->chip.solves; }
-  NeuronTuning tuning(std::size_t ensemble) const override { return mapping_->chip.tuning.at(ensemble); }
+  const std::vector<std::optional<SolveReport>>* decoder_solves() const override {
+    return &mapping_->chip.solves;
+  }
+  NeuronTuning tuning(std::size_t ensemble) const override {
+    return mapping_->chip.tuning.at(ensemble);
+  }
 
   std::vector<std::string> warnings() const override {
     std::vector<std::string> w = mapping_->warnings;
     const auto& emu = runtime_->emulator();
     if (emu.learning().error_clips() > 0)
       w.push_back(std::to_string(emu.learning().error_clips()) +
-                  " PES error values beyond +-1.27 were clipped (the chip sends round(100 e) in 8 bits); scale the "
+                  " PES error values beyond +-1.27 were clipped (the chip sends round(100 e) in 8 "
+                  "bits); scale the "
                   "error connection down and the learning rate up by the same factor");
     if (emu.learning().trace_clips() > 0)
       w.push_back(std::to_string(emu.learning().trace_clips()) +
                   " PES traces hit the chip's 7-bit limit (127); lower the learning rate");
     if (emu.learning().weight_clips() > 0)
       w.push_back(std::to_string(emu.learning().weight_clips()) +
-                  " learned weights hit the 8-bit mantissa's limit, so the learned value cannot grow further; "
-                  "`nefsim map` shows each learning synapse's range (keep the learned value within about twice "
+                  " learned weights hit the 8-bit mantissa's limit, so the learned value cannot "
+                  "grow further; "
+                  "`nefsim map` shows each learning synapse's range (keep the learned value within "
+                  "about twice "
                   "its readout scale)");
     const ChipModel& chip = mapping_->chip;
     for (std::size_t r = 0; r < chip.readouts.size(); ++r)
       if (runtime_->readout_overflows()[r] > 0)
-        w.push_back(chip.readouts[r].label + ": on " + std::to_string(runtime_->readout_overflows()[r]) +
-                    " steps a compartment crossed its threshold and read 0 (a step's value beyond " +
-                    format_number(kReadoutThreshold * chip.readouts[r].scale) + "); the decoded value exceeds its "
-                    "readout scale " + format_number(chip.readouts[r].scale) + " by far");
+        w.push_back(
+            chip.readouts[r].label + ": on " + std::to_string(runtime_->readout_overflows()[r]) +
+            " steps a compartment crossed its threshold and read 0 (a step's value beyond " +
+            format_number(kReadoutThreshold * chip.readouts[r].scale) +
+            "); the decoded value exceeds its "
+            "readout scale " +
+            format_number(chip.readouts[r].scale) + " by far");
     if (runtime_->saturations() > 0)
       w.push_back(std::to_string(runtime_->saturations()) +
-                  " host input values beyond the post ensemble's radius saturated the on/off spike encoders "
+                  " host input values beyond the post ensemble's radius saturated the on/off spike "
+                  "encoders "
                   "(one spike per step at most); raise that ensemble's radius");
     return w;
   }
@@ -296,7 +321,8 @@ class LoihiSimulator final : public Simulator {
     const auto& host = host_->probe_data();
     for (std::size_t p = 0; p < merged_.size(); ++p)
       if (chip.host_probe_of[p] != npos) merged_[p] = host[chip.host_probe_of[p]];
-    for (std::size_t s = 0; s < chip.state_probes.size(); ++s) merged_[chip.state_probes[s].probe] = runtime_->probes()[s];
+    for (std::size_t s = 0; s < chip.state_probes.size(); ++s)
+      merged_[chip.state_probes[s].probe] = runtime_->probes()[s];
     for (std::size_t s = 0; s < chip.weight_probes.size(); ++s)
       merged_[chip.weight_probes[s].probe] = runtime_->weight_probes()[s];
   }
@@ -310,7 +336,8 @@ class LoihiSimulator final : public Simulator {
 
 }  // namespace
 
-std::unique_ptr<Simulator> LoihiBackend::compile(const BuiltModel& model, const BackendOptions& options) const {
+std::unique_ptr<Simulator> LoihiBackend::compile(const BuiltModel& model,
+                                                 const BackendOptions& options) const {
   const ChipProfile profile = load_chip_profile(options.chip.empty() ? "loihi1" : options.chip);
   if (float_model_) return std::make_unique<LoihiSimulator<FloatEmulator>>(model, profile);
   return std::make_unique<LoihiSimulator<Emulator>>(model, profile);

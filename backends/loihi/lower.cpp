@@ -29,7 +29,8 @@ constexpr double kDecodeRateLow = 171.2, kDecodeRateHigh = 74.6;
 
 // W with its rows moved down by `offset`, in a matrix of `rows` rows: a host connection's
 // weights placed at its slots in the chip node's input.
-Eigen::SparseMatrix<double> rows_moved(const Eigen::SparseMatrix<double>& W, std::size_t offset, std::size_t rows) {
+Eigen::SparseMatrix<double> rows_moved(const Eigen::SparseMatrix<double>& W, std::size_t offset,
+                                       std::size_t rows) {
   std::vector<Eigen::Triplet<double>> trip;
   for (int col = 0; col < W.outerSize(); ++col)
     for (Eigen::SparseMatrix<double>::InnerIterator it(W, col); it; ++it)
@@ -44,15 +45,16 @@ struct ChipEnsemble {
   ChipNeuron neuron;
   double amplitude = 1.0;
   Eigen::VectorXd intercepts, gain, bias;  // after the intercept limit
-  Eigen::MatrixXd scaled_encoders;  // encoders * gain / radius, with these gains
-  Eigen::VectorXd gain_ratio;       // chip gain / reference gain, for neuron-sink weights
-  std::size_t decode_synapse = npos;  // the shared decode-neuron encoder synapse, once made
-  std::size_t spike_readout = npos;   // the shared spike readout, once made
+  Eigen::MatrixXd scaled_encoders;         // encoders * gain / radius, with these gains
+  Eigen::VectorXd gain_ratio;              // chip gain / reference gain, for neuron-sink weights
+  std::size_t decode_synapse = npos;       // the shared decode-neuron encoder synapse, once made
+  std::size_t spike_readout = npos;        // the shared spike readout, once made
 };
 
 // The neuron types the chip runs, each lowered to its compartments by its own function: a
 // table keyed by type, so that a type the chip cannot run is refused by name.
-using NeuronLowering = ChipNeuron (*)(const NeuronType& type, Block& block, double dt, const std::string& where);
+using NeuronLowering = ChipNeuron (*)(const NeuronType& type, Block& block, double dt,
+                                      const std::string& where);
 
 ChipNeuron lower_lif(const NeuronType& type, Block& block, double dt, const std::string& where) {
   const Lif& lif = static_cast<const Lif&>(type);
@@ -65,7 +67,8 @@ ChipNeuron lower_lif(const NeuronType& type, Block& block, double dt, const std:
   return chip_lif(block.tau_rc, block.tau_ref, dt, where);
 }
 
-ChipNeuron lower_spiking_rectified_linear(const NeuronType&, Block& block, double dt, const std::string&) {
+ChipNeuron lower_spiking_rectified_linear(const NeuronType&, Block& block, double dt,
+                                          const std::string&) {
   block.kind = CompartmentKind::integrate_and_fire;
   return chip_integrate_and_fire(dt);
 }
@@ -86,7 +89,8 @@ ChipNeuron lower_neuron(const NeuronType& type, Block& block, double dt, const s
     if (t.type == std::type_index(typeid(type))) return t.lower(type, block, dt, where);
     names += (names.empty() ? "" : " and ") + std::string(t.name);
   }
-  throw BuildError("loihi: " + where + ": neuron type '" + type.name() + "' cannot run on the chip (it runs " + names + ")");
+  throw BuildError("loihi: " + where + ": neuron type '" + type.name() +
+                   "' cannot run on the chip (it runs " + names + ")");
 }
 
 class Lowering {
@@ -144,12 +148,14 @@ class Lowering {
       try {
         b.neuron->gain_bias(b.max_rates, ce.intercepts, ce.gain, ce.bias);
       } catch (const ValidationError& e) {
-        throw BuildError("loihi: " + where + ": limiting intercepts to " + format_number(kInterceptLimit) +
-                         " needs new gains, but " + e.attr() + ": " + e.message() +
-                         " (an explicit gain and bias that never fire cannot be re-tuned for the chip)");
+        throw BuildError(
+            "loihi: " + where + ": limiting intercepts to " + format_number(kInterceptLimit) +
+            " needs new gains, but " + e.attr() + ": " + e.message() +
+            " (an explicit gain and bias that never fire cannot be re-tuned for the chip)");
       }
       chip_.warnings.push_back(where + ": " + std::to_string(clipped) + " intercepts above " +
-                               format_number(kInterceptLimit) + " limited to it (as nengo-loihi does), changing their gains");
+                               format_number(kInterceptLimit) +
+                               " limited to it (as nengo-loihi does), changing their gains");
     } else {
       ce.gain = b.gain;
       ce.bias = b.bias;
@@ -157,9 +163,10 @@ class Lowering {
     ce.gain_ratio = ce.gain.cwiseQuotient(b.gain);
     ce.scaled_encoders = b.encoders.array().colwise() * (ce.gain.array() / b.radius);
     blk.bias = ce.bias;
-    chip_.tuning.push_back({ce.gain, ce.bias, [neuron = ce.neuron](const double* J, double* out, std::size_t k) {
-                              neuron.rates(J, out, k);
-                            }});
+    chip_.tuning.push_back(
+        {ce.gain, ce.bias, [neuron = ce.neuron](const double* J, double* out, std::size_t k) {
+           neuron.rates(J, out, k);
+         }});
     ce.block = add_block(std::move(blk));
     ens_.push_back(std::move(ce));
   }
@@ -174,7 +181,8 @@ class Lowering {
     return chip_.blocks[block].synapses.size() - 1;
   }
 
-  void add_axon(std::size_t source, std::size_t target, std::size_t synapse, std::vector<std::int32_t> row_of) {
+  void add_axon(std::size_t source, std::size_t target, std::size_t synapse,
+                std::vector<std::int32_t> row_of) {
     chip_.axons.push_back({source, target, synapse, std::move(row_of)});
   }
 
@@ -193,18 +201,21 @@ class Lowering {
       return;
     }
     if (b.tau_s != tau)
-      throw BuildError("loihi: block '" + b.name + "': " + source + " needs an input filter of " + format_number(tau) +
-                       " s but " + b.tau_s_source + " set " + format_number(b.tau_s) +
-                       " s; a chip compartment has one current filter, so give them the same synapse");
+      throw BuildError(
+          "loihi: block '" + b.name + "': " + source + " needs an input filter of " +
+          format_number(tau) + " s but " + b.tau_s_source + " set " + format_number(b.tau_s) +
+          " s; a chip compartment has one current filter, so give them the same synapse");
   }
 
   double chip_tau(const BuiltConnection& c) const {
     if (c.synapse.kind == Synapse::Kind::alpha)
-      throw BuildError("loihi: " + conn_name(c) + ": an Alpha synapse cannot run on the chip (its compartments have one "
+      throw BuildError("loihi: " + conn_name(c) +
+                       ": an Alpha synapse cannot run on the chip (its compartments have one "
                        "first-order current filter); use a Lowpass synapse");
     if (c.delay_steps > 0)
       throw BuildError("loihi: " + conn_name(c) + ": a delay of " + std::to_string(c.delay_steps) +
-                       " steps cannot run on the chip (the emulator, like nengo-loihi's, has no synaptic delays)");
+                       " steps cannot run on the chip (the emulator, like nengo-loihi's, has no "
+                       "synaptic delays)");
     return c.synapse.kind == Synapse::Kind::lowpass ? c.synapse.tau : 0.0;
   }
 
@@ -242,7 +253,8 @@ class Lowering {
 
   // The host's side of a connection that reads the chip's outputs [slot, slot + size): from
   // the chip node (numbered in finish_host) through W, with the connection's sink and synapse.
-  BuiltConnection from_chip(const BuiltConnection& c, std::size_t slot, std::size_t size, Eigen::SparseMatrix<double> W) const {
+  BuiltConnection from_chip(const BuiltConnection& c, std::size_t slot, std::size_t size,
+                            Eigen::SparseMatrix<double> W) const {
     NodeConnection source{npos, std::vector<std::size_t>(size), {}};
     for (std::size_t k = 0; k < size; ++k) source.slice[k] = slot + k;
     BuiltConnection h;
@@ -267,13 +279,17 @@ class Lowering {
       if (!learned) continue;
       const Synapse& pre_synapse = learned->rule.pre_synapse;
       if (pre_synapse.kind != Synapse::Kind::lowpass)
-        throw BuildError("loihi: " + conn_name(c) + ": PES on the chip needs a Lowpass pre_synapse (the chip's trace is a "
-                         "first-order filter), got " + pre_synapse.describe());
+        throw BuildError("loihi: " + conn_name(c) +
+                         ": PES on the chip needs a Lowpass pre_synapse (the chip's trace is a "
+                         "first-order filter), got " +
+                         pre_synapse.describe());
       if (pre_synapse.tau < m_.dt)
-        throw BuildError("loihi: " + conn_name(c) + ": the pre_synapse tau " + format_number(pre_synapse.tau) +
-                         " s is below the step " + format_number(m_.dt) + " s, too short for the chip's trace");
+        throw BuildError("loihi: " + conn_name(c) + ": the pre_synapse tau " +
+                         format_number(pre_synapse.tau) + " s is below the step " +
+                         format_number(m_.dt) + " s, too short for the chip's trace");
       if (c.sink == SinkKind::neurons)
-        throw BuildError("loihi: " + conn_name(c) + ": PES into an ensemble's neurons cannot run on the chip (nengo-loihi "
+        throw BuildError("loihi: " + conn_name(c) +
+                         ": PES into an ensemble's neurons cannot run on the chip (nengo-loihi "
                          "refuses it too); learn into the ensemble or a node");
       LearningSynapse ls;
       ls.label = conn_name(c);
@@ -300,15 +316,15 @@ class Lowering {
                c.kind);
   }
 
-  static bool chip_sink(const BuiltConnection& c) { return c.sink == SinkKind::ensemble || c.sink == SinkKind::neurons; }
+  static bool chip_sink(const BuiltConnection& c) {
+    return c.sink == SinkKind::ensemble || c.sink == SinkKind::neurons;
+  }
   // Spikes carry no 1/dt height on the chip: weights absorb it (and the amplitude).
   double per_spike(std::size_t ensemble) const { return ens_[ensemble].amplitude / m_.dt; }
 
   void node_connection(const BuiltConnection& c) {
-    if (chip_sink(c))
-      host_input(c);
-    else
-      chip_.host.connections.push_back(host_copy(c));
+    if (chip_sink(c)) host_input(c);
+    else chip_.host.connections.push_back(host_copy(c));
   }
 
   void decoded_connection(std::size_t ci, const DecodedConnection& d) {
@@ -319,7 +335,8 @@ class Lowering {
     } else if (c.sink == SinkKind::ensemble) {
       decoded_to_ensemble(c, d.ensemble, d.problem->transform * D);
     } else {
-      const Eigen::MatrixXd W = ens_[c.sink_index].gain_ratio.asDiagonal() * (d.problem->transform * D);
+      const Eigen::MatrixXd W =
+          ens_[c.sink_index].gain_ratio.asDiagonal() * (d.problem->transform * D);
       direct_weights(c, d.ensemble, W);
     }
   }
@@ -340,22 +357,25 @@ class Lowering {
     const auto& prob = *d.problem;
     SolveInfo info;
     const Eigen::MatrixXd D = chip_decoders(m_.connections[ci], d, prob.targets, info);
-    chip_.solves[ci] = SolveReport{info.rmses, info.seconds, static_cast<std::size_t>(prob.eval_points.rows()),
-                                   prob.solver->describe(), info.method};
+    chip_.solves[ci] =
+        SolveReport{info.rmses, info.seconds, static_cast<std::size_t>(prob.eval_points.rows()),
+                    prob.solver->describe(), info.method};
     return D;
   }
 
   // Decoders of the connection's pre for `targets` at its eval points, on the chip's curves.
-  Eigen::MatrixXd chip_decoders(const BuiltConnection& c, const DecodedConnection& d, const Eigen::MatrixXd& targets,
-                                SolveInfo& info) {
+  Eigen::MatrixXd chip_decoders(const BuiltConnection& c, const DecodedConnection& d,
+                                const Eigen::MatrixXd& targets, SolveInfo& info) {
     const ChipEnsemble& pre = ens_[d.ensemble];
     const auto& prob = *d.problem;
-    const TuningCurves tuning{m_.ensembles[d.ensemble].encoders, pre.intercepts, pre.scaled_encoders, pre.bias,
-                              [&](const double* J, double* out, std::size_t k) { pre.neuron.rates(J, out, k); }};
+    const TuningCurves tuning{
+        m_.ensembles[d.ensemble].encoders, pre.intercepts, pre.scaled_encoders, pre.bias,
+        [&](const double* J, double* out, std::size_t k) { pre.neuron.rates(J, out, k); }};
     try {
       return cache_.solve(d.ensemble, *prob.solver, tuning, prob.eval_points, targets, info);
     } catch (const Error& e) {
-      throw BuildError("loihi: " + conn_name(c) + ": decoder solve against the chip's tuning curves failed: " + e.what());
+      throw BuildError("loihi: " + conn_name(c) +
+                       ": decoder solve against the chip's tuning curves failed: " + e.what());
     }
   }
 
@@ -363,9 +383,10 @@ class Lowering {
   // decoded values (d x n, per Nengo spike output) over `scale`, fed by the pre's neurons
   // through synapse `syn` (its weights filled here), and d slots in the chip's host output.
   // Returns the block; its slot is readouts.back().slot.
-  std::size_t readout(const std::string& name, std::size_t pre_ensemble, const Eigen::MatrixXd& D, double scale,
-                      BlockSynapse syn) {
-    const std::size_t d = static_cast<std::size_t>(D.rows()), n = static_cast<std::size_t>(D.cols());
+  std::size_t readout(const std::string& name, std::size_t pre_ensemble, const Eigen::MatrixXd& D,
+                      double scale, BlockSynapse syn) {
+    const std::size_t d = static_cast<std::size_t>(D.rows()),
+                      n = static_cast<std::size_t>(D.cols());
     const double per = per_spike(pre_ensemble);
     Block blk;
     blk.name = name;
@@ -376,13 +397,16 @@ class Lowering {
     blk.tau_s_source = "its readout";
     syn.weights.resize(static_cast<Eigen::Index>(n), static_cast<Eigen::Index>(2 * d));
     for (std::size_t k = 0; k < d; ++k) {
-      syn.weights.col(static_cast<Eigen::Index>(2 * k)) = D.row(static_cast<Eigen::Index>(k)).transpose() * (per / scale);
-      syn.weights.col(static_cast<Eigen::Index>(2 * k + 1)) = -syn.weights.col(static_cast<Eigen::Index>(2 * k));
+      syn.weights.col(static_cast<Eigen::Index>(2 * k)) =
+          D.row(static_cast<Eigen::Index>(k)).transpose() * (per / scale);
+      syn.weights.col(static_cast<Eigen::Index>(2 * k + 1)) =
+          -syn.weights.col(static_cast<Eigen::Index>(2 * k));
     }
     blk.synapses.push_back(std::move(syn));
     const std::size_t b = add_block(std::move(blk));
     add_axon(ens_[pre_ensemble].block, b, 0, identity_rows(n));
-    chip_.readouts.push_back({Readout::Kind::decoded, chip_.blocks[b].name, b, chip_.host_out_size, d, scale});
+    chip_.readouts.push_back(
+        {Readout::Kind::decoded, chip_.blocks[b].name, b, chip_.host_out_size, d, scale});
     chip_.host_out_size += d;
     return b;
   }
@@ -401,21 +425,25 @@ class Lowering {
     const std::size_t d = learn.rows.size(), n = pre.n_neurons;
     const Eigen::MatrixXd transform(dec.problem->transform);  // small: the learned rows x d
     Eigen::MatrixXd T(static_cast<Eigen::Index>(d), transform.cols());
-    for (std::size_t r = 0; r < d; ++r) T.row(static_cast<Eigen::Index>(r)) = transform.row(static_cast<Eigen::Index>(learn.rows[r]));
+    for (std::size_t r = 0; r < d; ++r)
+      T.row(static_cast<Eigen::Index>(r)) = transform.row(static_cast<Eigen::Index>(learn.rows[r]));
     const Eigen::MatrixXd initial = T * resolve(ci, dec);  // L at t = 0, on the chip's curves
     // The readout's scale: the largest target, the pre's radius or a post ensemble's, so that
     // learned values within it keep the readout well below its threshold.
     double scale = pre.radius;
-    if (dec.problem->targets.size()) scale = std::max(scale, (dec.problem->targets * T.transpose()).cwiseAbs().maxCoeff());
+    if (dec.problem->targets.size())
+      scale = std::max(scale, (dec.problem->targets * T.transpose()).cwiseAbs().maxCoeff());
     if (c.sink == SinkKind::ensemble) scale = std::max(scale, m_.ensembles[c.sink_index].radius);
     // Learned weights must fit the 8-bit mantissa: it covers twice the weights that decode
     // the pre's value at full scale (its identity decoders), or the initial ones if larger.
     SolveInfo info;
     const Eigen::MatrixXd unit = chip_decoders(c, dec, dec.problem->eval_points / pre.radius, info);
     BlockSynapse syn{c.label + " (learning decoders)", ci, {}};
-    syn.weight_limit = std::max(2.0 * unit.cwiseAbs().maxCoeff(), initial.cwiseAbs().maxCoeff() / scale) * per;
+    syn.weight_limit =
+        std::max(2.0 * unit.cwiseAbs().maxCoeff(), initial.cwiseAbs().maxCoeff() / scale) * per;
     syn.learning = true;
-    const std::size_t b = readout(c.label + ": learning readout", dec.ensemble, initial, scale, std::move(syn));
+    const std::size_t b =
+        readout(c.label + ": learning readout", dec.ensemble, initial, scale, std::move(syn));
     const std::size_t slot = chip_.readouts.back().slot;
 
     LearningSynapse& ls = chip_.learning[learning_of_[ci]];
@@ -431,14 +459,15 @@ class Lowering {
     // On the host: readout slot r goes to the post's row rows[r].
     const std::size_t sink_size = static_cast<std::size_t>(c.weights.rows());
     std::vector<Eigen::Triplet<double>> trip;
-    for (std::size_t r = 0; r < d; ++r) trip.emplace_back(static_cast<int>(learn.rows[r]), static_cast<int>(r), learn.row_scale[static_cast<Eigen::Index>(r)]);
-    Eigen::SparseMatrix<double> W(static_cast<Eigen::Index>(sink_size), static_cast<Eigen::Index>(d));
+    for (std::size_t r = 0; r < d; ++r)
+      trip.emplace_back(static_cast<int>(learn.rows[r]), static_cast<int>(r),
+                        learn.row_scale[static_cast<Eigen::Index>(r)]);
+    Eigen::SparseMatrix<double> W(static_cast<Eigen::Index>(sink_size),
+                                  static_cast<Eigen::Index>(d));
     W.setFromTriplets(trip.begin(), trip.end());
     BuiltConnection h = from_chip(c, slot, d, std::move(W));
-    if (c.sink == SinkKind::ensemble)
-      host_input(h, ci);
-    else
-      chip_.host.connections.push_back(std::move(h));
+    if (c.sink == SinkKind::ensemble) host_input(h, ci);
+    else chip_.host.connections.push_back(std::move(h));
   }
 
   // An error into a learning rule: computed on the host (from a node, or from an ensemble
@@ -450,13 +479,16 @@ class Lowering {
                    [&](const DecodedConnection& d) { decoded_readout(c, d, resolve(ci, d)); },
                    [&](const NeuronConnection& n) { spike_readout(c, n.ensemble); },
                    // The graph check refuses a learning connection as an error.
-                   [&](const LearnedConnection&) { throw InternalError("a learning connection feeds a learning rule"); },
+                   [&](const LearnedConnection&) {
+                     throw InternalError("a learning connection feeds a learning rule");
+                   },
                },
                c.kind);
     BuiltConnection& h = chip_.host.connections.back();
     h.sink = SinkKind::node;
     h.sink_index = npos;
-    error_hosts_.push_back({chip_.host.connections.size() - 1, chip_.learning[learning_of_[c.sink_index]].error_slot});
+    error_hosts_.push_back(
+        {chip_.host.connections.size() - 1, chip_.learning[learning_of_[c.sink_index]].error_slot});
   }
 
   // Node -> ensemble: the host applies transform, function, synapse and 1/radius, then
@@ -465,7 +497,8 @@ class Lowering {
   void host_input(const BuiltConnection& c) { host_input(c, connection_index(c)); }
   void host_input(const BuiltConnection& c, std::size_t index) {
     if (c.sink == SinkKind::neurons)
-      throw BuildError("loihi: " + conn_name(c) + ": a node cannot drive an ensemble's neurons on the chip; connect it "
+      throw BuildError("loihi: " + conn_name(c) +
+                       ": a node cannot drive an ensemble's neurons on the chip; connect it "
                        "to the ensemble (its value is spike-encoded on the host)");
     const std::size_t e = c.sink_index;
     const BuiltEnsemble& post = m_.ensembles[e];
@@ -480,11 +513,13 @@ class Lowering {
     const ChipEnsemble& ce = ens_[e];
     Eigen::MatrixXd rows(2 * d, post.n_neurons);
     for (std::size_t k = 0; k < d; ++k) {
-      const Eigen::VectorXd enc = post.encoders.col(static_cast<Eigen::Index>(k)).cwiseProduct(ce.gain);
+      const Eigen::VectorXd enc =
+          post.encoders.col(static_cast<Eigen::Index>(k)).cwiseProduct(ce.gain);
       rows.row(static_cast<Eigen::Index>(2 * k)) = enc.transpose();
       rows.row(static_cast<Eigen::Index>(2 * k + 1)) = -enc.transpose();
     }
-    const std::size_t syn = add_synapse(ce.block, {c.label + " (host input)", index, std::move(rows)});
+    const std::size_t syn =
+        add_synapse(ce.block, {c.label + " (host input)", index, std::move(rows)});
     set_filter(ce.block, kDecodeTau, "the host input " + conn_name(c));
     chip_.inputs.push_back({c.label, slot, d, ce.block, syn});
   }
@@ -495,14 +530,19 @@ class Lowering {
 
   // Ensemble -> host (a node or a probe): a readout of the decoded value; the host applies
   // the transform and the connection's synapse.
-  void decoded_readout(const BuiltConnection& c, const DecodedConnection& d, const Eigen::MatrixXd& D) {
+  void decoded_readout(const BuiltConnection& c, const DecodedConnection& d,
+                       const Eigen::MatrixXd& D) {
     // The readout's values stay near +-1 whatever the function's range (nengo-loihi divides
     // by the radius, which a function such as x^2 can exceed).
-    const double max_target = d.problem->targets.size() ? d.problem->targets.cwiseAbs().maxCoeff() : 0.0;
+    const double max_target =
+        d.problem->targets.size() ? d.problem->targets.cwiseAbs().maxCoeff() : 0.0;
     const double scale = max_target > 0 ? max_target : 1.0;
-    const std::string name = (c.sink == SinkKind::probe ? "probe " + m_.probes[c.sink_index].name : c.label) + ": readout";
+    const std::string name =
+        (c.sink == SinkKind::probe ? "probe " + m_.probes[c.sink_index].name : c.label) +
+        ": readout";
     readout(name, d.ensemble, D, scale, {c.label + " (decoders)", connection_index(c), {}});
-    chip_.host.connections.push_back(from_chip(c, chip_.readouts.back().slot, static_cast<std::size_t>(D.rows()), d.problem->transform));
+    chip_.host.connections.push_back(from_chip(
+        c, chip_.readouts.back().slot, static_cast<std::size_t>(D.rows()), d.problem->transform));
   }
 
   // Neurons -> host: the ensemble's spikes (1/dt each) sent to the host once per ensemble,
@@ -512,20 +552,22 @@ class Lowering {
     const std::size_t n = m_.ensembles[ensemble].n_neurons;
     if (pre.spike_readout == npos) {
       pre.spike_readout = chip_.readouts.size();
-      chip_.readouts.push_back({Readout::Kind::spikes, m_.ensembles[ensemble].name + " spikes", pre.block,
-                                chip_.host_out_size, n, pre.amplitude / m_.dt});
+      chip_.readouts.push_back({Readout::Kind::spikes, m_.ensembles[ensemble].name + " spikes",
+                                pre.block, chip_.host_out_size, n, pre.amplitude / m_.dt});
       chip_.host_out_size += n;
     }
-    chip_.host.connections.push_back(from_chip(c, chip_.readouts[pre.spike_readout].slot, n, c.weights));
+    chip_.host.connections.push_back(
+        from_chip(c, chip_.readouts[pre.spike_readout].slot, n, c.weights));
   }
 
   // Pre spikes straight into the post compartments: W (n_post x n_pre, in current units of
   // the post neurons per unit of Nengo spike output) times the spike's worth.
-  void direct_weights(const BuiltConnection& c, std::size_t pre_ensemble, const Eigen::MatrixXd& W) {
+  void direct_weights(const BuiltConnection& c, std::size_t pre_ensemble,
+                      const Eigen::MatrixXd& W) {
     const double tau = chip_tau(c);
     const std::size_t post = ens_[c.sink_index].block, pre = ens_[pre_ensemble].block;
-    const std::size_t syn =
-        add_synapse(post, {c.label + " (weights)", connection_index(c), W.transpose() * per_spike(pre_ensemble)});
+    const std::size_t syn = add_synapse(post, {c.label + " (weights)", connection_index(c),
+                                               W.transpose() * per_spike(pre_ensemble)});
     set_filter(post, tau, conn_name(c));
     add_axon(pre, post, syn, identity_rows(static_cast<std::size_t>(W.cols())));
   }
@@ -554,8 +596,10 @@ class Lowering {
     for (std::size_t a = 0; a < dims.size(); ++a)
       for (int p = 0; p < kDecodePairs; ++p) {
         const std::size_t on = a * per_dim + 2 * static_cast<std::size_t>(p), off = on + 1;
-        blk.bias[static_cast<Eigen::Index>(on)] = blk.bias[static_cast<Eigen::Index>(off)] = dn_bias_[p];
-        const Eigen::VectorXd col = W.row(static_cast<Eigen::Index>(dims[a])).transpose() * (dn_gain_[p] * per_spike / post.radius);
+        blk.bias[static_cast<Eigen::Index>(on)] = blk.bias[static_cast<Eigen::Index>(off)] =
+            dn_bias_[p];
+        const Eigen::VectorXd col = W.row(static_cast<Eigen::Index>(dims[a])).transpose() *
+                                    (dn_gain_[p] * per_spike / post.radius);
         w.col(static_cast<Eigen::Index>(on)) = col;
         w.col(static_cast<Eigen::Index>(off)) = -col;
         to_post[on] = static_cast<std::int32_t>(2 * dims[a]);
@@ -570,11 +614,13 @@ class Lowering {
     if (ce.decode_synapse == npos) {
       Eigen::MatrixXd rows(2 * post.dimensions, post.n_neurons);
       for (std::size_t k = 0; k < post.dimensions; ++k) {
-        const Eigen::VectorXd enc = post.encoders.col(static_cast<Eigen::Index>(k)).cwiseProduct(ce.gain) * dn_scale_;
+        const Eigen::VectorXd enc =
+            post.encoders.col(static_cast<Eigen::Index>(k)).cwiseProduct(ce.gain) * dn_scale_;
         rows.row(static_cast<Eigen::Index>(2 * k)) = enc.transpose();
         rows.row(static_cast<Eigen::Index>(2 * k + 1)) = -enc.transpose();
       }
-      ce.decode_synapse = add_synapse(ce.block, {post.name + " decode-neuron encoders", npos, std::move(rows)});
+      ce.decode_synapse =
+          add_synapse(ce.block, {post.name + " decode-neuron encoders", npos, std::move(rows)});
     }
     set_filter(ce.block, kDecodeTau, "the decode neurons of " + conn_name(c));
     add_axon(dn, ce.block, ce.decode_synapse, std::move(to_post));
@@ -599,7 +645,8 @@ class Lowering {
       W = rows_moved(W, chip_.host_in_size + slot, in_size);
     }
     for (BuiltConnection& c : h.connections) {
-      if (auto* source = std::get_if<NodeConnection>(&c.kind); source && source->node == npos) source->node = chip_.chip_node;
+      if (auto* source = std::get_if<NodeConnection>(&c.kind); source && source->node == npos)
+        source->node = chip_.chip_node;
       if (c.sink_index == npos) {
         c.sink_index = chip_.chip_node;
         c.weights.conservativeResize(static_cast<Eigen::Index>(in_size), c.weights.cols());

@@ -1,7 +1,6 @@
-#include "nefsim/backends/loihi_report.hpp"
-
 #include "learning.hpp"
 #include "mapping.hpp"
+#include "nefsim/backends/loihi_report.hpp"
 
 namespace nefsim::loihi {
 
@@ -30,10 +29,13 @@ MapReport map_report(const BuiltModel& model, const std::string& chip) {
     const PieceResources& res = m.pieces[i].resources;
     r.blocks.push_back({b.name, b.object, pc.index + 1, pc.of, res.compartments, res.input_axons,
                         res.output_axon_slots, res.synapse_bits, m.pieces[i].core});
-    const std::string where = pc.of > 1 ? b.name + " " + std::to_string(pc.index + 1) + "/" + std::to_string(pc.of) : b.name;
+    const std::string where =
+        pc.of > 1 ? b.name + " " + std::to_string(pc.index + 1) + "/" + std::to_string(pc.of)
+                  : b.name;
     for (std::size_t s = 0; s < b.synapses.size(); ++s) {
       const DiscreteSynapse& ds = m.pieces[i].discrete.synapses[s];
-      r.synapses.push_back({b.synapses[s].label, where, ds.weight_exp, ds.rmse, ds.max_abs, ds.zeroed});
+      r.synapses.push_back(
+          {b.synapses[s].label, where, ds.weight_exp, ds.rmse, ds.max_abs, ds.zeroed});
     }
   }
   for (std::size_t c = 0; c < model.connections.size(); ++c)
@@ -42,10 +44,11 @@ MapReport map_report(const BuiltModel& model, const std::string& chip) {
   const std::vector<double> mags = pes_trace_increments(m);
   for (std::size_t k = 0; k < m.chip.learning.size(); ++k) {
     const LearningSynapse& ls = m.chip.learning[k];
-    const DiscreteSynapse& ds = m.pieces[m.block_first_piece[ls.block]].discrete.synapses[ls.synapse];
+    const DiscreteSynapse& ds =
+        m.pieces[m.block_first_piece[ls.block]].discrete.synapses[ls.synapse];
     const double step = ds.unit / ds.q_per_weight;
-    r.learning.push_back({ls.label, model.connections[ls.connection].learned()->rule.describe(), ls.scale, step,
-                          127.0 * step, mags[k]});
+    r.learning.push_back({ls.label, model.connections[ls.connection].learned()->rule.describe(),
+                          ls.scale, step, 127.0 * step, mags[k]});
   }
   r.warnings = m.warnings;
   return r;

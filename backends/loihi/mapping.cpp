@@ -1,8 +1,8 @@
 #include "mapping.hpp"
 
-#include "learning.hpp"
-
 #include <chrono>
+
+#include "learning.hpp"
 
 namespace nefsim::loihi {
 
@@ -13,7 +13,9 @@ std::size_t Mapping::compartments() const {
 }
 
 double Mapping::utilization() const {
-  return cores ? static_cast<double>(compartments()) / (static_cast<double>(cores) * profile.compartments_per_core) : 0.0;
+  return cores ? static_cast<double>(compartments()) /
+                     (static_cast<double>(cores) * profile.compartments_per_core)
+               : 0.0;
 }
 
 double Mapping::area_theoretical_mm2() const {

@@ -29,7 +29,7 @@ struct MappedPiece : Piece {
 struct Mapping {
   ChipProfile profile;
   ChipModel chip;
-  std::vector<MappedPiece> pieces;            // block order; a block's pieces are consecutive
+  std::vector<MappedPiece> pieces;             // block order; a block's pieces are consecutive
   std::vector<std::size_t> block_first_piece;  // per block, and one past the end
   std::size_t cores = 0, chips = 0;
   double map_seconds = 0.0;

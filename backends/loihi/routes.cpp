@@ -3,8 +3,9 @@
 namespace nefsim::loihi {
 namespace {
 
-void add_routes(const Mapping& m, RouteTable& t, std::vector<std::vector<Route>>& out, std::size_t block,
-                std::size_t synapse, std::size_t row, std::size_t source_core, std::size_t source_slot) {
+void add_routes(const Mapping& m, RouteTable& t, std::vector<std::vector<Route>>& out,
+                std::size_t block, std::size_t synapse, std::size_t row, std::size_t source_core,
+                std::size_t source_slot) {
   const ChipProfile& prof = m.profile;
   const auto per_chip = static_cast<std::size_t>(prof.cores_per_chip);
   const auto per_tile = static_cast<std::size_t>(prof.cores_per_tile);
@@ -35,7 +36,8 @@ void add_routes(const Mapping& m, RouteTable& t, std::vector<std::vector<Route>>
   }
 }
 
-void flatten(const std::vector<std::vector<Route>>& lists, std::vector<Route>& routes, std::vector<std::uint32_t>& start) {
+void flatten(const std::vector<std::vector<Route>>& lists, std::vector<Route>& routes,
+             std::vector<std::uint32_t>& start) {
   start.assign(1, 0);
   for (const auto& l : lists) {
     routes.insert(routes.end(), l.begin(), l.end());
@@ -49,7 +51,8 @@ RouteTable build_routes(const Mapping& m) {
   const ChipModel& chip = m.chip;
   RouteTable t;
   t.block_base.assign(chip.blocks.size() + 1, 0);
-  for (std::size_t b = 0; b < chip.blocks.size(); ++b) t.block_base[b + 1] = t.block_base[b] + chip.blocks[b].size();
+  for (std::size_t b = 0; b < chip.blocks.size(); ++b)
+    t.block_base[b + 1] = t.block_base[b] + chip.blocks[b].size();
   t.synapse_offset.resize(m.pieces.size());
   for (std::size_t p = 0; p < m.pieces.size(); ++p)
     for (const BlockSynapse& s : chip.blocks[m.pieces[p].block].synapses) {
@@ -67,12 +70,14 @@ RouteTable build_routes(const Mapping& m) {
     for (std::size_t i = 0; i < a.row_of.size(); ++i)
       if (a.row_of[i] >= 0) {
         const std::size_t c = t.block_base[a.source] + i;
-        add_routes(m, t, per_source, a.target, a.synapse, static_cast<std::size_t>(a.row_of[i]), core_of[c], c);
+        add_routes(m, t, per_source, a.target, a.synapse, static_cast<std::size_t>(a.row_of[i]),
+                   core_of[c], c);
       }
   for (const HostInput& in : chip.inputs)
     for (std::size_t k = 0; k < in.dims; ++k)
       for (std::size_t pol = 0; pol < 2; ++pol)
-        add_routes(m, t, per_host, in.target, in.synapse, 2 * k + pol, npos, 2 * (in.slot + k) + pol);
+        add_routes(m, t, per_host, in.target, in.synapse, 2 * k + pol, npos,
+                   2 * (in.slot + k) + pol);
   flatten(per_source, t.routes, t.route_start);
   flatten(per_host, t.host_routes, t.host_route_start);
   return t;

@@ -20,7 +20,7 @@ struct Route {
 };
 
 struct RouteTable {
-  std::vector<std::size_t> block_base;                 // per block, and one past the end
+  std::vector<std::size_t> block_base;                   // per block, and one past the end
   std::vector<std::vector<std::size_t>> synapse_offset;  // per piece and synapse, into the pool
   std::size_t pool_size = 0;
   std::vector<Route> routes, host_routes;
@@ -34,7 +34,8 @@ RouteTable build_routes(const Mapping& m);
 /// and of the host spikes into q, counting synaptic events and routes into `c`.
 template <class Weight, class Acc, class Counters>
 void deliver_spikes(const RouteTable& t, const std::vector<std::uint32_t>& spiked,
-                    const std::vector<std::uint32_t>& host_spiked, const Weight* pool, Acc* q, Counters& c) {
+                    const std::vector<std::uint32_t>& host_spiked, const Weight* pool, Acc* q,
+                    Counters& c) {
   const auto add_row = [&](const Route& rt) {
     const Weight* w = pool + rt.weights;
     Acc* qq = q + rt.q_start;
@@ -51,7 +52,8 @@ void deliver_spikes(const RouteTable& t, const std::vector<std::uint32_t>& spike
       c.hops_north_south += rt.hops_ns;
     }
   for (const std::uint32_t a : host_spiked) {
-    for (std::uint32_t r = t.host_route_start[a]; r < t.host_route_start[a + 1]; ++r) add_row(t.host_routes[r]);
+    for (std::uint32_t r = t.host_route_start[a]; r < t.host_route_start[a + 1]; ++r)
+      add_row(t.host_routes[r]);
     ++c.host_spikes;
   }
 }

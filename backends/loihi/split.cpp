@@ -46,8 +46,10 @@ static void count_resources(Mapping& m) {
   }
   // Output slots: one per (source compartment with an axon, target piece) pair.
   for (const Axon& a : chip.axons) {
-    const std::size_t target_pieces = m.block_first_piece[a.target + 1] - m.block_first_piece[a.target];
-    for (std::size_t p = m.block_first_piece[a.source]; p < m.block_first_piece[a.source + 1]; ++p) {
+    const std::size_t target_pieces =
+        m.block_first_piece[a.target + 1] - m.block_first_piece[a.target];
+    for (std::size_t p = m.block_first_piece[a.source]; p < m.block_first_piece[a.source + 1];
+         ++p) {
       const Piece& pc = m.pieces[p];
       std::size_t used = 0;
       for (std::size_t i = pc.first; i < pc.first + pc.count; ++i) used += a.row_of[i] >= 0;
@@ -60,7 +62,8 @@ static void rebuild(Mapping& m, const std::vector<std::size_t>& pieces_of) {
   m.pieces.clear();
   m.block_first_piece.assign(1, 0);
   for (std::size_t b = 0; b < m.chip.blocks.size(); ++b) {
-    for (const Piece& p : cut(b, m.chip.blocks[b].size(), pieces_of[b])) m.pieces.push_back({p, {}, {}, 0});
+    for (const Piece& p : cut(b, m.chip.blocks[b].size(), pieces_of[b]))
+      m.pieces.push_back({p, {}, {}, 0});
     m.block_first_piece.push_back(m.pieces.size());
   }
   count_resources(m);
@@ -71,7 +74,8 @@ void split_blocks(Mapping& m) {
   const auto limit = [](double v) { return static_cast<std::size_t>(v); };
   std::vector<std::size_t> pieces_of(m.chip.blocks.size());
   for (std::size_t b = 0; b < m.chip.blocks.size(); ++b)
-    pieces_of[b] = std::max<std::size_t>(1, ceil_div(m.chip.blocks[b].size(), limit(prof.compartments_per_core)));
+    pieces_of[b] = std::max<std::size_t>(
+        1, ceil_div(m.chip.blocks[b].size(), limit(prof.compartments_per_core)));
   // Grow the piece count of any block whose pieces overflow, until nothing changes: a
   // target's cut changes its sources' output slots, hence the loop.
   for (bool changed = true; changed;) {
@@ -87,7 +91,8 @@ void split_blocks(Mapping& m) {
                          r.synapse_bits / prof.synapse_bits_per_core});
       }
       if (over > 1.0 && pieces_of[b] < n) {
-        const auto scaled = static_cast<std::size_t>(std::ceil(static_cast<double>(pieces_of[b]) * over));
+        const auto scaled =
+            static_cast<std::size_t>(std::ceil(static_cast<double>(pieces_of[b]) * over));
         pieces_of[b] = std::min(n, std::max(pieces_of[b] + 1, scaled));
         changed = true;
       }
@@ -98,9 +103,11 @@ void split_blocks(Mapping& m) {
     const std::size_t pieces = m.block_first_piece[ls.block + 1] - m.block_first_piece[ls.block];
     if (pieces > 1)
       throw BuildError("loihi: " + ls.label + ": its learning readout (" +
-                       std::to_string(m.chip.blocks[ls.block].synapses[ls.synapse].weights.rows()) + " pre neurons x " +
-                       std::to_string(m.chip.blocks[ls.block].size()) + " compartments) needs " + std::to_string(pieces) +
-                       " cores, but a learning synapse must fit one; use fewer pre neurons or fewer learned dimensions");
+                       std::to_string(m.chip.blocks[ls.block].synapses[ls.synapse].weights.rows()) +
+                       " pre neurons x " + std::to_string(m.chip.blocks[ls.block].size()) +
+                       " compartments) needs " + std::to_string(pieces) +
+                       " cores, but a learning synapse must fit one; use fewer pre neurons or "
+                       "fewer learned dimensions");
   }
 }
 

@@ -2,8 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
-#include <limits>
 #include <deque>
+#include <limits>
 #include <span>
 #include <string>
 
@@ -44,7 +44,7 @@ struct Conn;
 struct Learner {
   const LearnedConnection* spec;
   Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> L;
-  double alpha;                     // -learning_rate * dt / n
+  double alpha;  // -learning_rate * dt / n
   const EnsembleRun* pre = nullptr;
   FilterState activity_filter;
   std::vector<double> spikes, activity;  // this step's pre outputs (dense), and filtered
@@ -55,7 +55,8 @@ struct Learner {
       : spec(&l),
         L(l.initial),
         alpha(-l.rule.learning_rate * dt / static_cast<double>(l.initial.cols())),
-        activity_filter(discretize(l.rule.pre_synapse, dt), static_cast<std::size_t>(l.initial.cols())),
+        activity_filter(discretize(l.rule.pre_synapse, dt),
+                        static_cast<std::size_t>(l.initial.cols())),
         spikes(static_cast<std::size_t>(l.initial.cols()), 0.0),
         activity(spikes.size(), 0.0),
         error(static_cast<std::size_t>(l.initial.rows()), 0.0) {}
@@ -108,7 +109,8 @@ struct EnsembleRun {
   std::size_t n_active = 0;
   std::vector<Conn*> in_value, in_current, out;
   std::uint64_t spikes = 0;
-  double spikes_per_value = 0;  // dt / amplitude where a step may hold several spikes of a neuron, else 0
+  // dt / amplitude where a step may hold several spikes of a neuron, else 0
+  double spikes_per_value = 0;
 };
 
 struct NodeRun {
@@ -123,9 +125,9 @@ struct NodeRun {
 
 struct ProbeRun {
   const BuiltProbe* built;
-  const Conn* conn = nullptr;         // for connection-fed probes
-  std::vector<std::int32_t> column;   // spike probes: neuron -> recorded column, or -1
-  std::size_t until_sample = 0;       // steps left before the next sample (no modulo per step)
+  const Conn* conn = nullptr;        // for connection-fed probes
+  std::vector<std::int32_t> column;  // spike probes: neuron -> recorded column, or -1
+  std::size_t until_sample = 0;      // steps left before the next sample (no modulo per step)
 };
 
 void add_into(double* dst, const double* src, std::size_t n) {
@@ -161,7 +163,8 @@ class ReferenceSimulator final : public Simulator {
     for (const auto& p : model_.probes) {
       if (p.kind == BuiltProbe::Kind::voltage && !ens_[p.ensemble_index].group->voltage())
         throw BuildError("probe '" + p.name + "': neuron type '" +
-                         model_.ensembles[p.ensemble_index].neuron->name() + "' has no voltage to probe");
+                         model_.ensembles[p.ensemble_index].neuron->name() +
+                         "' has no voltage to probe");
       ProbeRun& r = probes_.emplace_back();
       r.built = &p;
       r.until_sample = p.period_steps;
@@ -187,7 +190,9 @@ class ReferenceSimulator final : public Simulator {
   double dt() const override { return model_.dt; }
   NeuronTuning tuning(std::size_t ensemble) const override {
     const BuiltEnsemble& e = model_.ensembles.at(ensemble);
-    return {e.gain, e.bias, [neuron = e.neuron](const double* J, double* out, std::size_t n) { neuron->rates(J, out, n); }};
+    return {e.gain, e.bias, [neuron = e.neuron](const double* J, double* out, std::size_t n) {
+              neuron->rates(J, out, n);
+            }};
   }
   const std::vector<ProbeData>& probe_data() const override { return data_; }
   std::vector<ProbeData> release_probe_data() override { return std::move(data_); }
@@ -223,11 +228,13 @@ class ReferenceSimulator final : public Simulator {
 
   void wire_node_source(Conn& c, const NodeConnection& n) {
     NodeRun& src = nodes_[n.node];
-    const bool after_advance = c.built->sink == SinkKind::probe && !src.built->direct_feedthrough && src.model->stateful();
+    const bool after_advance =
+        c.built->sink == SinkKind::probe && !src.built->direct_feedthrough && src.model->stateful();
     (after_advance ? src.probes_after_advance : src.outputs).push_back(&c);
     c.node = &n;
     c.node_identity = n.function.empty() && n.slice.size() == src.out.size();
-    for (std::size_t i = 0; c.node_identity && i < n.slice.size(); ++i) c.node_identity = n.slice[i] == i;
+    for (std::size_t i = 0; c.node_identity && i < n.slice.size(); ++i)
+      c.node_identity = n.slice[i] == i;
     c.gathered.assign(n.slice.size(), 0.0);
     c.mapped.assign(static_cast<std::size_t>(c.built->weights.cols()), 0.0);
   }
@@ -236,21 +243,21 @@ class ReferenceSimulator final : public Simulator {
     double bytes = 0;
     for (std::size_t p = 0; p < probes_.size(); ++p) {
       const double samples = static_cast<double>((steps_ + n) / probes_[p].built->period_steps);
-      bytes += samples * 8.0 * (1.0 + (data_[p].sparse ? 1.0 + 12.0 / 8.0 * data_[p].size / 8.0 : data_[p].size));
+      bytes += samples * 8.0 *
+               (1.0 + (data_[p].sparse ? 1.0 + 12.0 / 8.0 * data_[p].size / 8.0 : data_[p].size));
     }
     require_memory(bytes, "recording the probes for " + std::to_string(steps_ + n) +
                               " steps (use sample_every, fewer probes or a shorter run)");
-    for (std::size_t p = 0; p < probes_.size(); ++p) data_[p].reserve((steps_ + n) / probes_[p].built->period_steps);
+    for (std::size_t p = 0; p < probes_.size(); ++p)
+      data_[p].reserve((steps_ + n) / probes_[p].built->period_steps);
   }
 
   void step() {
     const std::size_t k = steps_;
     const double t = static_cast<double>(k + 1) * model_.dt;
     for (const auto& unit : model_.order) {
-      if (unit.kind == BuiltModel::Unit::Kind::ensemble)
-        run_ensemble(ens_[unit.index]);
-      else
-        run_node(nodes_[unit.index], t);
+      if (unit.kind == BuiltModel::Unit::Kind::ensemble) run_ensemble(ens_[unit.index]);
+      else run_node(nodes_[unit.index], t);
     }
     for (NodeRun& n : nodes_) {
       if (!n.built->direct_feedthrough) gather(n);
@@ -356,12 +363,15 @@ class ReferenceSimulator final : public Simulator {
     const double* J = e.J.data();
     const std::size_t n = e.built->n_neurons;
     bool finite = true;
-    for (std::size_t i = 0; i < n; ++i) finite &= std::abs(J[i]) <= std::numeric_limits<double>::max();
+    for (std::size_t i = 0; i < n; ++i)
+      finite &= std::abs(J[i]) <= std::numeric_limits<double>::max();
     if (finite) return;
     std::size_t i = 0;
     while (std::abs(J[i]) <= std::numeric_limits<double>::max()) ++i;
-    throw SimulationError("ensemble '" + e.built->name + "' at t = " + format_number(static_cast<double>(steps_ + 1) * model_.dt) +
-                          " s: the input current of neuron " + std::to_string(i) + " is not finite (" + format_number(J[i]) +
+    throw SimulationError("ensemble '" + e.built->name +
+                          "' at t = " + format_number(static_cast<double>(steps_ + 1) * model_.dt) +
+                          " s: the input current of neuron " + std::to_string(i) +
+                          " is not finite (" + format_number(J[i]) +
                           "); an input or transform is too large");
   }
 
@@ -376,11 +386,13 @@ class ReferenceSimulator final : public Simulator {
       f();
     } catch (const SimulationError& e) {
       // A node model (a plant that fell, a controller that failed) says what; this says where.
-      throw SimulationError("node '" + n.built->name + "' at t = " + format_number(t) + " s: " + e.what());
+      throw SimulationError("node '" + n.built->name + "' at t = " + format_number(t) +
+                            " s: " + e.what());
     } catch (const Error&) {
       throw;
     } catch (const std::exception& e) {
-      throw SimulationError("node '" + n.built->name + "' failed at t = " + std::to_string(t) + " s: " + e.what());
+      throw SimulationError("node '" + n.built->name + "' failed at t = " + std::to_string(t) +
+                            " s: " + e.what());
     }
   }
 
@@ -468,7 +480,8 @@ class ReferenceSimulator final : public Simulator {
   // Sorts one sample's (index, value) pairs by index; only needed for a reordering slice.
   static void sort_sample(ProbeData& d, std::size_t first) {
     std::vector<std::pair<std::uint32_t, double>> pairs;
-    for (std::size_t i = first; i < d.index.size(); ++i) pairs.emplace_back(d.index[i], d.nonzero[i]);
+    for (std::size_t i = first; i < d.index.size(); ++i)
+      pairs.emplace_back(d.index[i], d.nonzero[i]);
     std::sort(pairs.begin(), pairs.end());
     for (std::size_t i = 0; i < pairs.size(); ++i) {
       d.index[first + i] = pairs[i].first;
@@ -488,8 +501,10 @@ class ReferenceSimulator final : public Simulator {
 
 }  // namespace
 
-std::unique_ptr<Simulator> ReferenceBackend::compile(const BuiltModel& model, const BackendOptions& options) const {
-  if (!options.chip.empty()) throw Error("--chip applies to the loihi backend only, not 'reference'");
+std::unique_ptr<Simulator> ReferenceBackend::compile(const BuiltModel& model,
+                                                     const BackendOptions& options) const {
+  if (!options.chip.empty())
+    throw Error("--chip applies to the loihi backend only, not 'reference'");
   return std::make_unique<ReferenceSimulator>(model);
 }
 

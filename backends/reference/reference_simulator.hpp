@@ -30,7 +30,8 @@ namespace nefsim::reference {
 class ReferenceBackend final : public Backend {
  public:
   std::string name() const override { return "reference"; }
-  std::unique_ptr<Simulator> compile(const BuiltModel& model, const BackendOptions& options) const override;
+  std::unique_ptr<Simulator> compile(const BuiltModel& model,
+                                     const BackendOptions& options) const override;
   using Backend::compile;
 };
 

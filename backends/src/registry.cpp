@@ -3,10 +3,10 @@
 
 #include <memory>
 
+#include "loihi/loihi_backend.hpp"
 #include "nefsim/backends/backend.hpp"
 #include "nefsim/core/errors.hpp"
 #include "nefsim/core/format.hpp"
-#include "loihi/loihi_backend.hpp"
 #include "reference/reference_simulator.hpp"
 
 namespace nefsim {

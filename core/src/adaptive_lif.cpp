@@ -103,7 +103,9 @@ AdaptiveLifRate::AdaptiveLifRate(double tau_n, double inc_n, double tau_rc, doub
   check_adaptation("adaptive_lif_rate", tau_n, inc_n);
 }
 
-Params AdaptiveLifRate::params() const { return with_adaptation(lif_rate_.params(), tau_n_, inc_n_); }
+Params AdaptiveLifRate::params() const {
+  return with_adaptation(lif_rate_.params(), tau_n_, inc_n_);
+}
 
 void AdaptiveLifRate::gain_bias(const Eigen::VectorXd& max_rates, const Eigen::VectorXd& intercepts,
                                 Eigen::VectorXd& gain, Eigen::VectorXd& bias) const {

@@ -1,14 +1,14 @@
 #include "dense_kernels.hpp"
 
+#include <dlfcn.h>
+#include <sys/mman.h>
+
 #include <cstdlib>
 #include <cstring>
 #include <limits>
 #include <new>
 #include <optional>
 #include <string>
-
-#include <dlfcn.h>
-#include <sys/mman.h>
 
 #include "nefsim/core/errors.hpp"
 
@@ -32,8 +32,9 @@ int as_int(Eigen::Index v) {
 // 5) and runs its AVX2 (Haswell) kernels there, a third slower than its AVX-512 (SkylakeX)
 // ones (10,000-neuron solve: 12.2 s vs 9.0 s).
 struct OpenBlas {
-  void (*dsyrk)(const char* uplo, const char* trans, const int* n, const int* k, const double* alpha,
-                const double* a, const int* lda, const double* beta, double* c, const int* ldc);
+  void (*dsyrk)(const char* uplo, const char* trans, const int* n, const int* k,
+                const double* alpha, const double* a, const int* lda, const double* beta, double* c,
+                const int* ldc);
   void (*dpotrf)(const char* uplo, const int* n, double* a, const int* lda, int* info);
   void (*dpotrs)(const char* uplo, const int* n, const int* nrhs, const double* a, const int* lda,
                  double* b, const int* ldb, int* info);
@@ -44,8 +45,9 @@ struct OpenBlas {
 const char* preferred_core() {
 #if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__))
   __builtin_cpu_init();
-  if (__builtin_cpu_is("amd") && __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512cd") &&
-      __builtin_cpu_supports("avx512bw") && __builtin_cpu_supports("avx512dq") && __builtin_cpu_supports("avx512vl"))
+  if (__builtin_cpu_is("amd") && __builtin_cpu_supports("avx512f") &&
+      __builtin_cpu_supports("avx512cd") && __builtin_cpu_supports("avx512bw") &&
+      __builtin_cpu_supports("avx512dq") && __builtin_cpu_supports("avx512vl"))
     return "SKYLAKEX";
 #endif
   return nullptr;
@@ -64,16 +66,13 @@ OpenBlas load() {
   constexpr const char* kVar = "OPENBLAS_CORETYPE";
   const char* user = std::getenv(kVar);
   const std::optional<std::string> saved = user ? std::optional<std::string>(user) : std::nullopt;
-  if (const char* core = preferred_core())
-    setenv(kVar, core, 1);
-  else
-    unsetenv(kVar);
+  if (const char* core = preferred_core()) setenv(kVar, core, 1);
+  else unsetenv(kVar);
   void* lib = dlopen("libopenblas.so.0", RTLD_NOW | RTLD_LOCAL);
   const std::string why = lib ? "" : dlerror();
   if (saved)  // child processes (nefsim plot's numpy) see the environment they were given
     setenv(kVar, saved->c_str(), 1);
-  else
-    unsetenv(kVar);
+  else unsetenv(kVar);
   if (!lib)
     throw Error("cannot load OpenBLAS (libopenblas.so.0), which the decoder solve needs: " + why +
                 "; install Debian's libopenblas-dev (./dev.sh does)");
@@ -98,7 +97,8 @@ const OpenBlas& blas() {
 }
 
 double* allocate_zeroed(Eigen::Index n) {
-  const std::size_t bytes = static_cast<std::size_t>(n) * static_cast<std::size_t>(n) * sizeof(double);
+  const std::size_t bytes =
+      static_cast<std::size_t>(n) * static_cast<std::size_t>(n) * sizeof(double);
   const std::size_t rounded = (bytes + kHugePage - 1) / kHugePage * kHugePage;
   void* p = std::aligned_alloc(kHugePage, rounded ? rounded : kHugePage);
   if (!p) throw std::bad_alloc();
@@ -113,12 +113,14 @@ void SquareBuffer::Free::operator()(double* p) const { std::free(p); }
 
 SquareBuffer::SquareBuffer(Eigen::Index n) : data_(allocate_zeroed(n)), map_(data_.get(), n, n) {}
 
-void add_gram(Eigen::Ref<Eigen::MatrixXd> G, const Eigen::MatrixXd& block, Eigen::Index lo, Eigen::Index w) {
+void add_gram(Eigen::Ref<Eigen::MatrixXd> G, const Eigen::MatrixXd& block, Eigen::Index lo,
+              Eigen::Index w) {
   if (w <= 0) return;
-  const int n = as_int(w), k = as_int(block.rows()), lda = as_int(block.rows()), ldc = as_int(G.outerStride());
+  const int n = as_int(w), k = as_int(block.rows()), lda = as_int(block.rows()),
+            ldc = as_int(G.outerStride());
   const double one = 1.0;
   blas().dsyrk("L", "T", &n, &k, &one, block.data() + lo * block.rows(), &lda, &one,
-         G.data() + lo + lo * G.outerStride(), &ldc);
+               G.data() + lo + lo * G.outerStride(), &ldc);
 }
 
 bool cholesky(Eigen::Ref<Eigen::MatrixXd> G) {
@@ -129,7 +131,8 @@ bool cholesky(Eigen::Ref<Eigen::MatrixXd> G) {
 }
 
 void cholesky_solve(const Eigen::Ref<const Eigen::MatrixXd>& L, Eigen::MatrixXd& B) {
-  const int n = as_int(L.rows()), lda = as_int(L.outerStride()), nrhs = as_int(B.cols()), ldb = as_int(B.rows());
+  const int n = as_int(L.rows()), lda = as_int(L.outerStride()), nrhs = as_int(B.cols()),
+            ldb = as_int(B.rows());
   int info = 0;
   blas().dpotrs("L", &n, &nrhs, L.data(), &lda, B.data(), &ldb, &info);
   if (info != 0) throw InternalError("dpotrs rejected argument " + std::to_string(-info));

@@ -30,7 +30,8 @@ class SquareBuffer {
 };
 
 /// G[lo:lo+w, lo:lo+w] (lower triangle) += B^T B for B = block.middleCols(lo, w).
-void add_gram(Eigen::Ref<Eigen::MatrixXd> G, const Eigen::MatrixXd& block, Eigen::Index lo, Eigen::Index w);
+void add_gram(Eigen::Ref<Eigen::MatrixXd> G, const Eigen::MatrixXd& block, Eigen::Index lo,
+              Eigen::Index w);
 
 /// Factors the lower triangle of G in place as L L^T; false when G is not positive definite.
 bool cholesky(Eigen::Ref<Eigen::MatrixXd> G);

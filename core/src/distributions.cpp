@@ -10,7 +10,8 @@ namespace nefsim {
 namespace {
 
 void require_finite(const char* object, const char* attr, double x) {
-  if (!std::isfinite(x)) throw ValidationError(object, attr, "must be finite (got " + format_number(x) + ")");
+  if (!std::isfinite(x))
+    throw ValidationError(object, attr, "must be finite (got " + format_number(x) + ")");
 }
 
 Eigen::Index idx(std::size_t n) { return static_cast<Eigen::Index>(n); }
@@ -23,8 +24,9 @@ Uniform::Uniform(double low, double high) : low_(low), high_(high) {
   require_finite("Uniform", "low", low);
   require_finite("Uniform", "high", high);
   if (low > high)
-    throw ValidationError("Uniform", "high",
-                          "must be >= low (got low=" + format_number(low) + ", high=" + format_number(high) + ")");
+    throw ValidationError(
+        "Uniform", "high",
+        "must be >= low (got low=" + format_number(low) + ", high=" + format_number(high) + ")");
 }
 
 Eigen::MatrixXd Uniform::sample(std::size_t n, std::size_t d, Rng& rng) const {
@@ -34,12 +36,15 @@ Eigen::MatrixXd Uniform::sample(std::size_t n, std::size_t d, Rng& rng) const {
   return out;
 }
 
-std::string Uniform::describe() const { return "Uniform(" + format_number(low_) + ", " + format_number(high_) + ")"; }
+std::string Uniform::describe() const {
+  return "Uniform(" + format_number(low_) + ", " + format_number(high_) + ")";
+}
 
 Gaussian::Gaussian(double mean, double std) : mean_(mean), std_(std) {
   require_finite("Gaussian", "mean", mean);
   require_finite("Gaussian", "std", std);
-  if (std < 0) throw ValidationError("Gaussian", "std", "must be >= 0 (got " + format_number(std) + ")");
+  if (std < 0)
+    throw ValidationError("Gaussian", "std", "must be >= 0 (got " + format_number(std) + ")");
 }
 
 Eigen::MatrixXd Gaussian::sample(std::size_t n, std::size_t d, Rng& rng) const {
@@ -49,7 +54,9 @@ Eigen::MatrixXd Gaussian::sample(std::size_t n, std::size_t d, Rng& rng) const {
   return out;
 }
 
-std::string Gaussian::describe() const { return "Gaussian(" + format_number(mean_) + ", " + format_number(std_) + ")"; }
+std::string Gaussian::describe() const {
+  return "Gaussian(" + format_number(mean_) + ", " + format_number(std_) + ")";
+}
 
 Choice::Choice(Eigen::MatrixXd options, std::vector<double> weights)
     : options_(std::move(options)) {
@@ -65,7 +72,8 @@ Choice::Choice(Eigen::MatrixXd options, std::vector<double> weights)
   double total = 0;
   for (const double w : weights) {
     if (!std::isfinite(w) || w < 0)
-      throw ValidationError("Choice", "weights", "must be finite and >= 0 (got " + format_number(w) + ")");
+      throw ValidationError("Choice", "weights",
+                            "must be finite and >= 0 (got " + format_number(w) + ")");
     total += w;
   }
   if (!(total > 0)) throw ValidationError("Choice", "weights", "must not all be zero");
@@ -122,7 +130,9 @@ Eigen::MatrixXd LinSpace::sample(std::size_t n, std::size_t d, Rng&) const {
   return col.replicate(1, idx(d));
 }
 
-std::string LinSpace::describe() const { return "LinSpace(" + format_number(low_) + ", " + format_number(high_) + ")"; }
+std::string LinSpace::describe() const {
+  return "LinSpace(" + format_number(low_) + ", " + format_number(high_) + ")";
+}
 
 UniformHypersphere::UniformHypersphere(bool surface) : surface_(surface) {}
 

@@ -17,9 +17,8 @@ namespace {
 struct Portable {
   static constexpr std::size_t width = 1;
 
-  static std::size_t pass(const Constants& c, double* v, double* rt, const double* J,
-                          std::size_t n, std::uint32_t* active, std::uint32_t* partial,
-                          std::size_t& n_partial) {
+  static std::size_t pass(const Constants& c, double* v, double* rt, const double* J, std::size_t n,
+                          std::uint32_t* active, std::uint32_t* partial, std::size_t& n_partial) {
     return pass_one_by_one<Portable>(c, v, rt, J, 0, n, active, 0, partial, n_partial);
   }
   static void log1p(double* x, std::size_t m) {

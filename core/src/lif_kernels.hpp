@@ -16,9 +16,10 @@
 //   3. the listed neurons spike: t = dt + tau_rc log1p(-(v - 1) / (J - 1)), v = 0,
 //      rt = tau_ref + t, and one whose new clock ends within the next step is listed too.
 // For finite currents this is Nengo's formula operation for operation, so a kernel differs from
-// it only in its log1p and expm1 (an infinite current can give NaN where Nengo spikes): the vector kernels use SLEEF's deterministic ("finz", 1-ulp) functions,
-// which give the same bits at every vector width, so every CPU with AVX2 and FMA gives the
-// same spikes and voltages; the portable kernel uses the C library's (as Nengo's numpy does).
+// it only in its log1p and expm1 (an infinite current can give NaN where Nengo spikes): the vector
+// kernels use SLEEF's deterministic ("finz", 1-ulp) functions, which give the same bits at every
+// vector width, so every CPU with AVX2 and FMA gives the same spikes and voltages; the portable
+// kernel uses the C library's (as Nengo's numpy does).
 
 #include <cstddef>
 #include <cstdint>

@@ -21,8 +21,8 @@ namespace nefsim::lif_kernels {
 // kernel file gets its own copy.)
 template <class Isa>
 std::size_t pass_one_by_one(const Constants& c, double* v, double* rt, const double* J,
-                            std::size_t begin, std::size_t n, std::uint32_t* active,
-                            std::size_t k, std::uint32_t* partial, std::size_t& np) {
+                            std::size_t begin, std::size_t n, std::uint32_t* active, std::size_t k,
+                            std::uint32_t* partial, std::size_t& np) {
   for (std::size_t i = begin; i < n; ++i) {
     const double r = rt[i] - c.dt;
     rt[i] = r;

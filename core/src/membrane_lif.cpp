@@ -95,25 +95,35 @@ class MembraneLifGroup final : public NeuronGroup {
 
 MembraneLif::MembraneLif(double c_mem, double g_leak, double v_leak, double v_th, double v_reset,
                          double v_min, double tau_ref, double amplitude)
-    : c_mem_(c_mem), g_leak_(g_leak), v_leak_(v_leak), v_th_(v_th), v_reset_(v_reset), v_min_(v_min),
-      tau_ref_(tau_ref), amplitude_(amplitude) {
+    : c_mem_(c_mem),
+      g_leak_(g_leak),
+      v_leak_(v_leak),
+      v_th_(v_th),
+      v_reset_(v_reset),
+      v_min_(v_min),
+      tau_ref_(tau_ref),
+      amplitude_(amplitude) {
   require(std::isfinite(c_mem) && c_mem > 0, kType, "c_mem", "> 0", c_mem);
-  require(std::isfinite(g_leak) && g_leak > 0, kType, "g_leak", "> 0 (a long tau_mem is a small g_leak)", g_leak);
+  require(std::isfinite(g_leak) && g_leak > 0, kType, "g_leak",
+          "> 0 (a long tau_mem is a small g_leak)", g_leak);
   require(std::isfinite(v_leak), kType, "v_leak", "finite", v_leak);
   require(std::isfinite(v_reset), kType, "v_reset", "finite", v_reset);
   if (!(std::isfinite(v_th) && v_th > v_reset))
-    throw ValidationError(kType, "v_th", "must be above v_reset = " + format_number(v_reset) +
-                                              " (got " + format_number(v_th) + ")");
+    throw ValidationError(
+        kType, "v_th",
+        "must be above v_reset = " + format_number(v_reset) + " (got " + format_number(v_th) + ")");
   if (!(std::isfinite(v_min) && v_min <= v_reset))
-    throw ValidationError(kType, "v_min", "must be at or below v_reset = " + format_number(v_reset) +
-                                               " (got " + format_number(v_min) + ")");
+    throw ValidationError(kType, "v_min",
+                          "must be at or below v_reset = " + format_number(v_reset) + " (got " +
+                              format_number(v_min) + ")");
   require(std::isfinite(tau_ref) && tau_ref >= 0, kType, "tau_ref", ">= 0", tau_ref);
   require(std::isfinite(amplitude) && amplitude > 0, kType, "amplitude", "> 0", amplitude);
 }
 
 std::map<std::string, double> MembraneLif::params() const {
-  return {{"c_mem", c_mem_},   {"g_leak", g_leak_},   {"v_leak", v_leak_},      {"v_th", v_th_},
-          {"v_reset", v_reset_}, {"v_min", v_min_}, {"tau_ref", tau_ref_}, {"amplitude", amplitude_}};
+  return {{"c_mem", c_mem_},     {"g_leak", g_leak_},      {"v_leak", v_leak_},
+          {"v_th", v_th_},       {"v_reset", v_reset_},    {"v_min", v_min_},
+          {"tau_ref", tau_ref_}, {"amplitude", amplitude_}};
 }
 
 double MembraneLif::rate(double J) const {
@@ -138,8 +148,9 @@ void MembraneLif::gain_bias(const Eigen::VectorXd& max_rates, const Eigen::Vecto
     const double rise = 1.0 / r - tau_ref_;
     if (!(rise > 0))
       throw ValidationError("neuron", "max_rates",
-                            neuron_prefix(i) + "max rate " + format_number(r) + " Hz needs a period above tau_ref = " +
-                                format_number(tau_ref_) + " s; lower the max rate or tau_ref");
+                            neuron_prefix(i) + "max rate " + format_number(r) +
+                                " Hz needs a period above tau_ref = " + format_number(tau_ref_) +
+                                " s; lower the max rate or tau_ref");
     const double one_minus_a = -std::expm1(-rise / tau_mem());
     const double above = (1 - one_minus_a) * (v_th_ - v_reset_) / one_minus_a;
     const double j_1 = g_leak_ * (v_th_ + above - v_leak_);

@@ -33,7 +33,8 @@ double cgroup_limit() {
   while (std::getline(in, line)) {
     const auto first = line.find(':'), second = line.find(':', first + 1);
     if (first == std::string::npos || second == std::string::npos) continue;
-    const std::string controllers = line.substr(first + 1, second - first - 1), path = line.substr(second + 1);
+    const std::string controllers = line.substr(first + 1, second - first - 1),
+                      path = line.substr(second + 1);
     if (controllers.empty()) v2 = path;
     if (("," + controllers + ",").find(",memory,") != std::string::npos) v1 = path;
   }
@@ -81,7 +82,8 @@ void require_memory(double bytes, const std::string& what) {
   const MemoryLimit limit = memory_limit();
   if (limit.bytes <= 0 || bytes <= 0.8 * limit.bytes) return;
   char buf[200];
-  std::snprintf(buf, sizeof buf, " needs at least %.1f GiB, more than the %.1f GiB this process may use (%s)",
+  std::snprintf(buf, sizeof buf,
+                " needs at least %.1f GiB, more than the %.1f GiB this process may use (%s)",
                 bytes / (1 << 30), limit.bytes / (1 << 30), limit.what.c_str());
   throw Error(what + buf);
 }

@@ -18,7 +18,8 @@ namespace nefsim::neuron_support {
 
 inline void require(bool ok, const char* type, const char* attr, const char* what, double value) {
   if (!ok)
-    throw ValidationError(type, attr, std::string("must be ") + what + " (got " + format_number(value) + ")");
+    throw ValidationError(type, attr,
+                          std::string("must be ") + what + " (got " + format_number(value) + ")");
 }
 
 inline void check_lif_params(const char* type, double tau_rc, double tau_ref, double amplitude) {
@@ -57,12 +58,14 @@ inline void check_tuning(Eigen::Index i, double max_rate, double intercept) {
             " must be finite and < 1 (the neuron must fire somewhere below x = 1)");
 }
 
-inline void check_gain(Eigen::Index i, double gain, double bias, double max_rate, double intercept) {
+inline void check_gain(Eigen::Index i, double gain, double bias, double max_rate,
+                       double intercept) {
   if (!(std::isfinite(gain) && gain > 0 && std::isfinite(bias)))
     throw ValidationError("neuron", "max_rates",
-                          neuron_prefix(i) + "max rate " + format_number(max_rate) + " Hz and intercept " +
-                              format_number(intercept) + " give gain " + format_number(gain) + " and bias " +
-                              format_number(bias) + ", but the gain must be finite and > 0");
+                          neuron_prefix(i) + "max rate " + format_number(max_rate) +
+                              " Hz and intercept " + format_number(intercept) + " give gain " +
+                              format_number(gain) + " and bias " + format_number(bias) +
+                              ", but the gain must be finite and > 0");
 }
 
 // Calls output(i) for i < n in order and writes the non-zero results to active/value in

@@ -5,11 +5,11 @@
 #include <cmath>
 #include <limits>
 
+#include "lif_kernels.hpp"
 #include "nefsim/core/adaptive_lif.hpp"
 #include "nefsim/core/errors.hpp"
 #include "nefsim/core/format.hpp"
 #include "nefsim/core/membrane_lif.hpp"
-#include "lif_kernels.hpp"
 #include "neuron_support.hpp"
 #include "registry.hpp"
 
@@ -37,7 +37,8 @@ class RectifiedLinearGroup final : public NeuronGroup {
   RectifiedLinearGroup(double amplitude, std::size_t n) : amplitude_(amplitude), n_(n) {}
   std::size_t step(const double* J, std::uint32_t* active, double* value) override {
     const double a = amplitude_;
-    return compact_outputs(n_, active, value, [&](std::size_t i) { return a * std::max(J[i], 0.0); });
+    return compact_outputs(n_, active, value,
+                           [&](std::size_t i) { return a * std::max(J[i], 0.0); });
   }
   const double* voltage() const override { return nullptr; }
   std::size_t size() const override { return n_; }
@@ -84,8 +85,9 @@ void lif_gain_bias(double tau_rc, double tau_ref, const Eigen::VectorXd& max_rat
     check_tuning(i, r, c);
     if (r > inv_tau_ref)  // (at 1/tau_ref exactly the gain is infinite, caught below)
       throw ValidationError("neuron", "max_rates",
-                            neuron_prefix(i) + "max rate " + format_number(r) + " Hz exceeds 1/tau_ref = " +
-                                format_number(inv_tau_ref) + " Hz; lower the max rate or tau_ref");
+                            neuron_prefix(i) + "max rate " + format_number(r) +
+                                " Hz exceeds 1/tau_ref = " + format_number(inv_tau_ref) +
+                                " Hz; lower the max rate or tau_ref");
     const double x = 1.0 / (1 - std::exp((tau_ref - 1.0 / r) / tau_rc));
     gain[i] = (1 - x) / (c - 1.0);
     bias[i] = 1 - gain[i] * c;
@@ -115,7 +117,8 @@ void NeuronType::rates(const double* J, double* out, std::size_t n) const {
 }
 
 void NeuronType::max_rates_intercepts(const Eigen::VectorXd& gain, const Eigen::VectorXd& bias,
-                                      Eigen::VectorXd& max_rates, Eigen::VectorXd& intercepts) const {
+                                      Eigen::VectorXd& max_rates,
+                                      Eigen::VectorXd& intercepts) const {
   const double j_th = threshold_current();
   intercepts = (j_th - bias.array()) / gain.array();
   // gain_bias ignores the amplitude (as Nengo does), so its inverse leaves it out too.
@@ -124,9 +127,7 @@ void NeuronType::max_rates_intercepts(const Eigen::VectorXd& gain, const Eigen::
   for (Eigen::Index i = 0; i < gain.size(); ++i) max_rates[i] = scale * rate(gain[i] + bias[i]);
 }
 
-std::string NeuronType::describe() const {
-  return describe_call(name(), params());
-}
+std::string NeuronType::describe() const { return describe_call(name(), params()); }
 
 // --- Lif
 
@@ -263,19 +264,20 @@ const RegistryEntry<NeuronTypePtr> kRegistry[] = {
      }},
     {"membrane_lif", make_default<MembraneLif>,
      [](const Params& p) -> NeuronTypePtr {
-       return std::make_shared<MembraneLif>(p.at("c_mem"), p.at("g_leak"), p.at("v_leak"), p.at("v_th"),
-                                            p.at("v_reset"), p.at("v_min"), p.at("tau_ref"),
-                                            p.at("amplitude"));
+       return std::make_shared<MembraneLif>(p.at("c_mem"), p.at("g_leak"), p.at("v_leak"),
+                                            p.at("v_th"), p.at("v_reset"), p.at("v_min"),
+                                            p.at("tau_ref"), p.at("amplitude"));
      }},
     {"adaptive_lif", make_default<AdaptiveLif>,
      [](const Params& p) -> NeuronTypePtr {
-       return std::make_shared<AdaptiveLif>(p.at("tau_n"), p.at("inc_n"), p.at("tau_rc"), p.at("tau_ref"),
-                                            p.at("min_voltage"), p.at("amplitude"));
+       return std::make_shared<AdaptiveLif>(p.at("tau_n"), p.at("inc_n"), p.at("tau_rc"),
+                                            p.at("tau_ref"), p.at("min_voltage"),
+                                            p.at("amplitude"));
      }},
     {"adaptive_lif_rate", make_default<AdaptiveLifRate>,
      [](const Params& p) -> NeuronTypePtr {
-       return std::make_shared<AdaptiveLifRate>(p.at("tau_n"), p.at("inc_n"), p.at("tau_rc"), p.at("tau_ref"),
-                                                p.at("amplitude"));
+       return std::make_shared<AdaptiveLifRate>(p.at("tau_n"), p.at("inc_n"), p.at("tau_rc"),
+                                                p.at("tau_ref"), p.at("amplitude"));
      }},
 };
 

@@ -12,7 +12,8 @@ namespace nefsim {
 namespace {
 
 void require_finite(const char* object, const char* attr, double x) {
-  if (!std::isfinite(x)) throw ValidationError(object, attr, "must be finite (got " + format_number(x) + ")");
+  if (!std::isfinite(x))
+    throw ValidationError(object, attr, "must be finite (got " + format_number(x) + ")");
 }
 
 void require_size(const char* object, const char* attr, std::size_t n) {
@@ -40,7 +41,8 @@ class ConstantNode final : public Stateless<ConstantNode> {
   }
   std::string describe() const override {
     std::string s = "constant([";
-    for (Eigen::Index i = 0; i < value_.size(); ++i) s += (i ? ", " : "") + format_number(value_[i]);
+    for (Eigen::Index i = 0; i < value_.size(); ++i)
+      s += (i ? ", " : "") + format_number(value_[i]);
     return s + "])";
   }
 
@@ -75,7 +77,8 @@ class SineNode final : public Stateless<SineNode> {
     out[0] = amplitude_ * std::sin(2 * std::numbers::pi * frequency_ * t + phase_) + offset_;
   }
   std::string describe() const override {
-    std::string s = "sine(frequency=" + format_number(frequency_) + ", amplitude=" + format_number(amplitude_);
+    std::string s =
+        "sine(frequency=" + format_number(frequency_) + ", amplitude=" + format_number(amplitude_);
     if (phase_ != 0) s += ", phase=" + format_number(phase_);
     if (offset_ != 0) s += ", offset=" + format_number(offset_);
     return s + ")";
@@ -96,7 +99,8 @@ class StepNode final : public Stateless<StepNode> {
     out[0] = t < time_ ? before_ : after_;
   }
   std::string describe() const override {
-    return "step(time=" + format_number(time_) + ", before=" + format_number(before_) + ", after=" + format_number(after_) + ")";
+    return "step(time=" + format_number(time_) + ", before=" + format_number(before_) +
+           ", after=" + format_number(after_) + ")";
   }
 
  private:
@@ -155,7 +159,8 @@ NodeModelPtr time_function_node(std::size_t size_out, TimeFunction f, std::strin
 NodeModelPtr sine_node(double frequency, double amplitude, double phase, double offset) {
   require_finite("sine", "frequency", frequency);
   if (frequency < 0)
-    throw ValidationError("sine", "frequency", "must be >= 0 (got " + format_number(frequency) + ")");
+    throw ValidationError("sine", "frequency",
+                          "must be >= 0 (got " + format_number(frequency) + ")");
   require_finite("sine", "amplitude", amplitude);
   require_finite("sine", "phase", phase);
   require_finite("sine", "offset", offset);

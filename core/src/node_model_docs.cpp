@@ -78,9 +78,10 @@ std::string default_cell(const ParamSpec& p) {
 void rows(std::string& out, const ParamSchema& schema, const std::string& prefix) {
   for (const ParamSpec& p : schema) {
     // Appended piece by piece, as in bracketed().
-    for (const std::string& piece : {std::string("| `"), prefix, p.name, std::string("` | "), std::string(kind_name(p.kind)),
-                                     std::string(" | "), cell(default_cell(p)), std::string(" | "), cell(p.doc),
-                                     std::string(" |\n")})
+    for (const std::string& piece :
+         {std::string("| `"), prefix, p.name, std::string("` | "), std::string(kind_name(p.kind)),
+          std::string(" | "), cell(default_cell(p)), std::string(" | "), cell(p.doc),
+          std::string(" |\n")})
       out += piece;
     rows(out, p.fields, prefix + p.name + "[i].");
   }
@@ -95,7 +96,8 @@ std::string param_table_markdown(const ParamSchema& schema) {
 }
 
 std::string node_model_markdown(const NodeModelType& type) {
-  return "### `" + type.name + "`\n\n" + type.doc + ".\n\n" + param_table_markdown(type.schema) + "\n";
+  return "### `" + type.name + "`\n\n" + type.doc + ".\n\n" + param_table_markdown(type.schema) +
+         "\n";
 }
 
 std::string node_models_markdown(const NodeModelRegistry& registry) {
@@ -110,9 +112,10 @@ std::string with_node_models_markdown(const std::string& doc, const std::string&
   const std::size_t begin = doc.find(begin_line);
   const std::size_t end = begin == std::string::npos ? begin : doc.find(kNodeModelsEnd, begin);
   if (end == std::string::npos)
-    throw Error(doc_name + ": no block between a line '" + std::string(kNodeModelsBegin) + "' and '" +
-                std::string(kNodeModelsEnd) + "' to write the node models into");
-  return doc.substr(0, begin + begin_line.size()) + node_models_markdown(registry) + doc.substr(end);
+    throw Error(doc_name + ": no block between a line '" + std::string(kNodeModelsBegin) +
+                "' and '" + std::string(kNodeModelsEnd) + "' to write the node models into");
+  return doc.substr(0, begin + begin_line.size()) + node_models_markdown(registry) +
+         doc.substr(end);
 }
 
 }  // namespace nefsim

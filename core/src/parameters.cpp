@@ -31,16 +31,25 @@ bool of_kind(const ParamValue& v, ParamKind kind) {
 
 }  // namespace
 
-ParamSpec::ParamSpec(std::string name_, ParamKind kind_, bool required_, std::string doc_, std::vector<ParamSpec> fields_)
-    : name(std::move(name_)), kind(kind_), required(required_), doc(std::move(doc_)), fields(std::move(fields_)) {}
+ParamSpec::ParamSpec(std::string name_, ParamKind kind_, bool required_, std::string doc_,
+                     std::vector<ParamSpec> fields_)
+    : name(std::move(name_)),
+      kind(kind_),
+      required(required_),
+      doc(std::move(doc_)),
+      fields(std::move(fields_)) {}
 
 ParamSpec::ParamSpec(std::string name_, ParamKind kind_, Default d, std::string doc_)
     : name(std::move(name_)), kind(kind_), default_value(std::move(d.value)), doc(std::move(doc_)) {
-  if (!of_kind(*default_value, kind)) throw Error("parameter '" + name + "': its default is not of its kind");
+  if (!of_kind(*default_value, kind))
+    throw Error("parameter '" + name + "': its default is not of its kind");
 }
 
 ParamSpec::ParamSpec(std::string name_, ParamKind kind_, WhenAbsent absent_, std::string doc_)
-    : name(std::move(name_)), kind(kind_), absent(std::move(absent_.meaning)), doc(std::move(doc_)) {}
+    : name(std::move(name_)),
+      kind(kind_),
+      absent(std::move(absent_.meaning)),
+      doc(std::move(doc_)) {}
 
 ParamValues ParamValues::with_schema(const ParamSchema& schema) const {
   ParamValues out = *this;
@@ -79,7 +88,9 @@ double ParamValues::number(const std::string& name) const {
 long long ParamValues::integer(const std::string& name) const {
   return as<long long>(*this, get(name), name, "a whole number");
 }
-bool ParamValues::boolean(const std::string& name) const { return as<bool>(*this, get(name), name, "true or false"); }
+bool ParamValues::boolean(const std::string& name) const {
+  return as<bool>(*this, get(name), name, "true or false");
+}
 const std::string& ParamValues::text(const std::string& name) const {
   return as<std::string>(*this, get(name), name, "a name");
 }

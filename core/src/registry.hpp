@@ -54,14 +54,16 @@ Ptr make_registered(std::span<const RegistryEntry<Ptr>> registry, const std::str
       if (it == all.end()) {
         std::vector<std::string> known;
         for (const auto& kv : all) known.push_back(kv.first);
-        throw ValidationError(name, key, "unknown parameter '" + key + "'; " + name + " takes: " + join(known));
+        throw ValidationError(
+            name, key, "unknown parameter '" + key + "'; " + name + " takes: " + join(known));
       }
       it->second = value;
     }
     return r.make(all);
   }
-  throw ValidationError(object, "type",
-                        "unknown " + what + " '" + name + "'; known: " + join(registered_names(registry)));
+  throw ValidationError(
+      object, "type",
+      "unknown " + what + " '" + name + "'; known: " + join(registered_names(registry)));
 }
 
 }  // namespace nefsim

@@ -8,8 +8,8 @@
 
 #include "dense_kernels.hpp"
 #include "nefsim/core/errors.hpp"
-#include "registry.hpp"
 #include "nefsim/core/format.hpp"
+#include "registry.hpp"
 
 namespace nefsim {
 namespace {
@@ -74,7 +74,8 @@ Eigen::VectorXd rmses(const ActivitySource& A, const Eigen::MatrixXd& X, const E
 }
 
 // Solves G Z = B, factoring G in place (lower triangle used), G = the regularised Gram matrix.
-Eigen::MatrixXd cholesky_solve(const std::string& solver, Eigen::Ref<Eigen::MatrixXd> G, Eigen::MatrixXd B) {
+Eigen::MatrixXd cholesky_solve(const std::string& solver, Eigen::Ref<Eigen::MatrixXd> G,
+                               Eigen::MatrixXd B) {
   if (!dense::cholesky(G))
     throw BuildError(solver +
                      ": the Cholesky factorisation failed (the regularised Gram matrix is "
@@ -98,8 +99,9 @@ std::pair<Eigen::Index, Eigen::Index> nonzero_columns(const Eigen::MatrixXd& blo
 // with L L^T = A^T A + lambda I,  |A x - y|^2 = |L^T x|^2 - lambda |x|^2 - 2 x.(A^T y) + |y|^2.
 // Rounding leaves an absolute error of about 1e-16 |y|^2 in the sum, so an RMSE is exact to
 // ~1e-16 |y|^2 / (m RMSE): far below any fit a decoder reaches, ~1e-8 for an exact fit.
-Eigen::VectorXd primal_rmses(const Eigen::Ref<const Eigen::MatrixXd>& L, double lambda, const Eigen::MatrixXd& X,
-                             const Eigen::MatrixXd& AtY, const Eigen::MatrixXd& Y) {
+Eigen::VectorXd primal_rmses(const Eigen::Ref<const Eigen::MatrixXd>& L, double lambda,
+                             const Eigen::MatrixXd& X, const Eigen::MatrixXd& AtY,
+                             const Eigen::MatrixXd& Y) {
   const Eigen::MatrixXd LtX = L.triangularView<Eigen::Lower>().transpose() * X;
   Eigen::VectorXd out(Y.cols());
   for (Eigen::Index c = 0; c < Y.cols(); ++c) {
@@ -121,9 +123,7 @@ ActivitySource activities_from(const Eigen::MatrixXd& A) {
           }};
 }
 
-std::string Solver::describe() const {
-  return describe_call(name(), params());
-}
+std::string Solver::describe() const { return describe_call(name(), params()); }
 
 LstsqL2::LstsqL2(double reg) : reg_(reg) {
   if (!(std::isfinite(reg) && reg >= 0))
@@ -150,7 +150,8 @@ Eigen::MatrixXd LstsqL2::solve(const ActivitySource& A, const Eigen::MatrixXd& Y
       max_a = std::max(max_a, block.maxCoeff());
       const auto [lo, hi] = nonzero_columns(block);
       dense::add_gram(G, block, lo, hi - lo);
-      AtY.middleRows(lo, hi - lo).noalias() += block.middleCols(lo, hi - lo).transpose() * Y.middleRows(row0, block.rows());
+      AtY.middleRows(lo, hi - lo).noalias() +=
+          block.middleCols(lo, hi - lo).transpose() * Y.middleRows(row0, block.rows());
     });
     const double sigma = reg_ * max_a;
     G.diagonal().array() += m * (sigma * sigma);

@@ -26,12 +26,9 @@ Synapse Synapse::alpha(double tau) { return checked(Kind::alpha, tau); }
 
 std::string Synapse::describe() const {
   switch (kind) {
-    case Kind::lowpass:
-      return "Lowpass(" + format_number(tau) + ")";
-    case Kind::alpha:
-      return "Alpha(" + format_number(tau) + ")";
-    case Kind::none:
-      break;
+    case Kind::lowpass: return "Lowpass(" + format_number(tau) + ")";
+    case Kind::alpha: return "Alpha(" + format_number(tau) + ")";
+    case Kind::none: break;
   }
   return "none";
 }

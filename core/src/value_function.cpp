@@ -66,7 +66,8 @@ ValueFunction fixed_size_function(
 ValueFunction named_function(const std::string& name) {
   for (const auto& n : kNamed)
     if (name == n.name) return n.make();
-  throw ValidationError("function", "name", "unknown function '" + name + "'; known: " + join(named_function_names()));
+  throw ValidationError("function", "name",
+                        "unknown function '" + name + "'; known: " + join(named_function_names()));
 }
 
 std::vector<std::string> named_function_names() {

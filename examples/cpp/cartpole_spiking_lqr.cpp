@@ -23,9 +23,10 @@ int main(int argc, char** argv) {
     options.duration = 10.0;
     options.model = "cartpole_spiking_lqr (C++)";
     const nefsim::RunReport report = nefsim::run(examples::cartpole_spiking_lqr(), options);
-    std::printf("cartpole_spiking_lqr: %s, %zu steps in %.3f s\n", report.status.c_str(), report.steps,
-                report.run_seconds);
-    for (const nefsim::MetricReport& m : report.metrics) std::printf("  %s\n", nefsim::metric_line(m).c_str());
+    std::printf("cartpole_spiking_lqr: %s, %zu steps in %.3f s\n", report.status.c_str(),
+                report.steps, report.run_seconds);
+    for (const nefsim::MetricReport& m : report.metrics)
+      std::printf("  %s\n", nefsim::metric_line(m).c_str());
     nefsim::write_run_folder(argv[1], report);
     std::printf("  wrote %s/summary.json and %zu probe files\n", argv[1], report.probes.size());
     return report.ok() ? 0 : 1;

@@ -31,7 +31,7 @@ struct WheelPendulumParams {
   double inertia = 0.3;         // kg m^2, pendulum and wheel about the pivot
   double wheel_inertia = 0.01;  // kg m^2, the wheel about its axle
   double gravity = 9.81;
-  double initial_angle = 0.1;   // rad from upright
+  double initial_angle = 0.1;  // rad from upright
 };
 
 /// State [theta, theta_dot, wheel speed relative to the pendulum]; input: the motor torque on
@@ -49,20 +49,28 @@ class WheelPendulum final : public nefsim::models::Plant {
   void advance(double t, std::span<const double> in) override {
     const double h = t - time_, torque = in[0];
     time_ = t;
-    const auto along = [&](const State& k, double f) { return State{s_[0] + f * k[0], s_[1] + f * k[1], s_[2] + f * k[2]}; };
+    const auto along = [&](const State& k, double f) {
+      return State{s_[0] + f * k[0], s_[1] + f * k[1], s_[2] + f * k[2]};
+    };
     const State k1 = derivative(s_, torque), k2 = derivative(along(k1, h / 2), torque),
                 k3 = derivative(along(k2, h / 2), torque), k4 = derivative(along(k3, h), torque);
     for (int i = 0; i < 3; ++i) s_[i] += h / 6 * (k1[i] + 2 * k2[i] + 2 * k3[i] + k4[i]);
     // A SimulationError ends the run and keeps what was recorded.
-    if (!(std::abs(s_[0]) < 1.0)) throw nefsim::SimulationError("the pendulum fell: theta = " + nefsim::format_number(s_[0]));
+    if (!(std::abs(s_[0]) < 1.0))
+      throw nefsim::SimulationError("the pendulum fell: theta = " + nefsim::format_number(s_[0]));
   }
-  std::unique_ptr<nefsim::NodeModel> clone() const override { return std::make_unique<WheelPendulum>(p_); }
+  std::unique_ptr<nefsim::NodeModel> clone() const override {
+    return std::make_unique<WheelPendulum>(p_);
+  }
   std::string describe() const override {
     using nefsim::format_number;
-    return "wheel_pendulum(mass=" + format_number(p_.mass) + ", length=" + format_number(p_.length) +
-           ", inertia=" + format_number(p_.inertia) + ", wheel_inertia=" + format_number(p_.wheel_inertia) + ")";
+    return "wheel_pendulum(mass=" + format_number(p_.mass) +
+           ", length=" + format_number(p_.length) + ", inertia=" + format_number(p_.inertia) +
+           ", wheel_inertia=" + format_number(p_.wheel_inertia) + ")";
   }
-  nefsim::SignalNames output_names() const override { return {{"theta", "theta_dot", "wheel_speed"}, {"rad", "rad/s", "rad/s"}}; }
+  nefsim::SignalNames output_names() const override {
+    return {{"theta", "theta_dot", "wheel_speed"}, {"rad", "rad/s", "rad/s"}};
+  }
   nefsim::SignalNames input_names() const override { return {{"torque"}, {"N m"}}; }
   /// About upright and at rest (sin theta ~ theta).
   nefsim::models::LinearModel linearize() const override {
@@ -81,7 +89,8 @@ class WheelPendulum final : public nefsim::models::Plant {
  private:
   using State = std::array<double, 3>;
   State derivative(const State& s, double torque) const {
-    const double theta_dd = (p_.mass * p_.gravity * p_.length * std::sin(s[0]) - torque) / p_.inertia;
+    const double theta_dd =
+        (p_.mass * p_.gravity * p_.length * std::sin(s[0]) - torque) / p_.inertia;
     return {s[1], theta_dd, torque / p_.wheel_inertia - theta_dd};
   }
 
@@ -97,7 +106,8 @@ nefsim::NodeModelType wheel_pendulum_type() {
   using nefsim::Default;
   const WheelPendulumParams d;
   return nefsim::node_model_type(
-      "wheel_pendulum", "a reaction-wheel pendulum; output [theta, theta_dot, wheel_speed], input the wheel torque",
+      "wheel_pendulum",
+      "a reaction-wheel pendulum; output [theta, theta_dot, wheel_speed], input the wheel torque",
       {{"mass", K::number, Default{d.mass}, "kg"},
        {"length", K::number, Default{d.length}, "pivot to centre of mass, m"},
        {"inertia", K::number, Default{d.inertia}, "about the pivot, kg m^2"},
@@ -141,8 +151,9 @@ nefsim::frontend::Network network() {
   const frontend::Node& plant = net.node("pendulum", pendulum);
   const frontend::Ensemble& ctrl = net.ensemble("ctrl", 100, 1).radius(4);
   const Eigen::MatrixXd Q = Eigen::Vector3d(100, 1, 0.01).asDiagonal();
-  net.connect(plant, ctrl).transform(
-      frontend::Transform::designed(models::lqr_transform(pendulum, Q, Eigen::MatrixXd::Identity(1, 1))));
+  net.connect(plant, ctrl)
+      .transform(frontend::Transform::designed(
+          models::lqr_transform(pendulum, Q, Eigen::MatrixXd::Identity(1, 1))));
   net.connect(ctrl, plant).synapse(Synapse::lowpass(0.005));
   net.probe("state", plant);
   net.probe("torque", ctrl).synapse(Synapse::lowpass(0.005));
@@ -157,7 +168,8 @@ bool balanced(const char* how, const nefsim::RunReport& report) {
   for (const auto& [connection, gains] : report.gains)
     for (Eigen::Index j = 0; j < gains.size(); ++j) K.push_back(nefsim::format_number(gains(j)));
   std::printf("%s: %s, K = [%s]\n", how, report.status.c_str(), nefsim::join(K).c_str());
-  for (const nefsim::MetricReport& m : report.metrics) std::printf("  %s\n", nefsim::metric_line(m).c_str());
+  for (const nefsim::MetricReport& m : report.metrics)
+    std::printf("  %s\n", nefsim::metric_line(m).c_str());
   const nefsim::ProbeData& state = report.probe("state");
   bool held = report.ok();
   for (std::size_t s = 0; s < state.samples(); ++s)
@@ -172,7 +184,8 @@ int main() {
     nefsim::NodeModelRegistry registry;
     nefsim::models::add_shipped_node_models(registry);  // for the lqr transform
     registry.add(wheel_pendulum_type());
-    const nefsim::frontend::ModelFile file = nefsim::frontend::parse_model_text(model_text, "wheel_pendulum.yaml", registry);
+    const nefsim::frontend::ModelFile file =
+        nefsim::frontend::parse_model_text(model_text, "wheel_pendulum.yaml", registry);
     const nefsim::RunReport from_yaml = nefsim::run(file.network, nefsim::run_options(file));
 
     nefsim::RunOptions options;

@@ -28,7 +28,8 @@ inline nefsim::frontend::Network cartpole_spiking_lqr(std::uint64_t seed = 0, in
   const Eigen::MatrixXd Q = Eigen::Vector4d(1, 1, 1.0e4, 1.0e3).asDiagonal();
   const Eigen::MatrixXd R = Eigen::MatrixXd::Constant(1, 1, 20);
   // ctrl receives u = -K x and represents it; its decoded, filtered value drives the cart.
-  net.connect(plant, ctrl).transform(frontend::Transform::designed(models::lqr_transform(cartpole, Q, R)));
+  net.connect(plant, ctrl)
+      .transform(frontend::Transform::designed(models::lqr_transform(cartpole, Q, R)));
   net.connect(ctrl, plant).synapse(Synapse::lowpass(0.005));
   net.probe("state", plant);
   net.probe("force", ctrl).synapse(Synapse::lowpass(0.005));

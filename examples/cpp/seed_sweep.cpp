@@ -24,12 +24,12 @@ int main() {
         reports.push_back(nefsim::run(examples::cartpole_spiking_lqr(seed, n_neurons), options));
       }
 
-    std::printf("%9s %4s %8s %10s %10s %10s %9s %8s\n", "n_neurons", "seed", "status", "theta IAE", "settling s",
-                "ISC", "spikes/n", "run s");
+    std::printf("%9s %4s %8s %10s %10s %10s %9s %8s\n", "n_neurons", "seed", "status", "theta IAE",
+                "settling s", "ISC", "spikes/n", "run s");
     bool all_ok = true;
     for (const nefsim::RunReport& r : reports) {
-      std::printf("%9zu %4llu %8s", r.ensembles[0].n_neurons, static_cast<unsigned long long>(r.seed),
-                  r.ok() ? "ok" : "failed");
+      std::printf("%9zu %4llu %8s", r.ensembles[0].n_neurons,
+                  static_cast<unsigned long long>(r.seed), r.ok() ? "ok" : "failed");
       all_ok = all_ok && r.ok();
       const nefsim::MetricReport& theta = r.metric("theta");
       if (!theta.metrics) {
@@ -38,7 +38,9 @@ int main() {
       }
       const nefsim::models::ControlMetrics& m = *theta.metrics;
       std::printf(" %10.4g %10s %10.4g %9.1f %8.3f\n", m.iae,
-                  m.settling_time ? nefsim::format_number(std::round(*m.settling_time * 1e4) / 1e4).c_str() : "none",
+                  m.settling_time
+                      ? nefsim::format_number(std::round(*m.settling_time * 1e4) / 1e4).c_str()
+                      : "none",
                   m.isc.value_or(0), r.ensembles[0].spikes_per_neuron, r.run_seconds);
     }
     return all_ok ? 0 : 1;

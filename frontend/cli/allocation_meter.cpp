@@ -20,7 +20,8 @@
 // From the sanitizer runtime's allocator interface (sanitizer/allocator_interface.h, which
 // GCC's packages do not always install).
 extern "C" {
-int __sanitizer_install_malloc_and_free_hooks(void (*malloc_hook)(const volatile void*, std::size_t),
+int __sanitizer_install_malloc_and_free_hooks(void (*malloc_hook)(const volatile void*,
+                                                                  std::size_t),
                                               void (*free_hook)(const volatile void*));
 std::size_t __sanitizer_get_allocated_size(const volatile void* p);
 }
@@ -40,7 +41,9 @@ void add_bytes(std::size_t n) {
   while (now > peak && !g_peak.compare_exchange_weak(peak, now, std::memory_order_relaxed)) {
   }
 }
-void remove_bytes(std::size_t n) { g_live.fetch_sub(static_cast<long long>(n), std::memory_order_relaxed); }
+void remove_bytes(std::size_t n) {
+  g_live.fetch_sub(static_cast<long long>(n), std::memory_order_relaxed);
+}
 
 #ifdef NEFSIM_HEAP_METER_SANITIZER
 // AddressSanitizer owns malloc, so its hooks report every allocation instead; the free hook
@@ -56,13 +59,21 @@ struct InstallHooks {
 
 }  // namespace
 
-std::size_t live_heap_bytes() { return static_cast<std::size_t>(std::max(0LL, g_live.load(std::memory_order_relaxed))); }
-std::size_t peak_heap_bytes() { return static_cast<std::size_t>(g_peak.load(std::memory_order_relaxed)); }
+std::size_t live_heap_bytes() {
+  return static_cast<std::size_t>(std::max(0LL, g_live.load(std::memory_order_relaxed)));
+}
+std::size_t peak_heap_bytes() {
+  return static_cast<std::size_t>(g_peak.load(std::memory_order_relaxed));
+}
 
 #ifdef NEFSIM_HEAP_METER_SANITIZER
-std::string heap_meter_method() { return "AddressSanitizer malloc hooks (sanitizer build; its own block sizes)"; }
+std::string heap_meter_method() {
+  return "AddressSanitizer malloc hooks (sanitizer build; its own block sizes)";
+}
 #else
-std::string heap_meter_method() { return "malloc interposition (live heap blocks, peak over the process)"; }
+std::string heap_meter_method() {
+  return "malloc interposition (live heap blocks, peak over the process)";
+}
 
 // The interposed functions below count through these.
 void count_block(void* p) {

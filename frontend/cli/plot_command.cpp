@@ -24,7 +24,8 @@ std::string interpreter() {
   const std::string python = env && *env ? env : "/usr/bin/python3";
   if (::access(python.c_str(), X_OK) != 0)
     throw Error("plot: no Python interpreter at '" + python +
-                "'; install Debian's python3-matplotlib (apt-get install python3-matplotlib) or set NEFSIM_PYTHON");
+                "'; install Debian's python3-matplotlib (apt-get install python3-matplotlib) or "
+                "set NEFSIM_PYTHON");
   return python;
 }
 
@@ -32,7 +33,8 @@ std::string interpreter() {
 // the executable's bin/ (the build tree and an installed prefix have the same layout).
 std::string package_folder() {
   if (const char* env = std::getenv("NEFSIM_PLOT_PATH"); env && *env) return env;
-  const fs::path dir = fs::path(self_executable("plot")).parent_path().parent_path() / "share" / "nefsim" / "python";
+  const fs::path dir =
+      fs::path(self_executable("plot")).parent_path().parent_path() / "share" / "nefsim" / "python";
   if (!fs::exists(dir / "nefsim_plot" / "__main__.py"))
     throw Error("plot: the nefsim_plot package is not at '" + dir.string() +
                 "' (build the nefsim_plot target, install nefsim, or set NEFSIM_PLOT_PATH)");

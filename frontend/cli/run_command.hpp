@@ -17,7 +17,7 @@ struct RunArguments {
   std::optional<std::uint64_t> seed;
   std::optional<std::string> out_dir;
   std::string backend = "reference";
-  std::string chip;  // --chip: the loihi backend's chip profile
+  std::string chip;                           // --chip: the loihi backend's chip profile
   std::vector<frontend::Override> overrides;  // --set KEY.PATH=VALUE, in order
   /// --tdp: the CPU's thermal design power in watts, for the CPU energy estimate. The
   /// default, 65 W, is a desktop processor's; pass your CPU's.
@@ -29,7 +29,8 @@ struct RunArguments {
 
 /// The model file at `path` with the overrides and --seed applied, and its step: --dt, else
 /// the file's (> 0).
-frontend::ModelFile load_model(const std::string& path, const std::vector<frontend::Override>& overrides,
+frontend::ModelFile load_model(const std::string& path,
+                               const std::vector<frontend::Override>& overrides,
                                std::optional<std::uint64_t> seed, std::optional<double> dt);
 
 /// Runs the model and prints a short summary; returns the process exit code. Throws

@@ -12,12 +12,12 @@ namespace nefsim::cli {
 struct SweepArguments {
   std::string spec_path;
   std::size_t jobs = 1;
-  std::optional<std::string> out_dir;  // default: out/<spec name>
-  bool list = false;                   // print the rows, run nothing
-  bool keep_runs = false;              // keep DIR/runs/<row> (also the spec's keep_runs)
+  std::optional<std::string> out_dir;     // default: out/<spec name>
+  bool list = false;                      // print the rows, run nothing
+  bool keep_runs = false;                 // keep DIR/runs/<row> (also the spec's keep_runs)
   std::optional<double> timeout_seconds;  // per row (overrides the spec's timeout)
-  bool restart = false;                // run every row, even those an earlier sweep into DIR finished
-  bool allow_failures = false;         // exit 0 with failed rows (also the spec's allow_failures)
+  bool restart = false;         // run every row, even those an earlier sweep into DIR finished
+  bool allow_failures = false;  // exit 0 with failed rows (also the spec's allow_failures)
 };
 
 /// The exit status of a sweep with failed rows that are not allowed.

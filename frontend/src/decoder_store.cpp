@@ -60,7 +60,8 @@ struct Hash128 {
   }
   std::string hex() const {
     char out[33];
-    std::snprintf(out, sizeof out, "%016llx%016llx", static_cast<unsigned long long>(a), static_cast<unsigned long long>(b));
+    std::snprintf(out, sizeof out, "%016llx%016llx", static_cast<unsigned long long>(a),
+                  static_cast<unsigned long long>(b));
     return out;
   }
 };
@@ -71,8 +72,8 @@ std::string file_stamp(const std::string& path) {
   const std::filesystem::path real = std::filesystem::canonical(path, ec);
   struct stat st {};
   if (ec || ::stat(real.c_str(), &st) != 0) return {};
-  return real.string() + ":" + std::to_string(st.st_size) + ":" + std::to_string(st.st_mtim.tv_sec) + "." +
-         std::to_string(st.st_mtim.tv_nsec);
+  return real.string() + ":" + std::to_string(st.st_size) + ":" +
+         std::to_string(st.st_mtim.tv_sec) + "." + std::to_string(st.st_mtim.tv_nsec);
 }
 
 // The GNU build-id note of the loaded object (executable or shared library) holding `code`;
@@ -103,8 +104,8 @@ std::string code_identity(const void* code) {
             std::memcpy(&note, p, sizeof note);
             const char* name = p + sizeof note;
             const char* desc = name + align4(note.n_namesz);
-            if (note.n_type == NT_GNU_BUILD_ID && note.n_namesz == 4 && std::memcmp(name, "GNU", 4) == 0 &&
-                desc + note.n_descsz <= end) {
+            if (note.n_type == NT_GNU_BUILD_ID && note.n_namesz == 4 &&
+                std::memcmp(name, "GNU", 4) == 0 && desc + note.n_descsz <= end) {
               s.id.assign(desc, note.n_descsz);
               return 1;
             }
@@ -149,7 +150,8 @@ std::string openblas_stamp() {
       rest = colon == std::string::npos ? "" : rest.substr(colon + 1);
     }
   }
-  for (const char* d : {"/lib/x86_64-linux-gnu", "/usr/lib/x86_64-linux-gnu", "/lib64", "/usr/lib64", "/lib", "/usr/lib"})
+  for (const char* d : {"/lib/x86_64-linux-gnu", "/usr/lib/x86_64-linux-gnu", "/lib64",
+                        "/usr/lib64", "/lib", "/usr/lib"})
     dirs.emplace_back(d);
   for (const std::string& d : dirs)
     if (std::string stamp = file_stamp(d + "/libopenblas.so.0"); !stamp.empty()) return stamp;
@@ -163,7 +165,8 @@ bool printable(std::string_view s) {
 }
 
 std::size_t entry_bytes(Eigen::Index rows, Eigen::Index cols, std::size_t method_bytes) {
-  const auto values = static_cast<std::size_t>(rows) * static_cast<std::size_t>(cols + 1);  // decoders, RMSEs
+  // The decoders and the RMSEs.
+  const auto values = static_cast<std::size_t>(rows) * static_cast<std::size_t>(cols + 1);
   return sizeof(Header) + values * sizeof(double) + method_bytes + kChecksumBytes;
 }
 
@@ -175,7 +178,9 @@ Digest checksum(std::string_view bytes) {
   return {h.a, h.b};
 }
 
-void warn(const std::string& message) { std::fprintf(stderr, "warning: %s; solving it again\n", message.c_str()); }
+void warn(const std::string& message) {
+  std::fprintf(stderr, "warning: %s; solving it again\n", message.c_str());
+}
 
 // The file's bytes, or nothing when there is no file; refuses one larger than `limit` unread.
 std::optional<std::string> read_bounded(const std::string& file, std::size_t limit) {
@@ -191,7 +196,8 @@ std::optional<std::string> read_bounded(const std::string& file, std::size_t lim
   if (!S_ISREG(st.st_mode)) throw fail("is not a regular file");
   const auto size = static_cast<std::size_t>(st.st_size);
   if (size > limit)
-    throw fail("is " + std::to_string(size) + " bytes; an entry for this problem has at most " + std::to_string(limit));
+    throw fail("is " + std::to_string(size) + " bytes; an entry for this problem has at most " +
+               std::to_string(limit));
   std::string bytes(size, '\0');
   for (std::size_t done = 0; done < size;) {
     const ssize_t n = ::read(fd, bytes.data() + done, size - done);
@@ -231,12 +237,16 @@ const Identity& build_identity() {
   return id;
 }
 
-std::size_t max_bytes(Eigen::Index rows, Eigen::Index cols) { return entry_bytes(rows, cols, kMaxMethodBytes); }
+std::size_t max_bytes(Eigen::Index rows, Eigen::Index cols) {
+  return entry_bytes(rows, cols, kMaxMethodBytes);
+}
 
 std::string encode(const Eigen::MatrixXd& d, const SolveInfo& info, const Identity& identity) {
-  if (info.method.size() > kMaxMethodBytes || !printable(info.method) || info.rmses.size() != d.rows())
+  if (info.method.size() > kMaxMethodBytes || !printable(info.method) ||
+      info.rmses.size() != d.rows())
     throw InternalError("decoder cache: a solve reported method '" + info.method + "' and " +
-                        std::to_string(info.rmses.size()) + " RMSEs for " + std::to_string(d.rows()) + " dimensions");
+                        std::to_string(info.rmses.size()) + " RMSEs for " +
+                        std::to_string(d.rows()) + " dimensions");
   Header h{};
   std::memcpy(h.magic, kMagic, sizeof kMagic);
   h.format = kFormat;
@@ -247,8 +257,10 @@ std::string encode(const Eigen::MatrixXd& d, const SolveInfo& info, const Identi
   h.cols = d.cols();
   h.n_rmses = info.rmses.size();
   std::string out(reinterpret_cast<const char*>(&h), sizeof h);
-  out.append(reinterpret_cast<const char*>(d.data()), static_cast<std::size_t>(d.size()) * sizeof(double));
-  out.append(reinterpret_cast<const char*>(info.rmses.data()), static_cast<std::size_t>(info.rmses.size()) * sizeof(double));
+  out.append(reinterpret_cast<const char*>(d.data()),
+             static_cast<std::size_t>(d.size()) * sizeof(double));
+  out.append(reinterpret_cast<const char*>(info.rmses.data()),
+             static_cast<std::size_t>(info.rmses.size()) * sizeof(double));
   out.append(info.method);
   const Digest sum = checksum(out);
   out.append(reinterpret_cast<const char*>(sum.data()), kChecksumBytes);
@@ -257,25 +269,33 @@ std::string encode(const Eigen::MatrixXd& d, const SolveInfo& info, const Identi
 
 Entry decode(std::string_view bytes, const std::string& name, Eigen::Index rows, Eigen::Index cols,
              const Identity& identity) {
-  const auto fail = [&](const std::string& why) { throw Error("decoder cache entry '" + name + "': " + why); };
+  const auto fail = [&](const std::string& why) {
+    throw Error("decoder cache entry '" + name + "': " + why);
+  };
   if (bytes.size() < sizeof(Header) + kChecksumBytes)
-    fail("is " + std::to_string(bytes.size()) + " bytes, too short for an entry's header and checksum");
+    fail("is " + std::to_string(bytes.size()) +
+         " bytes, too short for an entry's header and checksum");
   Header h;
   std::memcpy(&h, bytes.data(), sizeof h);
-  if (std::memcmp(h.magic, kMagic, sizeof kMagic) != 0) fail("is not a decoder cache entry (no 'nefsimDC' at its start)");
+  if (std::memcmp(h.magic, kMagic, sizeof kMagic) != 0)
+    fail("is not a decoder cache entry (no 'nefsimDC' at its start)");
   if (h.format != kFormat)
-    fail("has format version " + std::to_string(h.format) + "; this nefsim reads version " + std::to_string(kFormat));
+    fail("has format version " + std::to_string(h.format) + "; this nefsim reads version " +
+         std::to_string(kFormat));
   if (h.identity[0] != identity[0] || h.identity[1] != identity[1])
     fail("was written by another build of nefsim, or on another CPU or OpenBLAS");
   if (h.rows != rows || h.cols != cols || h.n_rmses != rows)
-    fail("holds " + std::to_string(h.rows) + " x " + std::to_string(h.cols) + " decoders and " + std::to_string(h.n_rmses) +
-         " RMSEs; the problem needs " + std::to_string(rows) + " x " + std::to_string(cols) + " and " + std::to_string(rows));
+    fail("holds " + std::to_string(h.rows) + " x " + std::to_string(h.cols) + " decoders and " +
+         std::to_string(h.n_rmses) + " RMSEs; the problem needs " + std::to_string(rows) + " x " +
+         std::to_string(cols) + " and " + std::to_string(rows));
   if (h.method_bytes > kMaxMethodBytes)
-    fail("has a method name of " + std::to_string(h.method_bytes) + " bytes (at most " + std::to_string(kMaxMethodBytes) + ")");
+    fail("has a method name of " + std::to_string(h.method_bytes) + " bytes (at most " +
+         std::to_string(kMaxMethodBytes) + ")");
   // The sizes are the problem's now, so this cannot overflow, and nothing was allocated yet.
   const std::size_t expected = entry_bytes(rows, cols, h.method_bytes);
   if (bytes.size() != expected)
-    fail("is " + std::to_string(bytes.size()) + " bytes; its header describes " + std::to_string(expected));
+    fail("is " + std::to_string(bytes.size()) + " bytes; its header describes " +
+         std::to_string(expected));
   const std::string_view body = bytes.substr(0, expected - kChecksumBytes);
   Digest stored;
   std::memcpy(stored.data(), bytes.data() + body.size(), kChecksumBytes);
@@ -299,8 +319,8 @@ Entry decode(std::string_view bytes, const std::string& name, Eigen::Index rows,
 
 }  // namespace decoder_entry
 
-std::string DecoderStore::key(const BuiltEnsemble& pre, const Solver& solver, const Eigen::MatrixXd& eval_points,
-                              const Eigen::MatrixXd& targets) {
+std::string DecoderStore::key(const BuiltEnsemble& pre, const Solver& solver,
+                              const Eigen::MatrixXd& eval_points, const Eigen::MatrixXd& targets) {
   Hash128 h;
   h.text(pre.neuron->describe());
   h.text(solver.describe());
@@ -313,13 +333,15 @@ std::string DecoderStore::key(const BuiltEnsemble& pre, const Solver& solver, co
   return h.hex();
 }
 
-std::optional<Eigen::MatrixXd> DecoderStore::load(const std::string& key, Eigen::Index rows, Eigen::Index cols,
-                                                  SolveInfo& info) const {
+std::optional<Eigen::MatrixXd> DecoderStore::load(const std::string& key, Eigen::Index rows,
+                                                  Eigen::Index cols, SolveInfo& info) const {
   const std::string file = path(key);
   try {
-    const std::optional<std::string> bytes = read_bounded(file, decoder_entry::max_bytes(rows, cols));
+    const std::optional<std::string> bytes =
+        read_bounded(file, decoder_entry::max_bytes(rows, cols));
     if (!bytes) return std::nullopt;
-    decoder_entry::Entry e = decoder_entry::decode(*bytes, file, rows, cols, decoder_entry::build_identity());
+    decoder_entry::Entry e =
+        decoder_entry::decode(*bytes, file, rows, cols, decoder_entry::build_identity());
     info = std::move(e.info);
     return std::move(e.decoders);
   } catch (const Error& e) {
@@ -328,7 +350,8 @@ std::optional<Eigen::MatrixXd> DecoderStore::load(const std::string& key, Eigen:
   }
 }
 
-void DecoderStore::save(const std::string& key, const Eigen::MatrixXd& d, const SolveInfo& info) const {
+void DecoderStore::save(const std::string& key, const Eigen::MatrixXd& d,
+                        const SolveInfo& info) const {
   std::error_code ec;
   std::filesystem::create_directories(dir_, ec);
   if (ec) throw Error("decoder cache: cannot create '" + dir_ + "': " + ec.message());
@@ -336,7 +359,8 @@ void DecoderStore::save(const std::string& key, const Eigen::MatrixXd& d, const 
   const std::string file = path(key);
   std::string tmp = file + ".tmp.XXXXXX";  // unique per call: rows and threads never share one
   const int fd = ::mkstemp(tmp.data());
-  if (fd < 0) throw Error("decoder cache: cannot create a file in '" + dir_ + "': " + std::strerror(errno));
+  if (fd < 0)
+    throw Error("decoder cache: cannot create a file in '" + dir_ + "': " + std::strerror(errno));
   const auto fail = [&](const std::string& what) {
     const std::string why = std::strerror(errno);
     ::unlink(tmp.c_str());

@@ -43,7 +43,8 @@ const Identity& build_identity();
 constexpr std::size_t kMaxMethodBytes = 256;
 
 /// The bytes of an entry.
-std::string encode(const Eigen::MatrixXd& decoders, const SolveInfo& info, const Identity& identity);
+std::string encode(const Eigen::MatrixXd& decoders, const SolveInfo& info,
+                   const Identity& identity);
 
 struct Entry {
   Eigen::MatrixXd decoders;
@@ -65,8 +66,8 @@ std::size_t max_bytes(Eigen::Index rows, Eigen::Index cols);
 class DecoderStore {
  public:
   explicit DecoderStore(std::string dir) : dir_(std::move(dir)) {}
-  static std::string key(const BuiltEnsemble& pre, const Solver& solver, const Eigen::MatrixXd& eval_points,
-                         const Eigen::MatrixXd& targets);
+  static std::string key(const BuiltEnsemble& pre, const Solver& solver,
+                         const Eigen::MatrixXd& eval_points, const Eigen::MatrixXd& targets);
   /// The stored decoders (rows x cols) and their solve's report, or nothing: no entry, or
   /// one that does not check out, which is reported on stderr in one line naming the file.
   std::optional<Eigen::MatrixXd> load(const std::string& key, Eigen::Index rows, Eigen::Index cols,

@@ -13,8 +13,8 @@
 namespace nefsim::frontend {
 namespace {
 
-using Graph = boost::adjacency_list<boost::vecS, boost::vecS, boost::directedS,
-                                    boost::no_property, boost::property<boost::edge_index_t, std::size_t>>;
+using Graph = boost::adjacency_list<boost::vecS, boost::vecS, boost::directedS, boost::no_property,
+                                    boost::property<boost::edge_index_t, std::size_t>>;
 using Vertex = boost::graph_traits<Graph>::vertex_descriptor;
 using Edge = boost::graph_traits<Graph>::edge_descriptor;
 
@@ -62,38 +62,46 @@ std::size_t learning_connection(const Network& net, const Endpoint& end, const s
   if (matches.size() > 1)
     throw BuildError(where + "'" + end.describe() + "': " + std::to_string(matches.size()) +
                      " connections are named '" + end.name + "'; give them distinct names");
-  const std::string known = learning.empty() ? "no connection has a learning rule" : "learning connections: " + learning;
-  if (matches.empty()) throw BuildError(where + "'" + end.describe() + "': no connection is named '" + end.name + "' (" + known + ")");
+  const std::string known =
+      learning.empty() ? "no connection has a learning rule" : "learning connections: " + learning;
+  if (matches.empty())
+    throw BuildError(where + "'" + end.describe() + "': no connection is named '" + end.name +
+                     "' (" + known + ")");
   if (!net.connections()[matches[0]].learning_rule())
     throw BuildError(where + "'" + end.describe() + "': connection '" + end.name +
                      "' has no learning rule (give it learning_rule: {pes: {...}}; " + known + ")");
   return matches[0];
 }
 
-ResolvedEnd resolve(const Network& net, const Endpoint& end, bool as_post, const std::string& where) {
+ResolvedEnd resolve(const Network& net, const Endpoint& end, bool as_post,
+                    const std::string& where) {
   ResolvedEnd r;
   r.kind = end.kind;
   bool found = false;
   if (end.kind == Endpoint::Kind::learning_rule || end.kind == Endpoint::Kind::connection) {
     if (end.kind == Endpoint::Kind::learning_rule && !as_post)
-      throw BuildError(where + "'" + end.describe() + "' is an error input; it can only be a connection's post");
+      throw BuildError(where + "'" + end.describe() +
+                       "' is an error input; it can only be a connection's post");
     if (end.kind == Endpoint::Kind::connection && as_post)
-      throw BuildError(where + "'" + end.describe() + "' is a connection; to send it an error, connect to '" +
-                       end.name + ".learning_rule'");
+      throw BuildError(where + "'" + end.describe() +
+                       "' is a connection; to send it an error, connect to '" + end.name +
+                       ".learning_rule'");
     r.index = learning_connection(net, end, where);
     const Connection& learned = net.connections()[r.index];
     const std::string at = learned.location().prefix() + "connection '" + learned.label() + "': ";
     const ResolvedEnd pre = resolve(net, learned.pre(), false, at + "pre ");
     const ResolvedEnd post = resolve(net, learned.post(), true, at + "post ");
     if (pre.kind != Endpoint::Kind::ensemble)
-      throw BuildError(at + "PES learns decoders, so pre must be an ensemble's decoded value (got '" +
+      throw BuildError(at +
+                       "PES learns decoders, so pre must be an ensemble's decoded value (got '" +
                        learned.pre().describe() + "')");
     if (post.kind == Endpoint::Kind::learning_rule)
       throw BuildError(at + "a learning connection cannot itself feed a learning rule");
     // The error has the learned output's size; a weights probe records post x pre neurons.
     r.full_size = post.indices.size();
     if (end.kind == Endpoint::Kind::connection) {
-      if (!end.slice.all()) throw BuildError(where + "a weights probe records the whole matrix; remove the slice");
+      if (!end.slice.all())
+        throw BuildError(where + "a weights probe records the whole matrix; remove the slice");
       r.full_size *= net.ensembles()[pre.index].n_neurons();
     }
     found = true;
@@ -110,13 +118,15 @@ ResolvedEnd resolve(const Network& net, const Endpoint& end, bool as_post, const
     const Node& n = net.nodes()[*i];
     found = true;
     if (end.kind == Endpoint::Kind::neurons)
-      throw BuildError(where + "'" + end.describe() + "': '" + n.name() + "' is a node and has no neurons");
+      throw BuildError(where + "'" + end.describe() + "': '" + n.name() +
+                       "' is a node and has no neurons");
     r.kind = Endpoint::Kind::node;
     r.index = *i;
     r.full_size = as_post ? n.size_in() : n.size_out();
   }
   if (!found)
-    throw BuildError(where + "unknown object '" + end.name + "' (" + known_names(net, end.name) + ")");
+    throw BuildError(where + "unknown object '" + end.name + "' (" + known_names(net, end.name) +
+                     ")");
   if (end.slice.all()) {
     r.indices.resize(r.full_size);
     for (std::size_t i = 0; i < r.full_size; ++i) r.indices[i] = i;
@@ -164,16 +174,18 @@ struct CycleFinder : boost::dfs_visitor<> {
 void check_learning(const Connection& conn, const ResolvedEnd& pre, const std::string& where) {
   if (!conn.learning_rule()) return;
   if (conn.name().empty())
-    throw BuildError(where + "a learning connection needs a name (its error arrives at '<name>.learning_rule')");
+    throw BuildError(
+        where + "a learning connection needs a name (its error arrives at '<name>.learning_rule')");
   if (pre.kind != Endpoint::Kind::ensemble)
-    throw BuildError(where + "PES learns decoders, so pre must be an ensemble's decoded value (got '" +
+    throw BuildError(where +
+                     "PES learns decoders, so pre must be an ensemble's decoded value (got '" +
                      conn.pre().describe() + "')");
 }
 
 // A connection's ends resolved, and its kinds and sizes checked: pre slice -> function ->
 // transform -> post slice. Returns the values after the pre slice and function (mid).
-std::size_t check_connection(const Network& net, const Connection& conn, const std::string& where, ResolvedEnd& pre,
-                             ResolvedEnd& post) {
+std::size_t check_connection(const Network& net, const Connection& conn, const std::string& where,
+                             ResolvedEnd& pre, ResolvedEnd& post) {
   pre = resolve(net, conn.pre(), false, where + "pre ");
   post = resolve(net, conn.post(), true, where + "post ");
   if (pre.kind == Endpoint::Kind::neurons && !conn.function().empty())
@@ -192,19 +204,21 @@ std::size_t check_connection(const Network& net, const Connection& conn, const s
   const std::size_t in_expected = t_in.value_or(mid);
   const std::size_t out_size = t_out.value_or(mid);
   if (in_expected != mid)
-    throw BuildError(where + "transform " + t.describe() + " takes " + std::to_string(in_expected) +
-                     " inputs but pre '" + conn.pre().describe() + "'" +
-                     (conn.function().empty() ? "" : " through function '" + conn.function().name + "'") +
-                     " gives " + std::to_string(mid));
+    throw BuildError(
+        where + "transform " + t.describe() + " takes " + std::to_string(in_expected) +
+        " inputs but pre '" + conn.pre().describe() + "'" +
+        (conn.function().empty() ? "" : " through function '" + conn.function().name + "'") +
+        " gives " + std::to_string(mid));
   if (out_size != post.indices.size())
-    throw BuildError(where + "dimension mismatch: the connection gives " + std::to_string(out_size) +
-                     " values but post '" + conn.post().describe() + "' takes " +
-                     std::to_string(post.indices.size()) +
+    throw BuildError(where + "dimension mismatch: the connection gives " +
+                     std::to_string(out_size) + " values but post '" + conn.post().describe() +
+                     "' takes " + std::to_string(post.indices.size()) +
                      " (set a transform of shape " + std::to_string(post.indices.size()) + "x" +
                      std::to_string(mid) + ", or slice pre or post)");
 
   if (pre.kind == Endpoint::Kind::learning_rule || pre.kind == Endpoint::Kind::connection)
-    throw BuildError(where + "pre '" + conn.pre().describe() + "' is not a value a connection can read");
+    throw BuildError(where + "pre '" + conn.pre().describe() +
+                     "' is not a value a connection can read");
   check_learning(conn, pre, where);
   return mid;
 }
@@ -230,11 +244,13 @@ ResolvedEnd check_probe(const Network& net, const Probe& p) {
 // unless its post is a node without direct feedthrough.
 bool orders(const Network& net, const Connection& conn, const ResolvedEnd& post) {
   return conn.synapse().is_none() && conn.delay_steps() == 0 &&
-         !(post.kind == Endpoint::Kind::node && !net.nodes()[post.index].model()->direct_feedthrough());
+         !(post.kind == Endpoint::Kind::node &&
+           !net.nodes()[post.index].model()->direct_feedthrough());
 }
 
 // A cycle of ordering edges (an algebraic loop) is refused, naming its connections.
-void refuse_algebraic_loops(const Network& net, const Graph& g, const std::vector<ResolvedEnd>& posts) {
+void refuse_algebraic_loops(const Network& net, const Graph& g,
+                            const std::vector<ResolvedEnd>& posts) {
   const std::size_t n_units = boost::num_vertices(g);
   std::vector<Vertex> parent(n_units);
   std::vector<std::size_t> parent_edge(n_units);
@@ -258,9 +274,10 @@ void refuse_algebraic_loops(const Network& net, const Graph& g, const std::vecto
     conns += (conns.empty() ? "'" : ", '") + c.label() + "'";
   }
   const Connection& first = net.connections()[edges.front()];
-  throw BuildError(first.location().prefix() + "algebraic loop " + cycle + ": connections " + conns +
-                   " have no synapse and no delay, so each needs the others' value in the same step; "
-                   "give one of them a synapse or delay_steps >= 1");
+  throw BuildError(
+      first.location().prefix() + "algebraic loop " + cycle + ": connections " + conns +
+      " have no synapse and no delay, so each needs the others' value in the same step; "
+      "give one of them a synapse or delay_steps >= 1");
 }
 
 // The units in an order in which every ordering edge's source comes before its reader.
@@ -270,10 +287,8 @@ std::vector<BuiltModel::Unit> evaluation_order(const Network& net, const Graph& 
   std::vector<BuiltModel::Unit> order;
   for (auto it = reversed.rbegin(); it != reversed.rend(); ++it) {
     const std::size_t v = *it;
-    if (v < net.ensembles().size())
-      order.push_back({BuiltModel::Unit::Kind::ensemble, v});
-    else
-      order.push_back({BuiltModel::Unit::Kind::node, v - net.ensembles().size()});
+    if (v < net.ensembles().size()) order.push_back({BuiltModel::Unit::Kind::ensemble, v});
+    else order.push_back({BuiltModel::Unit::Kind::node, v - net.ensembles().size()});
   }
   return order;
 }
@@ -288,7 +303,8 @@ GraphCheck check_graph(const Network& net) {
     const std::string where = conn.location().prefix() + "connection '" + conn.label() + "': ";
     ResolvedEnd pre, post;
     out.mid.push_back(check_connection(net, conn, where, pre, post));
-    if (orders(net, conn, post)) boost::add_edge(unit_vertex(net, pre), reader_vertex(net, post), c, g);
+    if (orders(net, conn, post))
+      boost::add_edge(unit_vertex(net, pre), reader_vertex(net, post), c, g);
     out.pre.push_back(std::move(pre));
     out.post.push_back(std::move(post));
   }

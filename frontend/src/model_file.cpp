@@ -134,8 +134,9 @@ Pes read_learning_rule(const Value& v) {
 }
 
 Probe::Attr read_attr(const Value& v) {
-  const std::vector<Probe::Attr> attrs{Probe::Attr::decoded, Probe::Attr::spikes, Probe::Attr::voltage,
-                                       Probe::Attr::output, Probe::Attr::weights};
+  const std::vector<Probe::Attr> attrs{Probe::Attr::decoded, Probe::Attr::spikes,
+                                       Probe::Attr::voltage, Probe::Attr::output,
+                                       Probe::Attr::weights};
   std::vector<std::string> names;
   for (const auto a : attrs) names.push_back(Probe::attr_name(a));
   const std::string text = yaml::read_string(v);
@@ -146,12 +147,14 @@ Probe::Attr read_attr(const Value& v) {
 
 class Loader {
  public:
-  Loader(const std::string& file, const NodeModelRegistry& registry) : file_(file), registry_(registry) {}
+  Loader(const std::string& file, const NodeModelRegistry& registry)
+      : file_(file), registry_(registry) {}
 
   ModelFile load(const YAML::Node& root) {
     const Fields f(Value{root, &file_, root.Mark(), "", ""});
     refuse_sweep_spec(f);
-    f.check_known({"seed", "dt", "duration", "nodes", "ensembles", "connections", "probes", "metrics"});
+    f.check_known(
+        {"seed", "dt", "duration", "nodes", "ensembles", "connections", "probes", "metrics"});
     ModelFile out;
     out.path = file_;
     if (const auto v = f.get("seed")) network_.set_seed(yaml::read_uint64(*v));
@@ -180,9 +183,12 @@ class Loader {
   /// A sweep spec given where a model file belongs gets a message that says so, rather than
   /// "unknown key 'model'".
   void refuse_sweep_spec(const Fields& f) const {
-    if (!f.get("model") || !(f.get("axes") || f.get("zip") || f.get("seeds") || f.get("backends"))) return;
-    f.require("model").fail("this is a sweep spec (it has 'model' and 'axes'), not a model file; run it with `nefsim sweep " +
-                            file_ + "`");
+    if (!f.get("model") || !(f.get("axes") || f.get("zip") || f.get("seeds") || f.get("backends")))
+      return;
+    f.require("model").fail(
+        "this is a sweep spec (it has 'model' and 'axes'), not a model file; run it with `nefsim "
+        "sweep " +
+        file_ + "`");
   }
 
   /// "a", "a.neurons", "stim[0]", "a[0:2]", "a.neurons[1:10:2]", "learned.learning_rule"
@@ -205,7 +211,8 @@ class Loader {
     Endpoint e{Endpoint::Kind::ensemble, name, yaml::read_slice(v, text.substr(bracket))};
     if (probe_target && !neurons && !network_.find_node(name) && !network_.find_ensemble(name) &&
         connection_names_.count(name)) {
-      if (bracket != text.size()) v.fail("a weights probe records the whole matrix; remove the slice");
+      if (bracket != text.size())
+        v.fail("a weights probe records the whole matrix; remove the slice");
       return {Endpoint::Kind::connection, name, {}};
     }
     if (network_.find_node(name)) {
@@ -242,12 +249,14 @@ class Loader {
   std::vector<std::string> named_nodes(const std::string& name) const {
     std::vector<std::string> out;
     const auto spec = declared_.at(name).get("model");
-    if (!spec || !spec->node.IsMap() || !spec->node["type"] || !spec->node["type"].IsScalar()) return out;
+    if (!spec || !spec->node.IsMap() || !spec->node["type"] || !spec->node["type"].IsScalar())
+      return out;
     const NodeModelType* t = registry_.find_node_model(spec->node["type"].Scalar());
     if (!t) return out;
     for (const ParamSpec& p : t->schema) {
       const YAML::Node v = spec->node[p.name];
-      if (p.kind == ParamKind::text && v && v.IsScalar() && declared_.count(v.Scalar())) out.push_back(v.Scalar());
+      if (p.kind == ParamKind::text && v && v.IsScalar() && declared_.count(v.Scalar()))
+        out.push_back(v.Scalar());
     }
     return out;
   }
@@ -273,7 +282,8 @@ class Loader {
         pending.pop_back();
         const auto it = state.find(next);
         if (it != state.end() && it->second == 1)
-          declared_.at(next).self().fail("node models name each other in a cycle through node '" + next + "'");
+          declared_.at(next).self().fail("node models name each other in a cycle through node '" +
+                                         next + "'");
         if (it != state.end()) continue;
         state[next] = 1;
         path.emplace_back(next, named_nodes(next));
@@ -319,8 +329,10 @@ class Loader {
   // gain and bias come together and replace max_rates and intercepts.
   static void check_gain_bias_pair(Fields& f) {
     const auto gain = f.get("gain"), bias = f.get("bias");
-    if (gain && !bias) gain->fail("needs 'bias' too (gain and bias replace max_rates and intercepts)");
-    if (bias && !gain) bias->fail("needs 'gain' too (gain and bias replace max_rates and intercepts)");
+    if (gain && !bias)
+      gain->fail("needs 'bias' too (gain and bias replace max_rates and intercepts)");
+    if (bias && !gain)
+      bias->fail("needs 'gain' too (gain and bias replace max_rates and intercepts)");
     if (!gain) return;
     for (const char* tuning : {"max_rates", "intercepts"})
       if (const auto x = f.get(tuning))
@@ -330,8 +342,8 @@ class Loader {
   void ensemble(const Value& v) {
     Fields f(v);
     const std::string name = read_name(f, "ensemble", objects_);
-    f.check_known({"name", "n_neurons", "dimensions", "radius", "neuron", "max_rates",
-                   "intercepts", "gain", "bias", "encoders", "eval_points", "n_eval_points", "seed"});
+    f.check_known({"name", "n_neurons", "dimensions", "radius", "neuron", "max_rates", "intercepts",
+                   "gain", "bias", "encoders", "eval_points", "n_eval_points", "seed"});
     check_gain_bias_pair(f);
     const int n = yaml::read_int(f.require("n_neurons"));
     const int d = yaml::read_int(f.require("dimensions"));
@@ -364,10 +376,8 @@ class Loader {
     const Endpoint post = read_endpoint(f.require("post"));
     Connection& c = network_.connect(pre, post);
     c.location(v.location());
-    if (name.empty())
-      f.set_owner("connection '" + c.label() + "'");
-    else
-      c.name(name);
+    if (name.empty()) f.set_owner("connection '" + c.label() + "'");
+    else c.name(name);
     f.guard([&] {
       if (const auto x = f.get("transform")) c.transform(transform(*x));
       if (const auto x = f.get("function")) c.function(yaml::read_function(*x));
@@ -377,7 +387,9 @@ class Loader {
       if (const auto x = f.get("delay_steps")) c.delay_steps(yaml::read_int(*x));
       if (const auto x = f.get("learning_rule")) {
         // The error connection names the rule as "<name>.learning_rule".
-        if (name.empty()) x->fail("a learning connection needs a name (its error arrives at '<name>.learning_rule')");
+        if (name.empty())
+          x->fail(
+              "a learning connection needs a name (its error arrives at '<name>.learning_rule')");
         c.learning_rule(read_learning_rule(*x));
       }
     });
@@ -388,8 +400,8 @@ class Loader {
     std::vector<std::string> learning;
     for (const Connection& c : network_.connections())
       if (c.learning_rule()) learning.push_back(c.name());
-    const std::string known =
-        learning.empty() ? " (no connection has a learning_rule)" : " (learning connections: " + join(learning) + ")";
+    const std::string known = learning.empty() ? " (no connection has a learning_rule)"
+                                               : " (learning connections: " + join(learning) + ")";
     for (const auto& [v, name] : rule_posts_) {
       if (!connection_names_.count(name)) {
         std::vector<std::string> names;
@@ -411,7 +423,8 @@ class Loader {
     const auto [kind, arg] = yaml::single_entry(v, designs, "computed transform");
     const TransformDesignType& t = *registry_.find_transform_design(kind);
     const ParamValues params = yaml::read_params(arg, kind, t.schema);
-    return Transform::designed(yaml::with_params_located(arg, [&] { return t.make(params, resolver()); }));
+    return Transform::designed(
+        yaml::with_params_located(arg, [&] { return t.make(params, resolver()); }));
   }
 
   void probe(const Value& v) {
@@ -432,9 +445,10 @@ class Loader {
   void metric(const Value& v) {
     Fields f(v);
     const std::string name = read_name(f, "metric", metric_names_);
-    f.check_known({"name", "type", "signal", "index", "control", "control_index", "reference", "band",
-                   "steady_fraction"});
-    if (const auto x = f.get("type")) yaml::check_choice(*x, yaml::read_string(*x), {"control"}, "metric type");
+    f.check_known({"name", "type", "signal", "index", "control", "control_index", "reference",
+                   "band", "steady_fraction"});
+    if (const auto x = f.get("type"))
+      yaml::check_choice(*x, yaml::read_string(*x), {"control"}, "metric type");
     const auto probe_name = [&](const Value& x) {
       const std::string p = yaml::read_string(x);
       if (!probe_names_.count(p)) {
@@ -454,7 +468,8 @@ class Loader {
     };
     const std::string signal = probe_name(f.require("signal"));
     const std::size_t signal_index = index("index");
-    const std::optional<std::string> control = f.get("control") ? std::optional(probe_name(*f.get("control"))) : std::nullopt;
+    const std::optional<std::string> control =
+        f.get("control") ? std::optional(probe_name(*f.get("control"))) : std::nullopt;
     const std::size_t control_index = index("control_index");
     f.guard([&] {
       Metric& m = network_.metric(name, signal);
@@ -483,7 +498,8 @@ class Loader {
   // named connections have their own.
   Names objects_, connection_names_, probe_names_, metric_names_;
   std::vector<std::string> node_order_;
-  std::vector<std::pair<Value, std::string>> rule_posts_;  // "<name>.learning_rule" posts, checked at the end
+  // "<name>.learning_rule" posts, checked at the end
+  std::vector<std::pair<Value, std::string>> rule_posts_;
   std::map<std::string, Fields> declared_;
   std::map<std::string, NodeModelPtr> made_;
   std::set<std::string> making_;
@@ -504,12 +520,17 @@ class DocumentMarks : public YAML::EventHandler {
   void OnDocumentEnd() override {}
   void OnNull(const YAML::Mark& mark, YAML::anchor_t) override { node(mark); }
   void OnAlias(const YAML::Mark& mark, YAML::anchor_t) override { node(mark); }
-  void OnScalar(const YAML::Mark& mark, const std::string&, YAML::anchor_t, const std::string&) override { node(mark); }
-  void OnSequenceStart(const YAML::Mark& mark, const std::string&, YAML::anchor_t, YAML::EmitterStyle::value) override {
+  void OnScalar(const YAML::Mark& mark, const std::string&, YAML::anchor_t,
+                const std::string&) override {
+    node(mark);
+  }
+  void OnSequenceStart(const YAML::Mark& mark, const std::string&, YAML::anchor_t,
+                       YAML::EmitterStyle::value) override {
     node(mark);
   }
   void OnSequenceEnd() override {}
-  void OnMapStart(const YAML::Mark& mark, const std::string&, YAML::anchor_t, YAML::EmitterStyle::value) override {
+  void OnMapStart(const YAML::Mark& mark, const std::string&, YAML::anchor_t,
+                  YAML::EmitterStyle::value) override {
     node(mark);
   }
   void OnMapEnd() override {}
@@ -537,7 +558,8 @@ std::vector<DocumentMarks::Document> first_documents(const std::string& text) {
 
 }  // namespace
 
-ModelFile parse_model_text(const std::string& text, const std::string& file_name, const NodeModelRegistry& registry,
+ModelFile parse_model_text(const std::string& text, const std::string& file_name,
+                           const NodeModelRegistry& registry,
                            const std::vector<Override>& overrides) {
   std::vector<DocumentMarks::Document> documents;
   YAML::Node root;
@@ -557,7 +579,8 @@ ModelFile parse_model_text(const std::string& text, const std::string& file_name
   if (documents.size() > 1 && documents[1].start.pos == documents[0].start.pos) {
     const YAML::Mark m = documents[0].start;
     throw ModelFileError(file_name, m.line + 1, m.column + 1, "",
-                         std::string("YAML syntax error: unexpected '") + text[static_cast<std::size_t>(m.pos)] +
+                         std::string("YAML syntax error: unexpected '") +
+                             text[static_cast<std::size_t>(m.pos)] +
                              "' outside a flow collection ([...] or {...})");
   }
   if (documents.empty() || root.IsNull())
@@ -575,7 +598,8 @@ ModelFile parse_model_text(const std::string& text, const std::string& file_name
   return file;
 }
 
-ModelFile load_model_file(const std::string& path, const NodeModelRegistry& registry, const std::vector<Override>& overrides) {
+ModelFile load_model_file(const std::string& path, const NodeModelRegistry& registry,
+                          const std::vector<Override>& overrides) {
   const auto cannot_read = [&](int error) {
     return Error("cannot read model file '" + path + "': " + std::strerror(error));
   };

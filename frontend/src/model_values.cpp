@@ -97,9 +97,10 @@ Transform read_sparse(const Value& v, std::size_t largest) {
   // Refused before the matrix is made: its column index alone would take 4 bytes a column.
   for (const auto& [side, n] : {std::pair{0, rows}, std::pair{1, cols}})
     if (n > largest)
-      shape[static_cast<std::size_t>(side)].fail(std::string(side ? "cols " : "rows ") + std::to_string(n) +
-                                                 " is more than any object of the model has (the largest has " +
-                                                 std::to_string(largest) + " values)");
+      shape[static_cast<std::size_t>(side)].fail(
+          std::string(side ? "cols " : "rows ") + std::to_string(n) +
+          " is more than any object of the model has (the largest has " + std::to_string(largest) +
+          " values)");
 
   const Value data_value = f.require("data");
   const Eigen::VectorXd data = read_vector(data_value);
@@ -185,7 +186,9 @@ Synapse read_synapse(const Value& v) {
            describe(v.node));
   const auto [kind, arg] = single_entry(v, {"lowpass", "alpha"}, "synapse");
   const double tau = read_double(arg);
-  return arg.guard([&, lowpass = kind == "lowpass"] { return lowpass ? Synapse::lowpass(tau) : Synapse::alpha(tau); });
+  return arg.guard([&, lowpass = kind == "lowpass"] {
+    return lowpass ? Synapse::lowpass(tau) : Synapse::alpha(tau);
+  });
 }
 
 SolverPtr read_solver(const Value& v) {
@@ -221,8 +224,9 @@ ValueFunction read_function(const Value& v) {
     const auto [kind, arg] = single_entry(v, {"zero"}, "sized function");
     const int n = read_int(arg);
     if (n < 1) arg.fail("must be >= 1 (got " + std::to_string(n) + ")");
-    return fixed_size_function("zero", static_cast<std::size_t>(n),
-                               [](std::span<const double>, std::span<double> y) { std::fill(y.begin(), y.end(), 0.0); });
+    return fixed_size_function(
+        "zero", static_cast<std::size_t>(n),
+        [](std::span<const double>, std::span<double> y) { std::fill(y.begin(), y.end(), 0.0); });
   }
   const std::string name = read_string(v);
   check_choice(v, name, named_function_names(), "function");

@@ -32,15 +32,18 @@ std::string SourceLocation::prefix() const {
 Slice Slice::range(std::size_t start, std::size_t stop, std::size_t step) {
   if (step == 0) throw ValidationError("slice", "step", "must be >= 1 (got 0)");
   if (start >= stop)
-    throw ValidationError("slice", "range",
-                          "selects nothing (" + std::to_string(start) + ":" + std::to_string(stop) + ")");
+    throw ValidationError(
+        "slice", "range",
+        "selects nothing (" + std::to_string(start) + ":" + std::to_string(stop) + ")");
   Slice s;
   s.interval = Range{start, stop, step};
   return s;
 }
 
 std::size_t Slice::last() const {
-  if (interval) return interval->start + (interval->stop - 1 - interval->start) / interval->step * interval->step;
+  if (interval)
+    return interval->start +
+           (interval->stop - 1 - interval->start) / interval->step * interval->step;
   return indices.empty() ? 0 : *std::max_element(indices.begin(), indices.end());
 }
 
@@ -67,7 +70,9 @@ std::string Slice::describe() const {
 }
 
 std::string Endpoint::describe() const {
-  const char* suffix = kind == Kind::neurons ? ".neurons" : kind == Kind::learning_rule ? ".learning_rule" : "";
+  const char* suffix = kind == Kind::neurons         ? ".neurons"
+                       : kind == Kind::learning_rule ? ".learning_rule"
+                                                     : "";
   return name + suffix + slice.describe();
 }
 
@@ -138,7 +143,8 @@ std::string Transform::describe() const {
 // ---------------------------------------------------------------------------------- Ensemble
 
 template <class T>
-Ensemble& Ensemble::set(std::shared_ptr<const T>& member, std::shared_ptr<const T> value, const char* attr) {
+Ensemble& Ensemble::set(std::shared_ptr<const T>& member, std::shared_ptr<const T> value,
+                        const char* attr) {
   require_set(value, "ensemble '" + name_ + "'", attr);
   member = std::move(value);
   return *this;
@@ -157,13 +163,15 @@ Ensemble::Ensemble(std::string name, int n_neurons_value, int dimensions_value)
 }
 
 Ensemble& Ensemble::n_neurons(int n) {
-  require(n >= 1, "ensemble '" + name_ + "'", "n_neurons", "must be >= 1 (got " + std::to_string(n) + ")");
+  require(n >= 1, "ensemble '" + name_ + "'", "n_neurons",
+          "must be >= 1 (got " + std::to_string(n) + ")");
   n_neurons_ = static_cast<std::size_t>(n);
   return *this;
 }
 
 Ensemble& Ensemble::dimensions(int d) {
-  require(d >= 1, "ensemble '" + name_ + "'", "dimensions", "must be >= 1 (got " + std::to_string(d) + ")");
+  require(d >= 1, "ensemble '" + name_ + "'", "dimensions",
+          "must be >= 1 (got " + std::to_string(d) + ")");
   dimensions_ = static_cast<std::size_t>(d);
   return *this;
 }
@@ -195,10 +203,13 @@ Ensemble& Ensemble::gain(DistributionPtr d) { return set(gain_, std::move(d), "g
 
 Ensemble& Ensemble::bias(DistributionPtr d) { return set(bias_, std::move(d), "bias"); }
 
-Ensemble& Ensemble::eval_points(DistributionPtr d) { return set(eval_points_, std::move(d), "eval_points"); }
+Ensemble& Ensemble::eval_points(DistributionPtr d) {
+  return set(eval_points_, std::move(d), "eval_points");
+}
 
 Ensemble& Ensemble::n_eval_points(int n) {
-  require(n >= 1, "ensemble '" + name_ + "'", "n_eval_points", "must be >= 1 (got " + std::to_string(n) + ")");
+  require(n >= 1, "ensemble '" + name_ + "'", "n_eval_points",
+          "must be >= 1 (got " + std::to_string(n) + ")");
   n_eval_points_ = static_cast<std::size_t>(n);
   return *this;
 }
@@ -218,7 +229,8 @@ std::size_t Ensemble::n_eval_points() const {
 
 // -------------------------------------------------------------------------------------- Node
 
-Node::Node(std::string name, NodeModelPtr model) : name_(std::move(name)), model_(std::move(model)) {
+Node::Node(std::string name, NodeModelPtr model)
+    : name_(std::move(name)), model_(std::move(model)) {
   require(!name_.empty(), "node", "name", "must not be empty");
   require_set(model_, "node '" + name_ + "'", "output");
 }
@@ -244,7 +256,8 @@ Connection& Connection::transform(Transform t) {
   const std::string obj = "connection '" + label() + "'";
   switch (t.kind) {
     case Transform::Kind::scalar:
-      require(std::isfinite(t.scalar), obj, "transform", "must be finite (got " + format_number(t.scalar) + ")");
+      require(std::isfinite(t.scalar), obj, "transform",
+              "must be finite (got " + format_number(t.scalar) + ")");
       break;
     case Transform::Kind::diagonal:
       require(t.diagonal.size() > 0 && t.diagonal.allFinite(), obj, "transform",
@@ -254,8 +267,8 @@ Connection& Connection::transform(Transform t) {
       require(t.dense.size() > 0 && t.dense.allFinite(), obj, "transform",
               "a matrix transform must be non-empty and finite");
       break;
-    case Transform::Kind::designed:  // Transform::designed refuses a null design; the build designs it
-      break;
+    // Transform::designed refuses a null design; the build designs it
+    case Transform::Kind::designed: break;
     case Transform::Kind::sparse: {
       bool finite = true;
       for (int k = 0; k < t.sparse.outerSize(); ++k)
@@ -304,7 +317,8 @@ Connection& Connection::delay_steps(int steps) {
 Connection& Connection::learning_rule(Pes rule) {
   const std::string obj = "connection '" + label() + "'";
   require(pre_.kind == Endpoint::Kind::ensemble, obj, "learning_rule",
-          "PES learns decoders, so pre must be an ensemble's decoded value (got '" + pre_.describe() + "')");
+          "PES learns decoders, so pre must be an ensemble's decoded value (got '" +
+              pre_.describe() + "')");
   try {
     learning_rule_ = Pes::make(rule.learning_rate, rule.pre_synapse);
   } catch (const ValidationError& e) {
@@ -315,7 +329,8 @@ Connection& Connection::learning_rule(Pes rule) {
 
 // ------------------------------------------------------------------------------------- Probe
 
-Probe::Probe(std::string name, Endpoint target) : name_(std::move(name)), target_(std::move(target)) {
+Probe::Probe(std::string name, Endpoint target)
+    : name_(std::move(name)), target_(std::move(target)) {
   require(!name_.empty(), "probe", "name", "must not be empty");
   switch (target_.kind) {
     case Endpoint::Kind::ensemble: attr_ = Attr::decoded; break;
@@ -323,8 +338,9 @@ Probe::Probe(std::string name, Endpoint target) : name_(std::move(name)), target
     case Endpoint::Kind::node: attr_ = Attr::output; break;
     case Endpoint::Kind::connection: attr_ = Attr::weights; break;
     case Endpoint::Kind::learning_rule:
-      throw ValidationError("probe '" + name_ + "'", "target",
-                            "'" + target_.describe() + "' is an error input; probe the error's source instead");
+      throw ValidationError(
+          "probe '" + name_ + "'", "target",
+          "'" + target_.describe() + "' is an error input; probe the error's source instead");
   }
   solver_ = std::make_shared<LstsqL2>(0.1);
 }
@@ -341,10 +357,11 @@ std::string Probe::attr_name(Attr a) {
 }
 
 Probe& Probe::attr(Attr a) {
-  const bool ok = (target_.kind == Endpoint::Kind::ensemble && a == Attr::decoded) ||
-                  (target_.kind == Endpoint::Kind::neurons && (a == Attr::spikes || a == Attr::voltage)) ||
-                  (target_.kind == Endpoint::Kind::node && a == Attr::output) ||
-                  (target_.kind == Endpoint::Kind::connection && a == Attr::weights);
+  const bool ok =
+      (target_.kind == Endpoint::Kind::ensemble && a == Attr::decoded) ||
+      (target_.kind == Endpoint::Kind::neurons && (a == Attr::spikes || a == Attr::voltage)) ||
+      (target_.kind == Endpoint::Kind::node && a == Attr::output) ||
+      (target_.kind == Endpoint::Kind::connection && a == Attr::weights);
   require(ok, "probe '" + name_ + "'", "attr",
           std::string("'") + attr_name(a) + "' cannot be probed on '" + target_.describe() +
               "' (an ensemble has 'decoded', its .neurons 'spikes' and 'voltage', a node 'output', "
@@ -373,7 +390,8 @@ Probe& Probe::solver(SolverPtr s) {
 
 // ------------------------------------------------------------------------------------ Metric
 
-Metric::Metric(std::string name, std::string signal) : name_(std::move(name)), signal_(std::move(signal)) {
+Metric::Metric(std::string name, std::string signal)
+    : name_(std::move(name)), signal_(std::move(signal)) {
   if (signal_.empty()) throw ValidationError("metric '" + name_ + "'", "signal", "names no probe");
 }
 
@@ -385,19 +403,24 @@ Metric& Metric::control(std::string probe, std::size_t index) {
 }
 
 Metric& Metric::reference(double r) {
-  if (!std::isfinite(r)) throw ValidationError("metric '" + name_ + "'", "reference", "must be finite (got " + format_number(r) + ")");
+  if (!std::isfinite(r))
+    throw ValidationError("metric '" + name_ + "'", "reference",
+                          "must be finite (got " + format_number(r) + ")");
   reference_ = r;
   return *this;
 }
 
 Metric& Metric::band(double b) {
-  if (!(b > 0 && b < 1)) throw ValidationError("metric '" + name_ + "'", "band", "must be in (0, 1), e.g. 0.05 for a 5 % band");
+  if (!(b > 0 && b < 1))
+    throw ValidationError("metric '" + name_ + "'", "band",
+                          "must be in (0, 1), e.g. 0.05 for a 5 % band");
   band_ = b;
   return *this;
 }
 
 Metric& Metric::steady_fraction(double f) {
-  if (!(f > 0 && f <= 1)) throw ValidationError("metric '" + name_ + "'", "steady_fraction", "must be in (0, 1]");
+  if (!(f > 0 && f <= 1))
+    throw ValidationError("metric '" + name_ + "'", "steady_fraction", "must be in (0, 1]");
   steady_fraction_ = f;
   return *this;
 }
@@ -407,22 +430,31 @@ Metric& Metric::steady_fraction(double f) {
 void Network::check_new_name(const std::string& kind, const std::string& name) const {
   // Names become file names (probes) and key paths ("a.neurons", "a[0]"), so they are
   // identifiers: a letter or underscore, then letters, digits, '_' or '-'.
-  const auto ident = [](char c) { return std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '-'; };
-  const bool ok = !name.empty() && (std::isalpha(static_cast<unsigned char>(name[0])) || name[0] == '_') &&
+  const auto ident = [](char c) {
+    return std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '-';
+  };
+  const bool ok = !name.empty() &&
+                  (std::isalpha(static_cast<unsigned char>(name[0])) || name[0] == '_') &&
                   std::all_of(name.begin(), name.end(), ident);
   if (!ok)
-    throw ValidationError(kind + " '" + name + "'", "name",
-                          "must start with a letter or '_' and hold only letters, digits, '_' and '-'");
+    throw ValidationError(
+        kind + " '" + name + "'", "name",
+        "must start with a letter or '_' and hold only letters, digits, '_' and '-'");
   if (kind == "probe") {
-    if (probe_names_.count(name)) throw ValidationError("probe '" + name + "'", "name", "a probe with this name already exists");
+    if (probe_names_.count(name))
+      throw ValidationError("probe '" + name + "'", "name",
+                            "a probe with this name already exists");
     return;
   }
   if (kind == "metric") {
-    if (metric_names_.count(name)) throw ValidationError("metric '" + name + "'", "name", "a metric with this name already exists");
+    if (metric_names_.count(name))
+      throw ValidationError("metric '" + name + "'", "name",
+                            "a metric with this name already exists");
     return;
   }
   if (ensemble_at_.count(name) || node_at_.count(name))
-    throw ValidationError(kind + " '" + name + "'", "name", "an ensemble or node with this name already exists");
+    throw ValidationError(kind + " '" + name + "'", "name",
+                          "an ensemble or node with this name already exists");
 }
 
 Ensemble& Network::ensemble(std::string name, int n_neurons, int dimensions) {

@@ -8,7 +8,8 @@ namespace {
 ParamValues read_params_at(const Value& v, const std::string& object, const ParamSchema& schema,
                            const std::vector<std::string>& also_allowed, const std::string& prefix);
 
-ParamValue read_param(const Value& v, const std::string& object, const ParamSpec& spec, const std::string& prefix) {
+ParamValue read_param(const Value& v, const std::string& object, const ParamSpec& spec,
+                      const std::string& prefix) {
   switch (spec.kind) {
     case ParamKind::number: return read_double(v);
     case ParamKind::integer: return static_cast<long long>(read_int(v));
@@ -18,18 +19,21 @@ ParamValue read_param(const Value& v, const std::string& object, const ParamSpec
       if (v.node.IsScalar()) return Eigen::VectorXd(Eigen::VectorXd::Constant(1, read_double(v)));
       return read_vector(v);
     case ParamKind::weights:
-      if (v.node.IsScalar()) return Eigen::MatrixXd(Eigen::MatrixXd::Constant(1, 1, read_double(v)));
+      if (v.node.IsScalar())
+        return Eigen::MatrixXd(Eigen::MatrixXd::Constant(1, 1, read_double(v)));
       if (is_nested_list(v)) return read_matrix(v);
       return Eigen::MatrixXd(read_vector(v).asDiagonal());
     case ParamKind::matrix:
-      if (v.node.IsScalar()) return Eigen::MatrixXd(Eigen::MatrixXd::Constant(1, 1, read_double(v)));
+      if (v.node.IsScalar())
+        return Eigen::MatrixXd(Eigen::MatrixXd::Constant(1, 1, read_double(v)));
       if (is_nested_list(v)) return read_matrix(v);
       return Eigen::MatrixXd(read_vector(v).transpose());
     case ParamKind::records: {
       std::vector<ParamValues> items;
       const auto list = read_list(v);
       for (std::size_t i = 0; i < list.size(); ++i)
-        items.push_back(read_params_at(list[i], object, spec.fields, {}, prefix + spec.name + "[" + std::to_string(i) + "]."));
+        items.push_back(read_params_at(list[i], object, spec.fields, {},
+                                       prefix + spec.name + "[" + std::to_string(i) + "]."));
       return items;
     }
   }
@@ -38,17 +42,16 @@ ParamValue read_param(const Value& v, const std::string& object, const ParamSpec
 
 // Records inside records keep their full path ("links[1].") for the factory's messages.
 ParamValues read_params_at(const Value& v, const std::string& object, const ParamSchema& schema,
-                           const std::vector<std::string>& also_allowed, const std::string& prefix) {
+                           const std::vector<std::string>& also_allowed,
+                           const std::string& prefix) {
   const Fields f(v);
   std::vector<std::string> allowed = also_allowed;
   for (const ParamSpec& s : schema) allowed.push_back(s.name);
   f.check_known(allowed);
   ParamValues out(object, prefix);
   for (const ParamSpec& s : schema) {
-    if (const auto x = f.get(s.name))
-      out.set(s.name, read_param(*x, object, s, prefix));
-    else if (s.required)
-      f.require(s.name);  // fails: "missing required key"
+    if (const auto x = f.get(s.name)) out.set(s.name, read_param(*x, object, s, prefix));
+    else if (s.required) f.require(s.name);  // fails: "missing required key"
   }
   return out;
 }
@@ -64,7 +67,10 @@ Value locate(const Value& v, const std::string& path) {
   Value at = v;
   std::size_t i = 0;
   while (i < path.size()) {
-    if (path[i] == '.') { ++i; continue; }
+    if (path[i] == '.') {
+      ++i;
+      continue;
+    }
     if (path[i] == '[') {
       const std::size_t close = path.find(']', i);
       if (close == std::string::npos || !at.node.IsSequence()) return at;

@@ -35,16 +35,20 @@ std::optional<std::size_t> as_index(const std::string& s) {
 std::optional<std::size_t> find_item(const YAML::Node& seq, const std::string& part) {
   if (const auto i = as_index(part)) return *i < seq.size() ? i : std::nullopt;
   for (std::size_t i = 0; i < seq.size(); ++i)
-    if (seq[i].IsMap() && seq[i]["name"] && seq[i]["name"].IsScalar() && seq[i]["name"].Scalar() == part) return i;
+    if (seq[i].IsMap() && seq[i]["name"] && seq[i]["name"].IsScalar() &&
+        seq[i]["name"].Scalar() == part)
+      return i;
   return std::nullopt;
 }
 
 std::string names_in(const YAML::Node& seq) {
   std::vector<std::string> names;
   for (std::size_t i = 0; i < seq.size(); ++i)
-    if (seq[i].IsMap() && seq[i]["name"] && seq[i]["name"].IsScalar()) names.push_back(seq[i]["name"].Scalar());
-  return names.empty() ? std::to_string(seq.size()) + " items, by index 0.." + std::to_string(seq.size() - 1)
-                       : "names: " + join(names) + ", or an index";
+    if (seq[i].IsMap() && seq[i]["name"] && seq[i]["name"].IsScalar())
+      names.push_back(seq[i]["name"].Scalar());
+  return names.empty()
+             ? std::to_string(seq.size()) + " items, by index 0.." + std::to_string(seq.size() - 1)
+             : "names: " + join(names) + ", or an index";
 }
 
 std::string keys_in(const YAML::Node& map) {
@@ -65,7 +69,8 @@ Override parse_override(const std::string& text) {
 
 std::string describe(const Override& o) { return "--set " + o.path + "=" + o.value; }
 
-std::vector<std::pair<YAML::Node, std::string>> apply_overrides(YAML::Node& root, const std::vector<Override>& overrides) {
+std::vector<std::pair<YAML::Node, std::string>> apply_overrides(
+    YAML::Node& root, const std::vector<Override>& overrides) {
   std::vector<std::pair<YAML::Node, std::string>> origins;
   for (const Override& o : overrides) {
     const std::string where = describe(o);
@@ -88,7 +93,8 @@ std::vector<std::pair<YAML::Node, std::string>> apply_overrides(YAML::Node& root
       if (part.empty()) throw Error(where + ": empty key in the path");
       if (node.IsSequence()) {
         const auto i = find_item(node, part);
-        if (!i) throw Error(where + ": " + at + " has no item '" + part + "' (" + names_in(node) + ")");
+        if (!i)
+          throw Error(where + ": " + at + " has no item '" + part + "' (" + names_in(node) + ")");
         if (last) {
           node[*i] = value;
           origins.emplace_back(node[*i], where);
@@ -100,11 +106,13 @@ std::vector<std::pair<YAML::Node, std::string>> apply_overrides(YAML::Node& root
           node[part] = value;
           origins.emplace_back(node[part], where);
         } else {
-          if (!node[part]) throw Error(where + ": " + at + " has no key '" + part + "' (" + keys_in(node) + ")");
+          if (!node[part])
+            throw Error(where + ": " + at + " has no key '" + part + "' (" + keys_in(node) + ")");
           node.reset(node[part]);
         }
       } else {
-        throw Error(where + ": " + at + " is a value, not a mapping or a list, so it has no '" + part + "'");
+        throw Error(where + ": " + at + " is a value, not a mapping or a list, so it has no '" +
+                    part + "'");
       }
       walked += (walked.empty() ? "" : ".") + part;
     }

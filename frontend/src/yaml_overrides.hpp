@@ -15,6 +15,7 @@ namespace nefsim::frontend {
 /// Sets each override's value in `root`, in order, and returns each set node with the name
 /// its errors give (describe(o)), for yaml::OverrideOrigins. Throws nefsim::Error naming the
 /// override and the part of its path that does not exist, with the keys or names there.
-std::vector<std::pair<YAML::Node, std::string>> apply_overrides(YAML::Node& root, const std::vector<Override>& overrides);
+std::vector<std::pair<YAML::Node, std::string>> apply_overrides(
+    YAML::Node& root, const std::vector<Override>& overrides);
 
 }  // namespace nefsim::frontend

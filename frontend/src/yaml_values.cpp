@@ -25,8 +25,8 @@ std::size_t edit_distance(std::string_view a, std::string_view b) {
   for (std::size_t j = 0; j <= b.size(); ++j) d[0][j] = j;
   for (std::size_t i = 1; i <= a.size(); ++i)
     for (std::size_t j = 1; j <= b.size(); ++j) {
-      d[i][j] = std::min({d[i - 1][j] + 1, d[i][j - 1] + 1,
-                          d[i - 1][j - 1] + (a[i - 1] == b[j - 1] ? 0 : 1)});
+      d[i][j] = std::min(
+          {d[i - 1][j] + 1, d[i][j - 1] + 1, d[i - 1][j - 1] + (a[i - 1] == b[j - 1] ? 0 : 1)});
       if (i > 1 && j > 1 && a[i - 1] == b[j - 2] && a[i - 2] == b[j - 1])
         d[i][j] = std::min(d[i][j], d[i - 2][j - 2] + 1);
     }
@@ -100,16 +100,15 @@ Value Value::at(std::size_t i) const {
           path + "[" + std::to_string(i) + "]", owner};
 }
 
-SourceLocation Value::location() const {
-  return {*file, mark.line + 1, mark.column + 1, path};
-}
+SourceLocation Value::location() const { return {*file, mark.line + 1, mark.column + 1, path}; }
 
 Fields::Fields(const Value& value) : self_(value) {
   if (!value.node.IsMap()) value.fail("expected a mapping, got " + describe(value.node));
   for (auto it = value.node.begin(); it != value.node.end(); ++it) {
     // A key an override added has no mark of its own; it belongs to the override.
     const std::string* file = OverrideOrigins::file_of(it->second, value.file);
-    Value key{it->first, file, it->first.Mark().is_null() ? it->second.Mark() : it->first.Mark(), value.path, value.owner};
+    Value key{it->first, file, it->first.Mark().is_null() ? it->second.Mark() : it->first.Mark(),
+              value.path, value.owner};
     if (!it->first.IsScalar()) key.fail("expected a key, got " + describe(it->first));
     const std::string name = it->first.Scalar();
     key.path = child_path(value.path, name);
@@ -129,8 +128,8 @@ void Fields::check_known(const std::vector<std::string>& allowed) const {
   for (const auto& [key, unused] : entries_) {
     const std::string& name = key.node.Scalar();
     if (std::find(allowed.begin(), allowed.end(), name) == allowed.end())
-      key.fail("unknown key " + with_suggestion(name, allowed) + "; allowed keys: " +
-               join(allowed));
+      key.fail("unknown key " + with_suggestion(name, allowed) +
+               "; allowed keys: " + join(allowed));
   }
 }
 

@@ -15,9 +15,8 @@
 #include <Eigen/Dense>
 #include <yaml-cpp/yaml.h>
 
-#include "nefsim/core/format.hpp"
-
 #include "nefsim/core/errors.hpp"
+#include "nefsim/core/format.hpp"
 #include "nefsim/frontend/network.hpp"
 
 namespace nefsim::frontend::yaml {
@@ -122,8 +121,8 @@ std::pair<std::string, Value> single_entry(const Value& v, const std::vector<std
 bool is_null(const Value& v);
 int read_int(const Value& v);
 std::uint64_t read_uint64(const Value& v);  // rejects negative values
-double read_double(const Value& v);          // finite
-double read_positive(const Value& v);        // finite and > 0
+double read_double(const Value& v);         // finite
+double read_positive(const Value& v);       // finite and > 0
 bool read_bool(const Value& v);
 std::string read_string(const Value& v);
 /// The elements of a sequence (fails on anything else).

@@ -26,7 +26,9 @@ class BoxQp {
 
   /// H symmetric positive definite; lo <= hi entrywise (infinite bounds allowed).
   BoxQp(Eigen::MatrixXd H, Eigen::VectorXd lo, Eigen::VectorXd hi)
-      : H_(std::move(H)), lo_(std::move(lo)), hi_(std::move(hi)),
+      : H_(std::move(H)),
+        lo_(std::move(lo)),
+        hi_(std::move(hi)),
         U_(Eigen::VectorXd::Zero(H_.rows())),
         bound_(static_cast<std::size_t>(H_.rows()), free),
         free_(static_cast<std::size_t>(H_.rows())),
@@ -77,7 +79,8 @@ class BoxQp {
         continue;
       }
       // At the subproblem's minimizer: the multiplier of a bound is the gradient pushing into it.
-      const double tol = 1e-12 * (g.lpNorm<Eigen::Infinity>() + h_max_ * U_.lpNorm<Eigen::Infinity>()) + 1e-300;
+      const double tol =
+          1e-12 * (g.lpNorm<Eigen::Infinity>() + h_max_ * U_.lpNorm<Eigen::Infinity>()) + 1e-300;
       double worst = -tol;
       Eigen::Index release = -1;
       for (Eigen::Index i = 0; i < n; ++i) {

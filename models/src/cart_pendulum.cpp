@@ -2,13 +2,15 @@
 //   X_i = x + sum_{j<=i} l_j sin(theta_j),  Y_i = sum_{j<=i} l_j cos(theta_j).
 // With mu_j = sum_{i>=j} m_i (the mass carried by link j), the Lagrangian L = T - V gives
 //   T = 1/2 q'^T M(q) q',  V = g sum_j mu_j l_j cos(theta_j),
-//   M_00 = M_cart + mu_1,  M_0j = mu_j l_j cos(theta_j),  M_jk = mu_max(j,k) l_j l_k cos(theta_j - theta_k),
+//   M_00 = M_cart + mu_1,  M_0j = mu_j l_j cos(theta_j),  M_jk = mu_max(j,k) l_j l_k cos(theta_j -
+//   theta_k),
 // and the equations of motion M(q) q'' = r(q, q', F) with
 //   r_0 = F + sum_j mu_j l_j sin(theta_j) theta_j'^2 - b_cart x'
-//   r_j = -sum_k mu_max(j,k) l_j l_k sin(theta_j - theta_k) theta_k'^2 + mu_j g l_j sin(theta_j) + d_j,
-// where d_j = -dR/dtheta_j' comes from Rayleigh's dissipation R = 1/2 sum_j b_j (theta_j' - theta_{j-1}')^2
-// (theta_0' = 0: the first joint turns against the cart). These are the paper's rows multiplied by
-// l_j, which makes M symmetric positive definite, so a Cholesky solves it.
+//   r_j = -sum_k mu_max(j,k) l_j l_k sin(theta_j - theta_k) theta_k'^2 + mu_j g l_j sin(theta_j) +
+//   d_j,
+// where d_j = -dR/dtheta_j' comes from Rayleigh's dissipation R = 1/2 sum_j b_j (theta_j' -
+// theta_{j-1}')^2 (theta_0' = 0: the first joint turns against the cart). These are the paper's
+// rows multiplied by l_j, which makes M symmetric positive definite, so a Cholesky solves it.
 
 #include "nefsim/models/cart_pendulum.hpp"
 
@@ -29,24 +31,32 @@ void require(bool ok, const std::string& field, const std::string& message) {
 }  // namespace
 
 void CartPendulumParams::validate() const {
-  require(std::isfinite(cart_mass) && cart_mass > 0, "cart_mass", "must be > 0 kg (got " + format_number(cart_mass) + ")");
-  require(std::isfinite(cart_damping) && cart_damping >= 0, "cart_damping", "must be >= 0 (got " + format_number(cart_damping) + ")");
-  require(std::isfinite(gravity) && gravity >= 0, "gravity", "must be >= 0 m/s^2 (got " + format_number(gravity) + ")");
+  require(std::isfinite(cart_mass) && cart_mass > 0, "cart_mass",
+          "must be > 0 kg (got " + format_number(cart_mass) + ")");
+  require(std::isfinite(cart_damping) && cart_damping >= 0, "cart_damping",
+          "must be >= 0 (got " + format_number(cart_damping) + ")");
+  require(std::isfinite(gravity) && gravity >= 0, "gravity",
+          "must be >= 0 m/s^2 (got " + format_number(gravity) + ")");
   require(!links.empty(), "links", "needs at least one link");
   for (std::size_t i = 0; i < links.size(); ++i) {
     const std::string at = "links[" + std::to_string(i) + "].";
     const Link& l = links[i];
-    require(std::isfinite(l.mass) && l.mass > 0, at + "mass", "must be > 0 kg (got " + format_number(l.mass) + ")");
-    require(std::isfinite(l.length) && l.length > 0, at + "length", "must be > 0 m (got " + format_number(l.length) + ")");
-    require(std::isfinite(l.damping) && l.damping >= 0, at + "damping", "must be >= 0 (got " + format_number(l.damping) + ")");
+    require(std::isfinite(l.mass) && l.mass > 0, at + "mass",
+            "must be > 0 kg (got " + format_number(l.mass) + ")");
+    require(std::isfinite(l.length) && l.length > 0, at + "length",
+            "must be > 0 m (got " + format_number(l.length) + ")");
+    require(std::isfinite(l.damping) && l.damping >= 0, at + "damping",
+            "must be >= 0 (got " + format_number(l.damping) + ")");
   }
   if (initial_state.size() != 0) {
     require(static_cast<std::size_t>(initial_state.size()) == state_size(), "initial_state",
-            "needs " + std::to_string(state_size()) + " values [x, x_dot, theta1, theta1_dot, ...] for " +
-                std::to_string(links.size()) + " link(s), got " + std::to_string(initial_state.size()));
+            "needs " + std::to_string(state_size()) +
+                " values [x, x_dot, theta1, theta1_dot, ...] for " + std::to_string(links.size()) +
+                " link(s), got " + std::to_string(initial_state.size()));
     require(initial_state.allFinite(), "initial_state", "must be finite");
   }
-  require(substeps >= 1 && substeps <= 100000, "substeps", "must be in 1..100000 (got " + std::to_string(substeps) + ")");
+  require(substeps >= 1 && substeps <= 100000, "substeps",
+          "must be in 1..100000 (got " + std::to_string(substeps) + ")");
   require(!force_limit || *force_limit > 0, "force_limit", "must be > 0 N");
   require(!rail_limit || *rail_limit > 0, "rail_limit", "must be > 0 m");
   require(!fall_angle || *fall_angle > 0, "fall_angle", "must be > 0 rad");
@@ -91,7 +101,8 @@ void CartPendulumDynamics::derivative_n(const double* s, double force, double* d
   double* r = rhs_.data();
   double* sn = sin_.data();
   double* cs = cos_.data();
-  for (std::size_t j = 0; j < n; ++j) ::sincos(s[2 * (j + 1)], &sn[j], &cs[j]);  // glibc: one call for both
+  for (std::size_t j = 0; j < n; ++j)
+    ::sincos(s[2 * (j + 1)], &sn[j], &cs[j]);  // glibc: one call for both
   M[0] = cart_mass_ + mu[0];
   double r0 = force - cart_damping_ * s[1];
   for (std::size_t j = 0; j < n; ++j) {
@@ -123,7 +134,8 @@ void CartPendulumDynamics::derivative_n(const double* s, double force, double* d
   }
 }
 
-void CartPendulumDynamics::derivative(const Eigen::VectorXd& state, double force, Eigen::VectorXd& ds) {
+void CartPendulumDynamics::derivative(const Eigen::VectorXd& state, double force,
+                                      Eigen::VectorXd& ds) {
   (this->*kernel_)(state.data(), force, ds.data());
 }
 
@@ -145,7 +157,8 @@ double CartPendulumDynamics::energy(const Eigen::VectorXd& s) const {
   double vx = s[1], vy = 0.0, py = 0.0;
   double kinetic = 0.5 * p_.cart_mass * s[1] * s[1], potential = 0.0;
   for (std::size_t i = 0; i < n; ++i) {
-    const double th = s[static_cast<Eigen::Index>(2 * (i + 1))], w = s[static_cast<Eigen::Index>(2 * (i + 1) + 1)];
+    const double th = s[static_cast<Eigen::Index>(2 * (i + 1))],
+                 w = s[static_cast<Eigen::Index>(2 * (i + 1) + 1)];
     const double l = p_.links[i].length;
     vx += l * std::cos(th) * w;
     vy -= l * std::sin(th) * w;
@@ -159,16 +172,17 @@ double CartPendulumDynamics::energy(const Eigen::VectorXd& s) const {
 double CartPendulumDynamics::dissipation(const Eigen::VectorXd& s) const {
   double power = p_.cart_damping * s[1] * s[1];
   for (std::size_t j = 0; j < p_.links.size(); ++j) {
-    const double rel = s[static_cast<Eigen::Index>(2 * (j + 1) + 1)] - (j > 0 ? s[static_cast<Eigen::Index>(2 * j + 1)] : 0.0);
+    const double rel = s[static_cast<Eigen::Index>(2 * (j + 1) + 1)] -
+                       (j > 0 ? s[static_cast<Eigen::Index>(2 * j + 1)] : 0.0);
     power += p_.links[j].damping * rel * rel;
   }
   return power;
 }
 
 LinearModel CartPendulumDynamics::linearize() const {
-  // About q = 0, q' = 0, F = 0: the velocity-squared terms vanish to first order, sin(theta) ~ theta
-  // and cos ~ 1, so M(0) q'' = G q + D q' + e_0 F with G the gravity stiffness diag(0, mu_j g l_j)
-  // and D the damping matrix of the r above.
+  // About q = 0, q' = 0, F = 0: the velocity-squared terms vanish to first order, sin(theta) ~
+  // theta and cos ~ 1, so M(0) q'' = G q + D q' + e_0 F with G the gravity stiffness diag(0, mu_j g
+  // l_j) and D the damping matrix of the r above.
   const std::size_t n = p_.links.size();
   const auto N = static_cast<Eigen::Index>(n + 1);
   Eigen::MatrixXd M0(N, N), G = Eigen::MatrixXd::Zero(N, N), D = Eigen::MatrixXd::Zero(N, N);
@@ -177,7 +191,8 @@ LinearModel CartPendulumDynamics::linearize() const {
     const auto J = static_cast<Eigen::Index>(j + 1);
     M0(0, J) = M0(J, 0) = mu_[j] * p_.links[j].length;
     for (std::size_t k = 0; k < n; ++k)
-      M0(J, static_cast<Eigen::Index>(k + 1)) = mu_[std::max(j, k)] * p_.links[j].length * p_.links[k].length;
+      M0(J, static_cast<Eigen::Index>(k + 1)) =
+          mu_[std::max(j, k)] * p_.links[j].length * p_.links[k].length;
     G(J, J) = mu_[j] * p_.gravity * p_.links[j].length;
     D(J, J) -= p_.links[j].damping;
     if (j > 0) D(J, J - 1) += p_.links[j].damping;
@@ -212,8 +227,11 @@ LinearModel CartPendulumDynamics::linearize() const {
 
 CartPendulum::CartPendulum(CartPendulumParams p)
     : dynamics_(std::move(p)),
-      state_(dynamics_.params().initial_state.size() ? dynamics_.params().initial_state
-                                                     : Eigen::VectorXd::Zero(static_cast<Eigen::Index>(dynamics_.params().state_size()))) {}
+      state_(
+          dynamics_.params().initial_state.size()
+              ? dynamics_.params().initial_state
+              : Eigen::VectorXd::Zero(static_cast<Eigen::Index>(dynamics_.params().state_size()))) {
+}
 
 void CartPendulum::output(double, std::span<const double>, std::span<double> out) {
   for (Eigen::Index i = 0; i < state_.size(); ++i) out[static_cast<std::size_t>(i)] = state_[i];
@@ -222,13 +240,15 @@ void CartPendulum::output(double, std::span<const double>, std::span<double> out
 void CartPendulum::advance(double t, std::span<const double> in) {
   const CartPendulumParams& p = dynamics_.params();
   double force = in[0];
-  if (!std::isfinite(force)) throw SimulationError("the cart force is not finite (" + format_number(force) + ")");
+  if (!std::isfinite(force))
+    throw SimulationError("the cart force is not finite (" + format_number(force) + ")");
   if (p.force_limit) force = std::clamp(force, -*p.force_limit, *p.force_limit);
   const double h = (t - time_) / p.substeps;
   for (int i = 0; i < p.substeps; ++i) dynamics_.rk4_step(state_, force, h);
   time_ = t;
   if (!state_.allFinite())
-    throw SimulationError("the state is no longer finite (the integration diverged; try more substeps)");
+    throw SimulationError(
+        "the state is no longer finite (the integration diverged; try more substeps)");
   if (p.rail_limit && std::abs(state_[0]) > *p.rail_limit)
     throw SimulationError("the cart left the rail: |x| = " + format_number(std::abs(state_[0])) +
                           " m > rail_limit " + format_number(*p.rail_limit) + " m");
@@ -236,17 +256,21 @@ void CartPendulum::advance(double t, std::span<const double> in) {
     for (std::size_t j = 1; j <= p.links.size(); ++j) {
       const double th = state_[static_cast<Eigen::Index>(2 * j)];
       if (std::abs(th) > *p.fall_angle)
-        throw SimulationError("link " + std::to_string(j) + " fell: |theta" + std::to_string(j) + "| = " +
-                              format_number(std::abs(th)) + " rad > fall_angle " + format_number(*p.fall_angle) + " rad");
+        throw SimulationError("link " + std::to_string(j) + " fell: |theta" + std::to_string(j) +
+                              "| = " + format_number(std::abs(th)) + " rad > fall_angle " +
+                              format_number(*p.fall_angle) + " rad");
     }
 }
 
-std::unique_ptr<NodeModel> CartPendulum::clone() const { return std::make_unique<CartPendulum>(params()); }
+std::unique_ptr<NodeModel> CartPendulum::clone() const {
+  return std::make_unique<CartPendulum>(params());
+}
 
 SignalNames CartPendulum::output_names() const {
   SignalNames n{{"x", "x_dot"}, {"m", "m/s"}};
   for (std::size_t i = 1; i <= params().links.size(); ++i) {
-    n.labels.insert(n.labels.end(), {"theta" + std::to_string(i), "theta" + std::to_string(i) + "_dot"});
+    n.labels.insert(n.labels.end(),
+                    {"theta" + std::to_string(i), "theta" + std::to_string(i) + "_dot"});
     n.units.insert(n.units.end(), {"rad", "rad/s"});
   }
   return n;
@@ -254,11 +278,13 @@ SignalNames CartPendulum::output_names() const {
 
 std::string CartPendulum::describe() const {
   const CartPendulumParams& p = params();
-  std::string s = "cart_pendulum(links=" + std::to_string(p.links.size()) + ", cart_mass=" + format_number(p.cart_mass) +
-                  ", masses=[";
-  for (std::size_t i = 0; i < p.links.size(); ++i) s += (i ? ", " : "") + format_number(p.links[i].mass);
+  std::string s = "cart_pendulum(links=" + std::to_string(p.links.size()) +
+                  ", cart_mass=" + format_number(p.cart_mass) + ", masses=[";
+  for (std::size_t i = 0; i < p.links.size(); ++i)
+    s += (i ? ", " : "") + format_number(p.links[i].mass);
   s += "], lengths=[";
-  for (std::size_t i = 0; i < p.links.size(); ++i) s += (i ? ", " : "") + format_number(p.links[i].length);
+  for (std::size_t i = 0; i < p.links.size(); ++i)
+    s += (i ? ", " : "") + format_number(p.links[i].length);
   return s + "], gravity=" + format_number(p.gravity) + ")";
 }
 
@@ -270,10 +296,12 @@ NodeModelPtr make_cart_pendulum(const ParamValues& p, const NodeResolver&) {
   c.cart_damping = p.number("cart_damping");
   c.gravity = p.number("gravity");
   c.links.clear();
-  for (const ParamValues& l : p.records("links")) c.links.push_back({l.number("mass"), l.number("length"), l.number("damping")});
+  for (const ParamValues& l : p.records("links"))
+    c.links.push_back({l.number("mass"), l.number("length"), l.number("damping")});
   const std::size_t n = c.links.size();
   if (p.has("initial_state") && (p.has("initial_angles") || p.has("initial_position")))
-    p.fail("initial_state", "give either initial_state or initial_angles/initial_position, not both");
+    p.fail("initial_state",
+           "give either initial_state or initial_angles/initial_position, not both");
   if (p.has("initial_state")) {
     c.initial_state = p.vector("initial_state");
   } else {
@@ -283,11 +311,14 @@ NodeModelPtr make_cart_pendulum(const ParamValues& p, const NodeResolver&) {
       if (static_cast<std::size_t>(angles->size()) != n)
         p.fail("initial_angles", "needs one angle per link (" + std::to_string(n) + "), got " +
                                      std::to_string(angles->size()));
-      for (std::size_t j = 0; j < n; ++j) c.initial_state[static_cast<Eigen::Index>(2 * (j + 1))] = (*angles)[static_cast<Eigen::Index>(j)];
+      for (std::size_t j = 0; j < n; ++j)
+        c.initial_state[static_cast<Eigen::Index>(2 * (j + 1))] =
+            (*angles)[static_cast<Eigen::Index>(j)];
     }
   }
   const long long substeps = p.integer("substeps");
-  if (substeps < 1 || substeps > 100000) p.fail("substeps", "must be in 1..100000 (got " + std::to_string(substeps) + ")");
+  if (substeps < 1 || substeps > 100000)
+    p.fail("substeps", "must be in 1..100000 (got " + std::to_string(substeps) + ")");
   c.substeps = static_cast<int>(substeps);
   if (p.has("force_limit")) c.force_limit = p.positive("force_limit");
   if (p.has("rail_limit")) c.rail_limit = p.positive("rail_limit");
@@ -304,11 +335,15 @@ NodeModelType cart_pendulum_node_type() {
   const Link link;
   return node_model_type(
       "cart_pendulum",
-      "an n-link pendulum on a cart (n = 1: the cartpole), RK4; output [x, x_dot, theta1, theta1_dot, ...], input the cart force",
+      "an n-link pendulum on a cart (n = 1: the cartpole), RK4; output [x, x_dot, theta1, "
+      "theta1_dot, ...], input the cart force",
       {{"cart_mass", K::number, Default{d.cart_mass}, "cart mass in kg"},
        {"cart_damping", K::number, Default{d.cart_damping}, "viscous friction of the cart, N s/m"},
        {"gravity", K::number, Default{d.gravity}, "m/s^2"},
-       {"links", K::records, true, "one {mass, length, damping} per link, from the cart outward",
+       {"links",
+        K::records,
+        true,
+        "one {mass, length, damping} per link, from the cart outward",
         {{"mass", K::number, Default{link.mass}, "bob mass in kg"},
          {"length", K::number, Default{link.length}, "link length in m"},
          {"damping", K::number, Default{link.damping}, "viscous joint damping, N m s/rad"}}},
@@ -316,10 +351,12 @@ NodeModelType cart_pendulum_node_type() {
        {"initial_position", K::number, Default{0.0}, "initial cart position in m"},
        {"initial_state", K::vector, WhenAbsent{"from initial_angles and initial_position"},
         "the whole initial state instead of initial_angles"},
-       {"substeps", K::integer, Default{static_cast<long long>(d.substeps)}, "RK4 steps per simulator step"},
+       {"substeps", K::integer, Default{static_cast<long long>(d.substeps)},
+        "RK4 steps per simulator step"},
        {"force_limit", K::number, WhenAbsent{"no limit"}, "the force is clipped to +-this (N)"},
        {"rail_limit", K::number, WhenAbsent{"no limit"}, "|x| beyond this (m) fails the run"},
-       {"fall_angle", K::number, Default{*d.fall_angle}, "|theta_i| beyond this (rad) fails the run"}},
+       {"fall_angle", K::number, Default{*d.fall_angle},
+        "|theta_i| beyond this (rad) fails the run"}},
       &make_cart_pendulum);
 }
 

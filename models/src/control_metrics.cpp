@@ -17,15 +17,13 @@
 namespace nefsim::models {
 namespace {
 
-[[noreturn]] void fail(const std::string& message) {
-  throw Error("control metrics: " + message);
-}
+[[noreturn]] void fail(const std::string& message) { throw Error("control metrics: " + message); }
 
 void require_finite(std::span<const double> v, const char* name) {
   for (std::size_t i = 0; i < v.size(); ++i)
     if (!std::isfinite(v[i]))
-      fail(std::string(name) + "[" + std::to_string(i) + "] is not finite (" +
-           format_number(v[i]) + ")");
+      fail(std::string(name) + "[" + std::to_string(i) + "] is not finite (" + format_number(v[i]) +
+           ")");
 }
 
 void validate(std::span<const double> t, std::span<const double> y, std::span<const double> u,
@@ -75,8 +73,8 @@ double trapezoid(std::span<const double> t, F f) {
 }
 
 // Rise time, overshoot and settling time: each relative to the initial deviation e0 != 0.
-void step_response_metrics(std::span<const double> t, const std::vector<double>& e, const MetricOptions& options,
-                           ControlMetrics& m) {
+void step_response_metrics(std::span<const double> t, const std::vector<double>& e,
+                           const MetricOptions& options, ControlMetrics& m) {
   const std::size_t n = t.size();
   const double e0 = e[0], deviation = std::abs(e0);
   std::vector<double> p(n);

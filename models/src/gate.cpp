@@ -10,15 +10,14 @@ namespace {
 
 class Gate final : public NodeModel {
  public:
-  Gate(std::size_t size, double open_at, double close_at) : size_(size), open_at_(open_at), close_at_(close_at) {}
+  Gate(std::size_t size, double open_at, double close_at)
+      : size_(size), open_at_(open_at), close_at_(close_at) {}
   std::size_t size_in() const override { return size_; }
   std::size_t size_out() const override { return size_; }
   bool direct_feedthrough() const override { return true; }
   void output(double t, std::span<const double> in, std::span<double> out) override {
-    if (t >= open_at_ && t < close_at_)
-      std::copy(in.begin(), in.end(), out.begin());
-    else
-      std::fill(out.begin(), out.end(), 0.0);
+    if (t >= open_at_ && t < close_at_) std::copy(in.begin(), in.end(), out.begin());
+    else std::fill(out.begin(), out.end(), 0.0);
   }
   std::unique_ptr<NodeModel> clone() const override { return std::make_unique<Gate>(*this); }
   std::string describe() const override {
@@ -37,7 +36,8 @@ NodeModelPtr make_gate(const ParamValues& p, const NodeResolver&) {
   const double open_at = p.number("open_at");
   const double close_at = p.number("close_at");
   if (!(open_at < close_at))
-    p.fail("close_at", "must be after open_at (" + format_number(open_at) + " s), got " + format_number(close_at) + " s");
+    p.fail("close_at", "must be after open_at (" + format_number(open_at) + " s), got " +
+                           format_number(close_at) + " s");
   return gate_node(static_cast<std::size_t>(size), open_at, close_at);
 }
 
@@ -51,12 +51,13 @@ NodeModelPtr gate_node(std::size_t size, double open_at, double close_at) {
 
 NodeModelType gate_node_type() {
   using K = ParamKind;
-  return node_model_type("gate", "passes its input while open_at <= t < close_at and outputs zeros otherwise",
-                         {{"size", K::integer, Default{1LL}, "values passed"},
-                          {"open_at", K::number, Default{0.0}, "time the gate opens, s"},
-                          {"close_at", K::number, Default{std::numeric_limits<double>::infinity()},
-                           "time the gate closes, s (inf: never)"}},
-                         &make_gate);
+  return node_model_type(
+      "gate", "passes its input while open_at <= t < close_at and outputs zeros otherwise",
+      {{"size", K::integer, Default{1LL}, "values passed"},
+       {"open_at", K::number, Default{0.0}, "time the gate opens, s"},
+       {"close_at", K::number, Default{std::numeric_limits<double>::infinity()},
+        "time the gate closes, s (inf: never)"}},
+      &make_gate);
 }
 
 }  // namespace nefsim::models

@@ -50,10 +50,8 @@ std::string shape(const MatrixXd& M) {
 
 std::string describe(std::complex<double> lambda) {
   char buf[64];
-  if (lambda.imag() == 0)
-    std::snprintf(buf, sizeof buf, "lambda = %.6g", lambda.real());
-  else
-    std::snprintf(buf, sizeof buf, "lambda = %.6g%+.6gi", lambda.real(), lambda.imag());
+  if (lambda.imag() == 0) std::snprintf(buf, sizeof buf, "lambda = %.6g", lambda.real());
+  else std::snprintf(buf, sizeof buf, "lambda = %.6g%+.6gi", lambda.real(), lambda.imag());
   return buf;
 }
 
@@ -113,8 +111,10 @@ std::optional<Mode> unstabilizable_mode(const MatrixXd& A, const MatrixXd& B) {
 [[noreturn]] void no_stabilizing_solution(const MatrixXd& A, const MatrixXd& B,
                                           const std::string& symptom) {
   if (const auto mode = unstabilizable_mode(A, B))
-    throw Error("CARE: no stabilizing solution: the pair (A, B) is not stabilizable "
-                "(uncontrollable unstable mode " + describe(mode->lambda) + ")");
+    throw Error(
+        "CARE: no stabilizing solution: the pair (A, B) is not stabilizable "
+        "(uncontrollable unstable mode " +
+        describe(mode->lambda) + ")");
   throw Error("CARE: no stabilizing solution: " + symptom);
 }
 
@@ -157,7 +157,7 @@ std::optional<MatrixXd> matrix_sign(MatrixXd Z, int& iterations) {
     // log|det Z| from U's diagonal, since det Z itself overflows or underflows for modest n.
     const double log_det = lu.matrixLU().diagonal().array().abs().log().sum();
     if (!std::isfinite(log_det)) return std::nullopt;  // singular: an eigenvalue at 0
-    const double c = std::exp(-log_det / N);            // scales |det(cZ)| to 1
+    const double c = std::exp(-log_det / N);           // scales |det(cZ)| to 1
     MatrixXd next = 0.5 * (c * Z + lu.inverse() / c);
     if (!next.allFinite()) return std::nullopt;
     const double change = norm1(next - Z), size = norm1(Z);
@@ -233,10 +233,12 @@ CareSolution solve_care(const MatrixXd& A, const MatrixXd& B, const MatrixXd& Q_
   CareSolution solution;
   const std::optional<MatrixXd> S = matrix_sign(H, solution.iterations);
   if (!S)
-    no_stabilizing_solution(A, B, "the Hamiltonian has eigenvalues on or near the imaginary axis "
+    no_stabilizing_solution(A, B,
+                            "the Hamiltonian has eigenvalues on or near the imaginary axis "
                             "(its sign iteration did not converge in " +
-                            std::to_string(kMaxSignIterations) + " iterations); usually a mode of "
-                            "A on the imaginary axis that Q does not weight");
+                                std::to_string(kMaxSignIterations) +
+                                " iterations); usually a mode of "
+                                "A on the imaginary axis that Q does not weight");
 
   // The stable invariant subspace of H, ker(sign(H) + I), is spanned by [I; P]; so
   // (S + I)[I; P] = 0, an overdetermined 2n x n system for P.
@@ -262,8 +264,10 @@ CareSolution solve_care(const MatrixXd& A, const MatrixXd& B, const MatrixXd& Q_
 
   const double max_real = eigenvalues(A - G * P).real().maxCoeff();
   if (!(max_real < 0))
-    no_stabilizing_solution(A, B, "the closed loop A - B R^-1 B'P is not stable (largest real "
-                            "part of its eigenvalues " + format_number(max_real) + ")");
+    no_stabilizing_solution(A, B,
+                            "the closed loop A - B R^-1 B'P is not stable (largest real "
+                            "part of its eigenvalues " +
+                                format_number(max_real) + ")");
   solution.P = std::move(P);
   return solution;
 }
@@ -273,9 +277,8 @@ LqrDesign design_lqr(const LinearModel& model, const MatrixXd& Q_in, const Matri
   const MatrixXd& B = model.B;
   const Index n = A.rows();
   // State weights are usually written as a list: a column of n weights is Q's diagonal.
-  const MatrixXd Q = (n > 1 && Q_in.rows() == n && Q_in.cols() == 1)
-                         ? MatrixXd(Q_in.col(0).asDiagonal())
-                         : Q_in;
+  const MatrixXd Q =
+      (n > 1 && Q_in.rows() == n && Q_in.cols() == 1) ? MatrixXd(Q_in.col(0).asDiagonal()) : Q_in;
 
   const Controllability c = check_controllability(A, B);
   if (!c.controllable)

@@ -9,20 +9,24 @@
 
 namespace nefsim::models {
 
-Eigen::MatrixXd weight_matrix(const ParamValues& p, const std::string& name, Eigen::Index n, Definiteness definiteness) {
+Eigen::MatrixXd weight_matrix(const ParamValues& p, const std::string& name, Eigen::Index n,
+                              Definiteness definiteness) {
   Eigen::MatrixXd w = p.matrix(name);
   if (w.rows() == 1 && w.cols() == 1 && n > 1) w = w(0, 0) * Eigen::MatrixXd::Identity(n, n);
   if (w.rows() != n || w.cols() != n)
-    p.fail(name, "needs " + std::to_string(n) + " x " + std::to_string(n) + " (or " + std::to_string(n) +
-                     " diagonal values), got " + std::to_string(w.rows()) + " x " + std::to_string(w.cols()));
+    p.fail(name, "needs " + std::to_string(n) + " x " + std::to_string(n) + " (or " +
+                     std::to_string(n) + " diagonal values), got " + std::to_string(w.rows()) +
+                     " x " + std::to_string(w.cols()));
   if (!w.allFinite()) p.fail(name, "must be finite");
   if (!w.isApprox(w.transpose(), 1e-12)) p.fail(name, "must be symmetric");
   // Checked here, at the parameter, rather than left to the Riccati solver, whose error could
   // only name the design as a whole.
   const double smallest = symmetric_eigenvalues(w).minCoeff();
   if (definiteness == Definiteness::semi && smallest < -1e-12 * std::max(1.0, w.norm()))
-    p.fail(name, "must be positive semi-definite (smallest eigenvalue " + format_number(smallest) + ")");
-  if (definiteness == Definiteness::positive && Eigen::LLT<Eigen::MatrixXd>(w).info() != Eigen::Success)
+    p.fail(name,
+           "must be positive semi-definite (smallest eigenvalue " + format_number(smallest) + ")");
+  if (definiteness == Definiteness::positive &&
+      Eigen::LLT<Eigen::MatrixXd>(w).info() != Eigen::Success)
     p.fail(name, "must be positive definite (smallest eigenvalue " + format_number(smallest) + ")");
   return w;
 }
@@ -60,15 +64,19 @@ namespace {
 
 class LqrNode final : public NodeModel {
  public:
-  LqrNode(Eigen::MatrixXd K, Eigen::VectorXd setpoint) : K_(std::move(K)), setpoint_(std::move(setpoint)), error_(setpoint_.size()) {}
+  LqrNode(Eigen::MatrixXd K, Eigen::VectorXd setpoint)
+      : K_(std::move(K)), setpoint_(std::move(setpoint)), error_(setpoint_.size()) {}
   std::size_t size_in() const override { return static_cast<std::size_t>(K_.cols()); }
   std::size_t size_out() const override { return static_cast<std::size_t>(K_.rows()); }
   bool direct_feedthrough() const override { return true; }
   void output(double, std::span<const double> in, std::span<double> out) override {
-    for (Eigen::Index i = 0; i < error_.size(); ++i) error_[i] = in[static_cast<std::size_t>(i)] - setpoint_[i];
+    for (Eigen::Index i = 0; i < error_.size(); ++i)
+      error_[i] = in[static_cast<std::size_t>(i)] - setpoint_[i];
     Eigen::Map<Eigen::VectorXd>(out.data(), K_.rows()).noalias() = -K_ * error_;
   }
-  std::unique_ptr<NodeModel> clone() const override { return std::make_unique<LqrNode>(K_, setpoint_); }
+  std::unique_ptr<NodeModel> clone() const override {
+    return std::make_unique<LqrNode>(K_, setpoint_);
+  }
   std::optional<Eigen::MatrixXd> feedback_gains() const override { return K_; }
   std::string describe() const override {
     std::string s = "lqr(K=[";
@@ -93,7 +101,8 @@ NodeModelPtr make_lqr(const ParamValues& p, const NodeResolver& resolve) {
   Eigen::VectorXd setpoint = Eigen::VectorXd::Zero(K.cols());
   if (const auto s = p.optional_vector("setpoint")) {
     if (s->size() != K.cols())
-      p.fail("setpoint", "needs " + std::to_string(K.cols()) + " values (one per state), got " + std::to_string(s->size()));
+      p.fail("setpoint", "needs " + std::to_string(K.cols()) + " values (one per state), got " +
+                             std::to_string(s->size()));
     setpoint = *s;
   }
   return lqr_node(K, setpoint);
@@ -110,7 +119,8 @@ class LqrTransform final : public TransformDesign {
     return {-K, K};
   }
   std::string describe() const override {
-    return "lqr(" + std::to_string(size_out()) + "x" + std::to_string(size_in()) + ", plant " + plant_->describe() + ")";
+    return "lqr(" + std::to_string(size_out()) + "x" + std::to_string(size_in()) + ", plant " +
+           plant_->describe() + ")";
   }
 
  private:
@@ -121,25 +131,29 @@ class LqrTransform final : public TransformDesign {
 TransformDesignPtr make_lqr_transform(const ParamValues& p, const NodeResolver& resolve) {
   const std::shared_ptr<const Plant> plant = resolve_plant(p, resolve);
   const LinearModel model = plant->linearize();
-  return std::make_shared<LqrTransform>(plant, weight_matrix(p, "Q", model.states(), Definiteness::semi),
-                                        weight_matrix(p, "R", model.inputs(), Definiteness::positive));
+  return std::make_shared<LqrTransform>(
+      plant, weight_matrix(p, "Q", model.states(), Definiteness::semi),
+      weight_matrix(p, "R", model.inputs(), Definiteness::positive));
 }
 
 }  // namespace
 
-TransformDesignPtr lqr_transform(std::shared_ptr<const Plant> plant, const Eigen::MatrixXd& Q, const Eigen::MatrixXd& R) {
+TransformDesignPtr lqr_transform(std::shared_ptr<const Plant> plant, const Eigen::MatrixXd& Q,
+                                 const Eigen::MatrixXd& R) {
   if (!plant) throw ValidationError("lqr", "plant", "is not set");
   const LinearModel model = plant->linearize();
   ParamValues p("lqr");
   p.set("Q", Q);
   p.set("R", R);
-  return std::make_shared<LqrTransform>(std::move(plant), weight_matrix(p, "Q", model.states(), Definiteness::semi),
-                                        weight_matrix(p, "R", model.inputs(), Definiteness::positive));
+  return std::make_shared<LqrTransform>(
+      std::move(plant), weight_matrix(p, "Q", model.states(), Definiteness::semi),
+      weight_matrix(p, "R", model.inputs(), Definiteness::positive));
 }
 
 TransformDesignType lqr_transform_type() {
   return transform_design_type("lqr",
-                               "the gains -K of an LQR designed on a plant's linearization, so that the post receives u = -K x",
+                               "the gains -K of an LQR designed on a plant's linearization, so "
+                               "that the post receives u = -K x",
                                lqr_design_schema(), &make_lqr_transform);
 }
 
@@ -153,9 +167,11 @@ NodeModelType lqr_node_type() {
   ParamSchema schema = lqr_design_given_k_instead();
   schema.push_back({"K", ParamKind::matrix, WhenAbsent{"designed from plant, Q and R"},
                     "the gains themselves instead of plant, Q and R"});
-  schema.push_back({"setpoint", ParamKind::vector, WhenAbsent{"all 0"}, "the state to regulate to"});
+  schema.push_back(
+      {"setpoint", ParamKind::vector, WhenAbsent{"all 0"}, "the state to regulate to"});
   return node_model_type("lqr",
-                         "the linear-quadratic regulator u = -K (x - setpoint), K designed on the plant's linearization",
+                         "the linear-quadratic regulator u = -K (x - setpoint), K designed on the "
+                         "plant's linearization",
                          std::move(schema), &make_lqr);
 }
 

@@ -2,13 +2,15 @@
 //
 // Every sample_time h the controller re-plans from the measured state x0 and holds the first
 // planned input until the next re-plan. Design, all in the constructor:
-//   - zero-order hold over h: exp([[A, B], [0, 0]] h) = [[Ad, Bd], [0, I]], x_{k+1} = Ad x_k + Bd u_k;
+//   - zero-order hold over h: exp([[A, B], [0, 0]] h) = [[Ad, Bd], [0, I]], x_{k+1} = Ad x_k + Bd
+//   u_k;
 //   - cost  sum_{k<N} h (x_k'Q x_k + u_k'R u_k) + x_N'P x_N, the continuous cost integral sampled
 //     at h (so Q and R mean what they mean for LQR) plus P from the CARE of (A, B, Q, R), the
 //     continuous infinite-horizon cost-to-go, as the terminal cost;
 //   - condensed: with x_k = Ad^k x0 + sum_{j<k} Ad^(k-1-j) Bd u_j, i.e. X = Sx x0 + Su U over
 //     k = 1..N, the cost is 1/2 U'HU + (F x0)'U + const with
-//       H = 2 (Su' Qbar Su + Rbar),  F = 2 Su' Qbar Sx,  Qbar = diag(hQ, ..., hQ, P),  Rbar = diag(hR).
+//       H = 2 (Su' Qbar Su + Rbar),  F = 2 Su' Qbar Sx,  Qbar = diag(hQ, ..., hQ, P),  Rbar =
+//       diag(hR).
 // Each re-plan solves that QP under lo <= u_k <= hi (box_qp.hpp), warm-started from the
 // previous plan shifted by one sample.
 
@@ -59,7 +61,8 @@ void condense(const LinearModel& model, const Eigen::MatrixXd& Q, const Eigen::M
   }
   Eigen::MatrixXd QbarSu(N * n, N * m);
   for (Eigen::Index k = 0; k < N; ++k)
-    QbarSu.middleRows(k * n, n) = (k + 1 < N ? Eigen::MatrixXd(h * Q) : P) * Su.middleRows(k * n, n);
+    QbarSu.middleRows(k * n, n) =
+        (k + 1 < N ? Eigen::MatrixXd(h * Q) : P) * Su.middleRows(k * n, n);
   d.H = 2 * Su.transpose() * QbarSu;
   for (Eigen::Index k = 0; k < N; ++k) d.H.block(k * m, k * m, m, m) += 2 * h * R;
   d.H = (0.5 * (d.H + d.H.transpose())).eval();
@@ -69,7 +72,10 @@ void condense(const LinearModel& model, const Eigen::MatrixXd& Q, const Eigen::M
 class Mpc final : public NodeModel {
  public:
   explicit Mpc(std::shared_ptr<const MpcDesign> d)
-      : d_(std::move(d)), qp_(d_->H, d_->lo, d_->hi), g_(d_->F.rows()), u_(Eigen::VectorXd::Zero(d_->inputs)) {}
+      : d_(std::move(d)),
+        qp_(d_->H, d_->lo, d_->hi),
+        g_(d_->F.rows()),
+        u_(Eigen::VectorXd::Zero(d_->inputs)) {}
   std::size_t size_in() const override { return static_cast<std::size_t>(d_->F.cols()); }
   std::size_t size_out() const override { return static_cast<std::size_t>(d_->inputs); }
   bool direct_feedthrough() const override { return true; }
@@ -97,8 +103,8 @@ class Mpc final : public NodeModel {
     const double k = std::round(ratio);
     if (!std::isfinite(ratio) || k < 1 || std::abs(ratio - k) > 1e-9 * ratio)
       throw SimulationError("mpc: sample_time " + format_number(d_->sample_time) +
-                            " s must be a whole multiple of the simulation step dt = " + format_number(dt) +
-                            " s (it is " + format_number(ratio) + " steps)");
+                            " s must be a whole multiple of the simulation step dt = " +
+                            format_number(dt) + " s (it is " + format_number(ratio) + " steps)");
     return static_cast<long long>(k);
   }
 
@@ -127,7 +133,8 @@ NodeModelPtr make_mpc(const ParamValues& p, const NodeResolver& resolve) {
     p.fail("horizon", "must be in 1..1000 samples (got " + std::to_string(horizon) + ")");
   const double h = p.positive("sample_time");
 
-  double lo = -std::numeric_limits<double>::infinity(), hi = std::numeric_limits<double>::infinity();
+  double lo = -std::numeric_limits<double>::infinity(),
+         hi = std::numeric_limits<double>::infinity();
   if (p.has("force_limit")) {
     for (const char* other : {"u_min", "u_max"})
       if (p.has(other)) p.fail(other, "give either force_limit or u_min/u_max, not both");
@@ -136,7 +143,9 @@ NodeModelPtr make_mpc(const ParamValues& p, const NodeResolver& resolve) {
   }
   if (p.has("u_min")) lo = p.number("u_min");
   if (p.has("u_max")) hi = p.number("u_max");
-  if (!(lo < hi)) p.fail("u_max", "must be greater than u_min (" + format_number(lo) + "), got " + format_number(hi));
+  if (!(lo < hi))
+    p.fail("u_max",
+           "must be greater than u_min (" + format_number(lo) + "), got " + format_number(hi));
 
   auto d = std::make_shared<MpcDesign>();
   d->inputs = m;
@@ -155,7 +164,8 @@ NodeModelPtr make_mpc(const ParamValues& p, const NodeResolver& resolve) {
   // and the QP would fail at its first step blaming Q and R: refused here, at the horizon.
   const Eigen::LLT<Eigen::MatrixXd> llt(d->H);
   if (llt.info() != Eigen::Success || !(llt.rcond() > 1e-13)) {
-    const double growth = std::exp(eigenvalues(model.A).real().maxCoeff() * static_cast<double>(horizon) * h);
+    const double growth =
+        std::exp(eigenvalues(model.A).real().maxCoeff() * static_cast<double>(horizon) * h);
     char why[96];
     std::snprintf(why, sizeof why, "the open-loop plant grows by a factor of %.3g over it", growth);
     p.fail("horizon", std::to_string(horizon) + " samples of " + format_number(h) +
@@ -173,16 +183,21 @@ NodeModelType mpc_node_type() {
   using K = ParamKind;
   return node_model_type(
       "mpc",
-      "linear MPC on the plant's linearization: re-plans every sample_time by a box-constrained QP over "
+      "linear MPC on the plant's linearization: re-plans every sample_time by a box-constrained QP "
+      "over "
       "the horizon, with the LQR cost-to-go as terminal cost, and applies the first input",
       {{"plant", K::text, true, "the plant node whose linearization the controller is designed on"},
        {"Q", K::weights, true, "state cost, as for LQR: a list (the diagonal) or a matrix"},
        {"R", K::weights, true, "input cost, as for LQR: a number or a matrix"},
        {"horizon", K::integer, Default{20LL}, "prediction horizon in samples, 1..1000"},
-       {"sample_time", K::number, Default{0.01}, "re-planning period in s, a multiple of the simulation step"},
-       {"force_limit", K::number, WhenAbsent{"unbounded"}, "input bounds -force_limit <= u <= force_limit"},
-       {"u_min", K::number, WhenAbsent{"-force_limit"}, "lower input bound, instead of force_limit"},
-       {"u_max", K::number, WhenAbsent{"force_limit"}, "upper input bound, instead of force_limit"}},
+       {"sample_time", K::number, Default{0.01},
+        "re-planning period in s, a multiple of the simulation step"},
+       {"force_limit", K::number, WhenAbsent{"unbounded"},
+        "input bounds -force_limit <= u <= force_limit"},
+       {"u_min", K::number, WhenAbsent{"-force_limit"},
+        "lower input bound, instead of force_limit"},
+       {"u_max", K::number, WhenAbsent{"force_limit"},
+        "upper input bound, instead of force_limit"}},
       &make_mpc);
 }
 

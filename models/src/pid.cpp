@@ -45,7 +45,9 @@ class Pid final : public NodeModel {
   std::size_t size_in() const override { return s_.size_in; }
   std::size_t size_out() const override { return 1; }
   bool direct_feedthrough() const override { return true; }
-  void output(double t, std::span<const double> in, std::span<double> out) override { out[0] = step(t, in).u; }
+  void output(double t, std::span<const double> in, std::span<double> out) override {
+    out[0] = step(t, in).u;
+  }
   void advance(double t, std::span<const double> in) override {
     const Step k = step(t, in);
     integral_ = k.integral;
@@ -56,8 +58,9 @@ class Pid final : public NodeModel {
   }
   std::unique_ptr<NodeModel> clone() const override { return std::make_unique<Pid>(s_); }
   std::string describe() const override {
-    std::string d = "pid(size_in=" + std::to_string(s_.size_in) + ", index=" + std::to_string(s_.index) +
-                    ", kp=" + format_number(s_.kp) + ", ki=" + format_number(s_.ki) + ", kd=" + format_number(s_.kd) +
+    std::string d = "pid(size_in=" + std::to_string(s_.size_in) +
+                    ", index=" + std::to_string(s_.index) + ", kp=" + format_number(s_.kp) +
+                    ", ki=" + format_number(s_.ki) + ", kd=" + format_number(s_.kd) +
                     ", setpoint=" + format_number(s_.setpoint);
     if (s_.rate_index) d += ", rate_index=" + std::to_string(*s_.rate_index);
     else d += ", derivative_filter=" + format_number(s_.derivative_filter);
@@ -124,7 +127,8 @@ NodeModelPtr make_pid(const ParamValues& p, const NodeResolver&) {
   s.setpoint = p.number("setpoint");
   if (p.has("rate_index")) {
     s.rate_index = input_index(p, "rate_index", s.size_in);
-    if (*s.rate_index == s.index) p.fail("rate_index", "must differ from index (it measures dy/dt, not y)");
+    if (*s.rate_index == s.index)
+      p.fail("rate_index", "must differ from index (it measures dy/dt, not y)");
   }
   s.derivative_filter = p.non_negative("derivative_filter");
   if (p.has("integral_limit")) s.integral_limit = p.positive("integral_limit");
@@ -141,7 +145,8 @@ NodeModelType pid_node_type() {
       "pid", "PID on one input: u = kp e + ki integral(e) + kd de/dt with e = setpoint - in[index]",
       {{"size_in", K::integer, Default{static_cast<long long>(d.size_in)},
         "size of the input vector, e.g. 4 for a whole cartpole state"},
-       {"index", K::integer, Default{static_cast<long long>(d.index)}, "the input that is the controlled variable y"},
+       {"index", K::integer, Default{static_cast<long long>(d.index)},
+        "the input that is the controlled variable y"},
        {"kp", K::number, Default{d.kp}, "proportional gain"},
        {"ki", K::number, Default{d.ki}, "integral gain, 1/s"},
        {"kd", K::number, Default{d.kd}, "derivative gain, s"},
@@ -150,8 +155,10 @@ NodeModelType pid_node_type() {
         "an input that measures dy/dt: de/dt = -in[rate_index], no differentiation"},
        {"derivative_filter", K::number, Default{d.derivative_filter},
         "time constant in s of the low-pass on the differentiated error (0: none)"},
-       {"integral_limit", K::number, WhenAbsent{"no clamp"}, "anti-windup: |ki * integral| is clamped to this"},
-       {"output_limit", K::number, WhenAbsent{"no limit"}, "|u| is clipped to this; the integrator holds while clipped"}},
+       {"integral_limit", K::number, WhenAbsent{"no clamp"},
+        "anti-windup: |ki * integral| is clamped to this"},
+       {"output_limit", K::number, WhenAbsent{"no limit"},
+        "|u| is clipped to this; the integrator holds while clipped"}},
       &make_pid);
 }
 

@@ -7,7 +7,8 @@ std::shared_ptr<const Plant> resolve_plant(const ParamValues& p, const NodeResol
   const std::string& name = p.text(param);
   const NodeModelPtr model = resolve(name, p, param);
   auto plant = std::dynamic_pointer_cast<const Plant>(model);
-  if (!plant) p.fail(param, "node '" + name + "' is not a plant (it computes " + model->describe() + ")");
+  if (!plant)
+    p.fail(param, "node '" + name + "' is not a plant (it computes " + model->describe() + ")");
   return plant;
 }
 

@@ -56,10 +56,13 @@ class SlidingMode final : public NodeModel {
   }
   std::unique_ptr<NodeModel> clone() const override { return std::make_unique<SlidingMode>(law_); }
   /// The sliding surface s = C x.
-  std::optional<Eigen::MatrixXd> feedback_gains() const override { return Eigen::MatrixXd(law_.C.transpose()); }
+  std::optional<Eigen::MatrixXd> feedback_gains() const override {
+    return Eigen::MatrixXd(law_.C.transpose());
+  }
   std::string describe() const override {
     std::string d = "sliding_mode(C=[";
-    for (Eigen::Index i = 0; i < law_.C.size(); ++i) d += (i ? ", " : "") + format_number(law_.C[i]);
+    for (Eigen::Index i = 0; i < law_.C.size(); ++i)
+      d += (i ? ", " : "") + format_number(law_.C[i]);
     d += "], eta=" + format_number(law_.eta) + ", boundary_layer=" + format_number(law_.phi);
     if (law_.force_limit) d += ", force_limit=" + format_number(*law_.force_limit);
     return d + ")";
@@ -76,12 +79,14 @@ Eigen::MatrixXd input_aligned_basis(const Eigen::MatrixXd& B) {
   Eigen::MatrixXd T(n, n);
   T.topRows(n - 1) = Qh.rightCols(n - 1).transpose();
   T.row(n - 1) = Qh.col(0).transpose();
-  if (T.row(n - 1).dot(B.col(0)) < 0) T.row(n - 1) *= -1;  // Householder's sign follows B's first entry
+  if (T.row(n - 1).dot(B.col(0)) < 0)
+    T.row(n - 1) *= -1;  // Householder's sign follows B's first entry
   return T;
 }
 
 // The surface row C (1 x n) for the design weights Q; steps 1-3 of the comment above.
-Eigen::RowVectorXd sliding_surface(const ParamValues& p, const LinearModel& model, const Eigen::MatrixXd& Q) {
+Eigen::RowVectorXd sliding_surface(const ParamValues& p, const LinearModel& model,
+                                   const Eigen::MatrixXd& Q) {
   const Eigen::Index n = model.states(), n1 = n - 1;
   const Eigen::MatrixXd T = input_aligned_basis(model.B);
   if (n == 1) return T;  // no reduced system: s is the state itself
@@ -118,7 +123,8 @@ NodeModelPtr make_sliding_mode(const ParamValues& p, const NodeResolver& resolve
     p.fail("plant", "sliding-mode control needs a single-input plant; this one has " +
                         std::to_string(model.inputs()) + " inputs");
   const Controllability c = check_controllability(model.A, model.B);
-  if (!c.controllable) p.fail("plant", "the linearization is not controllable (" + c.uncontrollable_mode + ")");
+  if (!c.controllable)
+    p.fail("plant", "the linearization is not controllable (" + c.uncontrollable_mode + ")");
   const Eigen::MatrixXd Q = weight_matrix(p, "Q", n, Definiteness::semi);
 
   SlidingModeLaw law;
@@ -139,13 +145,16 @@ NodeModelType sliding_mode_node_type() {
   const SlidingModeLaw d;  // its defaults are the schema's
   return node_model_type(
       "sliding_mode",
-      "sliding-mode control u = -(CB)^-1 (C A x + eta sat(C x / boundary_layer)) on the plant's linearization, "
+      "sliding-mode control u = -(CB)^-1 (C A x + eta sat(C x / boundary_layer)) on the plant's "
+      "linearization, "
       "with the Utkin-Young optimal sliding surface C x = 0",
-      {{"plant", K::text, true, "the single-input plant node whose linearization the surface is designed on"},
+      {{"plant", K::text, true,
+        "the single-input plant node whose linearization the surface is designed on"},
        {"Q", K::weights, Default{Eigen::MatrixXd(Eigen::MatrixXd::Identity(1, 1))},
         "state weights of the sliding-surface design (a number: that times the identity)"},
        {"eta", K::number, Default{d.eta}, "reaching rate: s' = -eta outside the boundary layer"},
-       {"boundary_layer", K::number, Default{d.phi}, "width phi of the layer where sign(s) becomes s/phi"},
+       {"boundary_layer", K::number, Default{d.phi},
+        "width phi of the layer where sign(s) becomes s/phi"},
        {"force_limit", K::number, WhenAbsent{"no limit"}, "|u| is clipped to this"}},
       &make_sliding_mode);
 }

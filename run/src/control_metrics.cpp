@@ -14,7 +14,8 @@ std::vector<double> column(const ProbeData& p, std::size_t index) {
 
 }  // namespace
 
-std::vector<MetricReport> control_metrics(const BuiltModel& model, const std::vector<ProbeData>& probes) {
+std::vector<MetricReport> control_metrics(const BuiltModel& model,
+                                          const std::vector<ProbeData>& probes) {
   std::vector<MetricReport> results;
   for (const BuiltMetric& m : model.metrics) {
     MetricReport r;

@@ -39,8 +39,9 @@ std::vector<ProbeInfo> probe_info(const BuiltModel& m) {
   std::vector<ProbeInfo> out;
   for (const auto& p : m.probes) {
     const SignalNames names = probe_names(m, p);
-    ProbeInfo info{p.name, p.target, p.attr, p.size, static_cast<double>(p.period_steps) * m.dt,
-                   names.labels, names.units, "", std::nullopt};
+    ProbeInfo info{
+        p.name,       p.target,    p.attr, p.size,      static_cast<double>(p.period_steps) * m.dt,
+        names.labels, names.units, "",     std::nullopt};
     if (p.kind == BuiltProbe::Kind::spikes || p.kind == BuiltProbe::Kind::voltage)
       info.ensemble = m.ensembles[p.ensemble_index].name;
     if (p.kind == BuiltProbe::Kind::weights) {  // L, row-major: [rows, pre neurons]
@@ -75,14 +76,17 @@ std::vector<TuningCurveTable> tuning_curves(const BuiltModel& m, const Simulator
     t.along = along_x ? "x" : "encoder";
     const std::size_t shown = std::min(ens.n_neurons, kMaxNeurons);
     for (std::size_t k = 0; k < shown; ++k)
-      t.neurons.push_back(shown == 1 ? 0
-                                     : static_cast<std::size_t>(std::llround(static_cast<double>(k) * static_cast<double>(ens.n_neurons - 1) /
-                                                                             static_cast<double>(shown - 1))));
+      t.neurons.push_back(
+          shown == 1 ? 0
+                     : static_cast<std::size_t>(std::llround(
+                           static_cast<double>(k) * static_cast<double>(ens.n_neurons - 1) /
+                           static_cast<double>(shown - 1))));
     t.x.resize(kPoints);
     t.rates.resize(static_cast<Eigen::Index>(kPoints), static_cast<Eigen::Index>(shown));
     std::vector<double> J(shown), rates(shown);
     for (std::size_t k = 0; k < kPoints; ++k) {
-      const double x = ens.radius * (-1.0 + 2.0 * static_cast<double>(k) / static_cast<double>(kPoints - 1));
+      const double x =
+          ens.radius * (-1.0 + 2.0 * static_cast<double>(k) / static_cast<double>(kPoints - 1));
       t.x[static_cast<Eigen::Index>(k)] = x;
       for (std::size_t j = 0; j < shown; ++j) {
         const auto i = static_cast<Eigen::Index>(t.neurons[j]);
@@ -90,7 +94,8 @@ std::vector<TuningCurveTable> tuning_curves(const BuiltModel& m, const Simulator
         J[j] = tuning.gain[i] * along / ens.radius + tuning.bias[i];
       }
       tuning.rates(J.data(), rates.data(), shown);
-      for (std::size_t j = 0; j < shown; ++j) t.rates(static_cast<Eigen::Index>(k), static_cast<Eigen::Index>(j)) = rates[j];
+      for (std::size_t j = 0; j < shown; ++j)
+        t.rates(static_cast<Eigen::Index>(k), static_cast<Eigen::Index>(j)) = rates[j];
     }
     out.push_back(std::move(t));
   }

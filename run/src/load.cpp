@@ -4,7 +4,8 @@
 
 namespace nefsim {
 
-frontend::ModelFile load_model_file(const std::string& path, const std::vector<frontend::Override>& overrides) {
+frontend::ModelFile load_model_file(const std::string& path,
+                                    const std::vector<frontend::Override>& overrides) {
   return frontend::load_model_file(path, models::shipped_node_models(), overrides);
 }
 

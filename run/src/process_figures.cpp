@@ -23,7 +23,9 @@ double peak_rss_mib() {
 double process_cpu_seconds() {
   rusage usage{};
   getrusage(RUSAGE_SELF, &usage);
-  const auto s = [](const timeval& t) { return static_cast<double>(t.tv_sec) + 1e-6 * static_cast<double>(t.tv_usec); };
+  const auto s = [](const timeval& t) {
+    return static_cast<double>(t.tv_sec) + 1e-6 * static_cast<double>(t.tv_usec);
+  };
   return s(usage.ru_utime) + s(usage.ru_stime);
 }
 
@@ -33,7 +35,8 @@ std::optional<double> peak_heap_mib() {
 }
 
 std::string heap_meter_method() {
-  return nefsim_heap_meter_method ? nefsim_heap_meter_method() : "not measured (this program links no heap meter)";
+  return nefsim_heap_meter_method ? nefsim_heap_meter_method()
+                                  : "not measured (this program links no heap meter)";
 }
 
 }  // namespace nefsim::detail

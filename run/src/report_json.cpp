@@ -73,7 +73,8 @@ Json metric_specs_json(const std::vector<MetricReport>& metrics) {
 Json probe_info_json(const std::vector<ProbeInfo>& probes) {
   Json all = Json::object();
   for (const ProbeInfo& p : probes) {
-    Json o{{"target", p.target}, {"attr", p.attr}, {"size", p.size}, {"sample_every", number(p.sample_every)},
+    Json o{{"target", p.target}, {"attr", p.attr},
+           {"size", p.size},     {"sample_every", number(p.sample_every)},
            {"labels", p.labels}, {"units", p.units}};
     if (!p.ensemble.empty()) o["ensemble"] = p.ensemble;
     if (p.shape) o["shape"] = Json::array({p.shape->first, p.shape->second});
@@ -167,7 +168,8 @@ std::string summary_json(const RunReport& r, const SummaryOptions& options) {
          {"tuning", std::move(tuning)}};
   if (!options.files.empty()) {
     Json files = Json::object();
-    for (const RunFile& f : options.files) files[f.path] = Json{{"bytes", f.bytes}, {"crc32", f.crc32}};
+    for (const RunFile& f : options.files)
+      files[f.path] = Json{{"bytes", f.bytes}, {"crc32", f.crc32}};
     s["files"] = std::move(files);
   }
   if (!r.sweep_row.empty()) s["sweep_row"] = r.sweep_row;
@@ -181,21 +183,36 @@ std::string summary_json(const RunReport& r, const SummaryOptions& options) {
 
 std::string map_json(const std::string& model, const loihi::MapReport& r) {
   const auto block_name = [](const loihi::BlockReport& b) {
-    return b.pieces > 1 ? b.name + " " + std::to_string(b.piece) + "/" + std::to_string(b.pieces) : b.name;
+    return b.pieces > 1 ? b.name + " " + std::to_string(b.piece) + "/" + std::to_string(b.pieces)
+                        : b.name;
   };
-  Json blocks = Json::array(), synapses = Json::array(), decoders = Json::array(), learning = Json::array();
+  Json blocks = Json::array(), synapses = Json::array(), decoders = Json::array(),
+       learning = Json::array();
   for (const auto& b : r.blocks)
-    blocks.push_back(Json{{"name", block_name(b)}, {"object", b.object}, {"piece", b.piece}, {"pieces", b.pieces},
-                          {"compartments", b.compartments}, {"input_axons", b.input_axons},
-                          {"output_axons", b.output_axons}, {"synapse_bits", b.synapse_bits}, {"core", b.core}});
+    blocks.push_back(Json{{"name", block_name(b)},
+                          {"object", b.object},
+                          {"piece", b.piece},
+                          {"pieces", b.pieces},
+                          {"compartments", b.compartments},
+                          {"input_axons", b.input_axons},
+                          {"output_axons", b.output_axons},
+                          {"synapse_bits", b.synapse_bits},
+                          {"core", b.core}});
   for (const auto& s : r.synapses)
-    synapses.push_back(Json{{"name", s.label}, {"block", s.block}, {"weight_exponent", s.weight_exponent},
-                            {"quantization_rmse", number(s.rmse)}, {"max_weight", number(s.max_abs)},
+    synapses.push_back(Json{{"name", s.label},
+                            {"block", s.block},
+                            {"weight_exponent", s.weight_exponent},
+                            {"quantization_rmse", number(s.rmse)},
+                            {"max_weight", number(s.max_abs)},
                             {"zeroed_weights", s.zeroed}});
-  for (const auto& [label, rmse] : r.decoder_rmse) decoders.push_back(Json{{"name", label}, {"rmse", number(rmse)}});
+  for (const auto& [label, rmse] : r.decoder_rmse)
+    decoders.push_back(Json{{"name", label}, {"rmse", number(rmse)}});
   for (const auto& l : r.learning)
-    learning.push_back(Json{{"name", l.label}, {"rule", l.rule}, {"readout_scale", number(l.readout_scale)},
-                            {"weight_step", number(l.weight_step)}, {"weight_limit", number(l.weight_limit)},
+    learning.push_back(Json{{"name", l.label},
+                            {"rule", l.rule},
+                            {"readout_scale", number(l.readout_scale)},
+                            {"weight_step", number(l.weight_step)},
+                            {"weight_limit", number(l.weight_limit)},
                             {"trace_increment", number(l.trace_increment)}});
   const Json o{{"model", model},
                {"chip", r.chip},

@@ -9,7 +9,8 @@
 
 namespace nefsim::detail {
 
-std::vector<MetricReport> control_metrics(const BuiltModel& model, const std::vector<ProbeData>& probes);
+std::vector<MetricReport> control_metrics(const BuiltModel& model,
+                                          const std::vector<ProbeData>& probes);
 std::vector<ProbeInfo> probe_info(const BuiltModel& model);
 /// The nodes that name both their outputs and inputs (plants).
 std::vector<PlantInfo> plants(const BuiltModel& model);

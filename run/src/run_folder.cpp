@@ -43,7 +43,8 @@ std::string tuning_csv(const TuningCurveTable& t) {
 // probes/<name>.csv: header "t,<name>[0],...", one row per sample.
 std::string probe_csv(const ProbeData& probe) {
   std::string text = "t";
-  for (std::size_t i = 0; i < probe.size; ++i) text += "," + probe.name + "[" + std::to_string(i) + "]";
+  for (std::size_t i = 0; i < probe.size; ++i)
+    text += "," + probe.name + "[" + std::to_string(i) + "]";
   text += "\n";
   text.reserve(text.size() + probe.samples() * (probe.size * 2 + 8));
   char buf[32];
@@ -52,7 +53,8 @@ std::string probe_csv(const ProbeData& probe) {
     probe.row(s, row.data());
     // Sample times are k * dt; 12 significant digits drop the rounding noise of that product
     // ("0.009", not "0.009000000000000001") and still resolve a million steps of any dt.
-    text.append(buf, std::to_chars(buf, buf + sizeof buf, probe.t[s], std::chars_format::general, 12).ptr);
+    text.append(
+        buf, std::to_chars(buf, buf + sizeof buf, probe.t[s], std::chars_format::general, 12).ptr);
     for (std::size_t i = 0; i < probe.size; ++i) {
       text += ',';
       text.append(buf, std::to_chars(buf, buf + sizeof buf, row[i]).ptr);
@@ -65,7 +67,8 @@ std::string probe_csv(const ProbeData& probe) {
 }  // namespace
 
 void prepare_output_folder(const std::string& dir) {
-  if (dir.empty()) throw Error("the output folder is '' (an empty path); name a folder, e.g. --out out/run");
+  if (dir.empty())
+    throw Error("the output folder is '' (an empty path); name a folder, e.g. --out out/run");
   create_folder(dir);
   if (!fs::is_directory(dir)) throw Error("output folder '" + dir + "' is not a folder");
   // A probe file, not just an access() check: a full disk or a read-only mount fails here too.
@@ -75,12 +78,14 @@ void prepare_output_folder(const std::string& dir) {
   const bool written = std::fputc('\n', f) != EOF;
   const bool closed = std::fclose(f) == 0;
   std::remove(probe.c_str());
-  if (!written || !closed) throw Error("cannot write in output folder '" + dir + "': " + std::strerror(errno));
+  if (!written || !closed)
+    throw Error("cannot write in output folder '" + dir + "': " + std::strerror(errno));
 }
 
 AtomicFile::AtomicFile(std::string path)
     // The process id keeps two runs writing into one folder off each other's temporary files.
-    : path_(std::move(path)), tmp_(path_ + ".tmp." + std::to_string(::getpid())),
+    : path_(std::move(path)),
+      tmp_(path_ + ".tmp." + std::to_string(::getpid())),
       file_(tmp_, std::ios::binary | std::ios::trunc) {
   if (!file_) throw Error("cannot write '" + tmp_ + "': " + std::strerror(errno));
 }
@@ -112,7 +117,8 @@ void write_probe_csv(const std::string& dir, const ProbeData& probe) {
   write_file_atomically(dir + "/" + probe.name + ".csv", probe_csv(probe));
 }
 
-void write_run_folder(const std::string& dir, const RunReport& report, const SummaryOptions& options) {
+void write_run_folder(const std::string& dir, const RunReport& report,
+                      const SummaryOptions& options) {
   create_folder(dir);
   // summary.json last, listing what this run wrote: it is what readers trust.
   SummaryOptions summary = options;
@@ -127,7 +133,8 @@ void write_run_folder(const std::string& dir, const RunReport& report, const Sum
   }
   if (!report.tuning.empty()) {
     create_folder(dir + "/tuning");
-    for (const TuningCurveTable& t : report.tuning) write("tuning/" + t.ensemble + ".csv", tuning_csv(t));
+    for (const TuningCurveTable& t : report.tuning)
+      write("tuning/" + t.ensemble + ".csv", tuning_csv(t));
   }
   write_file_atomically(dir + "/summary.json", summary_json(report, summary));
 }

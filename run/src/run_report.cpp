@@ -18,13 +18,18 @@ const T& named(const std::vector<T>& items, const std::string& name, const std::
     if (item.name == name) return item;
     names.push_back(item.name);
   }
-  throw Error("no " + kind + " '" + name + "' in the run report (" + kind + "s: " + (names.empty() ? "none" : join(names)) + ")");
+  throw Error("no " + kind + " '" + name + "' in the run report (" + kind +
+              "s: " + (names.empty() ? "none" : join(names)) + ")");
 }
 
 }  // namespace
 
-const ProbeData& RunReport::probe(const std::string& name) const { return named(probes, name, "probe"); }
-const MetricReport& RunReport::metric(const std::string& name) const { return named(metrics, name, "metric"); }
+const ProbeData& RunReport::probe(const std::string& name) const {
+  return named(probes, name, "probe");
+}
+const MetricReport& RunReport::metric(const std::string& name) const {
+  return named(metrics, name, "metric");
+}
 
 std::string metric_line(const MetricReport& r) {
   if (!r.metrics) return "metric " + r.name + ": not computed: " + r.error;
@@ -38,9 +43,10 @@ std::string metric_line(const MetricReport& r) {
   };
   const models::ControlMetrics& c = *r.metrics;
   return "metric " + r.name + ": rise time " + seconds(c.rise_time) + ", overshoot " +
-         (c.overshoot_percent ? g4(*c.overshoot_percent) + " %" : std::string("none")) + ", settling time " +
-         seconds(c.settling_time) + ", steady-state error " + g4(c.steady_state_error) + ", IAE " + g4(c.iae) +
-         ", ITAE " + g4(c.itae) + ", ISC " + (c.isc ? format_number(*c.isc) : std::string("none"));
+         (c.overshoot_percent ? g4(*c.overshoot_percent) + " %" : std::string("none")) +
+         ", settling time " + seconds(c.settling_time) + ", steady-state error " +
+         g4(c.steady_state_error) + ", IAE " + g4(c.iae) + ", ITAE " + g4(c.itae) + ", ISC " +
+         (c.isc ? format_number(*c.isc) : std::string("none"));
 }
 
 }  // namespace nefsim

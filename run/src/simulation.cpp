@@ -18,7 +18,9 @@ double seconds_since(std::chrono::steady_clock::time_point t0) {
 
 }  // namespace
 
-ProcessMark ProcessMark::now() { return {std::chrono::steady_clock::now(), detail::process_cpu_seconds()}; }
+ProcessMark ProcessMark::now() {
+  return {std::chrono::steady_clock::now(), detail::process_cpu_seconds()};
+}
 
 RunOptions run_options(const frontend::ModelFile& file) {
   RunOptions o;
@@ -52,7 +54,8 @@ struct Simulation::State {
   bool released = false;  // take_report moved the probe data out
 };
 
-Simulation::Simulation(const frontend::Network& network, RunOptions options) : s_(std::make_unique<State>()) {
+Simulation::Simulation(const frontend::Network& network, RunOptions options)
+    : s_(std::make_unique<State>()) {
   s_->from = options.measure_from.value_or(ProcessMark::now());
   if (!(options.tdp_watts > 0) || !std::isfinite(options.tdp_watts))
     throw Error("tdp must be > 0 watts (got " + format_number(options.tdp_watts) + ")");
@@ -69,8 +72,10 @@ Simulation::Simulation(Simulation&&) noexcept = default;
 Simulation& Simulation::operator=(Simulation&&) noexcept = default;
 
 void Simulation::run_steps(std::size_t n) {
-  if (s_->failure) throw SimulationError("the simulation failed earlier and cannot go on: " + *s_->failure);
-  if (s_->released) throw Error("the simulation's report was taken with its probe data; it cannot run on");
+  if (s_->failure)
+    throw SimulationError("the simulation failed earlier and cannot go on: " + *s_->failure);
+  if (s_->released)
+    throw Error("the simulation's report was taken with its probe data; it cannot run on");
   const auto t0 = std::chrono::steady_clock::now();
   try {
     s_->sim->run_steps(n);
@@ -129,8 +134,9 @@ RunReport Simulation::report_with(std::vector<ProbeData> probes) const {
   for (std::size_t i = 0; i < m.connections.size(); ++i) {
     const BuiltConnection& c = m.connections[i];
     const DecodedConnection* decoded = c.decoded();
-    const SolveReport* solve = backend_solves ? ((*backend_solves)[i] ? &*(*backend_solves)[i] : nullptr)
-                                              : (decoded ? &decoded->solve : nullptr);
+    const SolveReport* solve = backend_solves
+                                   ? ((*backend_solves)[i] ? &*(*backend_solves)[i] : nullptr)
+                                   : (decoded ? &decoded->solve : nullptr);
     if (!solve) continue;
     r.decoders.push_back({c.label, *solve, c.sink == SinkKind::probe, backend_solves != nullptr,
                           c.learned() ? c.learned()->rule.describe() : ""});

@@ -29,17 +29,18 @@ namespace {
 namespace fs = std::filesystem;
 using Clock = std::chrono::steady_clock;
 
-
 // An exclusive lock on the output folder while the sweep runs: two sweeps into one folder
 // would take each other's rows for their own. The kernel drops it when the process ends,
 // however it ends.
 class FolderLock {
  public:
-  explicit FolderLock(const std::string& dir) : fd_(open(dir.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC)) {
+  explicit FolderLock(const std::string& dir)
+      : fd_(open(dir.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC)) {
     if (fd_ < 0) throw Error("sweep: cannot open '" + dir + "': " + std::strerror(errno));
     if (flock(fd_, LOCK_EX | LOCK_NB) != 0) {
       close(fd_);
-      throw Error("sweep: another sweep is running into '" + dir + "'; wait for it to end, or give this one another --out");
+      throw Error("sweep: another sweep is running into '" + dir +
+                  "'; wait for it to end, or give this one another --out");
     }
   }
   ~FolderLock() { close(fd_); }
@@ -66,9 +67,10 @@ std::string hex(std::uint64_t v) {
 // nefsim may give other numbers, so an earlier sweep's rows are kept only for the same one.
 std::string build_identity(const std::string& exe) {
   struct stat st {};
-  if (stat(exe.c_str(), &st) != 0) throw Error("sweep: cannot read the nefsim executable '" + exe + "': " + std::strerror(errno));
-  return exe + ", " + std::to_string(st.st_size) + " bytes, modified " + std::to_string(st.st_mtim.tv_sec) + "." +
-         std::to_string(st.st_mtim.tv_nsec);
+  if (stat(exe.c_str(), &st) != 0)
+    throw Error("sweep: cannot read the nefsim executable '" + exe + "': " + std::strerror(errno));
+  return exe + ", " + std::to_string(st.st_size) + " bytes, modified " +
+         std::to_string(st.st_mtim.tv_sec) + "." + std::to_string(st.st_mtim.tv_nsec);
 }
 
 std::string file_text(const std::string& path) {
@@ -82,9 +84,11 @@ std::string file_text(const std::string& path) {
 // Each row's identity: a hash of everything its result depends on, the executable, the model
 // file's text and the row's command (overrides, seed, backend, duration, TDP, chip). Not its
 // index, so that a row whose values stay keeps its result when an axis gains a value.
-std::vector<std::string> row_keys(const SweepSpec& spec, const std::vector<SweepRow>& rows, const std::string& build) {
+std::vector<std::string> row_keys(const SweepSpec& spec, const std::vector<SweepRow>& rows,
+                                  const std::string& build) {
   std::vector<std::uint64_t> models;
-  for (const std::string& m : spec.models) models.push_back(mix(0xcbf29ce484222325ULL, file_text(m)));
+  for (const std::string& m : spec.models)
+    models.push_back(mix(0xcbf29ce484222325ULL, file_text(m)));
   std::vector<std::string> keys;
   for (const SweepRow& row : rows) {
     std::uint64_t h = mix(models[row.model], build);
@@ -100,7 +104,8 @@ std::string summary_row_id(const std::string& dir) {
     std::ifstream in(dir + "/summary.json");
     if (!in) return "";
     const nlohmann::json s = nlohmann::json::parse(in);
-    return s.contains("sweep_row") && s["sweep_row"].is_string() ? s["sweep_row"].get<std::string>() : "";
+    return s.contains("sweep_row") && s["sweep_row"].is_string() ? s["sweep_row"].get<std::string>()
+                                                                 : "";
   } catch (const nlohmann::json::exception&) {
     return "";
   }
@@ -108,8 +113,9 @@ std::string summary_row_id(const std::string& dir) {
 
 // Takes the earlier sweep's result of every row it ran. With keep_runs the row's folder must
 // hold that row's summary too: a row whose index moved, or whose folder was not kept, runs again.
-void keep_earlier_rows(const detail::EarlierSweep& earlier, const std::vector<std::string>& keys, const std::vector<std::string>& ids,
-                       const std::string& out, bool keep_runs, std::vector<RowResult>& results) {
+void keep_earlier_rows(const detail::EarlierSweep& earlier, const std::vector<std::string>& keys,
+                       const std::vector<std::string>& ids, const std::string& out, bool keep_runs,
+                       std::vector<RowResult>& results) {
   for (std::size_t i = 0; i < keys.size(); ++i) {
     const auto it = earlier.by_key.find(keys[i]);
     if (it == earlier.by_key.end()) continue;
@@ -119,8 +125,10 @@ void keep_earlier_rows(const detail::EarlierSweep& earlier, const std::vector<st
 }
 
 std::optional<double> row_timeout(const SweepSpec& spec, const SweepOptions& options) {
-  const std::optional<double> t = options.timeout_seconds ? options.timeout_seconds : spec.timeout_seconds;
-  if (t && !(*t > 0 && std::isfinite(*t))) throw Error("sweep: the timeout must be > 0 seconds (got " + format_number(*t) + ")");
+  const std::optional<double> t =
+      options.timeout_seconds ? options.timeout_seconds : spec.timeout_seconds;
+  if (t && !(*t > 0 && std::isfinite(*t)))
+    throw Error("sweep: the timeout must be > 0 seconds (got " + format_number(*t) + ")");
   return t;
 }
 
@@ -134,7 +142,8 @@ void forget_earlier_sweep(const std::string& out) {
 
 void report_resume(const std::string& out, std::size_t kept, std::size_t rows) {
   std::fprintf(stderr,
-               "nefsim sweep: resuming the sweep in %s: %zu of %zu rows kept (the same row, model file and nefsim "
+               "nefsim sweep: resuming the sweep in %s: %zu of %zu rows kept (the same row, model "
+               "file and nefsim "
                "executable), %zu to run; --restart runs every row\n",
                out.c_str(), kept, rows, rows - kept);
 }
@@ -186,13 +195,18 @@ SweepResult run_sweep(const SweepSpec& spec, const SweepOptions& options) {
     keep_earlier_rows(earlier, keys, ids, out, keep_runs, r.results);
     if (!earlier.build.empty()) report_resume(out, r.kept(), r.rows.size());
   }
-  detail::SweepStateLog log(state_file, fs::absolute(spec.file).lexically_normal().string(), build, r.results, keys);
+  detail::SweepStateLog log(state_file, fs::absolute(spec.file).lexically_normal().string(), build,
+                            r.results, keys);
   // A row's values live in the state log from here on, not in memory: a long sweep's memory
   // stays flat. Only a transient result (not logged: the row runs again on a resume) is kept.
-  const auto drop_fields = [](RowResult& row) { std::vector<std::pair<std::string, std::string>>().swap(row.fields); };
+  const auto drop_fields = [](RowResult& row) {
+    std::vector<std::pair<std::string, std::string>>().swap(row.fields);
+  };
   for (RowResult& row : r.results) drop_fields(row);
   write_file_atomically(out + "/sweep.json", sweep_json(spec));
-  detail::SweepTables tables(spec, r.rows, out, [&](std::size_t i) { return r.results[i].transient ? r.results[i] : log.read(i); });
+  detail::SweepTables tables(spec, r.rows, out, [&](std::size_t i) {
+    return r.results[i].transient ? r.results[i] : log.read(i);
+  });
   tables.rewrite(r.results);
 
   const RowRunOptions run{out, options.jobs, keep_runs, options.executable, timeout, ids};
@@ -207,7 +221,8 @@ SweepResult run_sweep(const SweepSpec& spec, const SweepOptions& options) {
   r.missing_columns = tables.missing_columns();
   r.wall_seconds = std::chrono::duration<double>(Clock::now() - t0).count();
   if (!keep_runs) fs::remove_all(out + "/runs", ec);
-  // An interrupted sweep keeps its decoders for the resume (sweep-state.jsonl names their executable).
+  // An interrupted sweep keeps its decoders for the resume (sweep-state.jsonl names their
+  // executable).
   if (!r.interrupted_by) fs::remove_all(decoder_cache_dir(out), ec);
   return r;
 }

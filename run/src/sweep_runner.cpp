@@ -63,8 +63,11 @@ class HeldSignals {
 
   /// Waits up to `timeout` for a row to end or a signal; returns the interrupting signal, or 0.
   int wait(Clock::duration timeout) {
-    const auto ns = std::chrono::duration_cast<std::chrono::nanoseconds>(std::max(timeout, Clock::duration::zero())).count();
-    const timespec ts{static_cast<time_t>(ns / 1'000'000'000), static_cast<long>(ns % 1'000'000'000)};
+    const auto ns = std::chrono::duration_cast<std::chrono::nanoseconds>(
+                        std::max(timeout, Clock::duration::zero()))
+                        .count();
+    const timespec ts{static_cast<time_t>(ns / 1'000'000'000),
+                      static_cast<long>(ns % 1'000'000'000)};
     const int sig = sigtimedwait(&waited_, nullptr, &ts);
     return sig > 0 && sigismember(&interrupts_, sig) ? sig : 0;
   }
@@ -156,7 +159,8 @@ class Children {
 
 // The child between fork and exec. Only async-signal-safe calls here: another thread of the
 // calling program may have held a lock (malloc's) at the fork, so everything is prepared before.
-[[noreturn]] void exec_row(const char* exe, char* const argv[], int log, int report, pid_t sweep, const sigset_t& mask) {
+[[noreturn]] void exec_row(const char* exe, char* const argv[], int log, int report, pid_t sweep,
+                           const sigset_t& mask) {
   // The row dies with the sweep, even when the sweep is killed with SIGKILL.
   prctl(PR_SET_PDEATHSIG, SIGKILL);
   if (getppid() != sweep) _exit(127);  // the sweep died before prctl: nothing would end this row
@@ -168,7 +172,8 @@ class Children {
 }
 
 // Starts the child with its output in dir/log.txt. Throws nefsim::Error when it cannot start.
-pid_t spawn_row(const std::string& exe, const std::vector<std::string>& args, const std::string& dir, const sigset_t& mask) {
+pid_t spawn_row(const std::string& exe, const std::vector<std::string>& args,
+                const std::string& dir, const sigset_t& mask) {
   std::error_code ec;
   fs::create_directories(dir, ec);
   if (ec) throw Error("sweep: cannot create '" + dir + "': " + ec.message());
@@ -199,7 +204,8 @@ pid_t spawn_row(const std::string& exe, const std::vector<std::string>& args, co
     while ((n = read(report[0], &exec_error, sizeof exec_error)) < 0 && errno == EINTR) {
     }
   close(report[0]);
-  if (pid < 0) throw Error(std::string("sweep: cannot start a row: fork: ") + std::strerror(fork_error));
+  if (pid < 0)
+    throw Error(std::string("sweep: cannot start a row: fork: ") + std::strerror(fork_error));
   if (n == static_cast<ssize_t>(sizeof exec_error)) {
     waitpid(pid, nullptr, 0);
     throw Error("sweep: cannot start '" + exe + "': " + std::strerror(exec_error));
@@ -247,9 +253,12 @@ RowResult read_summary(const std::string& path, const std::string& backend, cons
     r.status = "unreadable " + path + ": " + e.what();
     return r;
   }
-  const std::string written_for = s.contains("sweep_row") && s["sweep_row"].is_string() ? s["sweep_row"].get<std::string>() : "";
+  const std::string written_for = s.contains("sweep_row") && s["sweep_row"].is_string()
+                                      ? s["sweep_row"].get<std::string>()
+                                      : "";
   if (written_for != id) {
-    r.status = "refused " + path + ": written for sweep row '" + written_for + "', not for this one ('" + id +
+    r.status = "refused " + path + ": written for sweep row '" + written_for +
+               "', not for this one ('" + id +
                "'); something else writes into this folder: give the sweep a folder of its own";
     r.transient = true;
     return r;
@@ -270,20 +279,27 @@ RowResult read_summary(const std::string& path, const std::string& backend, cons
 std::string signal_reason(int sig) {
   const std::string what = "signal " + std::to_string(sig) + " (" + strsignal(sig) + ")";
   switch (sig) {
-    case SIGKILL: return "killed: " + what + ", possibly out of memory (the kernel's OOM killer sends it; see dmesg)";
-    case SIGSEGV: case SIGBUS: case SIGILL: case SIGFPE: case SIGABRT: return "crashed: " + what;
+    case SIGKILL:
+      return "killed: " + what +
+             ", possibly out of memory (the kernel's OOM killer sends it; see dmesg)";
+    case SIGSEGV:
+    case SIGBUS:
+    case SIGILL:
+    case SIGFPE:
+    case SIGABRT: return "crashed: " + what;
     default: return "killed: " + what;
   }
 }
 
 // The result of a row whose process has ended with wait status `status`.
-RowResult read_row(const std::string& dir, const std::string& backend, const std::string& id, const Child& c, int status,
-                   std::optional<double> timeout) {
+RowResult read_row(const std::string& dir, const std::string& backend, const std::string& id,
+                   const Child& c, int status, std::optional<double> timeout) {
   RowResult r;
   r.done = true;
   const std::string summary = dir + "/summary.json";
   if (c.timed_out) {
-    r.status = "timed out: killed after " + format_number(timeout.value_or(0)) + " s (raise --timeout or the spec's timeout)";
+    r.status = "timed out: killed after " + format_number(timeout.value_or(0)) +
+               " s (raise --timeout or the spec's timeout)";
     r.transient = true;
   } else if (fs::exists(summary)) {
     r = read_summary(summary, backend, id);
@@ -292,7 +308,9 @@ RowResult read_row(const std::string& dir, const std::string& backend, const std
     r.transient = true;
   } else {
     r.status = error_from_log(dir);
-    if (r.status.empty()) r.status = "failed without a message (exit status " + std::to_string(WEXITSTATUS(status)) + ")";
+    if (r.status.empty())
+      r.status =
+          "failed without a message (exit status " + std::to_string(WEXITSTATUS(status)) + ")";
   }
   return r;
 }
@@ -307,9 +325,11 @@ class Progress {
   }
   void print() const {
     const double elapsed = std::chrono::duration<double>(Clock::now() - t0_).count();
-    const double eta = done_ ? elapsed / static_cast<double>(done_) * static_cast<double>(total_ - done_) : 0.0;
-    std::fprintf(stderr, "\rnefsim sweep: %zu/%zu rows done, %zu failed, elapsed %.1f s, ETA %.1f s   ", done_, total_,
-                 failed_, elapsed, eta);
+    const double eta =
+        done_ ? elapsed / static_cast<double>(done_) * static_cast<double>(total_ - done_) : 0.0;
+    std::fprintf(stderr,
+                 "\rnefsim sweep: %zu/%zu rows done, %zu failed, elapsed %.1f s, ETA %.1f s   ",
+                 done_, total_, failed_, elapsed, eta);
     std::fflush(stderr);
   }
   void end() const { std::fprintf(stderr, "\n"); }
@@ -339,8 +359,9 @@ std::string row_dir(const std::string& out_dir, std::size_t i) {
   return out_dir + "/runs/" + name;
 }
 
-int run_rows(const SweepSpec& spec, const std::vector<SweepRow>& rows, std::vector<RowResult>& results,
-             const RowRunOptions& o, const std::function<void(std::size_t)>& finished) {
+int run_rows(const SweepSpec& spec, const std::vector<SweepRow>& rows,
+             std::vector<RowResult>& results, const RowRunOptions& o,
+             const std::function<void(std::size_t)>& finished) {
   if (o.row_ids.size() != rows.size() || results.size() != rows.size())
     throw Error("sweep: run_rows needs one row id and one result per row");
   std::vector<std::size_t> todo;
@@ -354,13 +375,15 @@ int run_rows(const SweepSpec& spec, const std::vector<SweepRow>& rows, std::vect
     std::vector<std::string> args{"nefsim"};
     const std::vector<std::string> command = row_command(spec, rows[i]);
     args.insert(args.end(), command.begin(), command.end());
-    args.insert(args.end(), {"--out", dir, "--decoder-cache", decoder_cache_dir(o.out_dir), "--sweep-row", o.row_ids[i]});
+    args.insert(args.end(), {"--out", dir, "--decoder-cache", decoder_cache_dir(o.out_dir),
+                             "--sweep-row", o.row_ids[i]});
     // A row's probes are only read if its folder is kept; writing them (a large ensemble's
     // spike raster is tens of MB) would otherwise cost the sweep more than the runs.
     if (!o.keep_runs) args.push_back("--summary-only");
     Child c{i, spawn_row(o.executable, args, dir, signals.child_mask()), std::nullopt, false};
     if (o.timeout_seconds)
-      c.deadline = Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(*o.timeout_seconds));
+      c.deadline = Clock::now() + std::chrono::duration_cast<Clock::duration>(
+                                      std::chrono::duration<double>(*o.timeout_seconds));
     children.add(c);
   };
   std::size_t next = 0;
@@ -375,7 +398,8 @@ int run_rows(const SweepSpec& spec, const std::vector<SweepRow>& rows, std::vect
     for (const auto& [child, status] : ended) {
       if (sig && WIFSIGNALED(status) && !child.timed_out) continue;
       const std::size_t i = child.row;
-      results[i] = read_row(row_dir(o.out_dir, i), rows[i].backend, o.row_ids[i], child, status, o.timeout_seconds);
+      results[i] = read_row(row_dir(o.out_dir, i), rows[i].backend, o.row_ids[i], child, status,
+                            o.timeout_seconds);
       progress.add(results[i]);
       finished(i);
     }

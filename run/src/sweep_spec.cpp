@@ -4,13 +4,13 @@
 #include <cmath>
 #include <filesystem>
 
-#include <yaml-cpp/yaml.h>
 #include <yaml-cpp/depthguard.h>
+#include <yaml-cpp/yaml.h>
 
+#include "json_text.hpp"
 #include "nefsim/backends/backend.hpp"
 #include "nefsim/core/errors.hpp"
 #include "nefsim/core/format.hpp"
-#include "json_text.hpp"
 
 namespace nefsim {
 namespace {
@@ -19,9 +19,11 @@ class SpecReader {
  public:
   explicit SpecReader(std::string file) : file_(std::move(file)) {}
 
-  [[noreturn]] void fail(const YAML::Node& at, const std::string& path, const std::string& message) const {
+  [[noreturn]] void fail(const YAML::Node& at, const std::string& path,
+                         const std::string& message) const {
     const YAML::Mark m = at.Mark();
-    throw ModelFileError(file_, m.is_null() ? 0 : m.line + 1, m.is_null() ? 0 : m.column + 1, path, message);
+    throw ModelFileError(file_, m.is_null() ? 0 : m.line + 1, m.is_null() ? 0 : m.column + 1, path,
+                         message);
   }
 
   std::vector<YAML::Node> list(const YAML::Node& n, const std::string& path) const {
@@ -64,12 +66,14 @@ class SpecReader {
   SweepAxis axis(const YAML::Node& key, const YAML::Node& values, const std::string& path) const {
     SweepAxis a;
     a.paths.push_back(text(key, path));
-    for (const YAML::Node& v : list(values, path + "." + a.paths[0])) a.values.push_back({yaml_text(v)});
+    for (const YAML::Node& v : list(values, path + "." + a.paths[0]))
+      a.values.push_back({yaml_text(v)});
     return a;
   }
 
   SweepAxis zip_group(const YAML::Node& group, const std::string& path) const {
-    if (!group.IsMap() || group.size() == 0) fail(group, path, "expected a mapping of key paths to lists of equal length");
+    if (!group.IsMap() || group.size() == 0)
+      fail(group, path, "expected a mapping of key paths to lists of equal length");
     SweepAxis a;
     for (const auto& kv : group) {
       const std::string p = text(kv.first, path);
@@ -77,7 +81,8 @@ class SpecReader {
       if (!a.paths.empty() && values.size() != a.values.size())
         fail(kv.second, path + "." + p,
              "has " + std::to_string(values.size()) + " values but '" + a.paths[0] + "' has " +
-                 std::to_string(a.values.size()) + "; zipped axes vary together, so they need equally many");
+                 std::to_string(a.values.size()) +
+                 "; zipped axes vary together, so they need equally many");
       if (a.paths.empty()) a.values.resize(values.size());
       a.paths.push_back(p);
       for (std::size_t i = 0; i < values.size(); ++i) a.values[i].push_back(yaml_text(values[i]));
@@ -86,15 +91,19 @@ class SpecReader {
   }
 
   SweepSpec read(const YAML::Node& root) {
-    if (!root.IsMap()) fail(root, "", "a sweep spec is a mapping with 'model', 'axes', 'seeds', ...");
+    if (!root.IsMap())
+      fail(root, "", "a sweep spec is a mapping with 'model', 'axes', 'seeds', ...");
     // A model file given where a sweep spec belongs gets a message that says so.
     if (!root["model"])
       for (const char* key : {"nodes", "ensembles", "connections"})
         if (root[key])
-          fail(root[key], "", "this is a model file (it has '" + std::string(key) + "'), not a sweep spec; run it with `nefsim run " +
-                                  file_ + "`, or sweep it from a spec whose 'model' names it");
-    const std::vector<std::string> known{"model", "axes", "zip", "seeds", "backends", "duration", "columns",
-                                         "keep_runs", "tdp", "chip", "paper_tables", "timeout", "allow_failures"};
+          fail(root[key], "",
+               "this is a model file (it has '" + std::string(key) +
+                   "'), not a sweep spec; run it with `nefsim run " + file_ +
+                   "`, or sweep it from a spec whose 'model' names it");
+    const std::vector<std::string> known{
+        "model",     "axes", "zip",  "seeds",        "backends", "duration",      "columns",
+        "keep_runs", "tdp",  "chip", "paper_tables", "timeout",  "allow_failures"};
     SweepSpec s;
     s.file = file_;
     for (const auto& kv : root) {
@@ -102,12 +111,18 @@ class SpecReader {
       if (std::find(known.begin(), known.end(), key) == known.end())
         fail(kv.first, key, "unknown key '" + key + "'; allowed keys: " + join(known));
     }
-    if (!root["model"]) fail(root, "model", "missing required key 'model' (the base model file, relative to the spec)");
+    if (!root["model"])
+      fail(root, "model",
+           "missing required key 'model' (the base model file, relative to the spec)");
     const YAML::Node models = root["model"];
-    for (const YAML::Node& m : models.IsSequence() ? list(models, "model") : std::vector<YAML::Node>{models}) {
+    for (const YAML::Node& m :
+         models.IsSequence() ? list(models, "model") : std::vector<YAML::Node>{models}) {
       const std::filesystem::path model(text(m, "model"));
       s.model_names.push_back(model.string());
-      s.models.push_back((model.is_absolute() ? model : std::filesystem::path(file_).parent_path() / model).lexically_normal().string());
+      s.models.push_back(
+          (model.is_absolute() ? model : std::filesystem::path(file_).parent_path() / model)
+              .lexically_normal()
+              .string());
     }
     if (const YAML::Node axes = root["axes"]) {
       if (!axes.IsMap()) fail(axes, "axes", "expected a mapping from key paths to lists of values");
@@ -115,7 +130,8 @@ class SpecReader {
     }
     if (const YAML::Node zip = root["zip"]) {
       const std::vector<YAML::Node> groups = list(zip, "zip");
-      for (std::size_t g = 0; g < groups.size(); ++g) s.axes.push_back(zip_group(groups[g], "zip[" + std::to_string(g) + "]"));
+      for (std::size_t g = 0; g < groups.size(); ++g)
+        s.axes.push_back(zip_group(groups[g], "zip[" + std::to_string(g) + "]"));
     }
     std::vector<std::string> seen;
     for (const SweepAxis& a : s.axes)
@@ -154,7 +170,8 @@ class SpecReader {
     if (const YAML::Node c = root["chip"]) s.chip = text(c, "chip");
     if (const YAML::Node t = root["paper_tables"]) {
       const std::vector<YAML::Node> items = list(t, "paper_tables");
-      for (std::size_t i = 0; i < items.size(); ++i) s.paper_tables.push_back(paper_table(items[i], s, i));
+      for (std::size_t i = 0; i < items.size(); ++i)
+        s.paper_tables.push_back(paper_table(items[i], s, i));
     }
     row_count(s);  // a spec too large to run is refused here, before anything is expanded
     return s;
@@ -167,18 +184,25 @@ class SpecReader {
     if (!file) fail(n, path, "missing 'file' (a CSV of the paper's values, relative to the spec)");
     if (n.IsMap())
       for (const auto& kv : n)
-        if (kv.first.Scalar() != "file" && kv.first.Scalar() != "key" && kv.first.Scalar() != "axis")
-          fail(kv.first, path, "unknown key '" + kv.first.Scalar() + "'; allowed keys: file, key, axis");
+        if (kv.first.Scalar() != "file" && kv.first.Scalar() != "key" &&
+            kv.first.Scalar() != "axis")
+          fail(kv.first, path,
+               "unknown key '" + kv.first.Scalar() + "'; allowed keys: file, key, axis");
     PaperTable t;
     const std::filesystem::path f(text(file, path + ".file"));
-    t.file = (f.is_absolute() ? f : std::filesystem::path(file_).parent_path() / f).lexically_normal().string();
-    if (!std::filesystem::is_regular_file(t.file)) fail(file, path + ".file", "no such file '" + t.file + "'");
+    t.file = (f.is_absolute() ? f : std::filesystem::path(file_).parent_path() / f)
+                 .lexically_normal()
+                 .string();
+    if (!std::filesystem::is_regular_file(t.file))
+      fail(file, path + ".file", "no such file '" + t.file + "'");
     const std::vector<std::string> axes = axis_columns(s);
     if (axes.empty()) fail(n, path, "the spec has no axis for the table to match");
     t.axis = n.IsMap() && n["axis"] ? text(n["axis"], path + ".axis") : axes.front();
     if (std::find(axes.begin(), axes.end(), t.axis) == axes.end())
-      fail(n.IsMap() && n["axis"] ? n["axis"] : n, path + ".axis", "'" + t.axis + "' is not an axis of this spec (axes: " + join(axes) + ")");
-    t.key = n.IsMap() && n["key"] ? text(n["key"], path + ".key") : t.axis.substr(t.axis.rfind('.') + 1);
+      fail(n.IsMap() && n["axis"] ? n["axis"] : n, path + ".axis",
+           "'" + t.axis + "' is not an axis of this spec (axes: " + join(axes) + ")");
+    t.key = n.IsMap() && n["key"] ? text(n["key"], path + ".key")
+                                  : t.axis.substr(t.axis.rfind('.') + 1);
     return t;
   }
 
@@ -200,7 +224,8 @@ SweepSpec load_sweep_spec(const std::string& path) {
                              " deep, more than the YAML reader takes");
   } catch (const YAML::Exception& e) {
     const bool known = !e.mark.is_null();
-    throw ModelFileError(path, known ? e.mark.line + 1 : 0, known ? e.mark.column + 1 : 0, "", "YAML syntax error: " + e.msg);
+    throw ModelFileError(path, known ? e.mark.line + 1 : 0, known ? e.mark.column + 1 : 0, "",
+                         "YAML syntax error: " + e.msg);
   }
   return SpecReader(path).read(root);
 }
@@ -229,8 +254,9 @@ std::size_t row_count(const SweepSpec& spec) {
     factors += (factors.empty() ? "" : " x ") + std::to_string(d);
   }
   if (n > static_cast<double>(kMaxSweepRows))
-    throw Error(spec.file + ": the spec expands to " + format_number(n) + " rows (models x axes x seeds x backends: " +
-                factors + "), more than the " + std::to_string(kMaxSweepRows) +
+    throw Error(spec.file + ": the spec expands to " + format_number(n) +
+                " rows (models x axes x seeds x backends: " + factors + "), more than the " +
+                std::to_string(kMaxSweepRows) +
                 " a sweep takes; shorten the axes or split the study into several specs");
   return static_cast<std::size_t>(n);
 }
@@ -266,7 +292,9 @@ std::string sweep_json(const SweepSpec& spec) {
   using Json = nlohmann::ordered_json;
   Json tables = Json::array();
   for (const auto& t : spec.paper_tables)
-    tables.push_back(Json{{"file", std::filesystem::absolute(t.file).lexically_normal().string()}, {"key", t.key}, {"axis", t.axis}});
+    tables.push_back(Json{{"file", std::filesystem::absolute(t.file).lexically_normal().string()},
+                          {"key", t.key},
+                          {"axis", t.axis}});
   const Json s{{"spec", std::filesystem::absolute(spec.file).lexically_normal().string()},
                {"axes", axis_columns(spec)},
                {"paper_tables", std::move(tables)}};

@@ -23,18 +23,25 @@ constexpr int kStateVersion = 1;
 Json row_json(std::size_t i, const std::string& key, const RowResult& r) {
   Json fields = Json::object();
   for (const auto& [name, value] : r.fields) fields[name] = value;
-  return Json{{"row", i}, {"key", key}, {"status", r.status}, {"seed", r.seed}, {"fields", std::move(fields)}};
+  return Json{{"row", i},
+              {"key", key},
+              {"status", r.status},
+              {"seed", r.seed},
+              {"fields", std::move(fields)}};
 }
 
 // One line of JSON; bytes that are not UTF-8 (a row's error message may carry any) replaced.
-std::string json_line(const Json& j) { return j.dump(-1, ' ', false, Json::error_handler_t::replace) + "\n"; }
+std::string json_line(const Json& j) {
+  return j.dump(-1, ' ', false, Json::error_handler_t::replace) + "\n";
+}
 
 RowResult row_result(const Json& j) {
   RowResult r;
   r.done = true;
   r.status = j.at("status").get<std::string>();
   r.seed = j.at("seed").get<std::string>();
-  for (const auto& [name, value] : j.at("fields").items()) r.fields.emplace_back(name, value.get<std::string>());
+  for (const auto& [name, value] : j.at("fields").items())
+    r.fields.emplace_back(name, value.get<std::string>());
   return r;
 }
 
@@ -66,10 +73,12 @@ EarlierSweep read_sweep_state(const std::string& path) {
   return e;
 }
 
-SweepStateLog::SweepStateLog(std::string path, const std::string& spec_file, const std::string& build,
-                             const std::vector<RowResult>& results, const std::vector<std::string>& keys)
+SweepStateLog::SweepStateLog(std::string path, const std::string& spec_file,
+                             const std::string& build, const std::vector<RowResult>& results,
+                             const std::vector<std::string>& keys)
     : path_(std::move(path)), lines_(results.size()) {
-  std::string text = json_line(Json{{"nefsim_sweep_state", kStateVersion}, {"spec", spec_file}, {"build", build}});
+  std::string text =
+      json_line(Json{{"nefsim_sweep_state", kStateVersion}, {"spec", spec_file}, {"build", build}});
   for (std::size_t i = 0; i < results.size(); ++i)
     if (results[i].done) {
       const std::string line = json_line(row_json(i, keys[i], results[i]));
@@ -90,7 +99,8 @@ void SweepStateLog::append(std::size_t i, const std::string& key, const RowResul
     throw Error("sweep: row " + std::to_string(i) + "'s result is over 4 GB");
   const ssize_t n = write(fd_, line.data(), line.size());
   if (n != static_cast<ssize_t>(line.size()))
-    throw Error("sweep: cannot write '" + path_ + "': " + (n < 0 ? std::strerror(errno) : "the disk is full") +
+    throw Error("sweep: cannot write '" + path_ +
+                "': " + (n < 0 ? std::strerror(errno) : "the disk is full") +
                 "; make room, then run the same command again to resume");
   lines_[i] = {size_, static_cast<std::uint32_t>(line.size())};
   size_ += n;
@@ -107,7 +117,8 @@ RowResult SweepStateLog::read(std::size_t i) const {
   try {
     return row_result(Json::parse(line));
   } catch (const Json::exception& e) {
-    throw Error("sweep: row " + std::to_string(i) + "'s line in '" + path_ + "' was changed while the sweep ran: " + e.what());
+    throw Error("sweep: row " + std::to_string(i) + "'s line in '" + path_ +
+                "' was changed while the sweep ran: " + e.what());
   }
 }
 

@@ -41,14 +41,16 @@ std::string csv_cell(const std::string& s) {
 
 std::string md_cell(const std::string& s) {
   std::string out;
-  for (const char c : s) out += c == '|' ? std::string("\\|") : c == '\n' ? std::string(" ") : std::string(1, c);
+  for (const char c : s)
+    out += c == '|' ? std::string("\\|") : c == '\n' ? std::string(" ") : std::string(1, c);
   return out;
 }
 
 // The cells as one line, each through `cell`, between `open`, `separator` and `close`.
 // (Appending piece by piece also keeps GCC 12's false -Wstringop-overflow on string sums away.)
 template <class F>
-std::string line(const std::vector<std::string>& cells, const char* open, const char* separator, const char* close, F cell) {
+std::string line(const std::vector<std::string>& cells, const char* open, const char* separator,
+                 const char* close, F cell) {
   std::string out = open;
   for (std::size_t c = 0; c < cells.size(); ++c) {
     if (c) out += separator;
@@ -57,8 +59,12 @@ std::string line(const std::vector<std::string>& cells, const char* open, const 
   return out += close;
 }
 
-std::string csv_line(const std::vector<std::string>& cells) { return line(cells, "", ",", "\n", csv_cell); }
-std::string md_line(const std::vector<std::string>& cells) { return line(cells, "| ", " | ", " |\n", md_cell); }
+std::string csv_line(const std::vector<std::string>& cells) {
+  return line(cells, "", ",", "\n", csv_cell);
+}
+std::string md_line(const std::vector<std::string>& cells) {
+  return line(cells, "| ", " | ", " |\n", md_cell);
+}
 
 std::string md_header(const std::vector<std::string>& columns) {
   std::string out = line(columns, "| ", " | ", " |\n|", md_cell);
@@ -67,30 +73,31 @@ std::string md_header(const std::vector<std::string>& columns) {
 }
 
 // A row of results.json: an object of the columns, numbers as numbers, empty cells as null.
-std::string json_item(const std::vector<std::string>& columns, const std::vector<std::string>& cells) {
+std::string json_item(const std::vector<std::string>& columns,
+                      const std::vector<std::string>& cells) {
   nlohmann::ordered_json o = nlohmann::ordered_json::object();
   for (std::size_t c = 0; c < cells.size(); ++c) {
-    if (cells[c].empty())
-      o[columns[c]] = nullptr;
-    else if (is_number(cells[c]))
-      o[columns[c]] = number_value(cells[c]);
-    else
-      o[columns[c]] = cells[c];
+    if (cells[c].empty()) o[columns[c]] = nullptr;
+    else if (is_number(cells[c])) o[columns[c]] = number_value(cells[c]);
+    else o[columns[c]] = cells[c];
   }
   return json_text(o);
 }
 
 // Writes all of `text` at `offset` (-1: at the end, the file being opened to append).
 void write_all(int fd, const std::string& text, off_t offset, const std::string& path) {
-  const ssize_t n = offset < 0 ? write(fd, text.data(), text.size()) : pwrite(fd, text.data(), text.size(), offset);
+  const ssize_t n = offset < 0 ? write(fd, text.data(), text.size())
+                               : pwrite(fd, text.data(), text.size(), offset);
   if (n != static_cast<ssize_t>(text.size()))
-    throw Error("sweep: cannot write '" + path + "': " + (n < 0 ? std::strerror(errno) : "the disk is full") +
+    throw Error("sweep: cannot write '" + path +
+                "': " + (n < 0 ? std::strerror(errno) : "the disk is full") +
                 "; make room, then run the same command again to resume");
 }
 
 }  // namespace
 
-SweepTables::SweepTables(const SweepSpec& spec, const std::vector<SweepRow>& rows, std::string out_dir, ResultOf result_of)
+SweepTables::SweepTables(const SweepSpec& spec, const std::vector<SweepRow>& rows,
+                         std::string out_dir, ResultOf result_of)
     : spec_(spec), rows_(rows), out_(std::move(out_dir)), result_of_(std::move(result_of)) {}
 
 SweepTables::~SweepTables() { close_files(); }
@@ -159,7 +166,8 @@ void SweepTables::rewrite(const std::vector<RowResult>& results) {
 
 void SweepTables::append(std::size_t i, const RowResult& r, const std::vector<RowResult>& results) {
   bool new_column = false;
-  for (const auto& field : r.fields) new_column |= seen_.insert(field.first).second && spec_.columns.empty();
+  for (const auto& field : r.fields)
+    new_column |= seen_.insert(field.first).second && spec_.columns.empty();
   if (new_column) {
     rewrite(results);
     return;

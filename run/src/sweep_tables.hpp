@@ -27,7 +27,8 @@ class SweepTables {
   /// Row i's result with its fields (only asked for rows that are done).
   using ResultOf = std::function<RowResult(std::size_t)>;
 
-  SweepTables(const SweepSpec& spec, const std::vector<SweepRow>& rows, std::string out_dir, ResultOf result_of);
+  SweepTables(const SweepSpec& spec, const std::vector<SweepRow>& rows, std::string out_dir,
+              ResultOf result_of);
   ~SweepTables();
   SweepTables(const SweepTables&) = delete;
   SweepTables& operator=(const SweepTables&) = delete;
@@ -53,7 +54,8 @@ class SweepTables {
   ResultOf result_of_;
   std::size_t fixed_ = 0;  // the columns before the fields
   std::vector<std::string> columns_;
-  std::unordered_map<std::string, std::vector<std::size_t>> field_columns_;  // a column may be asked for twice
+  // a column may be asked for twice
+  std::unordered_map<std::string, std::vector<std::size_t>> field_columns_;
   std::unordered_set<std::string> seen_;  // every field a written row has
   int csv_ = -1, md_ = -1, json_ = -1;
   long long json_size_ = 0;  // results.json's bytes; it ends in "]\n"

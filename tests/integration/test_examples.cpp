@@ -2,20 +2,19 @@
 // examples/, each for its full duration, so it is an integration test (the examples' own
 // transforms, gains and probes are unit tests, tests/unit/test_control_models.cpp).
 
-#include <gtest/gtest.h>
-
-#include <yaml-cpp/yaml.h>
-
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <string>
 #include <vector>
 
+#include <gtest/gtest.h>
+#include <yaml-cpp/yaml.h>
+
 #include "model_runs.hpp"
 #include "nefsim/frontend/model_file.hpp"
-#include "nefsim/run/load.hpp"
 #include "nefsim/models/cart_pendulum.hpp"
+#include "nefsim/run/load.hpp"
 
 namespace nefsim::frontend {
 namespace {
@@ -30,7 +29,8 @@ namespace fs = std::filesystem;
 std::vector<fs::path> examples() {
   std::vector<fs::path> files;
   for (const auto& e : fs::recursive_directory_iterator(fs::path(NEFSIM_SOURCE_DIR) / "examples"))
-    if (e.path().extension() == ".yaml" && !YAML::LoadFile(e.path().string())["model"]) files.push_back(e.path());
+    if (e.path().extension() == ".yaml" && !YAML::LoadFile(e.path().string())["model"])
+      files.push_back(e.path());
   std::sort(files.begin(), files.end());
   return files;
 }
@@ -57,7 +57,8 @@ TEST(ControlExamples, EveryExampleRunsAndBalancesItsPlant) {
       if (state.t[s] < state.t.back() - 1.0) continue;
       for (std::size_t j = 1; j <= links; ++j) {
         ASSERT_LT(std::abs(state.at(s, 2 * j)), 0.02) << "theta" << j << " at t = " << state.t[s];
-        ASSERT_LT(std::abs(state.at(s, 2 * j + 1)), 0.1) << "theta" << j << "_dot at t = " << state.t[s];
+        ASSERT_LT(std::abs(state.at(s, 2 * j + 1)), 0.1)
+            << "theta" << j << "_dot at t = " << state.t[s];
       }
     }
   }

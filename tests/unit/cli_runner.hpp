@@ -1,9 +1,10 @@
 #pragma once
 // Runs the nefsim command line as a user would, for the tests: `nefsim ARGS 2>&1`.
 
+#include <sys/wait.h>
+
 #include <cstdio>
 #include <string>
-#include <sys/wait.h>
 
 namespace nefsim::test {
 
@@ -14,7 +15,8 @@ struct CliResult {
 
 /// `env` is prepended to the command line ("NAME=value"), for variables the command reads.
 inline CliResult run_cli(const std::string& args, const std::string& env = "") {
-  const std::string cmd = (env.empty() ? "" : env + " ") + std::string(NEFSIM_CLI) + " " + args + " 2>&1";
+  const std::string cmd =
+      (env.empty() ? "" : env + " ") + std::string(NEFSIM_CLI) + " " + args + " 2>&1";
   CliResult r{0, {}};
   FILE* p = popen(cmd.c_str(), "r");
   char buf[4096];

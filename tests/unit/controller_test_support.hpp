@@ -3,13 +3,13 @@
 // test plant integrated by RK4, the linearized cartpole, node resolvers and a closed loop in the
 // reference simulator's order.
 
-#include <gtest/gtest.h>
-
 #include <cmath>
 #include <map>
 #include <memory>
 #include <string>
 #include <vector>
+
+#include <gtest/gtest.h>
 
 #include "nefsim/core/errors.hpp"
 #include "nefsim/models/controllers.hpp"
@@ -33,7 +33,8 @@ inline MatrixXd diag(std::initializer_list<double> v) { return vec(v).asDiagonal
 // x' = A x + B u by RK4 with the input held over each step, the step inferred from t.
 class LinearPlant final : public Plant {
  public:
-  LinearPlant(MatrixXd A, MatrixXd B, VectorXd x0) : A_(std::move(A)), B_(std::move(B)), x0_(std::move(x0)), x_(x0_) {}
+  LinearPlant(MatrixXd A, MatrixXd B, VectorXd x0)
+      : A_(std::move(A)), B_(std::move(B)), x0_(std::move(x0)), x_(x0_) {}
   std::size_t size_in() const override { return static_cast<std::size_t>(B_.cols()); }
   std::size_t size_out() const override { return static_cast<std::size_t>(A_.rows()); }
   void output(double, std::span<const double>, std::span<double> out) override {
@@ -42,12 +43,14 @@ class LinearPlant final : public Plant {
   void advance(double t, std::span<const double> in) override {
     const VectorXd Bu = B_ * Eigen::Map<const VectorXd>(in.data(), B_.cols());
     const double h = t - t_;
-    const VectorXd k1 = A_ * x_ + Bu, k2 = A_ * (x_ + h / 2 * k1) + Bu, k3 = A_ * (x_ + h / 2 * k2) + Bu,
-                   k4 = A_ * (x_ + h * k3) + Bu;
+    const VectorXd k1 = A_ * x_ + Bu, k2 = A_ * (x_ + h / 2 * k1) + Bu,
+                   k3 = A_ * (x_ + h / 2 * k2) + Bu, k4 = A_ * (x_ + h * k3) + Bu;
     x_ += h / 6 * (k1 + 2 * k2 + 2 * k3 + k4);
     t_ = t;
   }
-  std::unique_ptr<NodeModel> clone() const override { return std::make_unique<LinearPlant>(A_, B_, x0_); }
+  std::unique_ptr<NodeModel> clone() const override {
+    return std::make_unique<LinearPlant>(A_, B_, x0_);
+  }
   std::string describe() const override { return "linear_plant"; }
   LinearModel linearize() const override { return {A_, B_, {}}; }
 
@@ -78,7 +81,8 @@ inline std::shared_ptr<LinearPlant> cartpole_plant(VectorXd x0 = VectorXd::Zero(
 
 // Resolves names like the model-file loader: an unknown name fails at the parameter.
 inline NodeResolver resolver(std::map<std::string, NodeModelPtr> nodes) {
-  return [nodes](const std::string& name, const ParamValues& from, const std::string& param) -> NodeModelPtr {
+  return [nodes](const std::string& name, const ParamValues& from,
+                 const std::string& param) -> NodeModelPtr {
     const auto it = nodes.find(name);
     if (it == nodes.end()) from.fail(param, "no node named '" + name + "'");
     return it->second;
@@ -90,7 +94,8 @@ inline NodeResolver cartpole_resolver(VectorXd x0 = VectorXd::Zero(4)) {
 }
 
 // The attribute of the ValidationError that making the node throws.
-inline std::string invalid_attr(const NodeModelType& type, const ParamValues& p, const NodeResolver& r) {
+inline std::string invalid_attr(const NodeModelType& type, const ParamValues& p,
+                                const NodeResolver& r) {
   try {
     type.make(p, r);
   } catch (const ValidationError& e) {

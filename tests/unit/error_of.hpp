@@ -1,10 +1,11 @@
 #pragma once
-// Runs f and returns the message of the nefsim::Error it throws; fails the test when it throws none.
-
-#include <gtest/gtest.h>
+// Runs f and returns the message of the nefsim::Error it throws; fails the test when it throws
+// none.
 
 #include <functional>
 #include <string>
+
+#include <gtest/gtest.h>
 
 #include "nefsim/core/errors.hpp"
 

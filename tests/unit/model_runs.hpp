@@ -19,7 +19,8 @@ struct ModelRun {
 };
 
 /// Builds `file` and runs it for `seconds` on `backend`.
-inline ModelRun run_model(const frontend::ModelFile& file, double seconds, const std::string& backend_name = "reference") {
+inline ModelRun run_model(const frontend::ModelFile& file, double seconds,
+                          const std::string& backend_name = "reference") {
   ModelRun r{frontend::build(file.network, {file.run.dt}), nullptr};
   r.sim = backend(backend_name).compile(r.model);
   r.sim->run_steps(static_cast<std::size_t>(std::lround(seconds / file.run.dt)));

@@ -3,12 +3,12 @@
 // LIF.step transcribed, stepping a NeuronGroup into plain vectors, and catching a
 // ValidationError.
 
-#include <gtest/gtest.h>
-
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <vector>
+
+#include <gtest/gtest.h>
 
 #include "nefsim/core/errors.hpp"
 #include "nefsim/core/neuron_types.hpp"
@@ -21,7 +21,8 @@ struct Math {
   double (*log1p)(double);
   double (*expm1)(double);
 };
-inline const Math kLibm{[](double x) { return std::log1p(x); }, [](double x) { return std::expm1(x); }};
+inline const Math kLibm{[](double x) { return std::log1p(x); },
+                        [](double x) { return std::expm1(x); }};
 
 // Nengo's LIF.step (Nengo 3's, unchanged in 4.0.0), transcribed line by line over whole arrays,
 // with the given log1p and expm1.

@@ -3,19 +3,19 @@
 // implementation, and against Nengo 4.0.0 itself; the rates, gain/bias and inc_n = 0 against
 // LIF's; the registry, a model file on the reference backend, and the Loihi backend's refusal.
 
-#include <gtest/gtest.h>
-
 #include <algorithm>
 #include <cmath>
 #include <string>
 #include <vector>
 
+#include <gtest/gtest.h>
+
 #include "allocation_counter.hpp"
 #include "model_runs.hpp"
-#include "neuron_test_support.hpp"
 #include "nefsim/core/adaptive_lif.hpp"
 #include "nefsim/core/distributions.hpp"
 #include "nefsim/core/errors.hpp"
+#include "neuron_test_support.hpp"
 
 using namespace nefsim;
 using namespace nefsim::neuron_test;
@@ -39,7 +39,8 @@ struct NengoAdaptiveLif {
 
   NengoAdaptiveLif(const Case& params, std::vector<double> v0)
       : p(params),
-        lif{p.dt, p.tau_rc, p.tau_ref, p.min_voltage, p.amplitude, kLibm, v0, std::vector<double>(v0.size(), 0.0)},
+        lif{p.dt,        p.tau_rc, p.tau_ref, p.min_voltage,
+            p.amplitude, kLibm,    v0,        std::vector<double>(v0.size(), 0.0)},
         adaptation(v0.size(), 0.0),  // Choice([0])
         output(v0.size()) {}
 
@@ -51,7 +52,8 @@ struct NengoAdaptiveLif {
     const std::vector<std::uint32_t> spikes = lif.step(j);
     std::fill(output.begin(), output.end(), 0.0);
     for (const std::uint32_t i : spikes) output[i] = p.amplitude / p.dt;
-    for (std::size_t i = 0; i < J.size(); ++i) adaptation[i] += (p.dt / p.tau_n) * (p.inc_n * output[i] - adaptation[i]);
+    for (std::size_t i = 0; i < J.size(); ++i)
+      adaptation[i] += (p.dt / p.tau_n) * (p.inc_n * output[i] - adaptation[i]);
     return spikes;
   }
 };
@@ -93,8 +95,9 @@ std::vector<double> initial_voltages(std::uint64_t seed, std::size_t n) {
 // currents; no refractory period at a half-millisecond step. Currents: constant (the first
 // half of the neurons, from below threshold to far above) and varying.
 TEST(AdaptiveLif, MatchesNengoStep) {
-  for (const Case p : {Case{0.001, 1, 0.01, 0.02, 0.002, 0, 1}, Case{0.001, 0.05, 0.3, 0.02, 0.0015, 0, 1},
-                      Case{0.001, 0.2, 0.05, 0.01, 0.003, -1, 2}, Case{0.0005, 0.5, 0.02, 0.05, 0.0, 0, 1}}) {
+  for (const Case p :
+       {Case{0.001, 1, 0.01, 0.02, 0.002, 0, 1}, Case{0.001, 0.05, 0.3, 0.02, 0.0015, 0, 1},
+        Case{0.001, 0.2, 0.05, 0.01, 0.003, -1, 2}, Case{0.0005, 0.5, 0.02, 0.05, 0.0, 0, 1}}) {
     SCOPED_TRACE("tau_n " + std::to_string(p.tau_n) + ", inc_n " + std::to_string(p.inc_n));
     const std::size_t n = 101, constant = n / 2;
     Rng rng(11), input(12);
@@ -138,7 +141,8 @@ TEST(AdaptiveLif, MatchesNengo) {
   const double dt = 0.001;
   Rng rng(21);
   auto g = AdaptiveLif(0.1, 0.05).make_group(4, dt, rng);
-  const std::vector<double> v0{0.03096186157725811, 0.80672273583405907, 0.68168062192447298, 0.31989908605576267};
+  const std::vector<double> v0{0.03096186157725811, 0.80672273583405907, 0.68168062192447298,
+                               0.31989908605576267};
   ASSERT_TRUE(std::equal(v0.begin(), v0.end(), g->voltage()));  // the script's V0
   std::vector<int> spikes(4, 0);
   std::vector<double> n_at_500;
@@ -150,8 +154,10 @@ TEST(AdaptiveLif, MatchesNengo) {
   }
   EXPECT_EQ(spikes, (std::vector<int>{13, 37, 155, 77}));
   const double v[] = {0.6701673793844886, 0.20161077282474377, 0.0, 0.7285310528065185};
-  const double n_end[] = {0.6079223444727923, 1.8579857400791895, 7.5680145732335316, 2.2023735678836434};
-  const double n_mid[] = {0.6587300060622425, 1.9402085184018296, 7.333178724426953, 4.937497182880368};
+  const double n_end[] = {0.6079223444727923, 1.8579857400791895, 7.5680145732335316,
+                          2.2023735678836434};
+  const double n_mid[] = {0.6587300060622425, 1.9402085184018296, 7.333178724426953,
+                          4.937497182880368};
   for (int i = 0; i < 4; ++i) {
     EXPECT_NEAR(g->voltage()[i], v[i], 1e-12) << i;
     EXPECT_NEAR(adaptation(*g)[i], n_end[i], 1e-12) << i;
@@ -170,7 +176,8 @@ TEST(AdaptiveLif, WithoutIncrementIsLif) {
   std::vector<double> J(n);
   long spikes = 0;
   for (int s = 0; s < 2000; ++s) {
-    for (std::size_t i = 0; i < n; ++i) J[i] = base(static_cast<Eigen::Index>(i), 0) * (1 + std::sin(0.003 * s));
+    for (std::size_t i = 0; i < n; ++i)
+      J[i] = base(static_cast<Eigen::Index>(i), 0) * (1 + std::sin(0.003 * s));
     const Outputs x = step(*alif, J), y = step(*lif, J);
     ASSERT_EQ(x.active, y.active) << "step " << s;
     ASSERT_EQ(x.value, y.value) << "step " << s;
@@ -178,7 +185,8 @@ TEST(AdaptiveLif, WithoutIncrementIsLif) {
     spikes += static_cast<long>(x.active.size());
   }
   EXPECT_GT(spikes, 1000);
-  EXPECT_TRUE(std::all_of(adaptation(*alif), adaptation(*alif) + n, [](double x) { return x == 0.0; }));
+  EXPECT_TRUE(
+      std::all_of(adaptation(*alif), adaptation(*alif) + n, [](double x) { return x == 0.0; }));
 }
 
 // The steady state under a constant current, as a sanity check of the dynamics: the mean of
@@ -203,7 +211,8 @@ TEST(AdaptiveLif, SteadyRateFollowsAdaptation) {
   }
   for (std::size_t i = 0; i < J.size(); ++i) {
     const double rate = count[i] / seconds, mean_n = n_sum[i] / static_cast<double>(steps);
-    SCOPED_TRACE("J " + std::to_string(J[i]) + ": rate " + std::to_string(rate) + " Hz, mean n " + std::to_string(mean_n));
+    SCOPED_TRACE("J " + std::to_string(J[i]) + ": rate " + std::to_string(rate) + " Hz, mean n " +
+                 std::to_string(mean_n));
     EXPECT_NEAR(mean_n, inc_n * rate, 0.01 * inc_n * rate);
     EXPECT_NEAR(rate, lif.rate(J[i] - mean_n), 0.03 * rate);
     EXPECT_LT(rate, 0.95 * lif.rate(J[i]));
@@ -237,8 +246,9 @@ TEST(AdaptiveLif, RatesAndGainBiasAreLifs) {
   EXPECT_EQ(b0, b2);
   EXPECT_EQ(alif.threshold_current(), 1.0);
   // And an impossible max rate is refused as LIF refuses it.
-  EXPECT_EQ(validation_error([&] { alif.gain_bias(Eigen::VectorXd::Constant(1, 2000), Eigen::VectorXd::Zero(1), g1, b1); })
-                .attr(),
+  EXPECT_EQ(validation_error([&] {
+              alif.gain_bias(Eigen::VectorXd::Constant(1, 2000), Eigen::VectorXd::Zero(1), g1, b1);
+            }).attr(),
             "max_rates");
 }
 
@@ -271,19 +281,22 @@ TEST(AdaptiveLifRate, MatchesNengoStep) {
   const Case p{0.001, 0.1, 0.05, 0.02, 0.002, 0, 1.5};
   const std::size_t n = 40;
   Rng rng(9);
-  auto g = AdaptiveLifRate(p.tau_n, p.inc_n, p.tau_rc, p.tau_ref, p.amplitude).make_group(n, p.dt, rng);
+  auto g =
+      AdaptiveLifRate(p.tau_n, p.inc_n, p.tau_rc, p.tau_ref, p.amplitude).make_group(n, p.dt, rng);
   EXPECT_EQ(g->voltage(), nullptr);
   NengoAdaptiveLifRate nengo{p, std::vector<double>(n, 0.0), std::vector<double>(n, 0.0)};
   std::vector<double> J(n);
   for (int s = 0; s < 2000; ++s) {
     for (std::size_t i = 0; i < n; ++i)
-      J[i] = i < n / 2 ? 0.5 * static_cast<double>(i) : 10 * (1 + std::sin(0.005 * s + static_cast<double>(i)));
+      J[i] = i < n / 2 ? 0.5 * static_cast<double>(i)
+                       : 10 * (1 + std::sin(0.005 * s + static_cast<double>(i)));
     const Outputs out = step(*g, J);
     const auto expected = nengo.step(J);
     std::vector<double> dense(n, 0.0);
     for (std::size_t f = 0; f < out.active.size(); ++f) dense[out.active[f]] = out.value[f];
     for (std::size_t i = 0; i < n; ++i) {
-      ASSERT_NEAR(dense[i], expected[i], 1e-12 * std::max(1.0, expected[i])) << "step " << s << " neuron " << i;
+      ASSERT_NEAR(dense[i], expected[i], 1e-12 * std::max(1.0, expected[i]))
+          << "step " << s << " neuron " << i;
       ASSERT_NEAR(adaptation(*g)[i], nengo.adaptation[i], 1e-12) << "step " << s << " neuron " << i;
     }
   }
@@ -292,11 +305,13 @@ TEST(AdaptiveLifRate, MatchesNengoStep) {
 
 TEST(AdaptiveLif, RegistryDefaultsAndErrors) {
   // Nengo 4.0.0's defaults.
-  EXPECT_EQ(make_neuron_type("adaptive_lif")->describe(),
-            "adaptive_lif(amplitude=1, inc_n=0.01, min_voltage=0, tau_n=1, tau_rc=0.02, tau_ref=0.002)");
+  EXPECT_EQ(
+      make_neuron_type("adaptive_lif")->describe(),
+      "adaptive_lif(amplitude=1, inc_n=0.01, min_voltage=0, tau_n=1, tau_rc=0.02, tau_ref=0.002)");
   EXPECT_EQ(make_neuron_type("adaptive_lif_rate")->describe(),
             "adaptive_lif_rate(amplitude=1, inc_n=0.01, tau_n=1, tau_rc=0.02, tau_ref=0.002)");
-  const auto t = make_neuron_type("adaptive_lif", {{"tau_n", 0.5}, {"inc_n", 0.2}, {"tau_rc", 0.05}});
+  const auto t =
+      make_neuron_type("adaptive_lif", {{"tau_n", 0.5}, {"inc_n", 0.2}, {"tau_rc", 0.05}});
   const auto* alif = dynamic_cast<const AdaptiveLif*>(t.get());
   ASSERT_NE(alif, nullptr);
   EXPECT_EQ(alif->tau_n(), 0.5);
@@ -306,16 +321,23 @@ TEST(AdaptiveLif, RegistryDefaultsAndErrors) {
   EXPECT_FALSE(make_neuron_type("adaptive_lif_rate")->spiking());
 
   // Errors name the type, whichever parameter is wrong.
-  for (const auto& [attr, value] : std::vector<std::pair<std::string, double>>{
-           {"tau_n", 0}, {"inc_n", -0.1}, {"tau_rc", -1}, {"tau_ref", NAN}, {"min_voltage", 0.5}, {"amplitude", 0}}) {
+  for (const auto& [attr, value] : std::vector<std::pair<std::string, double>>{{"tau_n", 0},
+                                                                               {"inc_n", -0.1},
+                                                                               {"tau_rc", -1},
+                                                                               {"tau_ref", NAN},
+                                                                               {"min_voltage", 0.5},
+                                                                               {"amplitude", 0}}) {
     const auto e = validation_error([&] { make_neuron_type("adaptive_lif", {{attr, value}}); });
     EXPECT_EQ(e.object(), "adaptive_lif") << attr;
     EXPECT_EQ(e.attr(), attr);
   }
   EXPECT_EQ(validation_error([] { AdaptiveLifRate(-1); }).object(), "adaptive_lif_rate");
   EXPECT_EQ(validation_error([] { AdaptiveLifRate(1, 0.01, 0); }).object(), "adaptive_lif_rate");
-  EXPECT_NE(validation_error([] { make_neuron_type("adaptive_lif", {{"tau", 1}}); }).message().find(
-                "takes: amplitude, inc_n, min_voltage, tau_n, tau_rc, tau_ref"),
+  EXPECT_NE(validation_error([] {
+              make_neuron_type("adaptive_lif", {{"tau", 1}});
+            })
+                .message()
+                .find("takes: amplitude, inc_n, min_voltage, tau_n, tau_rc, tau_ref"),
             std::string::npos);
   // Other groups have no adaptation state.
   Rng rng(1);

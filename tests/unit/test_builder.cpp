@@ -1,9 +1,9 @@
 // The builder: sampled parameters, seeding, decoders, and the graph checks.
 
-#include <gtest/gtest.h>
-
 #include <cmath>
 #include <string>
+
+#include <gtest/gtest.h>
 
 #include "nefsim/core/errors.hpp"
 #include "nefsim/frontend/builder.hpp"
@@ -87,7 +87,8 @@ TEST(Builder, HundredLifNeuronsDecodeIdentityWithinTwoPercentOfRadius) {
     const BuiltModel m = build(net, {0.001});
     ASSERT_NE(m.connections[0].decoded(), nullptr);
     EXPECT_LT(m.connections[0].decoded()->solve.rmses[0], 0.02 * radius) << "radius " << radius;
-    EXPECT_EQ(m.connections[0].decoded()->solve.n_eval_points, 750u);  // Nengo's default for 1-D, 100 neurons
+    // Nengo's default for 1-D, 100 neurons
+    EXPECT_EQ(m.connections[0].decoded()->solve.n_eval_points, 750u);
   }
 }
 
@@ -110,8 +111,10 @@ TEST(Builder, DecodersEqualADenseNormalEquationSolveInNeuronOrder) {
     const Eigen::MatrixXd expected = G.llt().solve(A.transpose() * a.eval_points).transpose();
     const Eigen::MatrixXd& got = m.connections[0].decoded()->decoders;
     EXPECT_LT((got - expected).norm() / expected.norm(), 1e-9) << "d = " << d;
-    const Eigen::VectorXd rmse = ((A * expected.transpose() - a.eval_points).array().square().colwise().mean()).sqrt();
-    EXPECT_LT((m.connections[0].decoded()->solve.rmses - rmse).cwiseAbs().maxCoeff(), 1e-12) << "d = " << d;
+    const Eigen::VectorXd rmse =
+        ((A * expected.transpose() - a.eval_points).array().square().colwise().mean()).sqrt();
+    EXPECT_LT((m.connections[0].decoded()->solve.rmses - rmse).cwiseAbs().maxCoeff(), 1e-12)
+        << "d = " << d;
   }
 }
 
@@ -156,8 +159,11 @@ connections:
 )");
   std::vector<std::string> order;
   for (const auto& u : m.order)
-    order.push_back(u.kind == BuiltModel::Unit::Kind::ensemble ? m.ensembles[u.index].name : m.nodes[u.index].name);
-  auto pos = [&](const std::string& n) { return std::find(order.begin(), order.end(), n) - order.begin(); };
+    order.push_back(u.kind == BuiltModel::Unit::Kind::ensemble ? m.ensembles[u.index].name
+                                                               : m.nodes[u.index].name);
+  auto pos = [&](const std::string& n) {
+    return std::find(order.begin(), order.end(), n) - order.begin();
+  };
   EXPECT_LT(pos("early"), pos("a"));
   EXPECT_LT(pos("a"), pos("late"));
 }
@@ -228,7 +234,8 @@ TEST(BuilderErrors, SampleEveryMustBeWholeSteps) {
 probes:
   - {name: p, target: stim, sample_every: 0.0015}
 )");
-  EXPECT_NE(msg.find("model.yaml:4:5: probes[0]: probe 'p': sample_every"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("model.yaml:4:5: probes[0]: probe 'p': sample_every"), std::string::npos)
+      << msg;
 }
 
 TEST(BuilderErrors, ImpossibleMaxRateNamesTheEnsemble) {

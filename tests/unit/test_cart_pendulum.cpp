@@ -3,12 +3,12 @@
 // Lagrangian of the bobs' Cartesian positions, a tightly integrated closed-form cartpole, and
 // the linearization against a finite-difference Jacobian.
 
-#include <gtest/gtest.h>
-
 #include <cmath>
 #include <functional>
 #include <string>
 #include <vector>
+
+#include <gtest/gtest.h>
 
 #include "allocation_counter.hpp"
 #include "nefsim/core/errors.hpp"
@@ -20,20 +20,24 @@ namespace {
 
 // The paper's multi-link systems: bob mass 1/n kg and link length 2/n m, initial angles
 // 0.2, 0.18, ... rad (tab:expcontrol), with a 1 kg cart.
-CartPendulumParams paper_system(std::size_t n, double cart_damping = 0.0, double joint_damping = 0.0) {
+CartPendulumParams paper_system(std::size_t n, double cart_damping = 0.0,
+                                double joint_damping = 0.0) {
   CartPendulumParams p;
   p.cart_mass = 1.0;
   p.cart_damping = cart_damping;
-  p.links.assign(n, Link{1.0 / static_cast<double>(n), 2.0 / static_cast<double>(n), joint_damping});
+  p.links.assign(n,
+                 Link{1.0 / static_cast<double>(n), 2.0 / static_cast<double>(n), joint_damping});
   p.initial_state = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(p.state_size()));
-  for (std::size_t j = 0; j < n; ++j) p.initial_state[static_cast<Eigen::Index>(2 * (j + 1))] = 0.2 - 0.02 * static_cast<double>(j);
+  for (std::size_t j = 0; j < n; ++j)
+    p.initial_state[static_cast<Eigen::Index>(2 * (j + 1))] = 0.2 - 0.02 * static_cast<double>(j);
   p.fall_angle.reset();
   return p;
 }
 
 // The Lagrangian L = T - V written from the bobs' Cartesian positions and velocities, with no
 // mass matrix: an independent statement of the same physics.
-double lagrangian(const CartPendulumParams& p, const Eigen::VectorXd& q, const Eigen::VectorXd& qd) {
+double lagrangian(const CartPendulumParams& p, const Eigen::VectorXd& q,
+                  const Eigen::VectorXd& qd) {
   double vx = qd[0], vy = 0.0, y = 0.0;
   double T = 0.5 * p.cart_mass * qd[0] * qd[0], V = 0.0;
   for (std::size_t j = 0; j < p.links.size(); ++j) {
@@ -50,7 +54,8 @@ double lagrangian(const CartPendulumParams& p, const Eigen::VectorXd& q, const E
 
 // q'' from Euler-Lagrange by finite differences of L: M = d2L/dqd2 (exact for a quadratic T),
 // M q'' = F e0 + Q_damp + dL/dq - (d2L/dqd dq) qd.
-Eigen::VectorXd lagrange_acceleration(const CartPendulumParams& p, const Eigen::VectorXd& s, double F) {
+Eigen::VectorXd lagrange_acceleration(const CartPendulumParams& p, const Eigen::VectorXd& s,
+                                      double F) {
   const auto N = static_cast<Eigen::Index>(p.links.size() + 1);
   Eigen::VectorXd q(N), qd(N);
   for (Eigen::Index i = 0; i < N; ++i) {
@@ -59,17 +64,21 @@ Eigen::VectorXd lagrange_acceleration(const CartPendulumParams& p, const Eigen::
   }
   // T is quadratic in qd, so differences in qd are exact; those in q are O(h^2) accurate.
   const double h = 1e-3;
-  const auto L = [&](const Eigen::VectorXd& a, const Eigen::VectorXd& b) { return lagrangian(p, a, b); };
+  const auto L = [&](const Eigen::VectorXd& a, const Eigen::VectorXd& b) {
+    return lagrangian(p, a, b);
+  };
   const auto e = [&](Eigen::Index i) { return Eigen::VectorXd::Unit(N, i); };
   Eigen::MatrixXd M(N, N), C(N, N);
   Eigen::VectorXd dLdq(N);
   for (Eigen::Index i = 0; i < N; ++i) {
     dLdq[i] = (L(q + h * e(i), qd) - L(q - h * e(i), qd)) / (2 * h);
     for (Eigen::Index k = 0; k < N; ++k) {
-      M(i, k) = (L(q, qd + h * e(i) + h * e(k)) - L(q, qd + h * e(i) - h * e(k)) - L(q, qd - h * e(i) + h * e(k)) +
-                 L(q, qd - h * e(i) - h * e(k))) / (4 * h * h);
-      C(i, k) = (L(q + h * e(k), qd + h * e(i)) - L(q + h * e(k), qd - h * e(i)) - L(q - h * e(k), qd + h * e(i)) +
-                 L(q - h * e(k), qd - h * e(i))) / (4 * h * h);
+      M(i, k) = (L(q, qd + h * e(i) + h * e(k)) - L(q, qd + h * e(i) - h * e(k)) -
+                 L(q, qd - h * e(i) + h * e(k)) + L(q, qd - h * e(i) - h * e(k))) /
+                (4 * h * h);
+      C(i, k) = (L(q + h * e(k), qd + h * e(i)) - L(q + h * e(k), qd - h * e(i)) -
+                 L(q - h * e(k), qd + h * e(i)) + L(q - h * e(k), qd - h * e(i))) /
+                (4 * h * h);
     }
   }
   Eigen::VectorXd rhs = dLdq - C * qd;
@@ -91,13 +100,15 @@ TEST_P(CartPendulumLinks, AccelerationsMatchTheLagrangianOfTheBobPositions) {
   CartPendulumDynamics dyn(p);
   Eigen::VectorXd s(static_cast<Eigen::Index>(p.state_size())), ds(s.size());
   for (int trial = 0; trial < 5; ++trial) {
-    for (Eigen::Index i = 0; i < s.size(); ++i) s[i] = std::sin(1.7 * static_cast<double>(i + 1) + trial) * (i % 2 ? 2.0 : 0.8);
+    for (Eigen::Index i = 0; i < s.size(); ++i)
+      s[i] = std::sin(1.7 * static_cast<double>(i + 1) + trial) * (i % 2 ? 2.0 : 0.8);
     const double F = 3.0 * std::cos(trial);
     dyn.derivative(s, F, ds);
     const Eigen::VectorXd qdd = lagrange_acceleration(p, s, F);
     for (Eigen::Index i = 0; i < qdd.size(); ++i) {
       EXPECT_DOUBLE_EQ(ds[2 * i], s[2 * i + 1]);
-      EXPECT_NEAR(ds[2 * i + 1], qdd[i], 1e-5 * (1.0 + std::abs(qdd[i]))) << "n=" << n << " q''[" << i << "]";
+      EXPECT_NEAR(ds[2 * i + 1], qdd[i], 1e-5 * (1.0 + std::abs(qdd[i])))
+          << "n=" << n << " q''[" << i << "]";
     }
   }
 }
@@ -137,7 +148,9 @@ TEST_P(CartPendulumLinks, EnergyChangesByTheWorkOfTheForceMinusDissipation) {
   Eigen::VectorXd s = p.initial_state;
   const double h = 1e-4;
   double work = 0.0;
-  const auto power = [&](const Eigen::VectorXd& x, double F) { return F * x[1] - dyn.dissipation(x); };
+  const auto power = [&](const Eigen::VectorXd& x, double F) {
+    return F * x[1] - dyn.dissipation(x);
+  };
   const double E0 = dyn.energy(s);
   for (int k = 0; k < 20000; ++k) {  // 2 s under a varying force
     const double F = 2.0 * std::sin(3.0 * k * h);
@@ -165,12 +178,14 @@ TEST_P(CartPendulumLinks, LinearizationEqualsTheFiniteDifferenceJacobian) {
     b[j] = -h;
     dyn.derivative(a, 0.0, plus);
     dyn.derivative(b, 0.0, minus);
-    for (Eigen::Index i = 0; i < S; ++i) EXPECT_NEAR(lin.A(i, j), (plus[i] - minus[i]) / (2 * h), 1e-6) << i << "," << j;
+    for (Eigen::Index i = 0; i < S; ++i)
+      EXPECT_NEAR(lin.A(i, j), (plus[i] - minus[i]) / (2 * h), 1e-6) << i << "," << j;
   }
   const Eigen::VectorXd zero = Eigen::VectorXd::Zero(S);
   dyn.derivative(zero, h, plus);
   dyn.derivative(zero, -h, minus);
-  for (Eigen::Index i = 0; i < S; ++i) EXPECT_NEAR(lin.B(i, 0), (plus[i] - minus[i]) / (2 * h), 1e-6);
+  for (Eigen::Index i = 0; i < S; ++i)
+    EXPECT_NEAR(lin.B(i, 0), (plus[i] - minus[i]) / (2 * h), 1e-6);
   EXPECT_TRUE(check_controllability(lin.A, lin.B).controllable) << "n=" << n;
 }
 
@@ -200,10 +215,12 @@ TEST(CartPendulum, CartpoleLinearizationIsTheHandDerivedOne) {
 // The cartpole's equations solved by hand (Cramer's rule on the paper's 2x2 mass matrix):
 //   x''     = (m l s w^2 + F - m g s c) / (M + m s^2)
 //   theta'' = ((M + m) g s - c (m l s w^2 + F)) / (l (M + m s^2)).
-Eigen::Vector4d cartpole_closed_form(const Eigen::Vector4d& s, double F, double M, double m, double l, double g) {
+Eigen::Vector4d cartpole_closed_form(const Eigen::Vector4d& s, double F, double M, double m,
+                                     double l, double g) {
   const double sn = std::sin(s[2]), c = std::cos(s[2]), w = s[3];
   const double d = M + m * sn * sn;
-  return {s[1], (m * l * sn * w * w + F - m * g * sn * c) / d, w, ((M + m) * g * sn - c * (m * l * sn * w * w + F)) / (l * d)};
+  return {s[1], (m * l * sn * w * w + F - m * g * sn * c) / d, w,
+          ((M + m) * g * sn - c * (m * l * sn * w * w + F)) / (l * d)};
 }
 
 TEST(CartPendulum, CartpoleTrajectoryMatchesATightlyIntegratedClosedForm) {

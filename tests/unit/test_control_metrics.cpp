@@ -2,14 +2,14 @@
 // forms of their integrals and crossing times, an underdamped response against its overshoot
 // formula and root-found crossings, and the errors for each kind of bad input.
 
-#include <gtest/gtest.h>
-
 #include <cmath>
 #include <functional>
 #include <numbers>
 #include <ostream>
 #include <string>
 #include <vector>
+
+#include <gtest/gtest.h>
 
 #include "error_of.hpp"
 #include "nefsim/core/errors.hpp"
@@ -31,10 +31,10 @@ TEST(ControlMetrics, AResponseStartingAtItsReferenceHasOnlyTheIntegralMetrics) {
   EXPECT_FALSE(m.rise_time);
   EXPECT_FALSE(m.overshoot_percent);
   EXPECT_FALSE(m.settling_time);
-  EXPECT_DOUBLE_EQ(m.iae, 0.25 + 0.5 + 0.25);                        // |e|: 0, .5, .5, 0
+  EXPECT_DOUBLE_EQ(m.iae, 0.25 + 0.5 + 0.25);                           // |e|: 0, .5, .5, 0
   EXPECT_DOUBLE_EQ(m.itae, 0.5 * 0.5 + 0.5 * (0.5 + 1.0) + 0.5 * 1.0);  // t |e|: 0, .5, 1, 0
   EXPECT_DOUBLE_EQ(*m.isc, 0.5 * (1 + 4) + 0.5 * 4 + 0);
-  EXPECT_DOUBLE_EQ(m.steady_state_error, 0.25);                    // t >= 1.5: |e| .5 and 0
+  EXPECT_DOUBLE_EQ(m.steady_state_error, 0.25);  // t >= 1.5: |e| .5 and 0
 }
 
 TEST(ControlMetrics, FiveSamplesByHand) {
@@ -167,10 +167,16 @@ TEST(ControlMetrics, BadInputsAreNamed) {
   expect([&] { control_metrics(Samples{0}, Samples{1}, {}, {}); }, "at least 2 samples (got 1)");
   expect([&] { control_metrics(t, Samples{1, 0.5}, {}, {}); }, "y has 2 samples for 3 times");
   expect([&] { control_metrics(t, y, Samples{1}, {}); }, "u has 1 samples for 3 times");
-  expect([&] { control_metrics(Samples{0, 1, 1}, y, {}, {}); },
-         "t must be strictly increasing (t[2] = 1 after t[1] = 1)");
-  expect([&] { control_metrics(Samples{0, 2, 1}, y, {}, {}); },
-         "t must be strictly increasing (t[2] = 1 after t[1] = 2)");
+  expect(
+      [&] {
+        control_metrics(Samples{0, 1, 1}, y, {}, {});
+      },
+      "t must be strictly increasing (t[2] = 1 after t[1] = 1)");
+  expect(
+      [&] {
+        control_metrics(Samples{0, 2, 1}, y, {}, {});
+      },
+      "t must be strictly increasing (t[2] = 1 after t[1] = 2)");
   expect([&] { control_metrics(Samples{0, NAN, 2}, y, {}, {}); }, "t[1] is not finite");
   expect([&] { control_metrics(t, Samples{1, 0.5, INFINITY}, {}, {}); }, "y[2] is not finite");
   expect([&] { control_metrics(t, y, Samples{NAN, 0, 0}, {}); }, "u[0] is not finite");

@@ -3,22 +3,22 @@
 // recorded. (That every example runs and balances its plant is an integration test,
 // tests/integration/test_examples.cpp.)
 
-#include <gtest/gtest.h>
-
 #include <cmath>
 #include <string>
 #include <vector>
+
+#include <gtest/gtest.h>
 
 #include "model_runs.hpp"
 #include "nefsim/backends/backend.hpp"
 #include "nefsim/core/errors.hpp"
 #include "nefsim/frontend/builder.hpp"
 #include "nefsim/frontend/model_file.hpp"
-#include "nefsim/run/load.hpp"
-#include "nefsim/run/simulation.hpp"
 #include "nefsim/models/cart_pendulum.hpp"
 #include "nefsim/models/gate.hpp"
 #include "nefsim/models/lqr.hpp"
+#include "nefsim/run/load.hpp"
+#include "nefsim/run/simulation.hpp"
 
 namespace nefsim::frontend {
 namespace {
@@ -39,7 +39,9 @@ FinishedRun run_file(ModelFile file) {
   return r;
 }
 
-const ProbeData& probe(const FinishedRun& r, const std::string& name) { return test::probe_named(*r.sim, name); }
+const ProbeData& probe(const FinishedRun& r, const std::string& name) {
+  return test::probe_named(*r.sim, name);
+}
 
 TEST(ControlExamples, TheSpikingTransformIsMinusTheLqrGainOfTheNodeExample) {
   const std::string dir = std::string(NEFSIM_SOURCE_DIR) + "/examples/";
@@ -81,11 +83,13 @@ TEST(ControlExamples, TheNonSpikingLqrAppliesMinusKxUnfiltered) {
     const ProbeData& force = r.probe("force");
     const auto K_times = [&](std::size_t k) {
       double u = 0;
-      for (Eigen::Index j = 0; j < K.cols(); ++j) u -= K(0, j) * state.at(k, static_cast<std::size_t>(j));
+      for (Eigen::Index j = 0; j < K.cols(); ++j)
+        u -= K(0, j) * state.at(k, static_cast<std::size_t>(j));
       return u;
     };
     for (std::size_t k = 1; k < force.samples(); ++k)
-      ASSERT_NEAR(force.at(k, 0), K_times(k - 1), 1e-12 * (1 + std::abs(force.at(k, 0)))) << example << " step " << k;
+      ASSERT_NEAR(force.at(k, 0), K_times(k - 1), 1e-12 * (1 + std::abs(force.at(k, 0))))
+          << example << " step " << k;
   }
 }
 
@@ -97,7 +101,8 @@ nodes:
   - {name: plant, model: {type: cart_pendulum, cart_mass: 1, gravity: 9.81, links: [{mass: 1, length: 1}], initial_angles: [1.0e-6]}}
 probes:
   - {name: state, target: plant}
-)", "m.yaml"));
+)",
+                                            "m.yaml"));
   const ProbeData& s = probe(r, "state");
   const double w = std::sqrt((1.0 + 1.0) * 9.81 / (1.0 * 1.0));
   ASSERT_EQ(s.samples(), 1000u);
@@ -126,50 +131,72 @@ TEST(ControlModels, AGatePassesItsInputOnlyWhileOpen) {
   auto g = gate->clone();
   const double in[2] = {3.0, -4.0};
   double out[2];
-  for (const auto& [t, open] : std::vector<std::pair<double, bool>>{{0.999, false}, {1.0, true}, {1.999, true}, {2.0, false}}) {
+  for (const auto& [t, open] : std::vector<std::pair<double, bool>>{
+           {0.999, false}, {1.0, true}, {1.999, true}, {2.0, false}}) {
     g->output(t, in, out);
     EXPECT_EQ(out[0], open ? 3.0 : 0.0) << "t = " << t;
     EXPECT_EQ(out[1], open ? -4.0 : 0.0) << "t = " << t;
   }
-  EXPECT_NE(fails_with("nodes:\n  - {name: g, model: {type: gate, open_at: 2, close_at: 1}}\n").find("nodes[0].model.close_at"),
+  EXPECT_NE(fails_with("nodes:\n  - {name: g, model: {type: gate, open_at: 2, close_at: 1}}\n")
+                .find("nodes[0].model.close_at"),
             std::string::npos)
       << fails_with("nodes:\n  - {name: g, model: {type: gate, open_at: 2, close_at: 1}}\n");
 }
 
 TEST(ControlModelErrors, LandOnTheOffendingField) {
-  const std::string plant = "nodes:\n  - name: plant\n    model: {type: cart_pendulum, links: [{mass: 1, length: 2}]}\n";
+  const std::string plant =
+      "nodes:\n  - name: plant\n    model: {type: cart_pendulum, links: [{mass: 1, length: 2}]}\n";
   EXPECT_EQ(fails_with("nodes:\n  - {name: p, model: {type: cart_pendulm}}\n"),
-            "m.yaml:2:29: nodes[0].model.type: node 'p': unknown node model type 'cart_pendulm' (did you mean "
-            "'cart_pendulum'?); known: cart_pendulum, lqr, pid, sliding_mode, mpc, gate, spike_encoder, lui_board");
-  EXPECT_NE(fails_with("nodes:\n  - name: plant\n    model: {type: cart_pendulum, links: [{mass: 1, length: 2}, {mass: 0}]}\n")
-                .find("m.yaml:3:71: nodes[0].model.links[1].mass: node 'plant': must be > 0 kg (got 0)"),
-            std::string::npos)
-      << fails_with("nodes:\n  - name: plant\n    model: {type: cart_pendulum, links: [{mass: 1, length: 2}, {mass: 0}]}\n");
+            "m.yaml:2:29: nodes[0].model.type: node 'p': unknown node model type 'cart_pendulm' "
+            "(did you mean "
+            "'cart_pendulum'?); known: cart_pendulum, lqr, pid, sliding_mode, mpc, gate, "
+            "spike_encoder, lui_board");
+  EXPECT_NE(
+      fails_with("nodes:\n  - name: plant\n    model: {type: cart_pendulum, links: [{mass: 1, "
+                 "length: 2}, {mass: 0}]}\n")
+          .find("m.yaml:3:71: nodes[0].model.links[1].mass: node 'plant': must be > 0 kg (got 0)"),
+      std::string::npos)
+      << fails_with(
+             "nodes:\n  - name: plant\n    model: {type: cart_pendulum, links: [{mass: 1, length: "
+             "2}, {mass: 0}]}\n");
   EXPECT_NE(fails_with(plant + "  - {name: c, model: {type: lqr, plant: plnt, Q: 1, R: 1}}\n")
-                .find("m.yaml:4:41: nodes[1].model.plant: node 'c': unknown node 'plnt' (did you mean 'plant'?)"),
+                .find("m.yaml:4:41: nodes[1].model.plant: node 'c': unknown node 'plnt' (did you "
+                      "mean 'plant'?)"),
             std::string::npos)
       << fails_with(plant + "  - {name: c, model: {type: lqr, plant: plnt, Q: 1, R: 1}}\n");
-  EXPECT_NE(fails_with(plant + "  - {name: k, output: 1}\n  - {name: c, model: {type: lqr, plant: k, Q: 1, R: 1}}\n")
-                .find("nodes[2].model.plant: node 'c': node 'k' is not a plant"),
-            std::string::npos);
+  EXPECT_NE(
+      fails_with(
+          plant +
+          "  - {name: k, output: 1}\n  - {name: c, model: {type: lqr, plant: k, Q: 1, R: 1}}\n")
+          .find("nodes[2].model.plant: node 'c': node 'k' is not a plant"),
+      std::string::npos);
   EXPECT_NE(fails_with(plant + "  - {name: c, model: {type: lqr, plant: plant, Q: [1, 2], R: 1}}\n")
                 .find("nodes[1].model.Q: node 'c': needs 4 x 4 (or 4 diagonal values), got 2 x 2"),
             std::string::npos)
       << fails_with(plant + "  - {name: c, model: {type: lqr, plant: plant, Q: [1, 2], R: 1}}\n");
   EXPECT_NE(fails_with(plant + "  - {name: c, model: {type: lqr, plant: plant, Q: 1, R: -1}}\n")
-                .find("m.yaml:4:57: nodes[1].model.R: node 'c': must be positive definite (smallest eigenvalue -1)"),
+                .find("m.yaml:4:57: nodes[1].model.R: node 'c': must be positive definite "
+                      "(smallest eigenvalue -1)"),
             std::string::npos)
       << fails_with(plant + "  - {name: c, model: {type: lqr, plant: plant, Q: 1, R: -1}}\n");
-  EXPECT_NE(fails_with(plant + "  - {name: c, model: {type: lqr, plant: plant, Q: 1, R: 1, Rr: 2}}\n")
-                .find("unknown key 'Rr'"),
-            std::string::npos);
-  EXPECT_NE(fails_with(plant + "  - {name: c, model: {type: lqr, plant: c, Q: 1, R: 1}}\n").find("cycle"), std::string::npos);
-  EXPECT_NE(fails_with(plant + "probes:\n  - {name: s, target: plant}\nmetrics:\n  - {name: m, signal: st}\n")
-                .find("unknown probe 'st' (did you mean 's'?)"),
-            std::string::npos);
-  EXPECT_NE(fails_with(plant + "probes:\n  - {name: s, target: plant}\nmetrics:\n  - {name: m, signal: s, band: 5}\n")
-                .find("metrics[0].band: metric 'm': must be in (0, 1)"),
-            std::string::npos);
+  EXPECT_NE(
+      fails_with(plant + "  - {name: c, model: {type: lqr, plant: plant, Q: 1, R: 1, Rr: 2}}\n")
+          .find("unknown key 'Rr'"),
+      std::string::npos);
+  EXPECT_NE(
+      fails_with(plant + "  - {name: c, model: {type: lqr, plant: c, Q: 1, R: 1}}\n").find("cycle"),
+      std::string::npos);
+  EXPECT_NE(
+      fails_with(plant +
+                 "probes:\n  - {name: s, target: plant}\nmetrics:\n  - {name: m, signal: st}\n")
+          .find("unknown probe 'st' (did you mean 's'?)"),
+      std::string::npos);
+  EXPECT_NE(
+      fails_with(
+          plant +
+          "probes:\n  - {name: s, target: plant}\nmetrics:\n  - {name: m, signal: s, band: 5}\n")
+          .find("metrics[0].band: metric 'm': must be in (0, 1)"),
+      std::string::npos);
 }
 
 TEST(ControlModels, NodesMayNameNodesDeclaredAfterThem) {
@@ -177,7 +204,8 @@ TEST(ControlModels, NodesMayNameNodesDeclaredAfterThem) {
 nodes:
   - {name: lqr, model: {type: lqr, plant: plant, Q: [1, 1, 100, 10], R: 1}}
   - {name: plant, model: {type: cart_pendulum, links: [{mass: 1, length: 1}]}}
-)", "m.yaml");
+)",
+                                       "m.yaml");
   ASSERT_EQ(f.network.nodes().size(), 2u);
   EXPECT_EQ(f.network.nodes()[0].name(), "lqr");  // file order is kept
   EXPECT_EQ(f.network.nodes()[0].size_in(), 4u);
@@ -191,7 +219,8 @@ nodes:
   - {name: plant, model: {type: cart_pendulum, links: [{mass: 1, length: 1}], initial_angles: [0.2], fall_angle: 1.0}}
 probes:
   - {name: state, target: plant}
-)", "m.yaml");
+)",
+                                 "m.yaml");
   const BuiltModel model = build(f.network, {f.run.dt});
   auto sim = backend("reference").compile(model);
   try {

@@ -4,7 +4,6 @@
 // is never used: it is reported in one line naming the file and why, solved again and
 // replaced, so that the next build hits.
 
-#include <gtest/gtest.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -15,6 +14,8 @@
 #include <functional>
 #include <limits>
 #include <string>
+
+#include <gtest/gtest.h>
 
 #include "decoder_store.hpp"
 #include "nefsim/frontend/builder.hpp"
@@ -36,7 +37,9 @@ std::string model(int n_neurons) {
          "  - {name: stim, output: 0.5}\n"
          "  - {name: sink, size_in: 1}\n"
          "ensembles:\n"
-         "  - {name: a, n_neurons: " + std::to_string(n_neurons) + ", dimensions: 1}\n"
+         "  - {name: a, n_neurons: " +
+         std::to_string(n_neurons) +
+         ", dimensions: 1}\n"
          "connections:\n"
          "  - {pre: stim, post: a}\n"
          "  - {pre: a, post: sink}\n";
@@ -50,12 +53,15 @@ const BuiltConnection& decoded_connection(const BuiltModel& m) {
 
 const DecodedConnection& decoded(const BuiltModel& m) { return *decoded_connection(m).decoded(); }
 
-bool from_cache(const BuiltModel& m) { return decoded(m).solve.method.ends_with("(from the decoder cache)"); }
+bool from_cache(const BuiltModel& m) {
+  return decoded(m).solve.method.ends_with("(from the decoder cache)");
+}
 
 class DecoderCacheTest : public ::testing::Test {
  protected:
-  const fs::path dir = fs::temp_directory_path() / ("nefsim_decoder_cache_" + std::to_string(::getpid()) + "_" +
-                                                    ::testing::UnitTest::GetInstance()->current_test_info()->name());
+  const fs::path dir =
+      fs::temp_directory_path() / ("nefsim_decoder_cache_" + std::to_string(::getpid()) + "_" +
+                                   ::testing::UnitTest::GetInstance()->current_test_info()->name());
 
   void SetUp() override { fs::remove_all(dir); }
   void TearDown() override { fs::remove_all(dir); }
@@ -76,7 +82,9 @@ class DecoderCacheTest : public ::testing::Test {
   }
 
   static std::string bytes_of(const fs::path& p) { return nefsim::test::read_file(p); }
-  static void write(const fs::path& p, const std::string& bytes) { std::ofstream(p, std::ios::binary) << bytes; }
+  static void write(const fs::path& p, const std::string& bytes) {
+    std::ofstream(p, std::ios::binary) << bytes;
+  }
 
   // Damages the entry a first build wrote, then checks that the next build ignores it with a
   // warning naming the file and `reason`, solves the same decoders a cacheless build does, and
@@ -92,7 +100,8 @@ class DecoderCacheTest : public ::testing::Test {
     ::testing::internal::CaptureStderr();
     const BuiltModel again = build_cached();
     const std::string err = ::testing::internal::GetCapturedStderr();
-    EXPECT_NE(err.find("warning: decoder cache entry '" + file.string() + "': "), std::string::npos) << err;
+    EXPECT_NE(err.find("warning: decoder cache entry '" + file.string() + "': "), std::string::npos)
+        << err;
     EXPECT_NE(err.find(reason), std::string::npos) << err;
     EXPECT_EQ(std::count(err.begin(), err.end(), '\n'), 1) << err;
     EXPECT_FALSE(from_cache(again));
@@ -122,7 +131,8 @@ TEST_F(DecoderCacheTest, GoodEntryIsReusedWithIdenticalDecoders) {
   EXPECT_TRUE(from_cache(second));
   EXPECT_EQ(decoded(second).decoders, decoded(fresh).decoders);
   EXPECT_EQ(decoded(second).solve.rmses, decoded(fresh).solve.rmses);
-  EXPECT_EQ(decoded_connection(second).weights.toDense(), decoded_connection(fresh).weights.toDense());
+  EXPECT_EQ(decoded_connection(second).weights.toDense(),
+            decoded_connection(fresh).weights.toDense());
   EXPECT_EQ(entry().extension(), ".decoders");
 }
 
@@ -141,7 +151,8 @@ TEST_F(DecoderCacheTest, EntryOfAnotherShapeIsSolvedAgain) {
   build_cached(31);
   const std::string other = bytes_of(entry());
   fs::remove_all(dir);
-  expect_ignored([&](std::string& b) { b = other; }, "holds 1 x 31 decoders and 1 RMSEs; the problem needs 1 x 30");
+  expect_ignored([&](std::string& b) { b = other; },
+                 "holds 1 x 31 decoders and 1 RMSEs; the problem needs 1 x 30");
 }
 
 TEST_F(DecoderCacheTest, HugeHeaderSizesAreRefusedBeforeAnyAllocation) {
@@ -151,14 +162,16 @@ TEST_F(DecoderCacheTest, HugeHeaderSizesAreRefusedBeforeAnyAllocation) {
         put(b, kRowsAt, huge);
         put(b, kColsAt, huge);
       },
-                 "holds 1099511627776 x 1099511627776 decoders");
+      "holds 1099511627776 x 1099511627776 decoders");
   fs::remove_all(dir);
   // A file far larger than any entry for the problem is not even read.
-  expect_ignored([](std::string& b) { b.append(1 << 20, 'x'); }, "an entry for this problem has at most");
+  expect_ignored([](std::string& b) { b.append(1 << 20, 'x'); },
+                 "an entry for this problem has at most");
 }
 
 TEST_F(DecoderCacheTest, WrongVersionOrBuildOrMagicIsSolvedAgain) {
-  expect_ignored([](std::string& b) { put(b, kFormatAt, std::uint32_t{1}); }, "has format version 1; this nefsim reads version 2");
+  expect_ignored([](std::string& b) { put(b, kFormatAt, std::uint32_t{1}); },
+                 "has format version 1; this nefsim reads version 2");
   fs::remove_all(dir);
   expect_ignored([](std::string& b) { b[kIdentityAt] ^= 1; }, "written by another build of nefsim");
   fs::remove_all(dir);
@@ -168,7 +181,8 @@ TEST_F(DecoderCacheTest, WrongVersionOrBuildOrMagicIsSolvedAgain) {
 TEST_F(DecoderCacheTest, NonFiniteValuesAreSolvedAgainEvenWithAGoodChecksum) {
   expect_ignored(
       [](std::string& b) {
-        decoder_entry::Entry e = decoder_entry::decode(b, "entry", 1, 30, decoder_entry::build_identity());
+        decoder_entry::Entry e =
+            decoder_entry::decode(b, "entry", 1, 30, decoder_entry::build_identity());
         e.decoders(0, 7) = std::numeric_limits<double>::quiet_NaN();
         e.info.method = "cholesky";
         b = decoder_entry::encode(e.decoders, e.info, decoder_entry::build_identity());

@@ -4,12 +4,12 @@
 // Lu.i controllers of examples/two_neuron and examples/lui keeping the pole up for the whole
 // run from both signs of the paper's 0.2 rad perturbation.
 
-#include <gtest/gtest.h>
-
 #include <cmath>
 #include <limits>
 #include <string>
 #include <vector>
+
+#include <gtest/gtest.h>
 
 #include "error_of.hpp"
 #include "model_runs.hpp"
@@ -17,9 +17,9 @@
 #include "nefsim/core/membrane_lif.hpp"
 #include "nefsim/frontend/builder.hpp"
 #include "nefsim/frontend/model_file.hpp"
-#include "nefsim/run/load.hpp"
 #include "nefsim/frontend/overrides.hpp"
 #include "nefsim/models/devices/lui_board.hpp"
+#include "nefsim/run/load.hpp"
 
 namespace nefsim {
 namespace {
@@ -28,7 +28,8 @@ using test::error_of;
 
 // The period of C dV/dt = -g (V - V_leak) + J from V_reset to V_th, plus tau_ref, written from
 // the solution V(t) = V_inf + (V_reset - V_inf) exp(-t / tau) with plain log.
-double closed_form_rate(double J, double c, double g, double v_leak, double v_th, double v_reset, double tau_ref) {
+double closed_form_rate(double J, double c, double g, double v_leak, double v_th, double v_reset,
+                        double tau_ref) {
   const double v_inf = v_leak + J / g;
   if (v_inf <= v_th) return 0.0;
   return 1.0 / (tau_ref + (c / g) * std::log((v_inf - v_reset) / (v_inf - v_th)));
@@ -53,8 +54,8 @@ TEST(MembraneLif, RateMatchesTheClosedFormAndTheSimulatedCount) {
   for (const MembraneLif* type : {&leaky, &paper}) {
     for (double J : {0.02, 0.2, 1.0, 10.0, 1e3, 1e5}) {
       SCOPED_TRACE(type->describe() + " at J = " + std::to_string(J));
-      const double expected = closed_form_rate(J, type->c_mem(), type->g_leak(), type->v_leak(), type->v_th(),
-                                               type->v_reset(), type->tau_ref());
+      const double expected = closed_form_rate(J, type->c_mem(), type->g_leak(), type->v_leak(),
+                                               type->v_th(), type->v_reset(), type->tau_ref());
       EXPECT_NEAR(type->rate(J), expected, 1e-9 * std::max(1.0, expected));
       // The exact per-step integration fires several times a step at high rates: the count
       // over 10 s is rate x 10 s within the one spike the start phase can add or take.
@@ -93,15 +94,20 @@ TEST(MembraneLif, GainAndBiasPlaceTheInterceptAndMaxRateAndInvert) {
   EXPECT_LT((back_rates - max_rates).cwiseAbs().maxCoeff(), 1e-9 * 400);
   EXPECT_LT((back_intercepts - intercepts).cwiseAbs().maxCoeff(), 1e-9);
   max_rates[2] = 600;  // a period of 1.67 ms, under tau_ref
-  EXPECT_NE(error_of([&] { type.gain_bias(max_rates, intercepts, gain, bias); }).find("tau_ref"), std::string::npos);
+  EXPECT_NE(error_of([&] { type.gain_bias(max_rates, intercepts, gain, bias); }).find("tau_ref"),
+            std::string::npos);
 }
 
 TEST(MembraneLif, RejectsNonPhysicalParameters) {
   EXPECT_NE(error_of([] { MembraneLif(0.0); }).find("c_mem"), std::string::npos);
   EXPECT_NE(error_of([] { MembraneLif(1.0, 0.0); }).find("g_leak"), std::string::npos);
-  EXPECT_NE(error_of([] { MembraneLif(1.0, 0.01, 0.0, 0.0, 0.0); }).find("v_th"), std::string::npos);
-  EXPECT_NE(error_of([] { MembraneLif(1.0, 0.01, 0.0, 1.0, 0.0, 0.5); }).find("v_min"), std::string::npos);
-  EXPECT_NE(error_of([] { make_neuron_type("membrane_lif", {{"tau_mem", 1.0}}); }).find("takes: amplitude, c_mem"),
+  EXPECT_NE(error_of([] { MembraneLif(1.0, 0.01, 0.0, 0.0, 0.0); }).find("v_th"),
+            std::string::npos);
+  EXPECT_NE(error_of([] { MembraneLif(1.0, 0.01, 0.0, 1.0, 0.0, 0.5); }).find("v_min"),
+            std::string::npos);
+  EXPECT_NE(error_of([] {
+              make_neuron_type("membrane_lif", {{"tau_mem", 1.0}});
+            }).find("takes: amplitude, c_mem"),
             std::string::npos);
 }
 
@@ -118,7 +124,9 @@ SimRun run_text(const std::string& text, double seconds) {
   return run_file(nefsim::parse_model_text(text, "m.yaml"), seconds);
 }
 
-const ProbeData& probe(const SimRun& r, const std::string& name) { return test::probe_named(*r.sim, name); }
+const ProbeData& probe(const SimRun& r, const std::string& name) {
+  return test::probe_named(*r.sim, name);
+}
 
 // Two constant inputs, rate-coded at `rate` Hz per unit, drive one neuron through weights w and
 // a synapse; its spike count over 10 s is the weighted input rate times 10 s, within 1 % (the
@@ -126,11 +134,17 @@ const ProbeData& probe(const SimRun& r, const std::string& name) { return test::
 std::string weighted_sum_model(double x0, double x1, double rate, double w0, double w1,
                                const std::string& synapse) {
   auto n = [](double v) { return std::to_string(v); };
-  return "dt: 0.001\nnodes:\n  - {name: in, output: [" + n(x0) + ", " + n(x1) + "]}\n"
-         "  - {name: enc, model: {type: spike_encoder, size: 2, rate: " + n(rate) + "}}\n"
-         "ensembles:\n  - {name: e, n_neurons: 1, dimensions: 1, neuron: {type: membrane_lif}, gain: [1], bias: [0]}\n"
+  return "dt: 0.001\nnodes:\n  - {name: in, output: [" + n(x0) + ", " + n(x1) +
+         "]}\n"
+         "  - {name: enc, model: {type: spike_encoder, size: 2, rate: " +
+         n(rate) +
+         "}}\n"
+         "ensembles:\n  - {name: e, n_neurons: 1, dimensions: 1, neuron: {type: membrane_lif}, "
+         "gain: [1], bias: [0]}\n"
          "connections:\n  - {pre: in, post: enc, synapse: null}\n"
-         "  - {pre: enc, post: e.neurons, transform: [[" + n(w0) + ", " + n(w1) + "]], synapse: " + synapse + "}\n"
+         "  - {pre: enc, post: e.neurons, transform: [[" +
+         n(w0) + ", " + n(w1) + "]], synapse: " + synapse +
+         "}\n"
          "probes:\n  - {name: s, target: e.neurons, attr: spikes}\n";
 }
 
@@ -138,10 +152,14 @@ std::string weighted_sum_model(double x0, double x1, double rate, double w0, dou
 // of one sign add exactly; inputs of both signs need the synaptic kernel to average them first,
 // since the membrane's rail at V_reset would rectify each negative spike on its own.
 TEST(RateCodedNeuron, FiresAtTheWeightedSumOfItsInputRates) {
-  struct Case { double x0, x1, rate, w0, w1; const char* synapse; };
-  for (const Case& c : {Case{0.2, 0.5, 1e4, 1.5, 0.2, "null"}, Case{0.01, 0.0, 1e4, 3.0, 0.0, "null"},
-                        Case{0.3, 0.7, 100, 1.0, 2.0, "null"}, Case{1.0, -0.3, 100, 1.0, 2.0, "0.05"},
-                        Case{2.0, 1.0, 1e4, 5.0, -2.0, "0.005"}}) {
+  struct Case {
+    double x0, x1, rate, w0, w1;
+    const char* synapse;
+  };
+  for (const Case& c :
+       {Case{0.2, 0.5, 1e4, 1.5, 0.2, "null"}, Case{0.01, 0.0, 1e4, 3.0, 0.0, "null"},
+        Case{0.3, 0.7, 100, 1.0, 2.0, "null"}, Case{1.0, -0.3, 100, 1.0, 2.0, "0.05"},
+        Case{2.0, 1.0, 1e4, 5.0, -2.0, "0.005"}}) {
     const double expected_rate = c.rate * (c.w0 * c.x0 + c.w1 * c.x1);
     SCOPED_TRACE(std::to_string(expected_rate) + " Hz through synapse " + c.synapse);
     const SimRun r = run_text(weighted_sum_model(c.x0, c.x1, c.rate, c.w0, c.w1, c.synapse), 10.0);
@@ -156,22 +174,30 @@ TEST(RateCodedNeuron, FiresAtTheWeightedSumOfItsInputRates) {
 
 TEST(RateCodedNeuron, GainAndBiasAreCheckedWhereTheyAreGiven) {
   const std::string base = "dt: 0.001\nensembles:\n  - {name: e, n_neurons: 2, dimensions: 1, ";
-  EXPECT_NE(error_of([&] { nefsim::parse_model_text(base + "gain: [1, 1]}\n", "m.yaml"); })
-                .find("m.yaml:3:50: ensembles[0].gain: ensemble 'e': needs 'bias' too"),
+  EXPECT_NE(error_of([&] {
+              nefsim::parse_model_text(base + "gain: [1, 1]}\n", "m.yaml");
+            }).find("m.yaml:3:50: ensembles[0].gain: ensemble 'e': needs 'bias' too"),
             std::string::npos);
   EXPECT_NE(error_of([&] {
-              nefsim::parse_model_text(base + "gain: [1, 1], bias: [0, 0], max_rates: [100, 100]}\n", "m.yaml");
+              nefsim::parse_model_text(
+                  base + "gain: [1, 1], bias: [0, 0], max_rates: [100, 100]}\n", "m.yaml");
             }).find("ensembles[0].max_rates: ensemble 'e': cannot be given with gain and bias"),
             std::string::npos);
-  const frontend::ModelFile bad = nefsim::parse_model_text(base + "gain: [1, -1], bias: [0, 0]}\n", "m.yaml");
-  EXPECT_NE(error_of([&] { frontend::build(bad.network, {0.001}); }).find("gain: neuron 1: must be finite and > 0"),
+  const frontend::ModelFile bad =
+      nefsim::parse_model_text(base + "gain: [1, -1], bias: [0, 0]}\n", "m.yaml");
+  EXPECT_NE(error_of([&] {
+              frontend::build(bad.network, {0.001});
+            }).find("gain: neuron 1: must be finite and > 0"),
             std::string::npos);
   // From C++, max_rates with gain and bias is refused at build time.
   frontend::Network net;
-  net.ensemble("e", 2, 1).gain(std::make_shared<Samples>(Eigen::MatrixXd::Ones(2, 1)))
+  net.ensemble("e", 2, 1)
+      .gain(std::make_shared<Samples>(Eigen::MatrixXd::Ones(2, 1)))
       .bias(std::make_shared<Samples>(Eigen::MatrixXd::Zero(2, 1)))
       .max_rates(std::make_shared<Uniform>(100.0, 200.0));
-  EXPECT_NE(error_of([&] { frontend::build(net, {0.001}); }).find("gain and bias replace max_rates"), std::string::npos);
+  EXPECT_NE(
+      error_of([&] { frontend::build(net, {0.001}); }).find("gain and bias replace max_rates"),
+      std::string::npos);
   // Given gains and biases, the built ensemble reports the max rates and intercepts they imply.
   const frontend::ModelFile ok = nefsim::parse_model_text(
       base + "neuron: {type: lif}, gain: [2, 4], bias: [0.5, -1]}\n", "m.yaml");
@@ -216,7 +242,8 @@ TEST(LuiBoard, ANegativeSynapticCurrentNeverFires) {
   p.weight_mismatch = 0.1;
   EXPECT_EQ(models::LuiBoard(p).actual_weights(), models::LuiBoard(p).actual_weights());
   p.seed = 1;
-  EXPECT_NE(models::LuiBoard(p).actual_weights(), models::LuiBoard(models::LuiBoardParams{.weight_mismatch = 0.1}).actual_weights());
+  EXPECT_NE(models::LuiBoard(p).actual_weights(),
+            models::LuiBoard(models::LuiBoardParams{.weight_mismatch = 0.1}).actual_weights());
   p.tau_syn = -1;
   EXPECT_NE(error_of([&] { models::LuiBoard{p}; }).find("tau_syn"), std::string::npos);
 }
@@ -227,18 +254,28 @@ TEST(LuiBoard, ANegativeSynapticCurrentNeverFires) {
 // one is low by the synapse's start-up (its current rises from 0 over tau_syn = 1 ms, 0.2 % of
 // the 0.5 s window, and the count includes the bias term); from the second on, the synapse
 // carries over and the force is -K z within 0.5 %.
-std::string lui_open_loop(const std::string& K, const std::string& z, const std::string& extra = "") {
-  return "dt: 0.001\nnodes:\n  - {name: z, output: " + z + "}\n"
-         "  - {name: lui, model: {type: lui_board, K: " + K + ", window: 0.5, period: 0.005" + extra + "}}\n"
+std::string lui_open_loop(const std::string& K, const std::string& z,
+                          const std::string& extra = "") {
+  return "dt: 0.001\nnodes:\n  - {name: z, output: " + z +
+         "}\n"
+         "  - {name: lui, model: {type: lui_board, K: " +
+         K + ", window: 0.5, period: 0.005" + extra +
+         "}}\n"
          "connections:\n  - {pre: z, post: lui, synapse: null}\n"
          "probes:\n  - {name: f, target: \"lui[0]\"}\n";
 }
 
 TEST(LuiBoard, TheLoopDecodesMinusKzForEverySign) {
-  struct Case { const char* K; const char* z; double expected; };
-  for (const Case& c : {Case{"[1, 2, 3]", "[0.1, 0.2, 0.3]", -1.4}, Case{"[1, 2, 3]", "[-0.1, -0.2, -0.3]", 1.4},
-                        Case{"[-1, -2, -3]", "[0.1, 0.2, 0.3]", 1.4}, Case{"[1, -2, 3]", "[0.5, 0.2, -0.3]", 0.8},
-                        Case{"[-210.9, -1763.8, -833.7]", "[0.3, -0.05, 0.2]", -(-210.9 * 0.3 + 1763.8 * 0.05 - 833.7 * 0.2)}}) {
+  struct Case {
+    const char* K;
+    const char* z;
+    double expected;
+  };
+  for (const Case& c :
+       {Case{"[1, 2, 3]", "[0.1, 0.2, 0.3]", -1.4}, Case{"[1, 2, 3]", "[-0.1, -0.2, -0.3]", 1.4},
+        Case{"[-1, -2, -3]", "[0.1, 0.2, 0.3]", 1.4}, Case{"[1, -2, 3]", "[0.5, 0.2, -0.3]", 0.8},
+        Case{"[-210.9, -1763.8, -833.7]", "[0.3, -0.05, 0.2]",
+             -(-210.9 * 0.3 + 1763.8 * 0.05 - 833.7 * 0.2)}}) {
     SCOPED_TRACE(std::string(c.K) + " . " + c.z);
     const SimRun r = run_text(lui_open_loop(c.K, c.z), 0.012);
     const ProbeData& f = probe(r, "f");
@@ -254,22 +291,30 @@ TEST(LuiBoard, TheLoopDecodesMinusKzForEverySign) {
 
 TEST(LuiBoard, RefusesWhatItCannotDecode) {
   // A window that is not whole board steps would be decoded over the wrong time.
-  EXPECT_NE(error_of([] { nefsim::parse_model_text(lui_open_loop("[1, 2, 3]", "[0.1, 0.2, 0.3]", ", board_dt: 0.3"), "m.yaml"); })
-                .find("nodes[1].model.window: node 'lui': must be a whole number of board steps of 0.3 s (got 0.5 s)"),
+  EXPECT_NE(error_of([] {
+              nefsim::parse_model_text(
+                  lui_open_loop("[1, 2, 3]", "[0.1, 0.2, 0.3]", ", board_dt: 0.3"), "m.yaml");
+            })
+                .find("nodes[1].model.window: node 'lui': must be a whole number of board steps of "
+                      "0.3 s (got 0.5 s)"),
             std::string::npos);
   // A state beyond the bias would need a negative spike rate: the run stops and says so.
-  const frontend::ModelFile clipped = nefsim::parse_model_text(lui_open_loop("[1, 2, 3]", "[0.1, -3, 5]"), "m.yaml");
-  EXPECT_NE(error_of([&] { run_file(clipped, 0.01); }).find("input 1 is -3 after the sign, below -input_bias = -2"),
+  const frontend::ModelFile clipped =
+      nefsim::parse_model_text(lui_open_loop("[1, 2, 3]", "[0.1, -3, 5]"), "m.yaml");
+  EXPECT_NE(error_of([&] {
+              run_file(clipped, 0.01);
+            }).find("input 1 is -3 after the sign, below -input_bias = -2"),
             std::string::npos);
 }
 
 // --- The spike encoder.
 
 TEST(SpikeEncoder, CountsTheIntegralOfItsInputWithSignsAndSeveralSpikesAStep) {
-  const std::string text = "dt: 0.001\nnodes:\n  - {name: x, output: {sine: {frequency: 1.0, amplitude: 3.0}}}\n"
-                           "  - {name: enc, model: {type: spike_encoder, size: 1, rate: 2000}}\n"
-                           "connections:\n  - {pre: x, post: enc, synapse: null}\n"
-                           "probes:\n  - {name: s, target: enc}\n  - {name: x, target: x}\n";
+  const std::string text =
+      "dt: 0.001\nnodes:\n  - {name: x, output: {sine: {frequency: 1.0, amplitude: 3.0}}}\n"
+      "  - {name: enc, model: {type: spike_encoder, size: 1, rate: 2000}}\n"
+      "connections:\n  - {pre: x, post: enc, synapse: null}\n"
+      "probes:\n  - {name: s, target: enc}\n  - {name: x, target: x}\n";
   const SimRun r = run_text(text, 1.0);
   const ProbeData& s = probe(r, "s");
   const ProbeData& x = probe(r, "x");
@@ -280,7 +325,8 @@ TEST(SpikeEncoder, CountsTheIntegralOfItsInputWithSignsAndSeveralSpikesAStep) {
     count += spikes;
     integral += 2000 * x.at(k, 0) * 0.001;
     most = std::max(most, std::abs(spikes));
-    EXPECT_LE(std::abs(count - integral), 1.0 + 1e-9) << k;  // the running count tracks the integral
+    // the running count tracks the integral
+    EXPECT_LE(std::abs(count - integral), 1.0 + 1e-9) << k;
   }
   EXPECT_NEAR(most, 6.0, 1e-9);  // 2000 Hz x 3 at the peak: six spikes in a 1 ms step
 }
@@ -304,7 +350,8 @@ void expect_balanced_whole_run(const std::string& example, double initial_angle)
   SCOPED_TRACE(example + " from " + std::to_string(initial_angle) + " rad");
   const std::string path = std::string(NEFSIM_SOURCE_DIR) + "/examples/" + example;
   const frontend::ModelFile file = nefsim::load_model_file(
-      path, {frontend::parse_override("nodes.plant.model.initial_angles=[" + std::to_string(initial_angle) + "]")});
+      path, {frontend::parse_override("nodes.plant.model.initial_angles=[" +
+                                      std::to_string(initial_angle) + "]")});
   const SimRun r = run_file(file);
   const ProbeData& state = probe(r, "state");
   ASSERT_NEAR(state.t.back(), *file.run.duration, 1e-9);

@@ -3,11 +3,11 @@
 // nefsim::Error or accepted, never crash, hang or throw anything else. The sanitizer build
 // (./dev.sh test-sanitize) replays them under ASan and UBSan as the fuzzers ran them.
 
-#include <gtest/gtest.h>
-
 #include <filesystem>
 #include <string>
 #include <vector>
+
+#include <gtest/gtest.h>
 
 #include "entries.hpp"
 #include "test_files.hpp"

@@ -4,21 +4,21 @@
 // probe, the model-file errors, what the chip refuses, and the two learning controllers of
 // examples/.
 
-#include <gtest/gtest.h>
-
 #include <cmath>
 #include <string>
 #include <tuple>
 
+#include <gtest/gtest.h>
+
 #include "error_of.hpp"
 #include "model_runs.hpp"
-#include "test_files.hpp"
 #include "nefsim/backends/backend.hpp"
 #include "nefsim/core/node_model.hpp"
 #include "nefsim/frontend/builder.hpp"
 #include "nefsim/frontend/model_file.hpp"
-#include "nefsim/run/load.hpp"
 #include "nefsim/models/control_metrics.hpp"
+#include "nefsim/run/load.hpp"
+#include "test_files.hpp"
 
 namespace nefsim::frontend {
 namespace {
@@ -31,11 +31,14 @@ using test::error_of;
 
 using LearningRun = test::ModelRun;
 
-LearningRun run_text(const std::string& text, double seconds, const std::string& backend_name = "reference") {
+LearningRun run_text(const std::string& text, double seconds,
+                     const std::string& backend_name = "reference") {
   return test::run_model(parse_model_text(text, "model.yaml"), seconds, backend_name);
 }
 
-const ProbeData& probe(const LearningRun& r, const std::string& name) { return test::probe_named(*r.sim, name); }
+const ProbeData& probe(const LearningRun& r, const std::string& name) {
+  return test::probe_named(*r.sim, name);
+}
 
 std::string read_example(const std::string& name) {
   return test::read_file(std::string(NEFSIM_SOURCE_DIR) + "/examples/" + name);
@@ -64,7 +67,8 @@ const std::string kChannel = read_example("learn_communication_channel.yaml");
 // sine: four periods).
 TEST(Pes, LearnsACommunicationChannelFromZeroDecoders) {
   const double target_rms = 0.8 / std::sqrt(2.0);
-  const LearningRun frozen = run_text(replaced(kChannel, "learning_rate: 1.0e-4", "learning_rate: 0"), 10.0);
+  const LearningRun frozen =
+      run_text(replaced(kChannel, "learning_rate: 1.0e-4", "learning_rate: 0"), 10.0);
   EXPECT_NEAR(rms(probe(frozen, "error"), 0, 8.0, 10.0), target_rms, 0.01 * target_rms);
   const LearningRun r = run_text(kChannel, 10.0);
   const ProbeData& error = probe(r, "error");
@@ -73,7 +77,8 @@ TEST(Pes, LearnsACommunicationChannelFromZeroDecoders) {
   const ProbeData& w = probe(r, "weights");
   ASSERT_EQ(w.size, 100u);
   double first = 0, last = 0;
-  for (std::size_t j = 0; j < w.size; ++j) first += std::abs(w.at(0, j)), last += std::abs(w.at(w.samples() - 1, j));
+  for (std::size_t j = 0; j < w.size; ++j)
+    first += std::abs(w.at(0, j)), last += std::abs(w.at(w.samples() - 1, j));
   EXPECT_LT(first, 0.05 * last);
 }
 
@@ -90,15 +95,17 @@ TEST(Pes, IsDeterministicForASeed) {
 // Learning rate 0: the weights probe shows the solved decoders (identity function, transform 1)
 // at every sample.
 TEST(Pes, LearningRateZeroLeavesTheDecodersUnchanged) {
-  std::string text = replaced(kChannel, "function: zero, learning_rule: {pes: {learning_rate: 1.0e-4}}",
-                              "learning_rule: {pes: {learning_rate: 0}}");
+  std::string text =
+      replaced(kChannel, "function: zero, learning_rule: {pes: {learning_rate: 1.0e-4}}",
+               "learning_rule: {pes: {learning_rate: 0}}");
   const LearningRun r = run_text(text, 1.0);
   const ProbeData& w = probe(r, "weights");
   const Eigen::MatrixXd& decoders = r.model.connections[1].decoded()->decoders;
   ASSERT_EQ(decoders.cols(), 100);
   ASSERT_GT(decoders.norm(), 0.0);
   for (std::size_t s = 0; s < w.samples(); ++s)
-    for (std::size_t j = 0; j < 100; ++j) ASSERT_EQ(w.at(s, j), decoders(0, static_cast<Eigen::Index>(j)));
+    for (std::size_t j = 0; j < 100; ++j)
+      ASSERT_EQ(w.at(s, j), decoders(0, static_cast<Eigen::Index>(j)));
 }
 
 // The update by hand: LIF rate neurons on a constant input fire at the analytic rate
@@ -134,7 +141,8 @@ probes:
     active += rate > 0;
     for (std::size_t d = 0; d < 2; ++d) {
       const double expected = -(kappa * dt / n) * e0[d] * rate * static_cast<double>(K - 1);
-      EXPECT_NEAR(w.at(K - 1, d * 7 + static_cast<std::size_t>(j)), expected, 1e-12 + 1e-9 * std::abs(expected))
+      EXPECT_NEAR(w.at(K - 1, d * 7 + static_cast<std::size_t>(j)), expected,
+                  1e-12 + 1e-9 * std::abs(expected))
           << "row " << d << ", neuron " << j;
     }
   }
@@ -153,25 +161,36 @@ ensembles:
   - {name: b, n_neurons: 10, dimensions: 1}
 connections:
 )";
-  EXPECT_NE(error(head + "  - {name: c, pre: a, post: b}\n  - {pre: stim, post: c.learning_rule}\n")
-                .find("m.yaml:9:23: connections[1].post: connection: connection 'c' has no learning_rule"),
+  EXPECT_NE(
+      error(head + "  - {name: c, pre: a, post: b}\n  - {pre: stim, post: c.learning_rule}\n")
+          .find(
+              "m.yaml:9:23: connections[1].post: connection: connection 'c' has no learning_rule"),
+      std::string::npos);
+  EXPECT_NE(error(head + "  - {pre: stim, post: d.learning_rule}\n").find("unknown connection 'd'"),
             std::string::npos);
-  EXPECT_NE(error(head + "  - {pre: stim, post: d.learning_rule}\n").find("unknown connection 'd'"), std::string::npos);
   EXPECT_NE(error(head + "  - {name: c, pre: stim, post: b, learning_rule: {pes: {}}}\n")
-                .find("connections[0].learning_rule: connection 'c': PES learns decoders, so pre must be an ensemble's decoded value"),
+                .find("connections[0].learning_rule: connection 'c': PES learns decoders, so pre "
+                      "must be an ensemble's decoded value"),
             std::string::npos);
-  EXPECT_NE(error(head + "  - {name: c, pre: a, post: b, learning_rule: {pes: {learning_rate: -1}}}\n")
-                .find("connections[0].learning_rule.pes.learning_rate: connection 'c': must be >= 0"),
+  EXPECT_NE(
+      error(head + "  - {name: c, pre: a, post: b, learning_rule: {pes: {learning_rate: -1}}}\n")
+          .find("connections[0].learning_rule.pes.learning_rate: connection 'c': must be >= 0"),
+      std::string::npos);
+  EXPECT_NE(error(head + "  - {name: c, pre: a, post: b, learning_rule: {bcm: {}}}\n")
+                .find("unknown learning rule 'bcm'"),
             std::string::npos);
-  EXPECT_NE(error(head + "  - {name: c, pre: a, post: b, learning_rule: {bcm: {}}}\n").find("unknown learning rule 'bcm'"),
+  EXPECT_NE(error(head + "  - {pre: a, post: b, learning_rule: {pes: {}}}\n").find("needs a name"),
             std::string::npos);
-  EXPECT_NE(error(head + "  - {pre: a, post: b, learning_rule: {pes: {}}}\n").find("needs a name"), std::string::npos);
-  EXPECT_NE(error(head + "  - {name: c, pre: a, post: b, learning_rule: {pes: {}}}\n  - {pre: stim, post: \"c.learning_rule[0]\"}\n")
+  EXPECT_NE(error(head + "  - {name: c, pre: a, post: b, learning_rule: {pes: {}}}\n  - {pre: "
+                         "stim, post: \"c.learning_rule[0]\"}\n")
                 .find("remove the slice"),
             std::string::npos);
   // A weights probe on a connection that does not learn fails at build, naming it.
-  const ModelFile f = parse_model_text(head + "  - {name: c, pre: a, post: b}\nprobes:\n  - {name: w, target: c}\n", "m.yaml");
-  EXPECT_NE(error_of([&] { build(f.network, {0.001}); }).find("connection 'c' has no learning rule"), std::string::npos);
+  const ModelFile f = parse_model_text(
+      head + "  - {name: c, pre: a, post: b}\nprobes:\n  - {name: w, target: c}\n", "m.yaml");
+  EXPECT_NE(
+      error_of([&] { build(f.network, {0.001}); }).find("connection 'c' has no learning rule"),
+      std::string::npos);
 }
 
 // The C++ API: the same channel built without a model file learns the same way, and an error
@@ -184,7 +203,10 @@ TEST(Pes, TheCppApiBuildsLearningConnectionsAndChecksTheirLoops) {
     Ensemble& pre = net.ensemble("pre", 100, 1);
     Ensemble& post = net.ensemble("post", 100, 1);
     net.connect(stim, pre);
-    Connection& learned = net.connect(pre, post).name("learned").function(named_function("zero")).learning_rule(Pes{});
+    Connection& learned = net.connect(pre, post)
+                              .name("learned")
+                              .function(named_function("zero"))
+                              .learning_rule(Pes{});
     if (!synapses) learned.synapse(Synapse::none());
     net.connect(post, error).synapse(Synapse::none());
     net.connect(stim, error).transform(Transform::of(-1));
@@ -201,18 +223,22 @@ TEST(Pes, TheCppApiBuildsLearningConnectionsAndChecksTheirLoops) {
   sim->run_steps(2000);
   ASSERT_EQ(sim->probe_data()[0].samples(), 4u);
   EXPECT_NE(sim->probe_data()[0].at(3, 0), 0.0);
-  EXPECT_NE(error_of([&] { build(channel(false), {0.001}); }).find("algebraic loop pre -> post -> error -> pre"),
+  EXPECT_NE(error_of([&] {
+              build(channel(false), {0.001});
+            }).find("algebraic loop pre -> post -> error -> pre"),
             std::string::npos);
   // The rule is checked where it is set, whatever way the Pes was made; the name at build.
   Network net(0);
   Ensemble& a = net.ensemble("a", 10, 1);
   Ensemble& b = net.ensemble("b", 10, 1);
-  EXPECT_NE(error_of([&] { net.connect(a, b).learning_rule(Pes{-1.0, Synapse::lowpass(0.005)}); })
-                .find("connection 'a -> b'.learning_rule.learning_rate: must be >= 0"),
+  EXPECT_NE(error_of([&] {
+              net.connect(a, b).learning_rule(Pes{-1.0, Synapse::lowpass(0.005)});
+            }).find("connection 'a -> b'.learning_rule.learning_rate: must be >= 0"),
             std::string::npos);
   net.connections().clear();
   net.connect(a, b).learning_rule(Pes{});
-  EXPECT_NE(error_of([&] { build(net, {0.001}); }).find("a learning connection needs a name"), std::string::npos);
+  EXPECT_NE(error_of([&] { build(net, {0.001}); }).find("a learning connection needs a name"),
+            std::string::npos);
 }
 
 // On both loihi backends the learning synapse runs on the chip, so the channel learns there
@@ -222,7 +248,8 @@ TEST(Pes, LearnsTheChannelOnTheLoihiBackends) {
   const double target_rms = 0.8 / std::sqrt(2.0);
   for (const char* name : {"loihi_float", "loihi"}) {
     SCOPED_TRACE(name);
-    const LearningRun frozen = run_text(replaced(kChannel, "learning_rate: 1.0e-4", "learning_rate: 0"), 10.0, name);
+    const LearningRun frozen =
+        run_text(replaced(kChannel, "learning_rate: 1.0e-4", "learning_rate: 0"), 10.0, name);
     EXPECT_NEAR(rms(probe(frozen, "error"), 0, 8.0, 10.0), target_rms, 0.05 * target_rms);
     const LearningRun r = run_text(kChannel, 10.0, name);
     EXPECT_LT(rms(probe(r, "error"), 0, 8.0, 10.0), 0.2 * target_rms);
@@ -233,10 +260,10 @@ TEST(Pes, LearnsTheChannelOnTheLoihiBackends) {
 // The chip's rule against Nengo's by hand: with a constant error e0, L_j moves by
 // -(kappa dt / n) e0 a_j per step, and the filtered activity a_j sums to neuron j's spike
 // count over the run, so after it L_j = -(kappa / n) e0 count_j (less the last spikes' filter
-// tail: under 2 % at 100 spikes). The reference matches it that closely. The chip samples its trace every 4 steps, which
-// aliases with regular firing (+-20 % per neuron at a constant input), so the input varies
-// (a 1 Hz sine) and the float emulator must match within 15 % per neuron and 3 % summed.
-// The integer one (7-bit traces, 8-bit weights, stochastic rounding at this small rate) is
+// tail: under 2 % at 100 spikes). The reference matches it that closely. The chip samples its trace
+// every 4 steps, which aliases with regular firing (+-20 % per neuron at a constant input), so the
+// input varies (a 1 Hz sine) and the float emulator must match within 15 % per neuron and 3 %
+// summed. The integer one (7-bit traces, 8-bit weights, stochastic rounding at this small rate) is
 // noisy per neuron (+-50 %), so only its sum is held, within 10 %.
 TEST(Pes, TheChipsUpdateMatchesNengosRuleByHand) {
   const std::string text = R"(
@@ -257,7 +284,8 @@ probes:
 )";
   const double T = 4.0, kappa = 1e-5, e0 = 0.5, n = 20;
   for (const auto& [name, per_neuron, summed] :
-       std::vector<std::tuple<std::string, double, double>>{{"reference", 0.02, 0.005}, {"loihi_float", 0.15, 0.03}, {"loihi", 0.0, 0.1}}) {
+       std::vector<std::tuple<std::string, double, double>>{
+           {"reference", 0.02, 0.005}, {"loihi_float", 0.15, 0.03}, {"loihi", 0.0, 0.1}}) {
     SCOPED_TRACE(name);
     const LearningRun r = run_text(text, T, name);
     const ProbeData& w = probe(r, "w");
@@ -270,7 +298,8 @@ probes:
       learned += w.at(0, j);
       expected += predicted;
       if (per_neuron > 0 && count >= 100) {
-        EXPECT_NEAR(w.at(0, j), predicted, per_neuron * std::abs(predicted)) << "neuron " << j << ", " << count << " spikes";
+        EXPECT_NEAR(w.at(0, j), predicted, per_neuron * std::abs(predicted))
+            << "neuron " << j << ", " << count << " spikes";
       }
     }
     ASSERT_LT(expected, 0.0);
@@ -281,7 +310,8 @@ probes:
 // What the chip cannot learn is refused, naming the connection and the fix.
 TEST(Pes, TheLoihiBackendRefusesWhatTheChipCannotLearn) {
   const auto refusal = [](const std::string& replace_from, const std::string& replace_to) {
-    const ModelFile file = parse_model_text(replaced(kChannel, replace_from, replace_to), "model.yaml");
+    const ModelFile file =
+        parse_model_text(replaced(kChannel, replace_from, replace_to), "model.yaml");
     const BuiltModel model = build(file.network, {file.run.dt});
     return error_of([&] { backend("loihi").compile(model); });
   };
@@ -311,8 +341,10 @@ TEST(LearningControllers, TheAdaptiveLqrBeatsTheFixedOneOnAMismatchedPlant) {
   const std::string fixed = replaced(adaptive, "learning_rate: 1.0e-3", "learning_rate: 0");
   for (const char* name : {"reference", "loihi"}) {
     SCOPED_TRACE(name);
-    const double iae_adaptive = theta_iae(run_text(adaptive, 3.0, name)), iae_fixed = theta_iae(run_text(fixed, 3.0, name));
-    EXPECT_LT(iae_adaptive, 0.85 * iae_fixed) << "adaptive " << iae_adaptive << ", fixed " << iae_fixed;
+    const double iae_adaptive = theta_iae(run_text(adaptive, 3.0, name)),
+                 iae_fixed = theta_iae(run_text(fixed, 3.0, name));
+    EXPECT_LT(iae_adaptive, 0.85 * iae_fixed)
+        << "adaptive " << iae_adaptive << ", fixed " << iae_fixed;
   }
 }
 

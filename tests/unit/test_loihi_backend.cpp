@@ -2,17 +2,18 @@
 // about as well as on the float model of the same mapping (so quantization costs little),
 // both backends agree on small models, runs are deterministic, and `nefsim map` reports.
 
-#include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <map>
 #include <string>
-#include <unistd.h>
 
-#include "model_runs.hpp"
+#include <gtest/gtest.h>
+
 #include "cli_runner.hpp"
+#include "model_runs.hpp"
 #include "nefsim/backends/backend.hpp"
 #include "nefsim/backends/loihi_report.hpp"
 #include "nefsim/core/errors.hpp"
@@ -30,7 +31,9 @@ BuiltModel build_yaml(const std::string& name, const std::string& yaml) {
   return frontend::build(f.network, {f.run.dt});
 }
 
-const ProbeData& probe(const Simulator& sim, const std::string& name) { return test::probe_named(sim, name); }
+const ProbeData& probe(const Simulator& sim, const std::string& name) {
+  return test::probe_named(sim, name);
+}
 
 // RMS of y - x over samples from `skip`, with y compared against x `lag` samples earlier:
 // the chip adds latency (decode_tau filters and one step per hop), which is not error.
@@ -92,7 +95,9 @@ Runs run_all(const BuiltModel& m, const std::string& out) {
     auto sim = backend(b).compile(m);
     sim->run_steps(3000);
     const double e = best_tracking_rmse(probe(*sim, "stim"), probe(*sim, out));
-    (std::string(b) == "reference" ? r.reference : std::string(b) == "loihi" ? r.loihi : r.loihi_float) = e;
+    (std::string(b) == "reference" ? r.reference
+     : std::string(b) == "loihi"   ? r.loihi
+                                   : r.loihi_float) = e;
   }
   return r;
 }
@@ -129,7 +134,7 @@ TEST(LoihiBackend, StateProbesSpikesAndVoltages) {
   ASSERT_TRUE(spikes.sparse);
   ASSERT_EQ(spikes.samples(), 1000u);
   EXPECT_EQ(spikes.index.size(), sim->spike_counts()[0]);
-  EXPECT_GT(sim->spike_counts()[0], 100u * 10u);  // at least 10 Hz on average
+  EXPECT_GT(sim->spike_counts()[0], 100u * 10u);         // at least 10 Hz on average
   for (double s : spikes.nonzero) EXPECT_EQ(s, 1000.0);  // 1/dt, Nengo's spike height
   ASSERT_EQ(v.samples(), 1000u);
   for (double x : v.values) {  // voltages in threshold units: reset to 0, never above 1
@@ -182,22 +187,32 @@ TEST(LoihiBackend, RefusesWhatTheChipCannotRun) {
     }
   };
   const std::string base = "nodes:\n  - {name: stim, output: 0.5}\nensembles:\n";
-  fails(base + "  - {name: a, n_neurons: 10, dimensions: 1, neuron: {type: lif_rate}}\nconnections:\n  - {pre: stim, post: a}\n",
+  fails(base +
+            "  - {name: a, n_neurons: 10, dimensions: 1, neuron: {type: lif_rate}}\nconnections:\n "
+            " - {pre: stim, post: a}\n",
         "neuron type 'lif_rate' cannot run on the chip");
-  fails(base + "  - {name: a, n_neurons: 10, dimensions: 1, neuron: {type: lif, tau_rc: 20}}\n", "tau_rc is too long");
-  fails(base + "  - {name: a, n_neurons: 10, dimensions: 1}\n  - {name: b, n_neurons: 10, dimensions: 1}\n"
-               "connections:\n  - {pre: a, post: b, synapse: {alpha: 0.01}}\n",
+  fails(base + "  - {name: a, n_neurons: 10, dimensions: 1, neuron: {type: lif, tau_rc: 20}}\n",
+        "tau_rc is too long");
+  fails(base +
+            "  - {name: a, n_neurons: 10, dimensions: 1}\n  - {name: b, n_neurons: 10, dimensions: "
+            "1}\n"
+            "connections:\n  - {pre: a, post: b, synapse: {alpha: 0.01}}\n",
         "Alpha synapse");
-  fails(base + "  - {name: a, n_neurons: 10, dimensions: 1}\n  - {name: b, n_neurons: 10, dimensions: 1}\n"
-               "connections:\n  - {pre: a.neurons, post: b.neurons, transform: 0.1, synapse: 0.01}\n"
-               "  - {pre: a, post: b, synapse: 0.02}\n",
+  fails(base +
+            "  - {name: a, n_neurons: 10, dimensions: 1}\n  - {name: b, n_neurons: 10, dimensions: "
+            "1}\n"
+            "connections:\n  - {pre: a.neurons, post: b.neurons, transform: 0.1, synapse: 0.01}\n"
+            "  - {pre: a, post: b, synapse: 0.02}\n",
         "one current filter");
-  fails(base + "  - {name: a, n_neurons: 2, dimensions: 1}\nconnections:\n  - {pre: stim, post: a.neurons, transform: [[0.1], [0.1]]}\n",
+  fails(base +
+            "  - {name: a, n_neurons: 2, dimensions: 1}\nconnections:\n  - {pre: stim, post: "
+            "a.neurons, transform: [[0.1], [0.1]]}\n",
         "a node cannot drive an ensemble's neurons");
 }
 
 TEST(LoihiBackend, FlagshipBalancesOnTheChip) {
-  const frontend::ModelFile f = nefsim::load_model_file(std::string(NEFSIM_SOURCE_DIR) + "/examples/cartpole_spiking_lqr.yaml");
+  const frontend::ModelFile f = nefsim::load_model_file(std::string(NEFSIM_SOURCE_DIR) +
+                                                        "/examples/cartpole_spiking_lqr.yaml");
   const BuiltModel m = frontend::build(f.network, {f.run.dt});
   auto sim = backend("loihi").compile(m);
   sim->run_steps(10000);  // throws if the pole falls
@@ -206,7 +221,8 @@ TEST(LoihiBackend, FlagshipBalancesOnTheChip) {
 }
 
 TEST(LoihiBackend, MapReportOfTheFlagship) {
-  const frontend::ModelFile f = nefsim::load_model_file(std::string(NEFSIM_SOURCE_DIR) + "/examples/cartpole_spiking_lqr.yaml");
+  const frontend::ModelFile f = nefsim::load_model_file(std::string(NEFSIM_SOURCE_DIR) +
+                                                        "/examples/cartpole_spiking_lqr.yaml");
   const loihi::MapReport r = loihi::map_report(frontend::build(f.network, {f.run.dt}), "");
   // ctrl (100 LIF) and two readouts (ctrl -> plant and the force probe), each on its own core.
   ASSERT_EQ(r.blocks.size(), 3u);
@@ -214,9 +230,9 @@ TEST(LoihiBackend, MapReportOfTheFlagship) {
   EXPECT_EQ(r.chips, 1u);
   EXPECT_EQ(r.blocks[0].name, "ctrl");
   EXPECT_EQ(r.blocks[0].compartments, 100u);
-  EXPECT_EQ(r.blocks[0].input_axons, 2u);         // the on/off pair of the host input
-  EXPECT_EQ(r.blocks[0].output_axons, 200u);      // each neuron drives both readouts
-  EXPECT_EQ(r.blocks[0].synapse_bits, 2u * 896u); // 2 axons x 100 dense 8-bit weights
+  EXPECT_EQ(r.blocks[0].input_axons, 2u);          // the on/off pair of the host input
+  EXPECT_EQ(r.blocks[0].output_axons, 200u);       // each neuron drives both readouts
+  EXPECT_EQ(r.blocks[0].synapse_bits, 2u * 896u);  // 2 axons x 100 dense 8-bit weights
   EXPECT_EQ(r.blocks[1].object, "ctrl");
   EXPECT_EQ(r.blocks[1].input_axons, 100u);
   EXPECT_EQ(r.blocks[1].synapse_bits, 100u * 64u);
@@ -233,18 +249,22 @@ TEST(LoihiBackend, CliMapJsonAndRunSummary) {
   };
   std::string json;
   ASSERT_EQ(run("map " + model + " --json", json), 0) << json;
-  for (const char* key : {"\"cores\": 3", "\"chips\": 1", "\"area_theoretical_mm2\"", "\"area_experimental_mm2\"",
-                          "\"blocks\"", "\"object\": \"ctrl\"", "\"compartments\": 100", "\"input_axons\": 2",
-                          "\"output_axons\": 200", "\"synapse_bits\": 1792", "\"core\": 0"})
+  for (const char* key :
+       {"\"cores\": 3", "\"chips\": 1", "\"area_theoretical_mm2\"", "\"area_experimental_mm2\"",
+        "\"blocks\"", "\"object\": \"ctrl\"", "\"compartments\": 100", "\"input_axons\": 2",
+        "\"output_axons\": 200", "\"synapse_bits\": 1792", "\"core\": 0"})
     EXPECT_NE(json.find(key), std::string::npos) << key << " in\n" << json;
-  const fs::path dir = fs::temp_directory_path() / ("nefsim_loihi_run_" + std::to_string(::getpid()));
+  const fs::path dir =
+      fs::temp_directory_path() / ("nefsim_loihi_run_" + std::to_string(::getpid()));
   std::string out;
-  ASSERT_EQ(run("run " + model + " --duration 1 --backend loihi --out " + dir.string(), out), 0) << out;
+  ASSERT_EQ(run("run " + model + " --duration 1 --backend loihi --out " + dir.string(), out), 0)
+      << out;
   std::ifstream f(dir / "summary.json");
   const std::string summary((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
-  for (const char* key : {"\"loihi\"", "\"cores\": 3", "\"compartments\": 104", "\"synaptic_ops\"", "\"neuron_updates\": 104000",
-                          "\"energy_per_inference_uj\"", "\"energy_total_uj\"", "\"area_theoretical_mm2\"",
-                          "\"area_experimental_mm2\""})
+  for (const char* key :
+       {"\"loihi\"", "\"cores\": 3", "\"compartments\": 104", "\"synaptic_ops\"",
+        "\"neuron_updates\": 104000", "\"energy_per_inference_uj\"", "\"energy_total_uj\"",
+        "\"area_theoretical_mm2\"", "\"area_experimental_mm2\""})
     EXPECT_NE(summary.find(key), std::string::npos) << key << " in\n" << summary;
   fs::remove_all(dir);
   std::string bad;

@@ -1,12 +1,12 @@
 // Loihi discretization (backends/loihi/discretize.hpp) against values worked by hand from the
 // rules of ../shared/reference/loihi.md §1c and §1d.
 
-#include <gtest/gtest.h>
-
 #include <cmath>
 #include <cstdint>
 #include <cstdlib>
 #include <string>
+
+#include <gtest/gtest.h>
 
 #include "error_of.hpp"
 #include "loihi/discretize.hpp"
@@ -174,7 +174,8 @@ TEST(LoihiDiscretize, DiscretizePieceOnAHandBuiltBlock) {
         const std::int32_t q = ds.weights[static_cast<std::size_t>(r * W.cols() + c)];
         EXPECT_EQ(q % unit, 0) << s << " " << r << " " << c;
         EXPECT_LE(std::abs(q / unit), 127) << s << " " << r << " " << c;
-        EXPECT_LE(std::abs(q / q_per_w - W(r, c)), half_step * (1 + 1e-9)) << s << " " << r << " " << c;
+        EXPECT_LE(std::abs(q / q_per_w - W(r, c)), half_step * (1 + 1e-9))
+            << s << " " << r << " " << c;
       }
   }
   // The largest weight 0.2 maps to 255 x 2^(6 - 2) = 127.5 steps of 2^5: it rounds to 128 and is

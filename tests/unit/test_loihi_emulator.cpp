@@ -2,12 +2,12 @@
 // a plain int64 re-implementation of loihi.md §2 written here, and against values traced by
 // hand; and the chip's LIF rate model (loihi_rates.hpp).
 
-#include <gtest/gtest.h>
-
 #include <algorithm>
 #include <cstdint>
 #include <string>
 #include <vector>
+
+#include <gtest/gtest.h>
 
 #include "loihi/discretize.hpp"
 #include "loihi/emulator.hpp"
@@ -243,7 +243,8 @@ TEST(LoihiEmulator, HandTrace) {
   EXPECT_EQ(v[7][1], 0);
   EXPECT_EQ(v[8][1], 64);
   EXPECT_EQ(v[11][1], 256);
-  for (int t = 1; t <= 30; ++t) EXPECT_EQ(fired(t, 1), t == 5 || t == 12 || t == 19 || t == 26) << t;
+  for (int t = 1; t <= 30; ++t)
+    EXPECT_EQ(fired(t, 1), t == 5 || t == 12 || t == 19 || t == 26) << t;
 
   // Delivery one step late, and the decay toward zero: drive's spike at 5 reaches target at 6.
   // u keeps 3072/4096: 1001 -> floor(750.75) = 750 -> floor(562.5) = 562 -> floor(421.5) = 421
@@ -273,7 +274,8 @@ TEST(LoihiEmulator, HandTrace) {
   //   u8 = -floor(2099203.37) = -2099203  (no input)
   // Step 9, the off row 2^21 + 5 wraps in q to 2097157 - 2^22 = -2097147:
   //   u9 = -floor(2098690.50) - 2097147 = -4195837
-  const i64 wrapped[] = {2097151, 4193790, 6289917, 8385532, -6296581, -4197892, -2099716, -2099203, -4195837};
+  const i64 wrapped[] = {2097151,  4193790,  6289917,  8385532, -6296581,
+                         -4197892, -2099716, -2099203, -4195837};
   for (int k = 0; k < 9; ++k) EXPECT_EQ(u[1 + k][4], wrapped[k]) << 1 + k;
   // v (decay 4095: keeps floor(|v| / 4096)) follows u: v1 = 2097151, v2 = 511 + 4193790 =
   // 4194301, v3 = 1023 + 6289917 = 6290940, v4 = 1535 + 8385532 = 8387067, v5 = floor(8387067 /
@@ -285,7 +287,8 @@ TEST(LoihiEmulator, HandTrace) {
   // 8388607 = vmax (then 2 x that, clipped); it never fires since v > vth = vmax is never true.
   EXPECT_EQ(v[1][5], kV);
   EXPECT_EQ(v[5][5], kV);
-  // At step 6 u = 1 (drive's spike of 5, weight 1): u2 = wrap23(2^23) = -2^23, v = 8388607 - 8388608 = -1.
+  // At step 6 u = 1 (drive's spike of 5, weight 1): u2 = wrap23(2^23) = -2^23, v = 8388607 -
+  // 8388608 = -1.
   EXPECT_EQ(u[6][5], 1);
   EXPECT_EQ(v[6][5], -1);
   // At 7: u = floor(1/4096) = 0, u2 = 8388607, v = -floor(1) + 8388607 = 8388606.

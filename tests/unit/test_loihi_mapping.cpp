@@ -1,13 +1,13 @@
 // Loihi mapping (backends/loihi/mapping.hpp): splitting and validation of models built with
 // the C++ API, and chip profiles (chip_profile.hpp).
 
-#include <gtest/gtest.h>
-
 #include <stdlib.h>
 
 #include <filesystem>
 #include <fstream>
 #include <string>
+
+#include <gtest/gtest.h>
 
 #include "error_of.hpp"
 #include "loihi/chip_profile.hpp"
@@ -67,7 +67,8 @@ TEST(LoihiMapping, FanInAboveFourThousandNinetySixAxonsIsABuildErrorNamingThePos
   Network net(1);
   const auto& pre = net.ensemble("pre", 4100, 1);
   const auto& post = net.ensemble("post", 3, 1);
-  net.connect(pre.neurons(), post.neurons()).transform(Transform::matrix(Eigen::MatrixXd::Constant(3, 4100, 1e-3)));
+  net.connect(pre.neurons(), post.neurons())
+      .transform(Transform::matrix(Eigen::MatrixXd::Constant(3, 4100, 1e-3)));
   const BuiltModel model = frontend::build(net, {0.001});
   EXPECT_THROW(map_model(model, ChipProfile{}), BuildError);
   const std::string msg = error_of([&] { map_model(model, ChipProfile{}); });
@@ -86,7 +87,8 @@ TEST(LoihiMapping, FanInOfExactlyFourThousandNinetySixFits) {
   Network net(1);
   const auto& pre = net.ensemble("pre", 4096, 1);
   const auto& post = net.ensemble("post", 3, 1);
-  net.connect(pre.neurons(), post.neurons()).transform(Transform::matrix(Eigen::MatrixXd::Constant(3, 4096, 1e-3)));
+  net.connect(pre.neurons(), post.neurons())
+      .transform(Transform::matrix(Eigen::MatrixXd::Constant(3, 4096, 1e-3)));
   const Mapping m = map_model(frontend::build(net, {0.001}), ChipProfile{});
   ASSERT_EQ(m.pieces.size(), 5u);
   EXPECT_EQ(m.pieces[4].resources.input_axons, 4096u);
@@ -102,7 +104,8 @@ TEST(LoihiMapping, FanInOfExactlyFourThousandNinetySixFits) {
 class LoihiChipProfile : public ::testing::Test {
  protected:
   void SetUp() override {
-    std::string tmpl = (std::filesystem::temp_directory_path() / "nefsim_loihi_profile_XXXXXX").string();
+    std::string tmpl =
+        (std::filesystem::temp_directory_path() / "nefsim_loihi_profile_XXXXXX").string();
     ASSERT_NE(mkdtemp(tmpl.data()), nullptr);
     dir_ = tmpl;
   }
@@ -118,17 +121,21 @@ class LoihiChipProfile : public ::testing::Test {
   std::filesystem::path dir_;
 };
 
-TEST_F(LoihiChipProfile, BuiltInLoihi1IsTheDefaults) { EXPECT_EQ(load_chip_profile("loihi1"), ChipProfile{}); }
+TEST_F(LoihiChipProfile, BuiltInLoihi1IsTheDefaults) {
+  EXPECT_EQ(load_chip_profile("loihi1"), ChipProfile{});
+}
 
 TEST_F(LoihiChipProfile, ShippedYamlEqualsTheBuiltIn) {
-  ChipProfile p = load_chip_profile(std::string(NEFSIM_SOURCE_DIR) + "/backends/loihi/profiles/loihi1.yaml");
+  ChipProfile p =
+      load_chip_profile(std::string(NEFSIM_SOURCE_DIR) + "/backends/loihi/profiles/loihi1.yaml");
   EXPECT_EQ(p.name, "loihi1");  // from its name key
   p.name = ChipProfile{}.name;
   EXPECT_EQ(p, ChipProfile{});
 }
 
 TEST_F(LoihiChipProfile, KeysOverrideAndOthersKeepLoihi1) {
-  ChipProfile p = load_chip_profile(write("small.yaml", "compartments_per_core: 512\nsynaptic_op_pj: 10\n"));
+  ChipProfile p =
+      load_chip_profile(write("small.yaml", "compartments_per_core: 512\nsynaptic_op_pj: 10\n"));
   EXPECT_EQ(p.compartments_per_core, 512.0);
   EXPECT_EQ(p.synaptic_op_pj, 10.0);
   EXPECT_EQ(p.name, (dir_ / "small.yaml").string());
@@ -171,7 +178,8 @@ TEST_F(LoihiChipProfile, NegativeValueIsAModelFileErrorAtTheValue) {
 
 // Limits and mesh sizes are counts: a fraction would truncate to a zero divisor.
 TEST_F(LoihiChipProfile, CountsMustBeWholeNumbers) {
-  for (const char* text : {"cores_per_chip: 0.5\n", "compartments_per_core: 1.5\n", "tiles_x: 0.25\n"})
+  for (const char* text :
+       {"cores_per_chip: 0.5\n", "compartments_per_core: 1.5\n", "tiles_x: 0.25\n"})
     EXPECT_THROW(load_chip_profile(write("frac.yaml", text)), ModelFileError) << text;
   EXPECT_EQ(load_chip_profile(write("energy.yaml", "synaptic_op_pj: 0.5\n")).synaptic_op_pj, 0.5);
 }

@@ -2,13 +2,13 @@
 // pseudo-random plants, and against the cost of the closed loop integrated numerically (cart-pole);
 // controllability and the errors for unusable plants and weights.
 
-#include <gtest/gtest.h>
-
 #include <cmath>
 #include <functional>
 #include <ostream>
 #include <random>
 #include <string>
+
+#include <gtest/gtest.h>
 
 #include "error_of.hpp"
 #include "nefsim/core/errors.hpp"
@@ -243,8 +243,9 @@ TEST(CareStabilizable, AStableUnreachedModeStillHasASolutionButNoLqrDesign) {
 
 TEST(CareImaginaryAxis, AnUnweightedUndampedModeHasNoStabilizingSolution) {
   // An oscillator with Q = 0: the Hamiltonian keeps A's eigenvalues +-i.
-  const std::string care = error_of(
-      [] { solve_care(mat({{0, 1}, {-1, 0}}), mat({{0}, {1}}), MatrixXd::Zero(2, 2), scalar(1)); });
+  const std::string care = error_of([] {
+    solve_care(mat({{0, 1}, {-1, 0}}), mat({{0}, {1}}), MatrixXd::Zero(2, 2), scalar(1));
+  });
   EXPECT_NE(care.find("imaginary axis"), std::string::npos) << care;
 }
 
@@ -266,8 +267,11 @@ TEST(CareErrors, BadSizesAndWeightsAreNamed) {
   expect([&] { solve_care(A, B, mat({{1, 0}, {0, -1}}), R); }, "Q must be positive semi-definite");
   expect([&] { solve_care(A, B, Q, scalar(0)); }, "R must be positive definite");
   expect([&] { solve_care(A, B, Q, scalar(-1)); }, "R must be positive definite");
-  expect([&] { solve_care(A, mat({{0, 1}, {1, 0}}), Q, mat({{1, 2}, {0, 1}})); },
-         "R must be symmetric");
+  expect(
+      [&] {
+        solve_care(A, mat({{0, 1}, {1, 0}}), Q, mat({{1, 2}, {0, 1}}));
+      },
+      "R must be symmetric");
   expect([&] { solve_care(mat({{0, NAN}, {0, 0}}), B, Q, R); }, "A contains a non-finite value");
   expect([&] { solve_care(A, B, Q, scalar(INFINITY)); }, "R contains a non-finite value");
   expect([&] { check_controllability(A, MatrixXd::Zero(3, 1)); }, "B must be n x m");

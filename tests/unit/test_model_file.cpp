@@ -179,7 +179,9 @@ TEST(ModelFile, DefaultsWhenKeysAreOmitted) {
   EXPECT_TRUE(m.network.nodes().empty());
   EXPECT_TRUE(m.network.connections().empty());
   // An empty section is an empty list.
-  EXPECT_TRUE(parse("ensembles:\n  - {name: a, n_neurons: 5, dimensions: 3}\nprobes:\n").network.probes().empty());
+  EXPECT_TRUE(parse("ensembles:\n  - {name: a, n_neurons: 5, dimensions: 3}\nprobes:\n")
+                  .network.probes()
+                  .empty());
 }
 
 TEST(ModelFile, NodeOutputs) {
@@ -368,12 +370,14 @@ TEST(ModelFileErrors, FileNotFound) {
   } catch (const ModelFileError& e) {
     FAIL() << "a missing file is not located in a file: " << e.what();
   } catch (const Error& e) {
-    EXPECT_STREQ(e.what(), "cannot read model file '/nonexistent/model.yaml': No such file or directory");
+    EXPECT_STREQ(e.what(),
+                 "cannot read model file '/nonexistent/model.yaml': No such file or directory");
   }
 }
 
 TEST(ModelFileErrors, YamlSyntax) {
-  expect_error("nodes:\n  - {name: a, output: 1}}\n", 2, 25, "", "YAML syntax error: illegal flow end");
+  expect_error("nodes:\n  - {name: a, output: 1}}\n", 2, 25, "",
+               "YAML syntax error: illegal flow end");
   expect_error("seed: 1\ndt: 0.001: 2\n", 2, 10, "", "illegal map value");
 }
 
@@ -384,20 +388,23 @@ TEST(ModelFileErrors, DocumentShape) {
 }
 
 TEST(ModelFileErrors, UnknownKeys) {
-  expect_error("seed: 1\nprobs: []\n", 2, 1, "probs",
-               "unknown key 'probs' (did you mean 'probes'?); allowed keys: seed, dt, duration, nodes");
+  expect_error(
+      "seed: 1\nprobs: []\n", 2, 1, "probs",
+      "unknown key 'probs' (did you mean 'probes'?); allowed keys: seed, dt, duration, nodes");
   expect_error(R"(ensembles:
   - name: a
     n_neuron: 100
     dimensions: 1
 )",
                3, 5, "ensembles[0].n_neuron",
-               "ensemble 'a': unknown key 'n_neuron' (did you mean 'n_neurons'?); allowed keys: name, n_neurons");
+               "ensemble 'a': unknown key 'n_neuron' (did you mean 'n_neurons'?); allowed keys: "
+               "name, n_neurons");
   expect_error(with_objects("connections:\n  - {pre: stim, post: a, synapes: 0.1}\n"), 7, 26,
                "connections[0].synapes", "did you mean 'synapse'?");
   // A parameter that the neuron type does not have.
-  expect_error("ensembles:\n  - {name: a, n_neurons: 1, dimensions: 1, neuron: {type: lif, tau_r: 0.1}}\n", 2,
-               64, "ensembles[0].neuron.tau_r", "did you mean 'tau_rc'?");
+  expect_error(
+      "ensembles:\n  - {name: a, n_neurons: 1, dimensions: 1, neuron: {type: lif, tau_r: 0.1}}\n",
+      2, 64, "ensembles[0].neuron.tau_r", "did you mean 'tau_rc'?");
 }
 
 TEST(ModelFileErrors, DuplicateKey) {
@@ -406,12 +413,12 @@ TEST(ModelFileErrors, DuplicateKey) {
 }
 
 TEST(ModelFileErrors, WrongTypes) {
-  expect_error("ensembles:\n  - {name: a, n_neurons: abc, dimensions: 1}\n", 2, 26, "ensembles[0].n_neurons",
-               "ensemble 'a': expected an integer, got 'abc'");
-  expect_error("ensembles:\n  - {name: a, n_neurons: 10, dimensions: 1.5}\n", 2, 42, "ensembles[0].dimensions",
-               "expected an integer, got '1.5'");
-  expect_error("ensembles:\n  - {name: a, n_neurons: \"10\", dimensions: 1}\n", 2, 26, "ensembles[0].n_neurons",
-               "expected an integer, got the string '10'");
+  expect_error("ensembles:\n  - {name: a, n_neurons: abc, dimensions: 1}\n", 2, 26,
+               "ensembles[0].n_neurons", "ensemble 'a': expected an integer, got 'abc'");
+  expect_error("ensembles:\n  - {name: a, n_neurons: 10, dimensions: 1.5}\n", 2, 42,
+               "ensembles[0].dimensions", "expected an integer, got '1.5'");
+  expect_error("ensembles:\n  - {name: a, n_neurons: \"10\", dimensions: 1}\n", 2, 26,
+               "ensembles[0].n_neurons", "expected an integer, got the string '10'");
   expect_error("dt: fast\n", 1, 5, "dt", "expected a finite number, got 'fast'");
   expect_error("nodes:\n  - {name: n, output: .inf}\n", 2, 23, "nodes[0].output",
                "node 'n': expected a finite number, got '.inf'");
@@ -419,10 +426,13 @@ TEST(ModelFileErrors, WrongTypes) {
   expect_error("ensembles:\n  - a\n", 2, 5, "ensembles[0]", "expected a mapping, got 'a'");
   expect_error("ensembles:\n  - {name: a, n_neurons: 1, dimensions: 1, radius: [1]}\n", 2, 52,
                "ensembles[0].radius", "expected a number, got a list");
-  expect_error("ensembles:\n  - {name: a, n_neurons: 1, dimensions: 1,\n     eval_points: {uniform_hypersphere: {surface: yes}}}\n",
-               3, 51, "ensembles[0].eval_points.uniform_hypersphere.surface", "expected true or false, got 'yes'");
-  expect_error("ensembles:\n  - {name: a, n_neurons: 1, dimensions: 1, encoders: [[1, 0], [1]]}\n", 2, 63,
-               "ensembles[0].encoders[1]", "row 1 has 1 entries, but row 0 has 2");
+  expect_error(
+      "ensembles:\n  - {name: a, n_neurons: 1, dimensions: 1,\n     eval_points: "
+      "{uniform_hypersphere: {surface: yes}}}\n",
+      3, 51, "ensembles[0].eval_points.uniform_hypersphere.surface",
+      "expected true or false, got 'yes'");
+  expect_error("ensembles:\n  - {name: a, n_neurons: 1, dimensions: 1, encoders: [[1, 0], [1]]}\n",
+               2, 63, "ensembles[0].encoders[1]", "row 1 has 1 entries, but row 0 has 2");
 }
 
 TEST(ModelFileErrors, BadValues) {
@@ -432,30 +442,34 @@ TEST(ModelFileErrors, BadValues) {
     dimensions: 1
 )",
                3, 16, "ensembles[0].n_neurons", "ensemble 'a': must be >= 1 (got -5)");
-  expect_error("ensembles:\n  - {name: a, n_neurons: 1, dimensions: 0}\n", 2, 41, "ensembles[0].dimensions",
-               "must be >= 1 (got 0)");
-  expect_error("ensembles:\n  - {name: a, n_neurons: 1, dimensions: 1, radius: 0}\n", 2, 52, "ensembles[0].radius",
-               "ensemble 'a': must be > 0");
+  expect_error("ensembles:\n  - {name: a, n_neurons: 1, dimensions: 0}\n", 2, 41,
+               "ensembles[0].dimensions", "must be >= 1 (got 0)");
+  expect_error("ensembles:\n  - {name: a, n_neurons: 1, dimensions: 1, radius: 0}\n", 2, 52,
+               "ensembles[0].radius", "ensemble 'a': must be > 0");
   expect_error("seed: -1\n", 1, 7, "seed", "must be >= 0 (got -1)");
-  expect_error("ensembles:\n  - {name: a, n_neurons: 1, dimensions: 1, seed: -3}\n", 2, 50, "ensembles[0].seed",
-               "must be >= 0 (got -3)");
+  expect_error("ensembles:\n  - {name: a, n_neurons: 1, dimensions: 1, seed: -3}\n", 2, 50,
+               "ensembles[0].seed", "must be >= 0 (got -3)");
   expect_error("dt: 0\n", 1, 5, "dt", "must be > 0 (got 0)");
   expect_error("duration: -1\n", 1, 11, "duration", "must be > 0 (got -1)");
   expect_error("ensembles:\n  - {name: a, n_neurons: 99999999999, dimensions: 1}\n", 2, 26,
                "ensembles[0].n_neurons", "integer out of range");
   expect_error(with_objects("connections:\n  - {pre: a, post: b, delay_steps: -1}\n"), 7, 36,
-               "connections[0].delay_steps", "connection 'a -> b': must be between 0 and 10000000 (got -1)");
-  expect_error(with_objects("probes:\n  - {name: p, target: stim, attr: voltage}\n"), 7, 35, "probes[0].attr",
-               "probe 'p': 'voltage' cannot be probed on 'stim'");
-  expect_error(with_objects("probes:\n  - {name: p, target: a, attr: volts}\n"), 7, 32, "probes[0].attr",
+               "connections[0].delay_steps",
+               "connection 'a -> b': must be between 0 and 10000000 (got -1)");
+  expect_error(with_objects("probes:\n  - {name: p, target: stim, attr: voltage}\n"), 7, 35,
+               "probes[0].attr", "probe 'p': 'voltage' cannot be probed on 'stim'");
+  expect_error(with_objects("probes:\n  - {name: p, target: a, attr: volts}\n"), 7, 32,
+               "probes[0].attr",
                "unknown probe attribute 'volts'; known: decoded, spikes, voltage, output");
   expect_error(with_objects("probes:\n  - {name: p, target: a, sample_every: 0}\n"), 7, 40,
                "probes[0].sample_every", "must be > 0");
 }
 
 TEST(ModelFileErrors, TimeConstants) {
-  const std::string objects = with_objects("connections:\n  - pre: stim\n    post: a\n    synapse: ");
-  expect_error(objects + "0\n", 9, 14, "connections[0].synapse", "connection 'stim -> a': synapse.tau: must be > 0");
+  const std::string objects =
+      with_objects("connections:\n  - pre: stim\n    post: a\n    synapse: ");
+  expect_error(objects + "0\n", 9, 14, "connections[0].synapse",
+               "connection 'stim -> a': synapse.tau: must be > 0");
   expect_error(objects + "{alpha: -0.01}\n", 9, 22, "connections[0].synapse.alpha", "synapse.tau");
   expect_error(objects + "{lowpas: 0.01}\n", 9, 15, "connections[0].synapse.lowpas",
                "unknown synapse 'lowpas' (did you mean 'lowpass'?)");
@@ -475,11 +489,13 @@ TEST(ModelFileErrors, MissingFields) {
                "missing required key 'name'");
   expect_error(with_objects("connections:\n  - {pre: a}\n"), 7, 5, "connections[0].post",
                "connection: missing required key 'post'");
-  expect_error(with_objects("probes:\n  - {name: p}\n"), 7, 5, "probes[0].target", "probe 'p': missing required key");
+  expect_error(with_objects("probes:\n  - {name: p}\n"), 7, 5, "probes[0].target",
+               "probe 'p': missing required key");
   expect_error("nodes:\n  - {name: n}\n", 2, 5, "nodes[0]", "node 'n': needs an 'output' or");
-  expect_error("nodes:\n  - {name: n, output: {function: sum}}\n", 2, 5, "nodes[0]", "needs 'size_in'");
-  expect_error("ensembles:\n  - {name: a, n_neurons: 1, dimensions: 1, neuron: {tau_rc: 0.1}}\n", 2, 52,
-               "ensembles[0].neuron.type", "missing required key 'type'");
+  expect_error("nodes:\n  - {name: n, output: {function: sum}}\n", 2, 5, "nodes[0]",
+               "needs 'size_in'");
+  expect_error("ensembles:\n  - {name: a, n_neurons: 1, dimensions: 1, neuron: {tau_rc: 0.1}}\n", 2,
+               52, "ensembles[0].neuron.type", "missing required key 'type'");
 }
 
 TEST(ModelFileErrors, DuplicateNames) {
@@ -487,29 +503,36 @@ TEST(ModelFileErrors, DuplicateNames) {
   - {name: a, n_neurons: 1, dimensions: 1}
   - {name: a, n_neurons: 2, dimensions: 1}
 )",
-               3, 12, "ensembles[1].name", "duplicate name 'a' (already used at line 2, ensembles[0])");
+               3, 12, "ensembles[1].name",
+               "duplicate name 'a' (already used at line 2, ensembles[0])");
   // Nodes and ensembles share one namespace.
-  expect_error("nodes:\n  - {name: x, output: 1}\nensembles:\n  - {name: x, n_neurons: 1, dimensions: 1}\n", 4,
-               12, "ensembles[0].name", "duplicate name 'x' (already used at line 2, nodes[0])");
+  expect_error(
+      "nodes:\n  - {name: x, output: 1}\nensembles:\n  - {name: x, n_neurons: 1, dimensions: 1}\n",
+      4, 12, "ensembles[0].name", "duplicate name 'x' (already used at line 2, nodes[0])");
   expect_error(with_objects("probes:\n  - {name: p, target: a}\n  - {name: p, target: b}\n"), 8, 12,
                "probes[1].name", "duplicate name 'p'");
 }
 
 TEST(ModelFileErrors, BadNames) {
-  expect_error("ensembles:\n  - {name: a.b, n_neurons: 1, dimensions: 1}\n", 2, 12, "ensembles[0].name",
-               "ensemble 'a.b': must start with a letter");
+  expect_error("ensembles:\n  - {name: a.b, n_neurons: 1, dimensions: 1}\n", 2, 12,
+               "ensembles[0].name", "ensemble 'a.b': must start with a letter");
 }
 
 TEST(ModelFileErrors, Distributions) {
-  expect_error("ensembles:\n  - {name: a, n_neurons: 1, dimensions: 1, max_rates: {unifrom: [200, 400]}}\n", 2, 56,
-               "ensembles[0].max_rates.unifrom",
-               "unknown distribution 'unifrom' (did you mean 'uniform'?); known: uniform, gaussian, choice");
-  expect_error("ensembles:\n  - {name: a, n_neurons: 1, dimensions: 1, max_rates: {uniform: [200]}}\n", 2, 65,
-               "ensembles[0].max_rates.uniform", "expected [low, high], got a list of 1");
-  expect_error("ensembles:\n  - {name: a, n_neurons: 1, dimensions: 1, max_rates: {uniform: {low: 1}}}\n", 2, 65,
-               "ensembles[0].max_rates.uniform.high", "missing required key 'high'");
-  expect_error("ensembles:\n  - {name: a, n_neurons: 1, dimensions: 1, max_rates: {uniform: [1, 2], gaussian: [1, 2]}}\n",
-               2, 55, "ensembles[0].max_rates", "expected a mapping with one key");
+  expect_error(
+      "ensembles:\n  - {name: a, n_neurons: 1, dimensions: 1, max_rates: {unifrom: [200, 400]}}\n",
+      2, 56, "ensembles[0].max_rates.unifrom",
+      "unknown distribution 'unifrom' (did you mean 'uniform'?); known: uniform, gaussian, choice");
+  expect_error(
+      "ensembles:\n  - {name: a, n_neurons: 1, dimensions: 1, max_rates: {uniform: [200]}}\n", 2,
+      65, "ensembles[0].max_rates.uniform", "expected [low, high], got a list of 1");
+  expect_error(
+      "ensembles:\n  - {name: a, n_neurons: 1, dimensions: 1, max_rates: {uniform: {low: 1}}}\n", 2,
+      65, "ensembles[0].max_rates.uniform.high", "missing required key 'high'");
+  expect_error(
+      "ensembles:\n  - {name: a, n_neurons: 1, dimensions: 1, max_rates: {uniform: [1, 2], "
+      "gaussian: [1, 2]}}\n",
+      2, 55, "ensembles[0].max_rates", "expected a mapping with one key");
   expect_error("ensembles:\n  - {name: a, n_neurons: 1, dimensions: 1, max_rates: }\n", 2, 44,
                "ensembles[0].max_rates", "expected a distribution");
 }
@@ -529,10 +552,10 @@ TEST(ModelFileErrors, BadSlices) {
 TEST(ModelFileErrors, UnknownEndpoints) {
   expect_error(with_objects("connections:\n  - {pre: stm, post: a}\n"), 7, 11, "connections[0].pre",
                "unknown object 'stm' (did you mean 'stim'?) (known: stim, a, b)");
-  expect_error(with_objects("connections:\n  - {pre: stim, post: c.neurons}\n"), 7, 23, "connections[0].post",
-               "unknown object 'c'");
-  expect_error(with_objects("connections:\n  - {pre: stim.neurons, post: a}\n"), 7, 11, "connections[0].pre",
-               "'stim' is a node; only ensembles have .neurons");
+  expect_error(with_objects("connections:\n  - {pre: stim, post: c.neurons}\n"), 7, 23,
+               "connections[0].post", "unknown object 'c'");
+  expect_error(with_objects("connections:\n  - {pre: stim.neurons, post: a}\n"), 7, 11,
+               "connections[0].pre", "'stim' is a node; only ensembles have .neurons");
   expect_error(with_objects("probes:\n  - {name: p, target: bb}\n"), 7, 23, "probes[0].target",
                "probe 'p': unknown object 'bb' (did you mean 'b'?)");
 }
@@ -543,7 +566,8 @@ TEST(ModelFileErrors, Transforms) {
                "connections[0].transform.sparse.indices[0][1]", "column 2 is out of range [0, 2)");
   expect_error(prefix + "{sparse: {shape: [1, 2], indices: [[0, 1]], data: [1, 2]}}}\n", 7, 84,
                "connections[0].transform.sparse.data", "has 2 values for 1 indices");
-  expect_error(prefix + "{dense: 1}}\n", 7, 35, "connections[0].transform.dense", "unknown transform 'dense'");
+  expect_error(prefix + "{dense: 1}}\n", 7, 35, "connections[0].transform.dense",
+               "unknown transform 'dense'");
   expect_error(prefix + "[]}\n", 7, 34, "connections[0].transform", "expected a non-empty list");
 }
 
@@ -552,14 +576,15 @@ TEST(ModelFileErrors, NamedThings) {
                "connections[0].function", "unknown function 'sqare' (did you mean 'square'?)");
   expect_error(with_objects("connections:\n  - {pre: a, post: b, solver: lstsq_l3}\n"), 7, 31,
                "connections[0].solver", "unknown solver 'lstsq_l3' (did you mean 'lstsq_l2'?)");
-  expect_error(with_objects("connections:\n  - {pre: a, post: b, solver: {lstsq_l2: {rcond: 1}}}\n"), 7, 43,
-               "connections[0].solver.lstsq_l2.rcond", "unknown key 'rcond'");
+  expect_error(
+      with_objects("connections:\n  - {pre: a, post: b, solver: {lstsq_l2: {rcond: 1}}}\n"), 7, 43,
+      "connections[0].solver.lstsq_l2.rcond", "unknown key 'rcond'");
   expect_error("ensembles:\n  - {name: a, n_neurons: 1, dimensions: 1, neuron: lfi}\n", 2, 52,
                "ensembles[0].neuron", "unknown neuron type 'lfi' (did you mean 'lif'?)");
   expect_error("nodes:\n  - {name: n, output: 1, size_in: 2}\n", 2, 35, "nodes[0].size_in",
                "only a function output or a passthrough node");
-  expect_error("nodes:\n  - {name: n, output: {sin: {frequency: 1}}}\n", 2, 24, "nodes[0].output.sin",
-               "unknown node output 'sin' (did you mean 'sine'?)");
+  expect_error("nodes:\n  - {name: n, output: {sin: {frequency: 1}}}\n", 2, 24,
+               "nodes[0].output.sin", "unknown node output 'sin' (did you mean 'sine'?)");
 }
 
 }  // namespace

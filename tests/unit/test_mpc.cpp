@@ -1,22 +1,21 @@
 // MPC: a QP condensed here from a cost rollout (not from the controller's matrices), its KKT
 // conditions, warm starts and closed loops on the linearized cartpole.
 
-#include <gtest/gtest.h>
-
 #include <cmath>
 #include <map>
 #include <optional>
 #include <string>
 #include <vector>
 
+#include <gtest/gtest.h>
+
 #include "../../models/src/box_qp.hpp"
 #include "allocation_counter.hpp"
+#include "controller_test_support.hpp"
 #include "nefsim/core/errors.hpp"
 #include "nefsim/models/controllers.hpp"
 #include "nefsim/models/lqr.hpp"
 #include "nefsim/models/plant.hpp"
-
-#include "controller_test_support.hpp"
 
 namespace nefsim::models {
 namespace {
@@ -34,7 +33,7 @@ void zoh_by_series(const MatrixXd& A, const MatrixXd& B, double h, MatrixXd& Ad,
   for (int k = 1; k < 40; ++k) {
     term = (term * A * h / k).eval();  // (A h)^k / k!
     Ad += term;
-    integral += term * h / (k + 1);    // A^k h^(k+1) / (k+1)!
+    integral += term * h / (k + 1);  // A^k h^(k+1) / (k+1)!
   }
   Bd = integral * B;
 }
@@ -44,7 +43,8 @@ void zoh_by_series(const MatrixXd& A, const MatrixXd& B, double h, MatrixXd& Ad,
 struct Condensed {
   MatrixXd H, F;
 };
-Condensed condensed_from_rollouts(const LinearModel& model, const MatrixXd& Q, const MatrixXd& R, int N, double h) {
+Condensed condensed_from_rollouts(const LinearModel& model, const MatrixXd& Q, const MatrixXd& R,
+                                  int N, double h) {
   MatrixXd Ad, Bd;
   zoh_by_series(model.A, model.B, h, Ad, Bd);
   const MatrixXd P = solve_care(model.A, model.B, Q, R).P;
@@ -59,12 +59,16 @@ Condensed condensed_from_rollouts(const LinearModel& model, const MatrixXd& Q, c
     }
     return cost + x.dot(P * x);
   };
-  const auto e = [](Eigen::Index size, Eigen::Index i) { return VectorXd(VectorXd::Unit(size, i)); };
+  const auto e = [](Eigen::Index size, Eigen::Index i) {
+    return VectorXd(VectorXd::Unit(size, i));
+  };
   const VectorXd U0 = VectorXd::Zero(nU), X0 = VectorXd::Zero(n);
   Condensed c{MatrixXd(nU, nU), MatrixXd(nU, n)};
   for (Eigen::Index i = 0; i < nU; ++i) {
-    for (Eigen::Index j = 0; j < nU; ++j) c.H(i, j) = J(e(nU, i) + e(nU, j), X0) - J(e(nU, i), X0) - J(e(nU, j), X0);
-    for (Eigen::Index j = 0; j < n; ++j) c.F(i, j) = J(e(nU, i), e(n, j)) - J(e(nU, i), X0) - J(U0, e(n, j));
+    for (Eigen::Index j = 0; j < nU; ++j)
+      c.H(i, j) = J(e(nU, i) + e(nU, j), X0) - J(e(nU, i), X0) - J(e(nU, j), X0);
+    for (Eigen::Index j = 0; j < n; ++j)
+      c.F(i, j) = J(e(nU, i), e(n, j)) - J(e(nU, i), X0) - J(U0, e(n, j));
   }
   return c;
 }
@@ -91,7 +95,8 @@ double first_move(NodeModel& c, const VectorXd& x0, double t) {
 
 // KKT of min 1/2 U'HU + g'U on lo <= U <= hi: the gradient is zero on free variables and pushes
 // into the bound at active ones.
-void expect_kkt(const MatrixXd& H, const VectorXd& g, const VectorXd& U, double lo, double hi, double tol) {
+void expect_kkt(const MatrixXd& H, const VectorXd& g, const VectorXd& U, double lo, double hi,
+                double tol) {
   const VectorXd gradient = H * U + g;
   for (Eigen::Index i = 0; i < U.size(); ++i) {
     EXPECT_GE(U[i], lo);
@@ -163,8 +168,9 @@ TEST(Mpc, TwoDecoupledInputsPlanAsTwoSingleInputControllers) {
   B1 << 0, 1;
   A.topLeftCorner(2, 2) = A.bottomRightCorner(2, 2) = A1;
   B.block(0, 0, 2, 1) = B.block(2, 1, 2, 1) = B1;
-  const NodeResolver r = resolver({{"both", std::make_shared<LinearPlant>(A, B, VectorXd::Zero(4))},
-                                   {"one", std::make_shared<LinearPlant>(A1, B1, VectorXd::Zero(2))}});
+  const NodeResolver r =
+      resolver({{"both", std::make_shared<LinearPlant>(A, B, VectorXd::Zero(4))},
+                {"one", std::make_shared<LinearPlant>(A1, B1, VectorXd::Zero(2))}});
   const auto make = [&](const std::string& plant, const MatrixXd& Q, const MatrixXd& R) {
     ParamValues p("mpc");
     p.set("plant", plant);
@@ -191,10 +197,11 @@ TEST(Mpc, ClosedLoopWithAForceLimitStabilizesTheCartpole) {
   auto plant = cartpole_plant(vec({0, 0, 0.2, 0}))->clone();
   double peak = 0;
   std::vector<double> x;
-  close_loop(*plant, *c, dt, 10000, [&](int, const std::vector<double>& xk, const std::vector<double>& u) {
-    peak = std::max(peak, std::abs(u[0]));
-    x = xk;
-  });
+  close_loop(*plant, *c, dt, 10000,
+             [&](int, const std::vector<double>& xk, const std::vector<double>& u) {
+               peak = std::max(peak, std::abs(u[0]));
+               x = xk;
+             });
   EXPECT_LE(peak, limit);
   EXPECT_EQ(peak, limit) << "the bound should be active at the start";
   EXPECT_LT(std::abs(x[0]), 1e-2);
@@ -205,7 +212,9 @@ TEST(Mpc, HoldsItsInputBetweenSamples) {
   auto c = mpc(mpc_params({{"sample_time", 0.005}}))->clone();
   auto plant = cartpole_plant(vec({0, 0, 0.1, 0}))->clone();
   std::vector<double> u;
-  close_loop(*plant, *c, 0.001, 20, [&](int, const std::vector<double>&, const std::vector<double>& uk) { u.push_back(uk[0]); });
+  close_loop(
+      *plant, *c, 0.001, 20,
+      [&](int, const std::vector<double>&, const std::vector<double>& uk) { u.push_back(uk[0]); });
   for (int k = 0; k < 20; ++k) {
     if (k % 5) {
       EXPECT_EQ(u[k], u[k - 1]) << "k = " << k;
@@ -218,7 +227,8 @@ TEST(Mpc, HoldsItsInputBetweenSamples) {
 TEST(Mpc, ReplanWithHorizon20AllocatesNothing) {
   auto c = mpc(mpc_params({{"horizon", 20LL}, {"force_limit", 5.0}}))->clone();
   auto plant = cartpole_plant(vec({0, 0, 0.2, 0}))->clone();
-  close_loop(*plant, *c, 0.01, 5, [](int, const std::vector<double>&, const std::vector<double>&) {});
+  close_loop(*plant, *c, 0.01, 5,
+             [](int, const std::vector<double>&, const std::vector<double>&) {});
   std::vector<double> x(4), u(1);
   const long before = nefsim::test::allocations();
   for (int k = 5; k < 105; ++k) {  // the plant here allocates, so it is stepped outside the count
@@ -235,7 +245,8 @@ TEST(Mpc, SampleTimeThatIsNotAMultipleOfTheStepIsASimulationError) {
   EXPECT_THROW(first_move(*odd, x0, 0.01), SimulationError);
   auto shorter = mpc(mpc_params({{"sample_time", 0.005}}))->clone();
   EXPECT_THROW(first_move(*shorter, x0, 0.01), SimulationError);
-  auto three = mpc(mpc_params({{"sample_time", 0.03}}))->clone();  // 0.03 / 0.01 is 2.9999999999999996
+  // 0.03 / 0.01 is 2.9999999999999996
+  auto three = mpc(mpc_params({{"sample_time", 0.03}}))->clone();
   EXPECT_NO_THROW(first_move(*three, x0, 0.01));
 }
 

@@ -2,18 +2,18 @@
 // the spiking LIF against a direct transcription of Nengo's LIF.step and against the analytic
 // rate, and the registry's errors.
 
-#include <gtest/gtest.h>
-
 #include <algorithm>
 #include <cmath>
 #include <vector>
 
+#include <gtest/gtest.h>
+
 #include "allocation_counter.hpp"
-#include "neuron_test_support.hpp"
+#include "lif_kernels.hpp"  // core's private header: the kernels behind the LIF step
 #include "nefsim/core/distributions.hpp"
 #include "nefsim/core/errors.hpp"
 #include "nefsim/core/neuron_types.hpp"
-#include "lif_kernels.hpp"  // core's private header: the kernels behind the LIF step
+#include "neuron_test_support.hpp"
 
 using namespace nefsim;
 using namespace nefsim::neuron_test;
@@ -164,8 +164,14 @@ TEST(Lif, EveryKernelMatchesNengoStep) {
       Rng rng(11), ref_rng(11), input(12);
       auto g = lif_kernels::make_lif_group(lif, n, c.dt, rng, kernel);
       const auto reference = [&](Math math) {
-        return ReferenceLif{c.dt, c.tau_rc, c.tau_ref, c.min_voltage, c.amplitude, math,
-                            std::vector<double>(n), std::vector<double>(n, 0.0)};
+        return ReferenceLif{c.dt,
+                            c.tau_rc,
+                            c.tau_ref,
+                            c.min_voltage,
+                            c.amplitude,
+                            math,
+                            std::vector<double>(n),
+                            std::vector<double>(n, 0.0)};
       };
       ReferenceLif same = reference({kernel.log1p, kernel.expm1}), nengo = reference(kLibm);
       for (std::size_t i = 0; i < n; ++i) same.voltage[i] = nengo.voltage[i] = ref_rng.uniform();
@@ -181,9 +187,11 @@ TEST(Lif, EveryKernelMatchesNengoStep) {
         const auto expected = same.step(J);
         ASSERT_EQ(out.active, expected) << "step " << s;
         for (const double v : out.value) ASSERT_EQ(v, c.amplitude / c.dt);
-        ASSERT_TRUE(std::equal(same.voltage.begin(), same.voltage.end(), g->voltage())) << "step " << s;
+        ASSERT_TRUE(std::equal(same.voltage.begin(), same.voltage.end(), g->voltage()))
+            << "step " << s;
         ASSERT_EQ(nengo.step(J), expected) << "step " << s;
-        for (std::size_t i = 0; i < n; ++i) ASSERT_NEAR(nengo.voltage[i], g->voltage()[i], 1e-12) << "step " << s;
+        for (std::size_t i = 0; i < n; ++i)
+          ASSERT_NEAR(nengo.voltage[i], g->voltage()[i], 1e-12) << "step " << s;
         total_spikes += static_cast<long>(expected.size());
       }
       EXPECT_GT(total_spikes, 10000);  // the comparison covered many spikes and refractory exits
@@ -281,7 +289,8 @@ TEST(Lif, InitialVoltageUniformAndNotRefractory) {
   const std::vector<double> J(5, 0.5);
   step(*g, J);
   // (The whole-step factor is computed with the kernel's own expm1.)
-  EXPECT_EQ(g->voltage()[2], v0 - (0.5 - v0) * lif_kernels::available().front().expm1(-0.001 / 0.02));
+  EXPECT_EQ(g->voltage()[2],
+            v0 - (0.5 - v0) * lif_kernels::available().front().expm1(-0.001 / 0.02));
 }
 
 TEST(RectifiedLinear, RateAndGroup) {
@@ -358,9 +367,10 @@ TEST(NeuronTypes, EveryTypeReportsItsAmplitude) {
 }
 
 TEST(NeuronTypes, RegistryAndDescribe) {
-  EXPECT_EQ(neuron_type_names(), (std::vector<std::string>{"lif", "lif_rate", "rectified_linear",
-                                                           "spiking_rectified_linear", "membrane_lif",
-                                                           "adaptive_lif", "adaptive_lif_rate"}));
+  EXPECT_EQ(
+      neuron_type_names(),
+      (std::vector<std::string>{"lif", "lif_rate", "rectified_linear", "spiking_rectified_linear",
+                                "membrane_lif", "adaptive_lif", "adaptive_lif_rate"}));
   const auto lif = make_neuron_type("lif", {{"tau_rc", 0.05}});
   ASSERT_NE(dynamic_cast<const Lif*>(lif.get()), nullptr);
   EXPECT_EQ(lif->params().at("tau_rc"), 0.05);

@@ -1,11 +1,11 @@
 // Node models and named functions: outputs against their formulas, sizes, feedthrough, errors.
 
-#include <gtest/gtest.h>
-
 #include <cmath>
 #include <numbers>
 #include <string>
 #include <vector>
+
+#include <gtest/gtest.h>
 
 #include "nefsim/core/errors.hpp"
 #include "nefsim/core/node_model.hpp"
@@ -25,7 +25,8 @@ TEST(NodeModels, SineFollowsItsFormula) {
   EXPECT_EQ(m->size_in(), 0u);
   EXPECT_EQ(m->size_out(), 1u);
   for (double t : {0.0, 0.013, 0.25, 1.7})
-    EXPECT_DOUBLE_EQ(output_of(*m, t)[0], 0.5 * std::sin(2 * std::numbers::pi * 2.0 * t + 0.3) + 0.1);
+    EXPECT_DOUBLE_EQ(output_of(*m, t)[0],
+                     0.5 * std::sin(2 * std::numbers::pi * 2.0 * t + 0.3) + 0.1);
 }
 
 TEST(NodeModels, StepSwitchesAtItsTime) {
@@ -45,9 +46,13 @@ TEST(NodeModels, ConstantPassthroughAndFunction) {
   EXPECT_TRUE(p->direct_feedthrough());
   EXPECT_EQ(output_of(*p, 0.0, {1, 2, 3}), (std::vector<double>{1, 2, 3}));
 
-  auto f = function_node(2, 1, [](double t, std::span<const double> in, std::span<double> out) {
-             out[0] = t * in[0] * in[1];
-           }, "scaled product")->clone();
+  auto f = function_node(
+               2, 1,
+               [](double t, std::span<const double> in, std::span<double> out) {
+                 out[0] = t * in[0] * in[1];
+               },
+               "scaled product")
+               ->clone();
   EXPECT_TRUE(f->direct_feedthrough());
   EXPECT_EQ(output_of(*f, 2.0, {3, 4})[0], 24.0);
 }

@@ -1,13 +1,13 @@
 // Parameter defaults live in the schemas: a model built without a parameter behaves as with its
 // default given, and docs/model-files.md's tables of them are the ones the schemas generate.
 
-#include <gtest/gtest.h>
-
 #include <cmath>
 #include <fstream>
 #include <functional>
 #include <map>
 #include <sstream>
+
+#include <gtest/gtest.h>
 
 #include "controller_test_support.hpp"
 #include "nefsim/core/errors.hpp"
@@ -23,8 +23,10 @@ using test_support::diag;
 // The least each shipped type needs to be built (a cartpole plant named "cart" to design on).
 ParamValues minimal_params(const std::string& type) {
   ParamValues p(type);
-  if (type == "cart_pendulum") p.set("links", std::vector<ParamValues>{ParamValues(type, "links[0].")});
-  if (type == "lqr" || type == "sliding_mode" || type == "mpc" || type == "lui_board") p.set("plant", std::string("cart"));
+  if (type == "cart_pendulum")
+    p.set("links", std::vector<ParamValues>{ParamValues(type, "links[0].")});
+  if (type == "lqr" || type == "sliding_mode" || type == "mpc" || type == "lui_board")
+    p.set("plant", std::string("cart"));
   if (type == "lqr" || type == "mpc" || type == "lui_board") {
     p.set("Q", diag({1, 1, 10, 1}));
     p.set("R", Eigen::MatrixXd(Eigen::MatrixXd::Constant(1, 1, 1.0)));
@@ -38,7 +40,8 @@ ParamValues with_defaults_given(ParamValues p, const ParamSchema& schema) {
   for (const ParamSpec& s : schema) {
     if (s.kind == ParamKind::records && p.has(s.name)) {
       std::vector<ParamValues> items;
-      for (const ParamValues& item : p.records(s.name)) items.push_back(with_defaults_given(item, s.fields));
+      for (const ParamValues& item : p.records(s.name))
+        items.push_back(with_defaults_given(item, s.fields));
       p.set(s.name, items);
     } else if (s.default_value && !p.has(s.name)) {
       p.set(s.name, *s.default_value);
@@ -53,8 +56,10 @@ std::vector<double> trace(const NodeModelPtr& made, int steps) {
   std::vector<double> in(m->size_in()), out(m->size_out()), all;
   for (int k = 0; k < steps; ++k) {
     const double t = (k + 1) * 0.001;
-    for (std::size_t i = 0; i < in.size(); ++i) in[i] = 0.1 * std::sin(7.0 * t + static_cast<double>(i));
-    m->output(t, m->direct_feedthrough() ? std::span<const double>(in) : std::span<const double>(), out);
+    for (std::size_t i = 0; i < in.size(); ++i)
+      in[i] = 0.1 * std::sin(7.0 * t + static_cast<double>(i));
+    m->output(t, m->direct_feedthrough() ? std::span<const double>(in) : std::span<const double>(),
+              out);
     m->advance(t, in);
     all.insert(all.end(), out.begin(), out.end());
   }
@@ -66,14 +71,16 @@ TEST(ParamDefaults, AShippedModelBuiltWithoutItsDefaultsBehavesAsWithThemGiven) 
     SCOPED_TRACE(t.name);
     const ParamValues absent = minimal_params(t.name);
     const ParamValues given = with_defaults_given(absent, t.schema);
-    const NodeModelPtr a = t.make(absent, cartpole_resolver()), g = t.make(given, cartpole_resolver());
+    const NodeModelPtr a = t.make(absent, cartpole_resolver()),
+                       g = t.make(given, cartpole_resolver());
     EXPECT_EQ(a->describe(), g->describe());
     EXPECT_EQ(trace(a, 300), trace(g, 300));
   }
 }
 
 TEST(ParamDefaults, EveryOptionalShippedParameterHasADefaultOrSaysWhatItsAbsenceMeans) {
-  std::function<void(const std::string&, const ParamSchema&)> check = [&](const std::string& where, const ParamSchema& s) {
+  std::function<void(const std::string&, const ParamSchema&)> check = [&](const std::string& where,
+                                                                          const ParamSchema& s) {
     for (const ParamSpec& p : s) {
       EXPECT_TRUE(p.required || p.default_value || !p.absent.empty()) << where << p.name;
       EXPECT_FALSE(p.required && (p.default_value || !p.absent.empty())) << where << p.name;
@@ -86,7 +93,11 @@ TEST(ParamDefaults, EveryOptionalShippedParameterHasADefaultOrSaysWhatItsAbsence
 TEST(ParamDefaults, AnAbsentParameterReadsAsItsDefaultAndAGivenOneAsGiven) {
   const ParamSchema schema = {{"gain", ParamKind::number, Default{2.5}, "a gain"},
                               {"limit", ParamKind::number, WhenAbsent{"no limit"}, "a limit"},
-                              {"items", ParamKind::records, false, "items", {{"n", ParamKind::integer, Default{3LL}, "n"}}}};
+                              {"items",
+                               ParamKind::records,
+                               false,
+                               "items",
+                               {{"n", ParamKind::integer, Default{3LL}, "n"}}}};
   ParamValues p("thing");
   p.set("items", std::vector<ParamValues>{ParamValues("thing", "items[0].")});
   const ParamValues read = p.with_schema(schema);
@@ -113,10 +124,11 @@ TEST(ParamDefaults, ADefaultOfAnotherKindIsRefusedNamingTheParameter) {
 }
 
 TEST(ParamDefaults, TheTableOfASchemaNamesEachDefault) {
-  const std::string table = param_table_markdown({{"rate", ParamKind::number, true, "Hz"},
-                                                  {"size", ParamKind::integer, Default{1LL}, "values"},
-                                                  {"states", ParamKind::vector, Default{test_support::vec({1, 2})}, "indices"},
-                                                  {"limit", ParamKind::number, WhenAbsent{"no limit"}, "|u| at most"}});
+  const std::string table = param_table_markdown(
+      {{"rate", ParamKind::number, true, "Hz"},
+       {"size", ParamKind::integer, Default{1LL}, "values"},
+       {"states", ParamKind::vector, Default{test_support::vec({1, 2})}, "indices"},
+       {"limit", ParamKind::number, WhenAbsent{"no limit"}, "|u| at most"}});
   EXPECT_EQ(table,
             "| parameter | type | default | meaning |\n|---|---|---|---|\n"
             "| `rate` | number | required | Hz |\n"
@@ -140,7 +152,8 @@ std::map<std::string, std::string> sections(const std::string& block) {
   for (std::size_t at = block.find(heading); at != std::string::npos;) {
     const std::size_t next = block.find(heading, at + 1);
     const std::size_t name_end = block.find('`', at + heading.size());
-    out[block.substr(at + heading.size(), name_end - at - heading.size())] = block.substr(at, next - at);
+    out[block.substr(at + heading.size(), name_end - at - heading.size())] =
+        block.substr(at, next - at);
     at = next;
   }
   return out;
@@ -151,11 +164,13 @@ std::string first_difference(const std::string& doc, const std::string& code) {
   std::istringstream d(doc), c(code);
   std::string dl, cl;
   for (int line = 1;; ++line) {
-    const bool more_d = static_cast<bool>(std::getline(d, dl)), more_c = static_cast<bool>(std::getline(c, cl));
+    const bool more_d = static_cast<bool>(std::getline(d, dl)),
+               more_c = static_cast<bool>(std::getline(c, cl));
     if (!more_d && !more_c) return "";
     if (!more_d || !more_c || dl != cl)
-      return "line " + std::to_string(line) + " of its section: the doc has\n  " + (more_d ? dl : "(nothing)") +
-             "\nwhere the code gives\n  " + (more_c ? cl : "(nothing)");
+      return "line " + std::to_string(line) + " of its section: the doc has\n  " +
+             (more_d ? dl : "(nothing)") + "\nwhere the code gives\n  " +
+             (more_c ? cl : "(nothing)");
   }
 }
 
@@ -164,9 +179,12 @@ TEST(ParamDefaults, TheModelFileDocsTablesAreTheOnesTheSchemasGenerate) {
   std::ostringstream text;
   text << in.rdbuf();
   const std::string doc = text.str();
-  const std::string regenerated = with_node_models_markdown(doc, "docs/model-files.md", shipped_node_models());
+  const std::string regenerated =
+      with_node_models_markdown(doc, "docs/model-files.md", shipped_node_models());
   const std::string fix = "\n(regenerate it: nefsim models --update docs/model-files.md)";
-  const std::map<std::string, std::string> in_doc = sections(block_of(doc)), in_code = sections(node_models_markdown(shipped_node_models()));
+  const std::map<std::string, std::string> in_doc = sections(block_of(doc)),
+                                           in_code = sections(
+                                               node_models_markdown(shipped_node_models()));
   for (const auto& [name, section] : in_code) {
     const auto it = in_doc.find(name);
     if (it == in_doc.end()) {
@@ -177,11 +195,14 @@ TEST(ParamDefaults, TheModelFileDocsTablesAreTheOnesTheSchemasGenerate) {
     EXPECT_EQ(diff, "") << "docs/model-files.md, node model '" << name << "', " << diff << fix;
   }
   for (const auto& [name, section] : in_doc)
-    EXPECT_TRUE(in_code.count(name)) << "docs/model-files.md documents node model '" << name << "', which the code has not"
-                                     << fix;
-  // What the sections do not cover: text in the block around them (EXPECT_TRUE: not the whole doc twice).
-  if (!HasFailure())
-    EXPECT_TRUE(regenerated == doc) << "docs/model-files.md's node-model block holds more than the sections" << fix;
+    EXPECT_TRUE(in_code.count(name)) << "docs/model-files.md documents node model '" << name
+                                     << "', which the code has not" << fix;
+  // What the sections do not cover: text in the block around them (EXPECT_TRUE: not the whole doc
+  // twice).
+  if (!HasFailure()) {
+    EXPECT_TRUE(regenerated == doc)
+        << "docs/model-files.md's node-model block holds more than the sections" << fix;
+  }
 }
 
 TEST(ParamDefaults, TheDocsUpdateNeedsItsMarkers) {

@@ -1,20 +1,19 @@
 // PID against hand-computed P, I and D terms, the derivative filter's closed form, anti-windup
 // and a balanced cartpole angle.
 
-#include <gtest/gtest.h>
-
 #include <cmath>
 #include <map>
 #include <string>
 #include <vector>
 
+#include <gtest/gtest.h>
+
 #include "allocation_counter.hpp"
+#include "controller_test_support.hpp"
 #include "nefsim/core/errors.hpp"
 #include "nefsim/models/controllers.hpp"
 #include "nefsim/models/lqr.hpp"
 #include "nefsim/models/plant.hpp"
-
-#include "controller_test_support.hpp"
 
 namespace nefsim::models {
 namespace {
@@ -23,7 +22,9 @@ using namespace test_support;
 using Eigen::MatrixXd;
 using Eigen::VectorXd;
 
-std::unique_ptr<NodeModel> pid(ParamValues p) { return pid_node_type().make(p, resolver({}))->clone(); }
+std::unique_ptr<NodeModel> pid(ParamValues p) {
+  return pid_node_type().make(p, resolver({}))->clone();
+}
 
 ParamValues pid_params(std::initializer_list<std::pair<const char*, double>> numbers) {
   ParamValues p("pid");
@@ -32,7 +33,8 @@ ParamValues pid_params(std::initializer_list<std::pair<const char*, double>> num
 }
 
 // u for y[k] given at t[k], one output and advance per sample.
-std::vector<double> run_pid(NodeModel& c, const std::vector<double>& t, const std::vector<double>& y) {
+std::vector<double> run_pid(NodeModel& c, const std::vector<double>& t,
+                            const std::vector<double>& y) {
   std::vector<double> u;
   for (std::size_t k = 0; k < t.size(); ++k) {
     double out = 0;
@@ -52,14 +54,20 @@ TEST(Pid, ProportionalIntegralAndDerivativeTermsMatchHandValues) {
   // e = 0.5 - y = -0.5, -2.5, -1.5 at t = 0.1, 0.2, 0.3 (h = 0.1 each, the first from t = 0).
   const std::vector<double> t{0.1, 0.2, 0.3}, y{1, 3, 2};
   // P: 2 e.
-  expect_near_all(run_pid(*pid(pid_params({{"kp", 2}, {"setpoint", 0.5}})), t, y), {-1, -5, -3}, 1e-12);
+  expect_near_all(run_pid(*pid(pid_params({{"kp", 2}, {"setpoint", 0.5}})), t, y), {-1, -5, -3},
+                  1e-12);
   // I: 0.5 sum(h e) including this step: 0.5 (-0.05), 0.5 (-0.3), 0.5 (-0.45).
-  expect_near_all(run_pid(*pid(pid_params({{"ki", 0.5}, {"setpoint", 0.5}})), t, y), {-0.025, -0.15, -0.225}, 1e-12);
+  expect_near_all(run_pid(*pid(pid_params({{"ki", 0.5}, {"setpoint", 0.5}})), t, y),
+                  {-0.025, -0.15, -0.225}, 1e-12);
   // D without filter: 0.1 (e_k - e_{k-1}) / h, and 0 at the first sample: 0, 0.1 (-20), 0.1 (10).
-  expect_near_all(run_pid(*pid(pid_params({{"kd", 0.1}, {"setpoint", 0.5}, {"derivative_filter", 0}})), t, y),
-                  {0, -2, 1}, 1e-12);
   expect_near_all(
-      run_pid(*pid(pid_params({{"kp", 2}, {"ki", 0.5}, {"kd", 0.1}, {"setpoint", 0.5}, {"derivative_filter", 0}})), t, y),
+      run_pid(*pid(pid_params({{"kd", 0.1}, {"setpoint", 0.5}, {"derivative_filter", 0}})), t, y),
+      {0, -2, 1}, 1e-12);
+  expect_near_all(
+      run_pid(
+          *pid(pid_params(
+              {{"kp", 2}, {"ki", 0.5}, {"kd", 0.1}, {"setpoint", 0.5}, {"derivative_filter", 0}})),
+          t, y),
       {-1.025, -7.15, -2.225}, 1e-12);
   // Uneven steps (h = 0.1, 0.2, 0.05): the integral weights each error by its own step.
   expect_near_all(run_pid(*pid(pid_params({{"ki", 1}, {"setpoint", 0.5}})), {0.1, 0.3, 0.35}, y),
@@ -67,8 +75,8 @@ TEST(Pid, ProportionalIntegralAndDerivativeTermsMatchHandValues) {
 }
 
 TEST(Pid, DerivativeFilterFollowsItsClosedFormOnARamp) {
-  // e = r t: tau D' + D = r from D = 0 at the first sample t0 gives D = r (1 - exp(-(t - t0) / tau)),
-  // which the filter reproduces at every sample, here with uneven steps.
+  // e = r t: tau D' + D = r from D = 0 at the first sample t0 gives D = r (1 - exp(-(t - t0) /
+  // tau)), which the filter reproduces at every sample, here with uneven steps.
   const double r = 3, tau = 0.05;
   auto c = pid(pid_params({{"kd", 1}, {"derivative_filter", tau}}));
   std::vector<double> t, y;
@@ -140,11 +148,13 @@ TEST(Pid, CloneRestartsFromTheInitialState) {
   const std::vector<double> first = run_pid(*c, t, y);
   auto fresh = c->clone();
   EXPECT_EQ(run_pid(*fresh, t, y), first);
-  EXPECT_NE(run_pid(*c, {0.04}, {0.2})[0], first[0]);  // the original kept its integral and last error
+  // the original kept its integral and last error
+  EXPECT_NE(run_pid(*c, {0.04}, {0.2})[0], first[0]);
 }
 
 TEST(Pid, StepsAllocateNothing) {
-  ParamValues p = pid_params({{"kp", 1}, {"ki", 4}, {"kd", 0.5}, {"integral_limit", 2}, {"output_limit", 3}});
+  ParamValues p =
+      pid_params({{"kp", 1}, {"ki", 4}, {"kd", 0.5}, {"integral_limit", 2}, {"output_limit", 3}});
   p.set("size_in", 4LL);
   p.set("index", 2LL);
   auto c = pid(p);
@@ -171,12 +181,13 @@ TEST(Pid, BalancesTheCartpoleAngleWithTheLqrSignConvention) {
   auto c = pid(p);
   auto plant = cartpole_plant(vec({0, 0, 0.1, 0}))->clone();
   std::vector<double> x;
-  close_loop(*plant, *c, 1e-3, 5000, [&](int k, const std::vector<double>& xk, const std::vector<double>& u) {
-    if (k == 0) {
-      EXPECT_GT(u[0], 0);
-    }
-    x = xk;
-  });
+  close_loop(*plant, *c, 1e-3, 5000,
+             [&](int k, const std::vector<double>& xk, const std::vector<double>& u) {
+               if (k == 0) {
+                 EXPECT_GT(u[0], 0);
+               }
+               x = xk;
+             });
   EXPECT_LT(std::abs(x[2]), 1e-4);
   EXPECT_LT(std::abs(x[3]), 1e-3);
 }

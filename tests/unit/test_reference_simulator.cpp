@@ -1,11 +1,11 @@
 // The reference backend against independently derived behaviour: analytic LIF rates,
 // closed-form filter responses, exact event timing, and the NEF communication channel.
 
-#include <gtest/gtest.h>
-
 #include <cmath>
 #include <span>
 #include <string>
+
+#include <gtest/gtest.h>
 
 #include "model_runs.hpp"
 #include "nefsim/backends/backend.hpp"
@@ -26,11 +26,14 @@ std::unique_ptr<Simulator> run(const Network& net, std::size_t steps, double dt 
   return sim;
 }
 
-const ProbeData& probe(const Simulator& sim, const std::string& name) { return test::probe_named(sim, name); }
+const ProbeData& probe(const Simulator& sim, const std::string& name) {
+  return test::probe_named(sim, name);
+}
 
 // The README's example, as shipped.
 frontend::ModelFile channel() {
-  return nefsim::load_model_file(std::string(NEFSIM_SOURCE_DIR) + "/examples/communication_channel.yaml");
+  return nefsim::load_model_file(std::string(NEFSIM_SOURCE_DIR) +
+                                 "/examples/communication_channel.yaml");
 }
 
 TEST(ReferenceSimulator, LifNeuronFiresAtTheAnalyticRate) {
@@ -79,7 +82,10 @@ TEST(ReferenceSimulator, SpikesArriveExactlyDelayStepsLaterThroughSparseFanOut) 
   W.insert(0, 0) = 0.5;
   W.insert(1, 2) = -2.0;
   W.insert(0, 2) = 1.5;
-  net.connect(a.neurons(), *net.find_node("out")).transform(Transform::sparse_matrix(W)).synapse(Synapse::none()).delay_steps(3);
+  net.connect(a.neurons(), *net.find_node("out"))
+      .transform(Transform::sparse_matrix(W))
+      .synapse(Synapse::none())
+      .delay_steps(3);
   net.probe("spikes", a.neurons());
   net.probe("out", *net.find_node("out"));
   const auto sim = run(net, 500);
@@ -96,7 +102,8 @@ TEST(ReferenceSimulator, SpikesArriveExactlyDelayStepsLaterThroughSparseFanOut) 
   EXPECT_GT(total, 0.0);  // the test saw spikes
   // Spikes are 1/dt high.
   for (std::size_t s = 0; s < 500; ++s)
-    for (std::size_t i = 0; i < 3; ++i) EXPECT_TRUE(spikes.at(s, i) == 0.0 || spikes.at(s, i) == 1000.0);
+    for (std::size_t i = 0; i < 3; ++i)
+      EXPECT_TRUE(spikes.at(s, i) == 0.0 || spikes.at(s, i) == 1000.0);
 }
 
 TEST(ReferenceSimulator, SampleEveryRecordsEveryNthStep) {
@@ -133,7 +140,9 @@ TEST(ReferenceSimulator, LoopThroughANodeWithoutFeedthroughRuns) {
   Network net;
   net.node("int", std::make_shared<Integrator>());
   net.node("neg", passthrough_node(1));
-  net.connect(*net.find_node("int"), *net.find_node("neg")).synapse(Synapse::none()).transform(Transform::of(-1));
+  net.connect(*net.find_node("int"), *net.find_node("neg"))
+      .synapse(Synapse::none())
+      .transform(Transform::of(-1));
   net.connect(*net.find_node("neg"), *net.find_node("int")).synapse(Synapse::none());
   net.probe("x", *net.find_node("int"));
   const auto sim = run(net, 1000);
@@ -144,14 +153,18 @@ TEST(ReferenceSimulator, LoopThroughANodeWithoutFeedthroughRuns) {
 
 TEST(ReferenceSimulator, NonFiniteNodeOutputStopsWithDataKept) {
   Network net;
-  net.node("bad", time_function_node(1, [](double t, std::span<double> out) { out[0] = t > 0.0105 ? NAN : t; }, "bad"));
+  net.node("bad",
+           time_function_node(
+               1, [](double t, std::span<double> out) { out[0] = t > 0.0105 ? NAN : t; }, "bad"));
   net.probe("bad", *net.find_node("bad"));
   auto sim = backend("reference").compile(frontend::build(net, {0.001}));
   try {
     sim->run_steps(100);
     FAIL() << "expected a SimulationError";
   } catch (const SimulationError& e) {
-    EXPECT_NE(std::string(e.what()).find("node 'bad' output[0] is not finite at t = 0.011"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("node 'bad' output[0] is not finite at t = 0.011"),
+              std::string::npos)
+        << e.what();
   }
   EXPECT_EQ(probe(*sim, "bad").samples(), 10u);
 }

@@ -1,12 +1,12 @@
 // Rng and distributions. Reference values come from an independent Python transcription of
 // the published xoshiro256** / SplitMix64 / FNV-1a definitions and of numpy.linspace.
 
-#include <gtest/gtest.h>
-
 #include <cmath>
 #include <set>
 #include <string>
 #include <vector>
+
+#include <gtest/gtest.h>
 
 #include "nefsim/core/distributions.hpp"
 #include "nefsim/core/errors.hpp"

@@ -2,9 +2,9 @@
 // in code reports what the same model file reports, runs are independent within a process,
 // and the report's tuning curves are the backend's own.
 
-#include <gtest/gtest.h>
-
 #include <cmath>
+
+#include <gtest/gtest.h>
 
 #include "flagship.hpp"
 #include "nefsim/core/errors.hpp"
@@ -16,7 +16,8 @@
 namespace nefsim {
 namespace {
 
-const std::string kFlagship = std::string(NEFSIM_SOURCE_DIR) + "/examples/cartpole_spiking_lqr.yaml";
+const std::string kFlagship =
+    std::string(NEFSIM_SOURCE_DIR) + "/examples/cartpole_spiking_lqr.yaml";
 
 // examples/cartpole_spiking_lqr.yaml written with the C++ API: the C++ examples' own.
 frontend::Network flagship_in_code() { return examples::cartpole_spiking_lqr(); }
@@ -119,7 +120,8 @@ TEST(RunApi, ErrorsNameTheObjectAsTheCliDoes) {
     run(flagship_in_code(), seconds(0.1, "no_such_backend"));
     FAIL() << "an unknown backend was accepted";
   } catch (const Error& e) {
-    EXPECT_NE(std::string(e.what()).find("unknown backend 'no_such_backend'"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("unknown backend 'no_such_backend'"), std::string::npos)
+        << e.what();
   }
   EXPECT_THROW(net.metric("y", "state").band(1.5), ValidationError);
 }
@@ -140,7 +142,8 @@ TEST(RunApi, TheLoihiBackendsTuningCurvesAreTheChips) {
     const double steps = 1.0 / (r * chip.dt);
     EXPECT_NEAR(steps, std::round(steps), 1e-6) << "rate " << r;
     const double ref = reference.tuning[0].rates.data()[i];
-    off_grid += ref > 0 && std::abs(1.0 / (ref * chip.dt) - std::round(1.0 / (ref * chip.dt))) > 1e-6;
+    off_grid +=
+        ref > 0 && std::abs(1.0 / (ref * chip.dt) - std::round(1.0 / (ref * chip.dt))) > 1e-6;
   }
   EXPECT_GT(firing, 1000u);
   EXPECT_GT(off_grid, 1000u);  // the reference's are the ideal LIF curve

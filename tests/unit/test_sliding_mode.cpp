@@ -1,8 +1,6 @@
 // Sliding-mode control: the double integrator's optimal sliding surface, the sliding motion's
 // cost and the reaching law's closed form on the linearized cartpole.
 
-#include <gtest/gtest.h>
-
 #include <cmath>
 #include <map>
 #include <optional>
@@ -10,13 +8,14 @@
 #include <string>
 #include <vector>
 
+#include <gtest/gtest.h>
+
 #include "allocation_counter.hpp"
+#include "controller_test_support.hpp"
 #include "nefsim/core/errors.hpp"
 #include "nefsim/models/controllers.hpp"
 #include "nefsim/models/lqr.hpp"
 #include "nefsim/models/plant.hpp"
-
-#include "controller_test_support.hpp"
 
 namespace nefsim::models {
 namespace {
@@ -25,8 +24,9 @@ using namespace test_support;
 using Eigen::MatrixXd;
 using Eigen::VectorXd;
 
-NodeModelPtr sliding_mode(const NodeResolver& r, std::initializer_list<std::pair<const char*, double>> numbers,
-                      std::optional<MatrixXd> Q = std::nullopt) {
+NodeModelPtr sliding_mode(const NodeResolver& r,
+                          std::initializer_list<std::pair<const char*, double>> numbers,
+                          std::optional<MatrixXd> Q = std::nullopt) {
   ParamValues p("smc");
   p.set("plant", std::string("cart"));
   for (const auto& [name, v] : numbers) p.set(name, v);
@@ -40,7 +40,9 @@ struct SlidingMotion {
   MatrixXd N, Ar;
 };
 SlidingMotion sliding_motion(const LinearModel& model, const Eigen::RowVectorXd& C) {
-  const MatrixXd Aeq = (MatrixXd::Identity(model.states(), model.states()) - model.B * C / (C * model.B)(0, 0)) * model.A;
+  const MatrixXd Aeq =
+      (MatrixXd::Identity(model.states(), model.states()) - model.B * C / (C * model.B)(0, 0)) *
+      model.A;
   const MatrixXd N = Eigen::FullPivLU<MatrixXd>(C).kernel().householderQr().householderQ() *
                      MatrixXd::Identity(model.states(), model.states() - 1);
   return {N, N.transpose() * Aeq * N};
@@ -48,8 +50,8 @@ SlidingMotion sliding_motion(const LinearModel& model, const Eigen::RowVectorXd&
 
 // Integral of x'Qx along the sliding motion from the surface point above z1 = w (the part of x
 // orthogonal to B, in the basis Nb): x0 = Nb w + beta B with beta putting x0 on C x = 0.
-double sliding_cost(const LinearModel& model, const Eigen::RowVectorXd& C, const MatrixXd& Q, const MatrixXd& Nb,
-                    const VectorXd& w) {
+double sliding_cost(const LinearModel& model, const Eigen::RowVectorXd& C, const MatrixXd& Q,
+                    const MatrixXd& Nb, const VectorXd& w) {
   const SlidingMotion s = sliding_motion(model, C);
   const Eigen::Index r = s.Ar.rows();
   // The Lyapunov equation Ar' W + W Ar + N'QN = 0, vectorized: (I kron Ar' + Ar' kron I) vec(W).
@@ -73,7 +75,8 @@ TEST(SlidingMode, DoubleIntegratorSurfaceIsTheHandDerivedOptimum) {
   MatrixXd A(2, 2), B(2, 1);
   A << 0, 1, 0, 0;
   B << 0, 2;
-  const NodeResolver r = resolver({{"cart", std::make_shared<LinearPlant>(A, B, VectorXd::Zero(2))}});
+  const NodeResolver r =
+      resolver({{"cart", std::make_shared<LinearPlant>(A, B, VectorXd::Zero(2))}});
   const NodeModelPtr made = sliding_mode(r, {}, diag({4, 1}));
   ASSERT_TRUE(made->feedback_gains());
   const MatrixXd C = *made->feedback_gains();
@@ -94,7 +97,8 @@ TEST(SlidingMode, ReducedDynamicsAreStable) {
   EXPECT_NEAR((s.N.transpose() * s.N - MatrixXd::Identity(3, 3)).norm(), 0, 1e-12);
   EXPECT_NEAR((C * s.N).norm(), 0, 1e-12);
   const Eigen::VectorXcd poles = eigenvalues(s.Ar);
-  for (Eigen::Index i = 0; i < poles.size(); ++i) EXPECT_LT(poles[i].real(), -0.1) << poles.transpose();
+  for (Eigen::Index i = 0; i < poles.size(); ++i)
+    EXPECT_LT(poles[i].real(), -0.1) << poles.transpose();
 }
 
 TEST(SlidingMode, SurfaceMinimizesTheSlidingMotionsCost) {
@@ -103,13 +107,15 @@ TEST(SlidingMode, SurfaceMinimizesTheSlidingMotionsCost) {
   const MatrixXd Q = diag({1, 2, 10, 3});
   const LinearModel model = cartpole();
   const Eigen::RowVectorXd C = sliding_mode(cartpole_resolver(), {}, Q)->feedback_gains()->row(0);
-  const MatrixXd Nb = Eigen::FullPivLU<MatrixXd>(model.B.transpose()).kernel().householderQr().householderQ() *
-                      MatrixXd::Identity(4, 3);
+  const MatrixXd Nb =
+      Eigen::FullPivLU<MatrixXd>(model.B.transpose()).kernel().householderQr().householderQ() *
+      MatrixXd::Identity(4, 3);
   // Small steps both ways along each axis and some random directions: at the optimum the cost's
   // slope is zero, so each costs more (by about the squared step, 1e-6 relative).
   std::vector<Eigen::RowVectorXd> directions;
   for (Eigen::Index i = 0; i < 4; ++i)
-    for (const double sign : {-1.0, 1.0}) directions.push_back(sign * Eigen::RowVectorXd::Unit(4, i));
+    for (const double sign : {-1.0, 1.0})
+      directions.push_back(sign * Eigen::RowVectorXd::Unit(4, i));
   std::mt19937 gen(7);
   std::normal_distribution<double> normal;
   for (int k = 0; k < 8; ++k) {
@@ -131,7 +137,8 @@ TEST(SlidingMode, SlidingVariableFollowsTheReachingLawAndTheStateGoesToZero) {
   // On the linear plant s' = -eta sat(s / phi): s falls at rate eta until |s| = phi (at t1),
   // then s = phi exp(-eta (t - t1) / phi). The control is held over each step, hence the tolerance.
   const double eta = 10, phi = 0.1, dt = 1e-4;
-  const NodeModelPtr made = sliding_mode(cartpole_resolver(), {{"eta", eta}, {"boundary_layer", phi}});
+  const NodeModelPtr made =
+      sliding_mode(cartpole_resolver(), {{"eta", eta}, {"boundary_layer", phi}});
   const VectorXd C = made->feedback_gains()->row(0).transpose();
   const VectorXd x0 = vec({0.1, 0, 0.3, 0});
   const double s0 = C.dot(x0);
@@ -144,11 +151,13 @@ TEST(SlidingMode, SlidingVariableFollowsTheReachingLawAndTheStateGoesToZero) {
   auto plant = cartpole_plant(x0)->clone();
   double worst = 0;
   VectorXd x;
-  close_loop(*plant, *controller, dt, 100000, [&](int k, const std::vector<double>& xk, const std::vector<double>&) {
-    x = Eigen::Map<const VectorXd>(xk.data(), 4);
-    const double t = k * dt;
-    if (t < t1 + 10 * phi / eta) worst = std::max(worst, std::abs(C.dot(x) - closed_form(t)));
-  });
+  close_loop(*plant, *controller, dt, 100000,
+             [&](int k, const std::vector<double>& xk, const std::vector<double>&) {
+               x = Eigen::Map<const VectorXd>(xk.data(), 4);
+               const double t = k * dt;
+               if (t < t1 + 10 * phi / eta)
+                 worst = std::max(worst, std::abs(C.dot(x) - closed_form(t)));
+             });
   EXPECT_LT(worst, 2 * eta * dt);  // one step of rate eta, where the step straddles |s| = phi
   EXPECT_LT(x.lpNorm<Eigen::Infinity>(), 1e-3) << x.transpose();  // after 10 s
 }
@@ -182,9 +191,10 @@ TEST(SlidingMode, FactoryRejectsBadParametersNamingThem) {
     return p;
   };
   MatrixXd B2 = MatrixXd::Identity(2, 2);
-  const NodeResolver r = resolver({{"cart", cartpole_plant()},
-                                   {"relay", passthrough_node(4)},
-                                   {"two_inputs", std::make_shared<LinearPlant>(MatrixXd::Zero(2, 2), B2, VectorXd::Zero(2))}});
+  const NodeResolver r = resolver(
+      {{"cart", cartpole_plant()},
+       {"relay", passthrough_node(4)},
+       {"two_inputs", std::make_shared<LinearPlant>(MatrixXd::Zero(2, 2), B2, VectorXd::Zero(2))}});
   EXPECT_EQ(invalid_attr(type, params("cart", "eta", -1.0), r), "eta");
   EXPECT_EQ(invalid_attr(type, params("cart", "boundary_layer", 0.0), r), "boundary_layer");
   EXPECT_EQ(invalid_attr(type, params("cart", "force_limit", -2.0), r), "force_limit");

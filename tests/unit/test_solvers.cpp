@@ -1,10 +1,10 @@
 // Decoder solvers: LstsqL2's blocked primal and its dual against dense solves of the same
 // equations, the decoding accuracy Nengo gets for a LIF ensemble, and Lstsq.
 
-#include <gtest/gtest.h>
-
 #include <algorithm>
 #include <cmath>
+
+#include <gtest/gtest.h>
 
 #include "nefsim/core/distributions.hpp"
 #include "nefsim/core/errors.hpp"

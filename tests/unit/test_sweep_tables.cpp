@@ -3,7 +3,6 @@
 // column rewriting them, and the rewrite at the end putting the rows in row order; the texts
 // checked against tables written out by hand.
 
-#include <gtest/gtest.h>
 #include <unistd.h>
 
 #include <filesystem>
@@ -12,6 +11,8 @@
 #include <sstream>
 #include <string>
 #include <vector>
+
+#include <gtest/gtest.h>
 
 #include "nefsim/run/sweep_spec.hpp"
 #include "sweep_tables.hpp"
@@ -38,7 +39,8 @@ struct SweepTablesTest : ::testing::Test {
   void SetUp() override {
     fs::create_directories(dir);
     std::ofstream(dir / "model.yaml") << "ensembles:\n  - {name: a, n_neurons: 2, dimensions: 1}\n";
-    std::ofstream(dir / "spec.yaml") << "model: model.yaml\nseeds: [10, 11, 12, 13]\n" << extra_spec();
+    std::ofstream(dir / "spec.yaml") << "model: model.yaml\nseeds: [10, 11, 12, 13]\n"
+                                     << extra_spec();
     spec = load_sweep_spec((dir / "spec.yaml").string());
     rows = expand_rows(spec);
     results.resize(rows.size());
@@ -47,7 +49,8 @@ struct SweepTablesTest : ::testing::Test {
   virtual std::string extra_spec() const { return ""; }
 
   detail::SweepTables tables() {
-    return detail::SweepTables(spec, rows, dir.string(), [this](std::size_t i) { return finished.at(i); });
+    return detail::SweepTables(spec, rows, dir.string(),
+                               [this](std::size_t i) { return finished.at(i); });
   }
   // Row i finishes with `status` and `fields`, and is appended.
   void finish(detail::SweepTables& t, std::size_t i, const std::string& status,
@@ -74,30 +77,44 @@ TEST_F(SweepTablesTest, RowsAreAppendedAsTheyFinishAndPutInRowOrderAtTheEnd) {
   finish(t, 1, "ok", {{"m.x", "1.5"}});  // a new column: rewritten
   finish(t, 3, "boom", {});              // appended
   EXPECT_EQ(csv(), "seed,backend,status,m.x\n11,reference,ok,1.5\n13,reference,boom,\n");
-  EXPECT_EQ(md(), "| seed | backend | status | m.x |\n|---|---|---|---|\n| 11 | reference | ok | 1.5 |\n"
-                  "| 13 | reference | boom |  |\n");
-  EXPECT_EQ(json(), "[{\n  \"seed\": 11,\n  \"backend\": \"reference\",\n  \"status\": \"ok\",\n  \"m.x\": 1.5\n}, "
-                    "{\n  \"seed\": 13,\n  \"backend\": \"reference\",\n  \"status\": \"boom\",\n  \"m.x\": null\n}]\n");
+  EXPECT_EQ(md(),
+            "| seed | backend | status | m.x |\n|---|---|---|---|\n| 11 | reference | ok | 1.5 |\n"
+            "| 13 | reference | boom |  |\n");
+  EXPECT_EQ(json(),
+            "[{\n  \"seed\": 11,\n  \"backend\": \"reference\",\n  \"status\": \"ok\",\n  \"m.x\": "
+            "1.5\n}, "
+            "{\n  \"seed\": 13,\n  \"backend\": \"reference\",\n  \"status\": \"boom\",\n  "
+            "\"m.x\": null\n}]\n");
 
   finish(t, 0, "ok", {{"m.x", "2"}, {"m.y", "a,b"}});  // a new column: rewritten in row order
   finish(t, 2, "ok", {{"m.x", "-1"}});                 // appended after row 3
-  EXPECT_EQ(csv(), "seed,backend,status,m.x,m.y\n10,reference,ok,2,\"a,b\"\n11,reference,ok,1.5,\n"
-                   "13,reference,boom,,\n12,reference,ok,-1,\n");
+  EXPECT_EQ(csv(),
+            "seed,backend,status,m.x,m.y\n10,reference,ok,2,\"a,b\"\n11,reference,ok,1.5,\n"
+            "13,reference,boom,,\n12,reference,ok,-1,\n");
 
   t.rewrite(results);
-  EXPECT_EQ(csv(), "seed,backend,status,m.x,m.y\n10,reference,ok,2,\"a,b\"\n11,reference,ok,1.5,\n"
-                   "12,reference,ok,-1,\n13,reference,boom,,\n");
-  EXPECT_EQ(md(), "| seed | backend | status | m.x | m.y |\n|---|---|---|---|---|\n| 10 | reference | ok | 2 | a,b |\n"
-                  "| 11 | reference | ok | 1.5 |  |\n| 12 | reference | ok | -1 |  |\n| 13 | reference | boom |  |  |\n");
-  EXPECT_EQ(json(), "[{\n  \"seed\": 10,\n  \"backend\": \"reference\",\n  \"status\": \"ok\",\n  \"m.x\": 2,\n"
-                    "  \"m.y\": \"a,b\"\n}, {\n  \"seed\": 11,\n  \"backend\": \"reference\",\n  \"status\": \"ok\",\n"
-                    "  \"m.x\": 1.5,\n  \"m.y\": null\n}, {\n  \"seed\": 12,\n  \"backend\": \"reference\",\n"
-                    "  \"status\": \"ok\",\n  \"m.x\": -1,\n  \"m.y\": null\n}, {\n  \"seed\": 13,\n"
-                    "  \"backend\": \"reference\",\n  \"status\": \"boom\",\n  \"m.x\": null,\n  \"m.y\": null\n}]\n");
+  EXPECT_EQ(csv(),
+            "seed,backend,status,m.x,m.y\n10,reference,ok,2,\"a,b\"\n11,reference,ok,1.5,\n"
+            "12,reference,ok,-1,\n13,reference,boom,,\n");
+  EXPECT_EQ(md(),
+            "| seed | backend | status | m.x | m.y |\n|---|---|---|---|---|\n| 10 | reference | ok "
+            "| 2 | a,b |\n"
+            "| 11 | reference | ok | 1.5 |  |\n| 12 | reference | ok | -1 |  |\n| 13 | reference | "
+            "boom |  |  |\n");
+  EXPECT_EQ(
+      json(),
+      "[{\n  \"seed\": 10,\n  \"backend\": \"reference\",\n  \"status\": \"ok\",\n  \"m.x\": 2,\n"
+      "  \"m.y\": \"a,b\"\n}, {\n  \"seed\": 11,\n  \"backend\": \"reference\",\n  \"status\": "
+      "\"ok\",\n"
+      "  \"m.x\": 1.5,\n  \"m.y\": null\n}, {\n  \"seed\": 12,\n  \"backend\": \"reference\",\n"
+      "  \"status\": \"ok\",\n  \"m.x\": -1,\n  \"m.y\": null\n}, {\n  \"seed\": 13,\n"
+      "  \"backend\": \"reference\",\n  \"status\": \"boom\",\n  \"m.x\": null,\n  \"m.y\": "
+      "null\n}]\n");
   EXPECT_TRUE(t.missing_columns().empty());
   // Nothing but the tables is left in the folder: the temporary files were renamed.
   std::size_t files = 0;
-  for (const auto& e : fs::directory_iterator(dir)) files += e.path().filename().string().rfind("results.", 0) == 0;
+  for (const auto& e : fs::directory_iterator(dir))
+    files += e.path().filename().string().rfind("results.", 0) == 0;
   EXPECT_EQ(files, 3u);
 }
 

@@ -1,10 +1,10 @@
 // Synapses: the ZOH coefficients against their exponential formulas, and the discrete step
 // responses against the continuous ones sampled at the step ends.
 
-#include <gtest/gtest.h>
-
 #include <cmath>
 #include <vector>
+
+#include <gtest/gtest.h>
 
 #include "nefsim/core/errors.hpp"
 #include "nefsim/core/synapse.hpp"

@@ -34,20 +34,22 @@ void build_connections(BuildContext& ctx) {
     bc.synapse = conn.synapse();
     bc.delay_steps = conn.delay_steps();
     // A delay keeps one slot of the post's input per step in flight.
-    require_memory(8.0 * (static_cast<double>(bc.delay_steps) + 1) * static_cast<double>(ctx.graph.post[c].full_size),
+    require_memory(8.0 * (static_cast<double>(bc.delay_steps) + 1) *
+                       static_cast<double>(ctx.graph.post[c].full_size),
                    where + "a delay of " + std::to_string(bc.delay_steps) + " steps");
     const Sink sink = sink_of(ctx.graph.post[c], ctx.model.ensembles);
     bc.sink = sink.kind;
     bc.sink_index = sink.index;
-    const ConnectionRequest request{where,
-                                    pre,
-                                    conn.function(),
-                                    ctx.graph.mid[c],
-                                    transform,
-                                    sink,
-                                    conn.eval_points(),
-                                    conn.solver(),
-                                    derive_seed(net.seed(), "connection/" + conn.label() + "/eval_points")};
+    const ConnectionRequest request{
+        where,
+        pre,
+        conn.function(),
+        ctx.graph.mid[c],
+        transform,
+        sink,
+        conn.eval_points(),
+        conn.solver(),
+        derive_seed(net.seed(), "connection/" + conn.label() + "/eval_points")};
     connection_unit(pre.kind)(request, ctx, bc);
     add_learning(conn, request, bc);
     ctx.model.connections.push_back(std::move(bc));

@@ -17,15 +17,15 @@ namespace nefsim::frontend::builder {
 
 /// What a unit builds from.
 struct ConnectionRequest {
-  std::string where;              // "file:line:col: connection 'a -> b': ", for errors
+  std::string where;  // "file:line:col: connection 'a -> b': ", for errors
   const ResolvedEnd& pre;
   const ValueFunction& function;  // empty: the identity
   std::size_t mid;                // the values after the pre slice and the function
   const Transform& transform;     // designed ones already designed
   const Sink& sink;
-  DistributionPtr eval_points;    // decoded: the connection's own, or null for its pre's
-  SolverPtr solver;               // decoded
-  std::uint64_t eval_seed = 0;    // decoded with eval points of its own
+  DistributionPtr eval_points;  // decoded: the connection's own, or null for its pre's
+  SolverPtr solver;             // decoded
+  std::uint64_t eval_seed = 0;  // decoded with eval points of its own
 };
 
 /// A unit fills the connection's kind and weights.

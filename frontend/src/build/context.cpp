@@ -20,7 +20,8 @@ void require_finite(const Eigen::Ref<const Eigen::MatrixXd>& values, const std::
   if (values.allFinite()) return;
   Eigen::Index i = 0;
   while (std::isfinite(values.data()[i])) ++i;
-  throw BuildError(what + ": not finite (" + format_number(values.data()[i]) + " at entry " + std::to_string(i) + ")");
+  throw BuildError(what + ": not finite (" + format_number(values.data()[i]) + " at entry " +
+                   std::to_string(i) + ")");
 }
 
 }  // namespace nefsim::frontend::builder

@@ -32,7 +32,9 @@ struct BuildContext {
 /// Seeds: an ensemble's stream depends only on the network seed and the ensemble's name (or
 /// on its own seed when set), and each sampled quantity has its own child stream, so adding
 /// an object or changing how many eval points are drawn leaves every other number unchanged.
-inline Rng stream(std::uint64_t ensemble_seed, const char* what) { return Rng(derive_seed(ensemble_seed, what)); }
+inline Rng stream(std::uint64_t ensemble_seed, const char* what) {
+  return Rng(derive_seed(ensemble_seed, what));
+}
 
 /// dist.sample(n, d), its errors prefixed by where and which attribute.
 Eigen::MatrixXd sample_or_explain(const Distribution& dist, std::size_t n, std::size_t d, Rng& rng,

@@ -16,15 +16,16 @@ namespace {
 // Every solver here holds at least a min(m, n)^2 Gram matrix of doubles.
 void check_solve_fits(std::size_t n, std::size_t m, const std::string& where) {
   const double k = static_cast<double>(std::min(n, m));
-  require_memory(8.0 * k * k, where + "the decoder solve for " + std::to_string(n) + " neurons and " +
-                                  std::to_string(m) + " eval points");
+  require_memory(8.0 * k * k, where + "the decoder solve for " + std::to_string(n) +
+                                  " neurons and " + std::to_string(m) + " eval points");
 }
 
 // The pre's own eval points, or the connection's, sampled from its seed and scaled to the radius.
 Eigen::MatrixXd eval_points_of(const ConnectionRequest& r, const BuiltEnsemble& pre) {
   if (!r.eval_points) return pre.eval_points;
   Rng rng(r.eval_seed);
-  Eigen::MatrixXd points = sample_or_explain(*r.eval_points, pre.eval_points.rows(), pre.dimensions, rng, r.where, "eval_points");
+  Eigen::MatrixXd points = sample_or_explain(*r.eval_points, pre.eval_points.rows(), pre.dimensions,
+                                             rng, r.where, "eval_points");
   if (!dynamic_cast<const Samples*>(r.eval_points.get())) points *= pre.radius;
   require_finite(points, r.where + "eval_points");
   return points;
@@ -37,7 +38,8 @@ Eigen::MatrixXd targets_of(const ConnectionRequest& r, const Eigen::MatrixXd& ev
   if (r.function.empty()) {
     // The identity: the sliced columns themselves, copied whole (eval points are finite).
     for (std::size_t k = 0; k < mid; ++k)
-      targets.col(static_cast<Eigen::Index>(k)) = eval_points.col(static_cast<Eigen::Index>(pre_dims[k]));
+      targets.col(static_cast<Eigen::Index>(k)) =
+          eval_points.col(static_cast<Eigen::Index>(pre_dims[k]));
     return targets;
   }
   std::vector<double> x(pre_dims.size()), y(mid);
@@ -47,7 +49,8 @@ Eigen::MatrixXd targets_of(const ConnectionRequest& r, const Eigen::MatrixXd& ev
     r.function.fn(x, y);
     for (std::size_t k = 0; k < mid; ++k) {
       if (!std::isfinite(y[k]))
-        throw BuildError(r.where + "function '" + r.function.name + "' is not finite at an eval point");
+        throw BuildError(r.where + "function '" + r.function.name +
+                         "' is not finite at an eval point");
       targets(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(k)) = y[k];
     }
   }
@@ -55,16 +58,20 @@ Eigen::MatrixXd targets_of(const ConnectionRequest& r, const Eigen::MatrixXd& ev
 }
 
 // The decoders from the on-disk cache when it holds them, else solved (and stored).
-Eigen::MatrixXd solve_decoders(const ConnectionRequest& r, BuildContext& ctx, const BuiltEnsemble& pre,
-                               const Eigen::MatrixXd& eval_points, const Eigen::MatrixXd& targets, SolveInfo& info) {
+Eigen::MatrixXd solve_decoders(const ConnectionRequest& r, BuildContext& ctx,
+                               const BuiltEnsemble& pre, const Eigen::MatrixXd& eval_points,
+                               const Eigen::MatrixXd& targets, SolveInfo& info) {
   check_solve_fits(pre.n_neurons, static_cast<std::size_t>(eval_points.rows()), r.where);
   const NeuronType& neuron = *pre.neuron;
-  const TuningCurves tuning{pre.encoders, pre.intercepts, pre.scaled_encoders, pre.bias,
-                            [&](const double* J, double* out, std::size_t k) { neuron.rates(J, out, k); }};
+  const TuningCurves tuning{
+      pre.encoders, pre.intercepts, pre.scaled_encoders, pre.bias,
+      [&](const double* J, double* out, std::size_t k) { neuron.rates(J, out, k); }};
   const DecoderStore* store = ctx.store ? &*ctx.store : nullptr;
-  const std::string key = store ? DecoderStore::key(pre, *r.solver, eval_points, targets) : std::string();
+  const std::string key =
+      store ? DecoderStore::key(pre, *r.solver, eval_points, targets) : std::string();
   if (store)
-    if (std::optional<Eigen::MatrixXd> stored = store->load(key, targets.cols(), static_cast<Eigen::Index>(pre.n_neurons), info))
+    if (std::optional<Eigen::MatrixXd> stored =
+            store->load(key, targets.cols(), static_cast<Eigen::Index>(pre.n_neurons), info))
       return std::move(*stored);
   Eigen::MatrixXd decoders;
   try {
@@ -86,24 +93,29 @@ void build_decoded(const ConnectionRequest& r, BuildContext& ctx, BuiltConnectio
   DecodedConnection d;
   d.ensemble = r.pre.index;
   d.decoders = solve_decoders(r, ctx, pre, eval_points, targets, info);
-  require_finite(d.decoders, r.where + "decoders, for targets up to " + format_number(targets.cwiseAbs().maxCoeff()));
+  require_finite(d.decoders, r.where + "decoders, for targets up to " +
+                                 format_number(targets.cwiseAbs().maxCoeff()));
   // Finite decoders can still miss by more than a double holds (targets near 1e308, from a
   // radius or a function that large): an infinite RMSE says the solve means nothing.
-  require_finite(info.rmses, r.where + "decoders' RMSE over the eval points (are the targets within a double's range?)");
-  d.solve = SolveReport{info.rmses, info.seconds, static_cast<std::size_t>(eval_points.rows()), r.solver->describe(), info.method};
+  require_finite(
+      info.rmses,
+      r.where + "decoders' RMSE over the eval points (are the targets within a double's range?)");
+  d.solve = SolveReport{info.rmses, info.seconds, static_cast<std::size_t>(eval_points.rows()),
+                        r.solver->describe(), info.method};
 
   // The transform with its rows scattered into the post slice, kept sparse (a scalar on 10,000
   // dimensions is 10,000 entries, not 10^8); weights are its product with the decoders, scaled
   // by the gains of a neuron sink.
-  Eigen::SparseMatrix<double> sink_transform = sparse_transform(r.transform, r.mid, r.sink.rows, r.sink.size);
+  Eigen::SparseMatrix<double> sink_transform =
+      sparse_transform(r.transform, r.mid, r.sink.rows, r.sink.size);
   Eigen::MatrixXd W = sink_transform * d.decoders;  // sink x n
   if (r.sink.gain) {
     W = r.sink.gain->asDiagonal() * W;
     sink_transform = r.sink.gain->asDiagonal() * sink_transform;
   }
   bc.weights = W.sparseView(1.0, 0.0);
-  d.problem = std::make_shared<const DecodeProblem>(
-      DecodeProblem{std::move(eval_points), std::move(targets), r.solver, std::move(sink_transform)});
+  d.problem = std::make_shared<const DecodeProblem>(DecodeProblem{
+      std::move(eval_points), std::move(targets), r.solver, std::move(sink_transform)});
   bc.kind = std::move(d);
 }
 

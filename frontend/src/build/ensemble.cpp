@@ -14,10 +14,11 @@ namespace {
 // intercepts they imply are recorded for reports and the chip mapper.
 void explicit_gain_bias(const Ensemble& e, BuiltEnsemble& b, const std::string& where) {
   if (!e.gain() || !e.bias())
-    throw BuildError(where + (e.gain() ? "gain" : "bias") + " is set but " + (e.gain() ? "bias" : "gain") +
-                     " is not; give both or neither");
+    throw BuildError(where + (e.gain() ? "gain" : "bias") + " is set but " +
+                     (e.gain() ? "bias" : "gain") + " is not; give both or neither");
   if (e.tuning_set())
-    throw BuildError(where + "gain and bias replace max_rates and intercepts; set one pair, not both");
+    throw BuildError(where +
+                     "gain and bias replace max_rates and intercepts; set one pair, not both");
   const std::size_t n = b.n_neurons;
   Rng gain_rng = stream(b.seed, "gain");
   b.gain = sample_or_explain(*e.gain(), n, 1, gain_rng, where, "gain").col(0);
@@ -26,10 +27,11 @@ void explicit_gain_bias(const Ensemble& e, BuiltEnsemble& b, const std::string& 
   for (std::size_t i = 0; i < n; ++i) {
     const double g = b.gain[static_cast<Eigen::Index>(i)], c = b.bias[static_cast<Eigen::Index>(i)];
     if (!(std::isfinite(g) && g > 0))
-      throw BuildError(where + "gain: neuron " + std::to_string(i) + ": must be finite and > 0 (got " +
-                       format_number(g) + ")");
+      throw BuildError(where + "gain: neuron " + std::to_string(i) +
+                       ": must be finite and > 0 (got " + format_number(g) + ")");
     if (!std::isfinite(c))
-      throw BuildError(where + "bias: neuron " + std::to_string(i) + ": must be finite (got " + format_number(c) + ")");
+      throw BuildError(where + "bias: neuron " + std::to_string(i) + ": must be finite (got " +
+                       format_number(c) + ")");
   }
   e.neuron()->max_rates_intercepts(b.gain, b.bias, b.max_rates, b.intercepts);
 }
@@ -67,17 +69,17 @@ BuiltEnsemble build_ensemble(const Ensemble& e, std::uint64_t network_seed) {
       throw BuildError(where + "encoder " + std::to_string(i) + " has zero or non-finite length");
     b.encoders.row(i) /= norm;
   }
-  if (e.gain() || e.bias())
-    explicit_gain_bias(e, b, where);
-  else
-    sampled_gain_bias(e, b, where);
+  if (e.gain() || e.bias()) explicit_gain_bias(e, b, where);
+  else sampled_gain_bias(e, b, where);
   require_finite(b.gain, where + "gain");
   require_finite(b.bias, where + "bias");
   b.scaled_encoders = b.encoders.array().colwise() * (b.gain.array() / b.radius);
-  require_finite(b.scaled_encoders, where + "encoders scaled by gain / radius (radius " + format_number(b.radius) + ")");
+  require_finite(b.scaled_encoders, where + "encoders scaled by gain / radius (radius " +
+                                        format_number(b.radius) + ")");
 
   Rng eval_rng = stream(b.seed, "eval_points");
-  b.eval_points = sample_or_explain(*e.eval_points(), e.n_eval_points(), d, eval_rng, where, "eval_points");
+  b.eval_points =
+      sample_or_explain(*e.eval_points(), e.n_eval_points(), d, eval_rng, where, "eval_points");
   // Sampled eval points live in the unit ball and are scaled to the radius; explicit ones are
   // already in represented units (as in Nengo).
   if (!dynamic_cast<const Samples*>(e.eval_points().get())) b.eval_points *= b.radius;
@@ -88,7 +90,8 @@ BuiltEnsemble build_ensemble(const Ensemble& e, std::uint64_t network_seed) {
 }  // namespace
 
 void build_ensembles(BuildContext& ctx) {
-  for (const Ensemble& e : ctx.net.ensembles()) ctx.model.ensembles.push_back(build_ensemble(e, ctx.net.seed()));
+  for (const Ensemble& e : ctx.net.ensembles())
+    ctx.model.ensembles.push_back(build_ensemble(e, ctx.net.seed()));
 }
 
 }  // namespace nefsim::frontend::builder

@@ -15,8 +15,10 @@ void build_pes(const Pes& rule, const ConnectionRequest& r, BuiltConnection& bc)
   Eigen::VectorXd scale = Eigen::VectorXd::Ones(static_cast<Eigen::Index>(rows));
   for (std::size_t k = 0; r.sink.gain && k < rows; ++k)
     scale[static_cast<Eigen::Index>(k)] = (*r.sink.gain)[static_cast<Eigen::Index>(r.sink.rows[k])];
-  Eigen::MatrixXd initial = sparse_transform(r.transform, r.mid, iota(rows), rows) * decoded->decoders;
-  bc.kind = LearnedConnection{std::move(*decoded), rule, r.sink.rows, std::move(scale), std::move(initial)};
+  Eigen::MatrixXd initial =
+      sparse_transform(r.transform, r.mid, iota(rows), rows) * decoded->decoders;
+  bc.kind = LearnedConnection{std::move(*decoded), rule, r.sink.rows, std::move(scale),
+                              std::move(initial)};
 }
 
 }  // namespace

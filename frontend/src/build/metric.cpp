@@ -18,17 +18,21 @@ BuiltMetric build_metric(const Metric& metric, const std::vector<BuiltProbe>& pr
         continue;
       }
       if (index >= probes[p].size)
-        throw BuildError(where + key + " " + std::to_string(index) + " is out of range for probe '" + name +
-                         "', which records " + std::to_string(probes[p].size) + " value" + (probes[p].size == 1 ? "" : "s"));
+        throw BuildError(where + key + " " + std::to_string(index) +
+                         " is out of range for probe '" + name + "', which records " +
+                         std::to_string(probes[p].size) + " value" +
+                         (probes[p].size == 1 ? "" : "s"));
       return p;
     }
-    throw BuildError(where + "unknown probe '" + name + "'" + (names.empty() ? " (no probes)" : " (probes: " + join(names) + ")"));
+    throw BuildError(where + "unknown probe '" + name + "'" +
+                     (names.empty() ? " (no probes)" : " (probes: " + join(names) + ")"));
   };
   BuiltMetric b;
   b.name = metric.name();
   b.signal = probe_index(metric.signal(), metric.index(), "index");
   b.index = metric.index();
-  if (metric.control()) b.control = probe_index(*metric.control(), metric.control_index(), "control_index");
+  if (metric.control())
+    b.control = probe_index(*metric.control(), metric.control_index(), "control_index");
   b.control_index = metric.control_index();
   b.reference = metric.reference();
   b.band = metric.band();
@@ -39,7 +43,8 @@ BuiltMetric build_metric(const Metric& metric, const std::vector<BuiltProbe>& pr
 }  // namespace
 
 void build_metrics(BuildContext& ctx) {
-  for (const Metric& metric : ctx.net.metrics()) ctx.model.metrics.push_back(build_metric(metric, ctx.model.probes));
+  for (const Metric& metric : ctx.net.metrics())
+    ctx.model.metrics.push_back(build_metric(metric, ctx.model.probes));
 }
 
 }  // namespace nefsim::frontend::builder

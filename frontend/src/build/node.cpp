@@ -7,7 +7,8 @@ namespace nefsim::frontend::builder {
 
 void build_nodes(BuildContext& ctx) {
   for (const Node& n : ctx.net.nodes()) {
-    ctx.model.nodes.push_back({n.name(), n.size_in(), n.size_out(), n.model()->direct_feedthrough(), n.model()});
+    ctx.model.nodes.push_back(
+        {n.name(), n.size_in(), n.size_out(), n.model()->direct_feedthrough(), n.model()});
     if (auto K = n.model()->feedback_gains()) ctx.model.gains.emplace_back(n.name(), std::move(*K));
   }
 }

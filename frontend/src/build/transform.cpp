@@ -9,7 +9,8 @@ using Triplets = std::vector<Eigen::Triplet<double>>;
 
 // Appends T (post_slice x mid) as triplets whose rows go to the post slice and whose columns
 // go through `column_of` (the source entry feeding each mid entry), times a row scale.
-void transform_triplets(const Transform& t, std::size_t mid, const std::vector<std::size_t>& post_rows,
+void transform_triplets(const Transform& t, std::size_t mid,
+                        const std::vector<std::size_t>& post_rows,
                         const std::vector<std::size_t>& column_of, const Eigen::VectorXd* row_scale,
                         Triplets& out) {
   auto push = [&](std::size_t r, std::size_t c, double v) {
@@ -35,7 +36,8 @@ void transform_triplets(const Transform& t, std::size_t mid, const std::vector<s
         for (Eigen::SparseMatrix<double>::InnerIterator it(t.sparse, c); it; ++it)
           push(static_cast<std::size_t>(it.row()), static_cast<std::size_t>(it.col()), it.value());
       break;
-    case Transform::Kind::designed: throw InternalError("a designed transform reached the build undesigned");
+    case Transform::Kind::designed:
+      throw InternalError("a designed transform reached the build undesigned");
   }
 }
 
@@ -71,7 +73,8 @@ std::vector<std::size_t> iota(std::size_t n) {
   return v;
 }
 
-Eigen::SparseMatrix<double> sparse_transform(const Transform& t, std::size_t mid, const std::vector<std::size_t>& post_rows,
+Eigen::SparseMatrix<double> sparse_transform(const Transform& t, std::size_t mid,
+                                             const std::vector<std::size_t>& post_rows,
                                              std::size_t rows) {
   Triplets trip;
   transform_triplets(t, mid, post_rows, iota(mid), nullptr, trip);
@@ -81,10 +84,12 @@ Eigen::SparseMatrix<double> sparse_transform(const Transform& t, std::size_t mid
 }
 
 Eigen::SparseMatrix<double> routed_transform(const Transform& t, std::size_t mid, const Sink& sink,
-                                             const std::vector<std::size_t>& columns, std::size_t source_size) {
+                                             const std::vector<std::size_t>& columns,
+                                             std::size_t source_size) {
   Triplets trip;
   transform_triplets(t, mid, sink.rows, columns, sink.gain, trip);
-  Eigen::SparseMatrix<double> W(static_cast<Eigen::Index>(sink.size), static_cast<Eigen::Index>(source_size));
+  Eigen::SparseMatrix<double> W(static_cast<Eigen::Index>(sink.size),
+                                static_cast<Eigen::Index>(source_size));
   W.setFromTriplets(trip.begin(), trip.end());
   return W;
 }

@@ -31,13 +31,15 @@ Sink sink_of(const ResolvedEnd& post, const std::vector<BuiltEnsemble>& ensemble
 Transform designed_transform(const Connection& conn, const std::string& where, BuiltModel& model);
 
 /// T (post slice x mid) as sparse `rows` x mid, its row r placed at post row post_rows[r].
-Eigen::SparseMatrix<double> sparse_transform(const Transform& t, std::size_t mid, const std::vector<std::size_t>& post_rows,
+Eigen::SparseMatrix<double> sparse_transform(const Transform& t, std::size_t mid,
+                                             const std::vector<std::size_t>& post_rows,
                                              std::size_t rows);
 
 /// T (post slice x mid) into the sink, its column c fed by source entry columns[c], scaled by
 /// the sink's gains: the weights of a connection whose source entries feed the transform.
 Eigen::SparseMatrix<double> routed_transform(const Transform& t, std::size_t mid, const Sink& sink,
-                                             const std::vector<std::size_t>& columns, std::size_t source_size);
+                                             const std::vector<std::size_t>& columns,
+                                             std::size_t source_size);
 
 /// 0, 1, ..., n-1.
 std::vector<std::size_t> iota(std::size_t n);

@@ -17,24 +17,26 @@ namespace {
 constexpr const char* kType = "lui_board";
 
 void require(bool ok, const char* field, const std::string& what, double value) {
-  if (!ok) throw ValidationError(kType, field, "must be " + what + " (got " + format_number(value) + ")");
+  if (!ok)
+    throw ValidationError(kType, field, "must be " + what + " (got " + format_number(value) + ")");
 }
 
 }  // namespace
 
 void LuiBoardParams::validate() const {
-  for (double w : weights) require(std::isfinite(w) && w >= 0, "weights", ">= 0 (the switch sets the sign)", w);
+  for (double w : weights)
+    require(std::isfinite(w) && w >= 0, "weights", ">= 0 (the switch sets the sign)", w);
   for (int s : signs) require(s == 1 || s == -1, "signs", "+1 or -1", s);
   require(std::isfinite(tau_syn) && tau_syn >= 0, "tau_syn", ">= 0 s", tau_syn);
   require(std::isfinite(tau_mem) && tau_mem > 0, "tau_mem", "> 0 s", tau_mem);
   require(std::isfinite(v_leak), "v_leak", "finite", v_leak);
   require(std::isfinite(dt) && dt > 0, "board_dt", "> 0 s", dt);
-  require(std::isfinite(weight_mismatch) && weight_mismatch >= 0, "weight_mismatch", ">= 0", weight_mismatch);
+  require(std::isfinite(weight_mismatch) && weight_mismatch >= 0, "weight_mismatch", ">= 0",
+          weight_mismatch);
   require(std::isfinite(charge_noise) && charge_noise >= 0, "charge_noise", ">= 0", charge_noise);
 }
 
-LuiBoard::LuiBoard(const LuiBoardParams& p)
-    : p_(p), rng_(derive_seed(p.seed, "lui_board")) {
+LuiBoard::LuiBoard(const LuiBoardParams& p) : p_(p), rng_(derive_seed(p.seed, "lui_board")) {
   p_.validate();
   Rng mismatch(derive_seed(p.seed, "weight_mismatch"));
   for (std::size_t i = 0; i < 3; ++i)
@@ -79,11 +81,11 @@ namespace {
 class LuiController final : public NodeModel {
  public:
   struct Config {
-    Eigen::Vector3d gains;            // u = -gains . z on the three dendrite inputs z
-    Eigen::Vector3i states;           // indices of z in the node's input
+    Eigen::Vector3d gains;   // u = -gains . z on the three dendrite inputs z
+    Eigen::Vector3i states;  // indices of z in the node's input
     std::size_t size_in = 3;
     double input_rate = 1e4, window = 0.5, period = 0.005, weight_scale = 1.0, force_scale = 1.0;
-    Eigen::Vector3d bias;             // added to each input after the sign, in state units
+    Eigen::Vector3d bias;  // added to each input after the sign, in state units
     LuiBoardParams board;
   };
 
@@ -119,8 +121,9 @@ class LuiController final : public NodeModel {
     return K;
   }
   std::string describe() const override {
-    return std::string(kType) + "(gains=[" + format_number(c_.gains[0]) + ", " + format_number(c_.gains[1]) + ", " +
-           format_number(c_.gains[2]) + "], input_rate=" + format_number(c_.input_rate) +
+    return std::string(kType) + "(gains=[" + format_number(c_.gains[0]) + ", " +
+           format_number(c_.gains[1]) + ", " + format_number(c_.gains[2]) +
+           "], input_rate=" + format_number(c_.input_rate) +
            ", window=" + format_number(c_.window) + ", period=" + format_number(c_.period) + ")";
   }
 
@@ -141,9 +144,10 @@ class LuiController final : public NodeModel {
       const double biased = sign * z[i] + c_.bias[i];
       // A spike train cannot have a negative rate; clipping it would silently break the decode.
       if (biased < 0)
-        throw SimulationError(std::string(kType) + ": at t = " + format_number(t) + " s input " + std::to_string(i) + " is " +
-                              format_number(sign * z[i]) + " after the sign, below -input_bias = " +
-                              format_number(-c_.bias[i]) + ", so its spike rate would be negative; raise input_bias");
+        throw SimulationError(std::string(kType) + ": at t = " + format_number(t) + " s input " +
+                              std::to_string(i) + " is " + format_number(sign * z[i]) +
+                              " after the sign, below -input_bias = " + format_number(-c_.bias[i]) +
+                              ", so its spike rate would be negative; raise input_bias");
       rates[static_cast<std::size_t>(i)] = c_.input_rate * biased;
     }
     const std::uint64_t count = board_.run(rates, c_.window);  // steps 3, 6
@@ -161,7 +165,8 @@ class LuiController final : public NodeModel {
 };
 
 Eigen::Vector3d three(const ParamValues& p, const std::string& name, const Eigen::VectorXd& v) {
-  if (v.size() != 3) p.fail(name, "needs 3 values (one per synaptic input), got " + std::to_string(v.size()));
+  if (v.size() != 3)
+    p.fail(name, "needs 3 values (one per synaptic input), got " + std::to_string(v.size()));
   return v;
 }
 
@@ -172,7 +177,8 @@ NodeModelPtr make_lui(const ParamValues& p, const NodeResolver& resolve) {
       if (p.has(design)) p.fail(design, "give either K or plant, Q and R, not both");
     c.gains = three(p, "K", p.vector("K"));
     c.states = {0, 1, 2};
-    if (p.has("states")) p.fail("states", "selects from a plant's state; with K the node's 3 inputs are the states");
+    if (p.has("states"))
+      p.fail("states", "selects from a plant's state; with K the node's 3 inputs are the states");
   } else {
     // Step 1: the gains of the LQR design, on the three states the dendrites read (the paper
     // leaves out x).
@@ -183,7 +189,8 @@ NodeModelPtr make_lui(const ParamValues& p, const NodeResolver& resolve) {
     for (int i = 0; i < 3; ++i) {
       const double s = states[i];
       if (!(s >= 0 && s < static_cast<double>(K.cols()) && s == std::floor(s)))
-        p.fail("states", "must be state indices in [0, " + std::to_string(K.cols()) + "), got " + format_number(s));
+        p.fail("states", "must be state indices in [0, " + std::to_string(K.cols()) + "), got " +
+                             format_number(s));
       c.states[i] = static_cast<int>(s);
       c.gains[i] = K(0, c.states[i]);
     }
@@ -195,9 +202,11 @@ NodeModelPtr make_lui(const ParamValues& p, const NodeResolver& resolve) {
   c.force_scale = p.positive("force_scale");
   const Eigen::VectorXd bias = p.vector("input_bias");
   c.bias = bias.size() == 1 ? Eigen::Vector3d::Constant(bias[0]) : three(p, "input_bias", bias);
-  if ((c.bias.array() < 0).any()) p.fail("input_bias", "must be >= 0 (it makes the input rates positive)");
+  if ((c.bias.array() < 0).any())
+    p.fail("input_bias", "must be >= 0 (it makes the input rates positive)");
   if (c.gains.dot(c.bias) == 0 && (c.bias.array() != 0).any())
-    p.fail("input_bias", "gives no net bias current (sum K_i b_i = 0); the board would fall silent near o = 0");
+    p.fail("input_bias",
+           "gives no net bias current (sum K_i b_i = 0); the board would fall silent near o = 0");
   // Step 1: potentiometers in proportion to |K|, the largest at 1 unless weight_scale says.
   const double largest = c.gains.cwiseAbs().maxCoeff();
   if (!(largest > 0)) p.fail(p.has("K") ? "K" : "plant", "all three gains are zero");
@@ -218,11 +227,12 @@ NodeModelPtr make_lui(const ParamValues& p, const NodeResolver& resolve) {
   // The count is decoded as a rate over the window, so the window must be whole board steps.
   const double steps = std::round(c.window / c.board.dt);
   if (!(steps >= 1) || std::abs(steps * c.board.dt - c.window) > 1e-9 * c.window)
-    p.fail("window", "must be a whole number of board steps of " + format_number(c.board.dt) + " s (got " +
-                         format_number(c.window) + " s)");
+    p.fail("window", "must be a whole number of board steps of " + format_number(c.board.dt) +
+                         " s (got " + format_number(c.window) + " s)");
   if (steps > 1e7)
-    p.fail("window", format_number(c.window) + " s is " + format_number(steps) +
-                         " board steps per inference (at most 1e7); lengthen board_dt or shorten the window");
+    p.fail("window",
+           format_number(c.window) + " s is " + format_number(steps) +
+               " board steps per inference (at most 1e7); lengthen board_dt or shorten the window");
   try {
     c.board.validate();
   } catch (const ValidationError& e) {
@@ -240,24 +250,37 @@ NodeModelType lui_board_node_type() {
   schema.push_back({"K", K::vector, WhenAbsent{"designed from plant, Q and R"},
                     "the 3 gains on the node's 3 inputs, instead of plant, Q and R"});
   schema.push_back({"states", K::vector, Default{Eigen::VectorXd(Eigen::Vector3d(1, 2, 3))},
-                    "with plant: the 3 state indices the dendrites read (the default: a cartpole's x_dot, theta, theta_dot)"});
-  schema.push_back({"input_rate", K::number, Default{d.input_rate}, "input spike rate per unit of (biased) state, Hz"});
-  schema.push_back({"input_bias", K::vector, Default{Eigen::VectorXd(Eigen::VectorXd::Constant(1, 2.0))},
-                    "added to each input after the sign so its rate is positive, state units (one number: to each)"});
+                    "with plant: the 3 state indices the dendrites read (the default: a cartpole's "
+                    "x_dot, theta, theta_dot)"});
+  schema.push_back({"input_rate", K::number, Default{d.input_rate},
+                    "input spike rate per unit of (biased) state, Hz"});
+  schema.push_back({"input_bias", K::vector,
+                    Default{Eigen::VectorXd(Eigen::VectorXd::Constant(1, 2.0))},
+                    "added to each input after the sign so its rate is positive, state units (one "
+                    "number: to each)"});
   schema.push_back({"window", K::number, Default{d.window}, "board time counted per inference, s"});
-  schema.push_back({"period", K::number, Default{d.period}, "simulated time between inferences, the force held, s"});
-  schema.push_back({"weight_scale", K::number, WhenAbsent{"1 / max |K|"}, "potentiometer weight per unit of |K|"});
-  schema.push_back({"force_scale", K::number, Default{d.force_scale}, "the off-chip output scaling (1: F = -K z)"});
-  schema.push_back({"tau_syn", K::number, Default{d.board.tau_syn}, "synaptic time constant, s (0 is a summing junction)"});
+  schema.push_back({"period", K::number, Default{d.period},
+                    "simulated time between inferences, the force held, s"});
+  schema.push_back({"weight_scale", K::number, WhenAbsent{"1 / max |K|"},
+                    "potentiometer weight per unit of |K|"});
+  schema.push_back({"force_scale", K::number, Default{d.force_scale},
+                    "the off-chip output scaling (1: F = -K z)"});
+  schema.push_back({"tau_syn", K::number, Default{d.board.tau_syn},
+                    "synaptic time constant, s (0 is a summing junction)"});
   schema.push_back({"tau_mem", K::number, Default{d.board.tau_mem}, "membrane time constant, s"});
-  schema.push_back({"v_leak", K::number, Default{d.board.v_leak}, "leak reversal in thresholds above reset"});
+  schema.push_back(
+      {"v_leak", K::number, Default{d.board.v_leak}, "leak reversal in thresholds above reset"});
   schema.push_back({"board_dt", K::number, Default{d.board.dt}, "the board's integration step, s"});
   schema.push_back({"weight_mismatch", K::number, Default{d.board.weight_mismatch},
                     "relative std of each potentiometer, drawn once"});
-  schema.push_back({"charge_noise", K::number, Default{d.board.charge_noise}, "membrane noise, thresholds per sqrt(s)"});
-  schema.push_back({"seed", K::integer, Default{static_cast<long long>(d.board.seed)}, "seed of the mismatch and noise"});
-  return node_model_type(kType, "the Lu.i single-neuron board in the paper's loop: outputs [force, board output rate in Hz]",
-                         std::move(schema), &make_lui);
+  schema.push_back({"charge_noise", K::number, Default{d.board.charge_noise},
+                    "membrane noise, thresholds per sqrt(s)"});
+  schema.push_back({"seed", K::integer, Default{static_cast<long long>(d.board.seed)},
+                    "seed of the mismatch and noise"});
+  return node_model_type(
+      kType,
+      "the Lu.i single-neuron board in the paper's loop: outputs [force, board output rate in Hz]",
+      std::move(schema), &make_lui);
 }
 
 }  // namespace nefsim::models

@@ -25,10 +25,11 @@ struct ProbeData {
   std::size_t size = 0;
   bool sparse = false;
   std::vector<double> t;
-  std::vector<double> values;              // dense: samples x size
-  std::vector<std::size_t> row_start{0};   // sparse: sample s is entries [row_start[s], row_start[s+1])
-  std::vector<std::uint32_t> index;        // sparse: ascending within a sample
-  std::vector<double> nonzero;             // sparse: the values at those indices
+  std::vector<double> values;  // dense: samples x size
+  // sparse: sample s is entries [row_start[s], row_start[s+1])
+  std::vector<std::size_t> row_start{0};
+  std::vector<std::uint32_t> index;  // sparse: ascending within a sample
+  std::vector<double> nonzero;       // sparse: the values at those indices
 
   std::size_t samples() const { return t.size(); }
   double at(std::size_t sample, std::size_t i) const {
@@ -45,7 +46,8 @@ struct ProbeData {
       return;
     }
     std::fill_n(out, size, 0.0);
-    for (std::size_t k = row_start[sample]; k < row_start[sample + 1]; ++k) out[index[k]] = nonzero[k];
+    for (std::size_t k = row_start[sample]; k < row_start[sample + 1]; ++k)
+      out[index[k]] = nonzero[k];
   }
   /// Reserves room for `samples` samples in all, so recording them does not allocate. A
   /// sparse probe guesses that a neuron fires about 1 step in 8; beyond that its entries grow
@@ -71,7 +73,8 @@ struct ProbeData {
     std::vector<double> r(size);
     for (std::size_t s = 0; s < samples(); ++s) {
       row(s, r.data());
-      for (std::size_t i = 0; i < size; ++i) m(static_cast<Eigen::Index>(s), static_cast<Eigen::Index>(i)) = r[i];
+      for (std::size_t i = 0; i < size; ++i)
+        m(static_cast<Eigen::Index>(s), static_cast<Eigen::Index>(i)) = r[i];
     }
     return m;
   }
@@ -124,7 +127,8 @@ class Backend {
  public:
   virtual ~Backend() = default;
   virtual std::string name() const = 0;
-  virtual std::unique_ptr<Simulator> compile(const BuiltModel& model, const BackendOptions& options) const = 0;
+  virtual std::unique_ptr<Simulator> compile(const BuiltModel& model,
+                                             const BackendOptions& options) const = 0;
   std::unique_ptr<Simulator> compile(const BuiltModel& model) const { return compile(model, {}); }
 };
 

@@ -32,8 +32,8 @@ struct BuiltEnsemble {
   Eigen::MatrixXd encoders;         // n x d, unit length
   Eigen::MatrixXd scaled_encoders;  // n x d: encoders * gain / radius, so J = bias + E x
   Eigen::VectorXd gain, bias, max_rates, intercepts;
-  Eigen::MatrixXd eval_points;      // m x d, in represented units (scaled by radius)
-  std::uint64_t seed = 0;           // the ensemble's own seed, derived from the network's
+  Eigen::MatrixXd eval_points;  // m x d, in represented units (scaled by radius)
+  std::uint64_t seed = 0;       // the ensemble's own seed, derived from the network's
 };
 
 struct BuiltNode {
@@ -45,18 +45,18 @@ struct BuiltNode {
 
 /// Where a connection writes to.
 enum class SinkKind {
-  ensemble,  // an ensemble's represented value (d dims), encoded into currents by the sink
-  neurons,   // the input currents of an ensemble's neurons (n), already scaled by gain
-  node,      // a node's input (size_in)
-  probe,     // a probe's recorded value
+  ensemble,       // an ensemble's represented value (d dims), encoded into currents by the sink
+  neurons,        // the input currents of an ensemble's neurons (n), already scaled by gain
+  node,           // a node's input (size_in)
+  probe,          // a probe's recorded value
   learning_rule,  // the error input of connection sink_index's learning rule (its post size)
 };
 
 struct SolveReport {
-  Eigen::VectorXd rmses;        // per decoded dimension, over the eval points
+  Eigen::VectorXd rmses;  // per decoded dimension, over the eval points
   double seconds = 0.0;
   std::size_t n_eval_points = 0;
-  std::string solver;           // "lstsq_l2(reg=0.1)"
+  std::string solver;  // "lstsq_l2(reg=0.1)"
   std::string method;
 };
 
@@ -67,7 +67,8 @@ struct DecodeProblem {
   Eigen::MatrixXd eval_points;  // m x d_pre, in represented units
   Eigen::MatrixXd targets;      // m x d_function
   SolverPtr solver;
-  Eigen::SparseMatrix<double> transform;  // sink_size x d_function: post rows scattered, neuron sinks' gains applied
+  // sink_size x d_function: post rows scattered, neuron sinks' gains applied
+  Eigen::SparseMatrix<double> transform;
 };
 
 // The kinds of connection, by what feeds the weights. Each is its own record, and a backend
@@ -147,13 +148,13 @@ struct BuiltProbe {
   /// straight from the neurons that fired; weights: a learning connection's matrix L,
   /// row-major (sample value r * n + j is post row r, pre neuron j).
   enum class Kind { connection, voltage, spikes, weights } kind = Kind::connection;
-  std::size_t size = 0;                    // values per sample
-  std::size_t period_steps = 1;            // sample every this many steps
-  std::size_t ensemble_index = 0;          // voltage and spike probes: the ensemble
-  std::vector<std::size_t> neuron_slice;   // voltage and spike probes: the neurons recorded
-  std::size_t connection_index = 0;        // weights probes: the learning connection
-  std::string target;                      // "b", "a.neurons", for headers and reports
-  std::string attr;                        // "decoded", "spikes", "voltage", "output", "weights"
+  std::size_t size = 0;                   // values per sample
+  std::size_t period_steps = 1;           // sample every this many steps
+  std::size_t ensemble_index = 0;         // voltage and spike probes: the ensemble
+  std::vector<std::size_t> neuron_slice;  // voltage and spike probes: the neurons recorded
+  std::size_t connection_index = 0;       // weights probes: the learning connection
+  std::string target;                     // "b", "a.neurons", for headers and reports
+  std::string attr;                       // "decoded", "spikes", "voltage", "output", "weights"
 };
 
 /// A control metric of a probed response, computed from the probes when a run ends.

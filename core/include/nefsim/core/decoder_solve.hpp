@@ -31,8 +31,9 @@ struct TuningCurves {
 
 /// Decoders (targets' columns x n) with A = rates(eval_points scaled_encoders' + bias).
 /// Throws what the solver throws.
-Eigen::MatrixXd solve_decoders(const Solver& solver, const TuningCurves& tuning, const Eigen::MatrixXd& eval_points,
-                               const Eigen::MatrixXd& targets, SolveInfo& info);
+Eigen::MatrixXd solve_decoders(const Solver& solver, const TuningCurves& tuning,
+                               const Eigen::MatrixXd& eval_points, const Eigen::MatrixXd& targets,
+                               SolveInfo& info);
 
 /// Solves each distinct problem once: a decoded connection and a probe on the same ensemble
 /// usually share eval points, targets and solver (Nengo keeps a decoder cache for the same
@@ -41,7 +42,8 @@ Eigen::MatrixXd solve_decoders(const Solver& solver, const TuningCurves& tuning,
 class DecoderCache {
  public:
   Eigen::MatrixXd solve(std::size_t ensemble, const Solver& solver, const TuningCurves& tuning,
-                        const Eigen::MatrixXd& eval_points, const Eigen::MatrixXd& targets, SolveInfo& info);
+                        const Eigen::MatrixXd& eval_points, const Eigen::MatrixXd& targets,
+                        SolveInfo& info);
 
  private:
   struct Entry {

@@ -49,7 +49,10 @@ class ModelFileError : public Error {
                  const std::string& message)
       : Error(file + ":" + std::to_string(line) + ":" + std::to_string(col) + ": " +
               (path.empty() ? std::string() : path + ": ") + message),
-        file_(file), line_(line), col_(col), path_(path) {}
+        file_(file),
+        line_(line),
+        col_(col),
+        path_(path) {}
   const std::string& file() const { return file_; }
   int line() const { return line_; }
   int col() const { return col_; }

@@ -16,7 +16,7 @@
 namespace nefsim {
 
 struct Pes {
-  double learning_rate = 1e-4;                     // Nengo's default
+  double learning_rate = 1e-4;                    // Nengo's default
   Synapse pre_synapse = Synapse::lowpass(0.005);  // Nengo's default
 
   /// Throws ValidationError("pes", ...) unless learning_rate is finite and >= 0.

@@ -33,7 +33,8 @@ class MembraneLif final : public NeuronType {
   std::map<std::string, double> params() const override;
   bool spiking() const override { return true; }
   bool multiple_spikes_per_step() const override { return true; }
-  /// amplitude / (tau_ref + tau_mem ln((V_inf - V_reset) / (V_inf - V_th))), V_inf = V_leak + J / g_leak.
+  /// amplitude / (tau_ref + tau_mem ln((V_inf - V_reset) / (V_inf - V_th))), V_inf = V_leak + J /
+  /// g_leak.
   double rate(double J) const override;
   void gain_bias(const Eigen::VectorXd& max_rates, const Eigen::VectorXd& intercepts,
                  Eigen::VectorXd& gain, Eigen::VectorXd& bias) const override;

@@ -13,8 +13,8 @@ namespace nefsim {
 double physical_memory_bytes();
 
 struct MemoryLimit {
-  double bytes = 0;   // 0: unknown
-  std::string what;   // "physical memory", "ulimit -v", "the cgroup's memory.max", ...
+  double bytes = 0;  // 0: unknown
+  std::string what;  // "physical memory", "ulimit -v", "the cgroup's memory.max", ...
 };
 /// The tightest limit on this process's memory.
 MemoryLimit memory_limit();

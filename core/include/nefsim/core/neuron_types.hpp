@@ -53,8 +53,9 @@ class NeuronType {
   /// out[i] = rate(J[i]) for i < n; overridden where a loop without virtual calls is faster.
   virtual void rates(const double* J, double* out, std::size_t n) const;
   /// Gain and bias such that rate(gain * x + bias) is 0 up to x = intercept and equals
-  /// max_rate at x = 1 for amplitude 1 (as in Nengo, amplitude scales the output afterwards). Throws ValidationError naming the first neuron whose values cannot
-  /// be met (object "neuron", attr "max_rates" or "intercepts").
+  /// max_rate at x = 1 for amplitude 1 (as in Nengo, amplitude scales the output afterwards).
+  /// Throws ValidationError naming the first neuron whose values cannot be met (object "neuron",
+  /// attr "max_rates" or "intercepts").
   virtual void gain_bias(const Eigen::VectorXd& max_rates, const Eigen::VectorXd& intercepts,
                          Eigen::VectorXd& gain, Eigen::VectorXd& bias) const = 0;
   /// The input current at which the neuron starts to fire: rate(J) > 0 exactly for J above it.

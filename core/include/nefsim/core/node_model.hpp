@@ -56,7 +56,8 @@ using NodeModelPtr = std::shared_ptr<const NodeModel>;
 /// A function of time only: out = f(t).
 using TimeFunction = std::function<void(double t, std::span<double> out)>;
 /// A function of time and input: out = f(t, in).
-using InputFunction = std::function<void(double t, std::span<const double> in, std::span<double> out)>;
+using InputFunction =
+    std::function<void(double t, std::span<const double> in, std::span<double> out)>;
 
 /// Constant output.
 NodeModelPtr constant_node(Eigen::VectorXd value);

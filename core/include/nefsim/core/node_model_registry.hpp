@@ -20,8 +20,10 @@ namespace nefsim {
 using NodeResolver = std::function<NodeModelPtr(const std::string& name, const ParamValues& from,
                                                 const std::string& param)>;
 
-using NodeModelFactory = std::function<NodeModelPtr(const ParamValues& params, const NodeResolver& resolve)>;
-using TransformDesignFactory = std::function<TransformDesignPtr(const ParamValues& params, const NodeResolver& resolve)>;
+using NodeModelFactory =
+    std::function<NodeModelPtr(const ParamValues& params, const NodeResolver& resolve)>;
+using TransformDesignFactory =
+    std::function<TransformDesignPtr(const ParamValues& params, const NodeResolver& resolve)>;
 
 struct NodeModelType {
   std::string name;
@@ -39,7 +41,8 @@ struct TransformDesignType {
 
 /// A type whose `make` reads an absent parameter as the schema's default, whoever built the
 /// values (the model-file loader, or a program or test calling `make` itself).
-NodeModelType node_model_type(std::string name, std::string doc, ParamSchema schema, NodeModelFactory make);
+NodeModelType node_model_type(std::string name, std::string doc, ParamSchema schema,
+                              NodeModelFactory make);
 TransformDesignType transform_design_type(std::string name, std::string doc, ParamSchema schema,
                                           TransformDesignFactory make);
 

@@ -26,8 +26,8 @@ enum class ParamKind {
 };
 
 class ParamValues;
-using ParamValue = std::variant<double, long long, bool, std::string, Eigen::VectorXd, Eigen::MatrixXd,
-                                std::vector<ParamValues>>;
+using ParamValue = std::variant<double, long long, bool, std::string, Eigen::VectorXd,
+                                Eigen::MatrixXd, std::vector<ParamValues>>;
 
 /// The value an optional parameter reads as when the model file leaves it out.
 struct Default {
@@ -40,18 +40,20 @@ struct WhenAbsent {
 
 struct ParamSpec {
   /// Required, or optional with neither a default nor a stated meaning of its absence.
-  ParamSpec(std::string name, ParamKind kind, bool required, std::string doc, std::vector<ParamSpec> fields = {});
-  /// Optional, read as `d.value` when absent; throws nefsim::Error when that value is not of `kind`.
+  ParamSpec(std::string name, ParamKind kind, bool required, std::string doc,
+            std::vector<ParamSpec> fields = {});
+  /// Optional, read as `d.value` when absent; throws nefsim::Error when that value is not of
+  /// `kind`.
   ParamSpec(std::string name, ParamKind kind, Default d, std::string doc);
   /// Optional without a default: the model tells absence apart (`ParamValues::has`).
   ParamSpec(std::string name, ParamKind kind, WhenAbsent absent, std::string doc);
   std::string name;
   ParamKind kind = ParamKind::number;
-  bool required = false;     // else optional: absent unless the model file sets it
+  bool required = false;                    // else optional: absent unless the model file sets it
   std::optional<ParamValue> default_value;  // optional only: what an absent parameter reads as
-  std::string absent;        // optional without a default: what leaving it out means
-  std::string doc;           // one line for docs and error messages
-  std::vector<ParamSpec> fields;  // records only
+  std::string absent;                       // optional without a default: what leaving it out means
+  std::string doc;                          // one line for docs and error messages
+  std::vector<ParamSpec> fields;            // records only
 };
 using ParamSchema = std::vector<ParamSpec>;
 
@@ -61,7 +63,8 @@ using ParamSchema = std::vector<ParamSpec>;
 class ParamValues {
  public:
   ParamValues() = default;
-  ParamValues(std::string object, std::string prefix = "") : object_(std::move(object)), prefix_(std::move(prefix)) {}
+  ParamValues(std::string object, std::string prefix = "")
+      : object_(std::move(object)), prefix_(std::move(prefix)) {}
 
   void set(const std::string& name, ParamValue v) { values_[name] = std::move(v); }
   /// Whether the parameter is given (a default does not count).

@@ -38,8 +38,7 @@ class Solver {
   /// Decoders (n x d) for targets Y (m x d).
   virtual Eigen::MatrixXd solve(const ActivitySource& A, const Eigen::MatrixXd& Y,
                                 SolveInfo& info) const = 0;
-  Eigen::MatrixXd solve(const Eigen::MatrixXd& A, const Eigen::MatrixXd& Y,
-                        SolveInfo& info) const {
+  Eigen::MatrixXd solve(const Eigen::MatrixXd& A, const Eigen::MatrixXd& Y, SolveInfo& info) const {
     return solve(activities_from(A), Y, info);
   }
   virtual std::string name() const = 0;

@@ -23,8 +23,9 @@ struct ValueFunction {
 /// A function with the same output size as its input.
 ValueFunction elementwise_function(std::string name, std::function<double(double)> f);
 /// A function with a fixed output size.
-ValueFunction fixed_size_function(std::string name, std::size_t size_out,
-                                  std::function<void(std::span<const double>, std::span<double>)> f);
+ValueFunction fixed_size_function(
+    std::string name, std::size_t size_out,
+    std::function<void(std::span<const double>, std::span<double>)> f);
 
 /// The named functions of model files: identity, zero, negative, square, cube, abs, sin, cos,
 /// tanh (elementwise), product and sum (of all inputs, one output). Throws ValidationError

@@ -13,7 +13,8 @@
 namespace nefsim::frontend {
 
 struct BuildOptions {
-  BuildOptions(double step = 0.001, std::string cache = {}) : dt(step), decoder_cache(std::move(cache)) {}
+  BuildOptions(double step = 0.001, std::string cache = {})
+      : dt(step), decoder_cache(std::move(cache)) {}
   double dt;
   /// A folder of decoders solved before (see src/decoder_store.hpp); empty: none.
   std::string decoder_cache;

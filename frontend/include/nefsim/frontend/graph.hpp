@@ -16,9 +16,9 @@ namespace nefsim::frontend {
 /// A connection end or probe target resolved against the network.
 struct ResolvedEnd {
   Endpoint::Kind kind = Endpoint::Kind::node;
-  std::size_t index = 0;              // into network.ensembles() or network.nodes()
-  std::size_t full_size = 0;          // d, n_neurons, size_out (pre/probe) or size_in (post)
-  std::vector<std::size_t> indices;   // the selected entries, explicit even for "all"
+  std::size_t index = 0;             // into network.ensembles() or network.nodes()
+  std::size_t full_size = 0;         // d, n_neurons, size_out (pre/probe) or size_in (post)
+  std::vector<std::size_t> indices;  // the selected entries, explicit even for "all"
 };
 
 struct GraphCheck {

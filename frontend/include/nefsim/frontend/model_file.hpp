@@ -18,7 +18,7 @@
 namespace nefsim::frontend {
 
 struct RunSettings {
-  double dt = 0.001;                // Nengo's default step
+  double dt = 0.001;               // Nengo's default step
   std::optional<double> duration;  // seconds; required by `nefsim run` from file or flag
 };
 
@@ -35,7 +35,8 @@ struct ModelFile {
 ModelFile load_model_file(const std::string& path, const NodeModelRegistry& registry,
                           const std::vector<Override>& overrides = {});
 /// The same from text; `file_name` is used in error messages.
-ModelFile parse_model_text(const std::string& text, const std::string& file_name, const NodeModelRegistry& registry,
+ModelFile parse_model_text(const std::string& text, const std::string& file_name,
+                           const NodeModelRegistry& registry,
                            const std::vector<Override>& overrides = {});
 
 }  // namespace nefsim::frontend

@@ -70,7 +70,11 @@ struct Endpoint {
   /// "a", "a.neurons", "stim[1]", "learned.learning_rule".
   std::string describe() const;
   /// The same endpoint restricted to some indices.
-  Endpoint operator[](Slice s) const { Endpoint e = *this; e.slice = std::move(s); return e; }
+  Endpoint operator[](Slice s) const {
+    Endpoint e = *this;
+    e.slice = std::move(s);
+    return e;
+  }
 };
 
 /// A linear transform: a scalar, a diagonal (vector), a dense matrix, a sparse matrix
@@ -85,7 +89,11 @@ struct Transform {
   TransformDesignPtr design;
 
   static Transform identity() { return {}; }
-  static Transform of(double s) { Transform t; t.scalar = s; return t; }
+  static Transform of(double s) {
+    Transform t;
+    t.scalar = s;
+    return t;
+  }
   static Transform diag(Eigen::VectorXd d);
   static Transform matrix(Eigen::MatrixXd m);
   static Transform sparse_matrix(Eigen::SparseMatrix<double> m);
@@ -102,9 +110,9 @@ class Ensemble {
   Ensemble(std::string name, int n_neurons, int dimensions);
   const std::string& name() const { return name_; }
 
-  Ensemble& n_neurons(int n);            // >= 1
-  Ensemble& dimensions(int d);           // >= 1
-  Ensemble& radius(double r);            // > 0
+  Ensemble& n_neurons(int n);   // >= 1
+  Ensemble& dimensions(int d);  // >= 1
+  Ensemble& radius(double r);   // > 0
   Ensemble& neuron(NeuronTypePtr t);
   Ensemble& encoders(DistributionPtr d);
   Ensemble& intercepts(DistributionPtr d);
@@ -116,9 +124,12 @@ class Ensemble {
   Ensemble& gain(DistributionPtr d);
   Ensemble& bias(DistributionPtr d);
   Ensemble& eval_points(DistributionPtr d);
-  Ensemble& n_eval_points(int n);        // >= 1
+  Ensemble& n_eval_points(int n);  // >= 1
   Ensemble& seed(std::uint64_t s);
-  Ensemble& location(SourceLocation loc) { loc_ = std::move(loc); return *this; }
+  Ensemble& location(SourceLocation loc) {
+    loc_ = std::move(loc);
+    return *this;
+  }
 
   std::size_t n_neurons() const { return n_neurons_; }
   std::size_t dimensions() const { return dimensions_; }
@@ -167,7 +178,10 @@ class Node {
   const NodeModelPtr& model() const { return model_; }
   std::size_t size_in() const { return model_->size_in(); }
   std::size_t size_out() const { return model_->size_out(); }
-  Node& location(SourceLocation loc) { loc_ = std::move(loc); return *this; }
+  Node& location(SourceLocation loc) {
+    loc_ = std::move(loc);
+    return *this;
+  }
   const SourceLocation& location() const { return loc_; }
 
   operator Endpoint() const { return {Endpoint::Kind::node, name_, {}}; }
@@ -195,7 +209,10 @@ class Connection {
   /// Learn the decoders online with PES; the error arrives through connections whose post is
   /// learning_rule_input(). Needs an ensemble (decoded) pre, and (checked at build) a name.
   Connection& learning_rule(Pes rule);
-  Connection& location(SourceLocation loc) { loc_ = std::move(loc); return *this; }
+  Connection& location(SourceLocation loc) {
+    loc_ = std::move(loc);
+    return *this;
+  }
 
   const Endpoint& pre() const { return pre_; }
   const Endpoint& post() const { return post_; }
@@ -238,7 +255,10 @@ class Probe {
   Probe& synapse(Synapse s);
   Probe& sample_every(double seconds);  // > 0; a whole number of steps at build
   Probe& solver(SolverPtr s);
-  Probe& location(SourceLocation loc) { loc_ = std::move(loc); return *this; }
+  Probe& location(SourceLocation loc) {
+    loc_ = std::move(loc);
+    return *this;
+  }
 
   const Endpoint& target() const { return target_; }
   Attr attr() const { return attr_; }
@@ -267,13 +287,20 @@ class Metric {
   Metric(std::string name, std::string signal);
   const std::string& name() const { return name_; }
   /// Which value of the signal probe is the regulated response (default 0).
-  Metric& index(std::size_t i) { index_ = i; return *this; }
+  Metric& index(std::size_t i) {
+    index_ = i;
+    return *this;
+  }
   /// The probe holding the control signal, for the integral of squared control (ISC).
   Metric& control(std::string probe, std::size_t index = 0);
-  Metric& reference(double r);        // finite; default 0
-  Metric& band(double b);             // settling band, a fraction in (0, 1); default 0.05
-  Metric& steady_fraction(double f);  // the final fraction for the steady-state error, (0, 1]; default 0.1
-  Metric& location(SourceLocation loc) { loc_ = std::move(loc); return *this; }
+  Metric& reference(double r);  // finite; default 0
+  Metric& band(double b);       // settling band, a fraction in (0, 1); default 0.05
+  // the final fraction for the steady-state error, (0, 1]; default 0.1
+  Metric& steady_fraction(double f);
+  Metric& location(SourceLocation loc) {
+    loc_ = std::move(loc);
+    return *this;
+  }
 
   const std::string& signal() const { return signal_; }
   std::size_t index() const { return index_; }

@@ -19,21 +19,22 @@
 namespace nefsim::models {
 
 struct Link {
-  double mass = 1.0;      // kg, the bob at the link's end
-  double length = 1.0;    // m
-  double damping = 0.0;   // N m s / rad, viscous, on the joint's relative angular velocity
+  double mass = 1.0;     // kg, the bob at the link's end
+  double length = 1.0;   // m
+  double damping = 0.0;  // N m s / rad, viscous, on the joint's relative angular velocity
 };
 
 struct CartPendulumParams {
-  double cart_mass = 1.0;       // kg
-  double cart_damping = 0.0;    // N s / m, viscous friction of the cart on its rail
-  double gravity = 9.81;        // m / s^2
+  double cart_mass = 1.0;     // kg
+  double cart_damping = 0.0;  // N s / m, viscous friction of the cart on its rail
+  double gravity = 9.81;      // m / s^2
   std::vector<Link> links{Link{}};
-  Eigen::VectorXd initial_state;  // 2(n+1) values; zeros when empty
-  int substeps = 1;               // RK4 steps per simulator step
+  Eigen::VectorXd initial_state;      // 2(n+1) values; zeros when empty
+  int substeps = 1;                   // RK4 steps per simulator step
   std::optional<double> force_limit;  // |F| is clipped to this (N)
   std::optional<double> rail_limit;   // |x| beyond this (m) fails the run
-  std::optional<double> fall_angle = std::numbers::pi / 2;  // |theta_i| beyond this (rad) fails the run
+  // |theta_i| beyond this (rad) fails the run
+  std::optional<double> fall_angle = std::numbers::pi / 2;
 
   std::size_t links_count() const { return links.size(); }
   std::size_t state_size() const { return 2 * (links.size() + 1); }

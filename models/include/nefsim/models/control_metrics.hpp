@@ -19,12 +19,12 @@ struct MetricOptions {
 // response that starts at its reference (a cart regulated to where it starts); the four
 // integral ones are defined for every response.
 struct ControlMetrics {
-  std::optional<double> rise_time;          // s; none when the response never crosses 10 % of the deviation
+  std::optional<double> rise_time;  // s; none when the response never crosses 10 % of the deviation
   std::optional<double> overshoot_percent;  // peak excursion past r, % of the initial deviation
   std::optional<double> settling_time;      // s from t0; none when it never stays in the band
   double steady_state_error = 0.0;
   double iae = 0.0, itae = 0.0;
-  std::optional<double> isc;             // only with a control signal
+  std::optional<double> isc;  // only with a control signal
 };
 
 /// t ascending, y and u the same length as t (u may be empty). Throws nefsim::Error on

@@ -9,7 +9,8 @@
 namespace nefsim::models {
 
 /// Throws ValidationError unless size >= 1 and open_at < close_at.
-NodeModelPtr gate_node(std::size_t size, double open_at, double close_at = std::numeric_limits<double>::infinity());
+NodeModelPtr gate_node(std::size_t size, double open_at,
+                       double close_at = std::numeric_limits<double>::infinity());
 NodeModelType gate_node_type();
 
 }  // namespace nefsim::models

@@ -10,9 +10,9 @@
 namespace nefsim::models {
 
 struct LinearModel {
-  Eigen::MatrixXd A;                    // n x n
-  Eigen::MatrixXd B;                    // n x m
-  std::vector<std::string> state_names; // n labels, e.g. "x", "x_dot", "theta1", ...
+  Eigen::MatrixXd A;                     // n x n
+  Eigen::MatrixXd B;                     // n x m
+  std::vector<std::string> state_names;  // n labels, e.g. "x", "x_dot", "theta1", ...
   Eigen::Index states() const { return A.rows(); }
   Eigen::Index inputs() const { return B.cols(); }
 };

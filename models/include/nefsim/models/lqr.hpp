@@ -20,17 +20,17 @@ struct Controllability {
 Controllability check_controllability(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B);
 
 struct CareSolution {
-  Eigen::MatrixXd P;          // symmetric positive semi-definite, stabilizing
-  double residual = 0.0;      // ||A'P + PA - PBR^-1B'P + Q||_F / max(1, ||Q||_F)
-  int iterations = 0;         // sign-function iterations plus accepted Newton-Kleinman steps
+  Eigen::MatrixXd P;      // symmetric positive semi-definite, stabilizing
+  double residual = 0.0;  // ||A'P + PA - PBR^-1B'P + Q||_F / max(1, ||Q||_F)
+  int iterations = 0;     // sign-function iterations plus accepted Newton-Kleinman steps
 };
 /// Solves the CARE. Throws nefsim::Error naming the cause when no stabilizing solution exists
 /// (uncontrollable unstable mode, R not positive definite, Q not symmetric PSD, sizes).
-CareSolution solve_care(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B, const Eigen::MatrixXd& Q,
-                        const Eigen::MatrixXd& R);
+CareSolution solve_care(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B,
+                        const Eigen::MatrixXd& Q, const Eigen::MatrixXd& R);
 
 struct LqrDesign {
-  Eigen::MatrixXd K;               // m x n, u = -K x
+  Eigen::MatrixXd K;  // m x n, u = -K x
   Eigen::MatrixXd P;
   Eigen::VectorXcd closed_loop_poles;  // eigenvalues of A - B K
   double residual = 0.0;

@@ -4,9 +4,9 @@
 
 #include <Eigen/Dense>
 
+#include "nefsim/core/node_model_registry.hpp"
 #include "nefsim/core/parameters.hpp"
 #include "nefsim/models/lqr.hpp"
-#include "nefsim/core/node_model_registry.hpp"
 #include "nefsim/models/plant.hpp"
 
 namespace nefsim::models {
@@ -29,7 +29,8 @@ LqrDesign design_lqr(const ParamValues& p, const NodeResolver& resolve);
 /// spiking ensemble to represent the command u = -K x. Q and R are checked here (sizes,
 /// symmetry, definiteness; a ValidationError naming "lqr.Q" or "lqr.R"); the Riccati equation
 /// is solved when the model is built, and the build reports K under `gains`.
-TransformDesignPtr lqr_transform(std::shared_ptr<const Plant> plant, const Eigen::MatrixXd& Q, const Eigen::MatrixXd& R);
+TransformDesignPtr lqr_transform(std::shared_ptr<const Plant> plant, const Eigen::MatrixXd& Q,
+                                 const Eigen::MatrixXd& R);
 /// `transform: {lqr: {plant, Q, R}}` in a model file.
 TransformDesignType lqr_transform_type();
 

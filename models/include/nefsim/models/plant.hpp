@@ -19,8 +19,8 @@ class Plant : public NodeModel {
 #include <memory>
 #include <string>
 
-#include "nefsim/core/parameters.hpp"
 #include "nefsim/core/node_model_registry.hpp"
+#include "nefsim/core/parameters.hpp"
 
 namespace nefsim::models {
 

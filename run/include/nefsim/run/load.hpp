@@ -9,7 +9,8 @@
 
 namespace nefsim {
 
-frontend::ModelFile load_model_file(const std::string& path, const std::vector<frontend::Override>& overrides = {});
+frontend::ModelFile load_model_file(const std::string& path,
+                                    const std::vector<frontend::Override>& overrides = {});
 frontend::ModelFile parse_model_text(const std::string& text, const std::string& file_name,
                                      const std::vector<frontend::Override>& overrides = {});
 

@@ -18,7 +18,8 @@ void prepare_output_folder(const std::string& dir);
 
 /// Writes the run's files into `dir` (prepared or not): the probe CSVs unless
 /// options.probe_files is false, the tuning curves, then summary.json.
-void write_run_folder(const std::string& dir, const RunReport& report, const SummaryOptions& options = {});
+void write_run_folder(const std::string& dir, const RunReport& report,
+                      const SummaryOptions& options = {});
 
 /// DIR/<name>.csv with header "t,<name>[0],..." and one row per sample.
 void write_probe_csv(const std::string& dir, const ProbeData& probe);

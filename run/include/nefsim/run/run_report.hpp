@@ -30,7 +30,7 @@ struct EnsembleReport {
 /// A decoded connection's solve: the backend's own where it solved again (the loihi backend,
 /// against the chip's tuning curves), else the build's.
 struct DecoderReport {
-  std::string connection;     // its label
+  std::string connection;  // its label
   SolveReport solve;
   bool into_probe = false;    // a probe's decoders (a decoded-value probe)
   bool by_backend = false;    // solved again by the backend
@@ -39,13 +39,13 @@ struct DecoderReport {
 
 struct MetricReport {
   std::string name;
-  std::string signal;                  // the probes it was computed from
+  std::string signal;  // the probes it was computed from
   std::size_t index = 0;
   std::optional<std::string> control;
   std::size_t control_index = 0;
-  models::MetricOptions options;       // with the defaults filled in
+  models::MetricOptions options;  // with the defaults filled in
   std::optional<models::ControlMetrics> metrics;
-  std::string error;                   // why there are none (no samples before a failure, say)
+  std::string error;  // why there are none (no samples before a failure, say)
 };
 
 /// What one probe holds, for figures: its target, kind and the labels and units of its values.
@@ -54,7 +54,7 @@ struct ProbeInfo {
   std::size_t size = 0;
   double sample_every = 0;
   std::vector<std::string> labels, units;
-  std::string ensemble;  // spike and voltage probes
+  std::string ensemble;                                      // spike and voltage probes
   std::optional<std::pair<std::size_t, std::size_t>> shape;  // a weights probe: [rows, pre neurons]
 };
 
@@ -89,7 +89,7 @@ struct CpuFigures {
 };
 
 struct RunReport {
-  std::string model;  // what ran: a model file's path, or the name a program gave
+  std::string model;                   // what ran: a model file's path, or the name a program gave
   std::vector<std::string> overrides;  // "path=value", as applied to the model file
   std::string sweep_row;               // RunOptions::sweep_row: the sweep row it ran as, or ""
   std::string backend, status = "ok";  // "ok", or "failed: <why>"

@@ -36,7 +36,7 @@ struct RunOptions {
   /// Seconds to simulate, for run(); a whole number of steps of dt.
   std::optional<double> duration;
   std::string backend = "reference";
-  std::string chip;           // the loihi backends' chip profile: loihi1 (default) or a profile file
+  std::string chip;  // the loihi backends' chip profile: loihi1 (default) or a profile file
   std::string decoder_cache;  // a folder of decoders solved by earlier builds; empty: none
   /// The CPU's thermal design power in watts, for the CPU energy estimate. 65 W is a desktop
   /// processor's; pass your CPU's.

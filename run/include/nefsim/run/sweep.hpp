@@ -27,7 +27,7 @@ struct SweepOptions {
   bool keep_runs = false;  // keep out_dir/runs/<row>/ (or the spec's keep_runs)
   std::string executable;  // the nefsim executable that runs each row
   std::optional<double> timeout_seconds;  // per row; overrides the spec's timeout
-  bool restart = false;    // forget the earlier sweep in out_dir: every row runs
+  bool restart = false;                   // forget the earlier sweep in out_dir: every row runs
 };
 
 struct SweepResult {

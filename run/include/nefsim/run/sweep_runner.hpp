@@ -53,8 +53,9 @@ std::vector<std::string> row_command(const SweepSpec& spec, const SweepRow& row)
 /// Returns 0, or the signal that stopped the sweep (SIGTERM, SIGINT, SIGHUP): the rows still
 /// running were killed and stay not done. Throws nefsim::Error when a child cannot be started
 /// (and whatever `finished` throws), after killing the rows that run.
-int run_rows(const SweepSpec& spec, const std::vector<SweepRow>& rows, std::vector<RowResult>& results,
-             const RowRunOptions& options, const std::function<void(std::size_t)>& finished);
+int run_rows(const SweepSpec& spec, const std::vector<SweepRow>& rows,
+             std::vector<RowResult>& results, const RowRunOptions& options,
+             const std::function<void(std::size_t)>& finished);
 
 /// The folder of row i under out_dir.
 std::string row_dir(const std::string& out_dir, std::size_t i);

@@ -44,7 +44,7 @@ struct PaperTable {
 };
 
 struct SweepSpec {
-  std::string file;        // the spec's path, for messages
+  std::string file;  // the spec's path, for messages
   /// The base model, resolved against the spec's folder; `model: [a.yaml, b.yaml]` makes the
   /// model files an axis of their own, the slowest, in a column "model".
   std::vector<std::string> models;

@@ -24,18 +24,18 @@
 #include <memory>
 
 #include "nefsim/core/neuron_types.hpp"
-#include "nefsim/core/rng.hpp"
 #include "nefsim/core/node_model_registry.hpp"
+#include "nefsim/core/rng.hpp"
 
 namespace nefsim::models {
 
 struct LuiBoardParams {
   std::array<double, 3> weights{1.0, 1.0, 1.0};  // potentiometer settings, >= 0
   std::array<int, 3> signs{1, 1, 1};             // sign switches, +1 or -1
-  double tau_syn = 0.001;    // s, synaptic time constant (0: summing junction)
-  double tau_mem = 100.0;    // s, membrane time constant C / g_leak
-  double v_leak = 0.0;       // leak reversal, in thresholds above V_reset
-  double dt = 1e-4;          // s, the board's integration step
+  double tau_syn = 0.001;                        // s, synaptic time constant (0: summing junction)
+  double tau_mem = 100.0;                        // s, membrane time constant C / g_leak
+  double v_leak = 0.0;                           // leak reversal, in thresholds above V_reset
+  double dt = 1e-4;                              // s, the board's integration step
   double weight_mismatch = 0.0;  // relative standard deviation of each weight, drawn once
   double charge_noise = 0.0;     // thresholds per sqrt(s): white noise current on the membrane
   std::uint64_t seed = 0;        // for the mismatch and the noise
