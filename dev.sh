@@ -12,8 +12,9 @@
 #                            into build-fuzz/ and run each for SECONDS (default 60; 0: replay
 #                            the corpus and saved bug inputs only, as CI does)
 #   ./dev.sh format          rewrite every C++ file of the project in place with .clang-format
-#   ./dev.sh lint            fail if a C++ file is not formatted (listing them), then run
-#                            clang-tidy's checks (.clang-tidy) over every translation unit
+#   ./dev.sh format-check    fail if a C++ file is not formatted, listing them (CI runs this)
+#   ./dev.sh lint            format-check, then clang-tidy's checks (.clang-tidy) over every
+#                            translation unit
 set -euo pipefail
 cd "$(dirname "$0")"
 
@@ -45,6 +46,19 @@ cpp_files() {
     git ls-files --cached --others --exclude-standard -- "${dirs[@]}" | grep -E '\.(cpp|hpp|h)$'
   else
     find "${dirs[@]}" -type f \( -name '*.cpp' -o -name '*.hpp' -o -name '*.h' \) | sort
+  fi
+}
+
+# Fails listing every C++ file the formatter would change.
+check_format() {
+  local unformatted=()
+  while read -r f; do
+    clang-format --dry-run --Werror "$f" >/dev/null 2>&1 || unformatted+=("$f")
+  done < <(cpp_files)
+  if ((${#unformatted[@]})); then
+    printf '  %s\n' "${unformatted[@]}"
+    echo "dev.sh: ${#unformatted[@]} files are not formatted (./dev.sh format rewrites them)"
+    return 1
   fi
 }
 
@@ -136,21 +150,18 @@ case "${1:-}" in
     install_missing
     cpp_files | xargs -r clang-format -i
     ;;
+  format-check)
+    packages=(clang-format)
+    install_missing
+    check_format
+    ;;
   lint)
     packages+=(clang-format clang-tidy)
     install_missing
-    # Formatting first, listing every file the formatter would change; clang-tidy runs either
-    # way, so that one run shows both, and the command fails at the end.
+    # Formatting first; clang-tidy runs either way, so that one run shows both, and the command
+    # fails at the end.
     failed=()
-    unformatted=()
-    while read -r f; do
-      clang-format --dry-run --Werror "$f" >/dev/null 2>&1 || unformatted+=("$f")
-    done < <(cpp_files)
-    if ((${#unformatted[@]})); then
-      printf '  %s\n' "${unformatted[@]}"
-      echo "dev.sh: ${#unformatted[@]} files are not formatted (./dev.sh format rewrites them)"
-      failed+=(format)
-    fi
+    check_format || failed+=(format)
     # clang-tidy reads the compile commands of a build of its own, configured but not built:
     # build/'s commands include GCC's precompiled headers, which clang cannot read, so this one
     # turns them off. It has every target but the fuzz targets (clang-only; their entry
@@ -164,7 +175,7 @@ case "${1:-}" in
     fi
     ;;
   *)
-    echo "usage: ./dev.sh example|test|test-fast|test-sanitize|bench|fuzz [SECONDS]|format|lint" >&2
+    echo "usage: ./dev.sh example|test|test-fast|test-sanitize|bench|fuzz [SECONDS]|format|format-check|lint" >&2
     exit 2
     ;;
 esac

@@ -36,7 +36,7 @@ class Scratch {
   }
   // `bytes` as the file `name` in the folder; its path.
   std::string write(const std::string& name, std::string_view bytes) const {
-    const std::string path = (dir_ / name).string();
+    std::string path = (dir_ / name).string();
     std::FILE* f = std::fopen(path.c_str(), "wb");
     if (!f || std::fwrite(bytes.data(), 1, bytes.size(), f) != bytes.size() || std::fclose(f) != 0)
       throw std::runtime_error("fuzz: cannot write " + path);

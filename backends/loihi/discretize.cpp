@@ -165,8 +165,9 @@ DiscreteSynapse discretize_weights(const Eigen::Ref<const Eigen::MatrixXd>& W, d
   for (Eigen::Index r = 0; r < W.rows(); ++r)
     for (Eigen::Index c = 0; c < W.cols(); ++c) {
       const double w = W(r, c);
-      const double mant = std::clamp(std::round(w * q_per_w / unit), -double(kWeightMantissaMax),
-                                     double(kWeightMantissaMax));
+      const double mant =
+          std::clamp(std::round(w * q_per_w / unit), -static_cast<double>(kWeightMantissaMax),
+                     static_cast<double>(kWeightMantissaMax));
       const std::int32_t q = round_to_int(mant * unit);
       ds.weights[static_cast<std::size_t>(r * W.cols() + c)] = q;
       if (w != 0.0 && q == 0) ++ds.zeroed;

@@ -119,7 +119,7 @@ class Lowering {
     const ChipNeuron ifn = chip_integrate_and_fire(dt);
     double net = 0.0;
     for (int p = 0; p < kDecodePairs; ++p) {
-      const double f = p / double(kDecodePairs - 1);
+      const double f = p / static_cast<double>(kDecodePairs - 1);
       const double c = kDecodeInterceptLow + f * (kDecodeInterceptHigh - kDecodeInterceptLow);
       const double r = kDecodeRateLow + f * (kDecodeRateHigh - kDecodeRateLow);
       dn_gain_[p] = r / (1.0 - c);
@@ -254,7 +254,7 @@ class Lowering {
   // The host's side of a connection that reads the chip's outputs [slot, slot + size): from
   // the chip node (numbered in finish_host) through W, with the connection's sink and synapse.
   BuiltConnection from_chip(const BuiltConnection& c, std::size_t slot, std::size_t size,
-                            Eigen::SparseMatrix<double> W) const {
+                            const Eigen::SparseMatrix<double>& W) const {
     NodeConnection source{npos, std::vector<std::size_t>(size), {}};
     for (std::size_t k = 0; k < size; ++k) source.slice[k] = slot + k;
     BuiltConnection h;
@@ -262,7 +262,7 @@ class Lowering {
     h.kind = std::move(source);
     h.sink = c.sink;
     h.sink_index = host_sink_index(c);
-    h.weights = std::move(W);
+    h.weights = W;  // Eigen's SparseMatrix has no move assignment
     h.synapse = c.synapse;
     h.delay_steps = c.delay_steps;
     return h;
@@ -356,7 +356,7 @@ class Lowering {
   Eigen::MatrixXd resolve(std::size_t ci, const DecodedConnection& d) {
     const auto& prob = *d.problem;
     SolveInfo info;
-    const Eigen::MatrixXd D = chip_decoders(m_.connections[ci], d, prob.targets, info);
+    Eigen::MatrixXd D = chip_decoders(m_.connections[ci], d, prob.targets, info);
     chip_.solves[ci] =
         SolveReport{info.rmses, info.seconds, static_cast<std::size_t>(prob.eval_points.rows()),
                     prob.solver->describe(), info.method};
@@ -465,7 +465,7 @@ class Lowering {
     Eigen::SparseMatrix<double> W(static_cast<Eigen::Index>(sink_size),
                                   static_cast<Eigen::Index>(d));
     W.setFromTriplets(trip.begin(), trip.end());
-    BuiltConnection h = from_chip(c, slot, d, std::move(W));
+    BuiltConnection h = from_chip(c, slot, d, W);
     if (c.sink == SinkKind::ensemble) host_input(h, ci);
     else chip_.host.connections.push_back(std::move(h));
   }
@@ -487,8 +487,8 @@ class Lowering {
     BuiltConnection& h = chip_.host.connections.back();
     h.sink = SinkKind::node;
     h.sink_index = npos;
-    error_hosts_.push_back(
-        {chip_.host.connections.size() - 1, chip_.learning[learning_of_[c.sink_index]].error_slot});
+    error_hosts_.emplace_back(chip_.host.connections.size() - 1,
+                              chip_.learning[learning_of_[c.sink_index]].error_slot);
   }
 
   // Node -> ensemble: the host applies transform, function, synapse and 1/radius, then

@@ -53,7 +53,7 @@ ParamSpec::ParamSpec(std::string name_, ParamKind kind_, WhenAbsent absent_, std
 
 ParamValues ParamValues::with_schema(const ParamSchema& schema) const {
   ParamValues out = *this;
-  out.schema_ = schema;
+  out.schema_ = std::make_shared<const ParamSchema>(schema);
   for (const ParamSpec& s : schema) {
     const auto it = out.values_.find(s.name);
     if (s.kind != ParamKind::records || it == out.values_.end()) continue;
@@ -69,8 +69,9 @@ void ParamValues::fail(const std::string& name, const std::string& message) cons
 
 const ParamValue* ParamValues::find(const std::string& name) const {
   if (const auto it = values_.find(name); it != values_.end()) return &it->second;
-  for (const ParamSpec& s : schema_)
-    if (s.name == name && s.default_value) return &*s.default_value;
+  if (schema_)
+    for (const ParamSpec& s : *schema_)
+      if (s.name == name && s.default_value) return &*s.default_value;
   return nullptr;
 }
 

@@ -19,6 +19,6 @@ struct MapArguments {
   std::vector<frontend::Override> overrides;  // --set KEY.PATH=VALUE
 };
 
-int map_command(const MapArguments& arguments);
+int map_command(const MapArguments& opt);
 
 }  // namespace nefsim::cli

@@ -21,7 +21,7 @@ namespace fs = std::filesystem;
 // another without it. NEFSIM_PYTHON overrides.
 std::string interpreter() {
   const char* env = std::getenv("NEFSIM_PYTHON");
-  const std::string python = env && *env ? env : "/usr/bin/python3";
+  std::string python = env && *env ? env : "/usr/bin/python3";
   if (::access(python.c_str(), X_OK) != 0)
     throw Error("plot: no Python interpreter at '" + python +
                 "'; install Debian's python3-matplotlib (apt-get install python3-matplotlib) or "

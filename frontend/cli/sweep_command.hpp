@@ -25,6 +25,6 @@ constexpr int kRowsFailedExitStatus = 3;
 
 /// Returns the exit status: 0, or kRowsFailedExitStatus. A sweep ended by SIGTERM, SIGINT or
 /// SIGHUP ends this process with that signal once the finished rows are written.
-int sweep_command(const SweepArguments& arguments);
+int sweep_command(const SweepArguments& opt);
 
 }  // namespace nefsim::cli

@@ -45,7 +45,7 @@ using Names = std::map<std::string, SourceLocation>;
 /// the object mention it ("ensemble 'a': ...").
 std::string read_name(Fields& f, const std::string& kind, Names& names) {
   const Value v = f.require("name");
-  const std::string name = yaml::read_string(v);
+  std::string name = yaml::read_string(v);
   if (const auto it = names.find(name); it != names.end())
     v.fail("duplicate name '" + name + "' (already used at line " +
            std::to_string(it->second.line) + ", " + it->second.path + ")");
@@ -138,6 +138,7 @@ Probe::Attr read_attr(const Value& v) {
                                        Probe::Attr::voltage, Probe::Attr::output,
                                        Probe::Attr::weights};
   std::vector<std::string> names;
+  names.reserve(attrs.size());
   for (const auto a : attrs) names.push_back(Probe::attr_name(a));
   const std::string text = yaml::read_string(v);
   yaml::check_choice(v, text, names, "probe attribute");
@@ -450,7 +451,7 @@ class Loader {
     if (const auto x = f.get("type"))
       yaml::check_choice(*x, yaml::read_string(*x), {"control"}, "metric type");
     const auto probe_name = [&](const Value& x) {
-      const std::string p = yaml::read_string(x);
+      std::string p = yaml::read_string(x);
       if (!probe_names_.count(p)) {
         std::vector<std::string> known;
         for (const auto& [n, unused] : probe_names_) known.push_back(n);

@@ -69,7 +69,7 @@ std::map<std::string, double> read_params(const Fields& f,
 }
 
 std::string read_neuron_type_name(const Value& v) {
-  const std::string type = read_string(v);
+  std::string type = read_string(v);
   check_choice(v, type, neuron_type_names(), "neuron type");
   return type;
 }
@@ -124,7 +124,7 @@ Transform read_sparse(const Value& v, std::size_t largest) {
   }
   Eigen::SparseMatrix<double> m(static_cast<Eigen::Index>(rows), static_cast<Eigen::Index>(cols));
   m.setFromTriplets(triplets.begin(), triplets.end());
-  return Transform::sparse_matrix(std::move(m));
+  return Transform::sparse_matrix(m);  // Eigen's SparseMatrix has no move constructor
 }
 
 /// The parts of `text` between separators, without surrounding spaces.

@@ -4,12 +4,12 @@
 // the CPU figures of a run's summary, and sweeps that survive: resume, --restart, SIGTERM
 // and kill -9 keeping the finished rows and leaving no row running, timeouts, the exit status.
 
-#include <signal.h>
 #include <spawn.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
 #include <chrono>
+#include <csignal>
 #include <filesystem>
 #include <fstream>
 #include <sstream>

@@ -80,7 +80,7 @@ inline std::shared_ptr<LinearPlant> cartpole_plant(VectorXd x0 = VectorXd::Zero(
 }
 
 // Resolves names like the model-file loader: an unknown name fails at the parameter.
-inline NodeResolver resolver(std::map<std::string, NodeModelPtr> nodes) {
+inline NodeResolver resolver(const std::map<std::string, NodeModelPtr>& nodes) {
   return [nodes](const std::string& name, const ParamValues& from,
                  const std::string& param) -> NodeModelPtr {
     const auto it = nodes.find(name);

@@ -71,7 +71,9 @@ TEST(MembraneLif, RateMatchesTheClosedFormAndTheSimulatedCount) {
 // deficit is about 1 / (2 tau J), 0.5 % at J = 1.
 TEST(MembraneLif, ThePapersNeuronFiresInProportionToItsCurrent) {
   const MembraneLif paper(1.0, 0.01, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0);
-  for (double J = 1.0; J <= 1e6; J *= 3.0) {
+  // J = 3^k from 1 to 1e6 (an integer counter: a float one accumulates rounding).
+  for (int k = 0; k <= 12; ++k) {
+    const double J = std::pow(3.0, k);
     const double ratio = paper.rate(J) / J;
     EXPECT_LT(ratio, 1.0) << J;
     EXPECT_GT(ratio, 0.99) << J;

@@ -22,7 +22,7 @@ using namespace test_support;
 using Eigen::MatrixXd;
 using Eigen::VectorXd;
 
-std::unique_ptr<NodeModel> pid(ParamValues p) {
+std::unique_ptr<NodeModel> pid(const ParamValues& p) {
   return pid_node_type().make(p, resolver({}))->clone();
 }
 

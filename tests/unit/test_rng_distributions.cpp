@@ -149,7 +149,7 @@ TEST(Uniform, RangeMeanAndErrors) {
   EXPECT_EQ(Uniform(0.25, 0.5).describe(), "Uniform(0.25, 0.5)");
 
   try {
-    Uniform(1, 0);
+    const Uniform refused(1, 0);
     FAIL() << "low > high accepted";
   } catch (const ValidationError& e) {
     EXPECT_EQ(e.object(), "Uniform");

@@ -5,6 +5,7 @@
 // throw ValidationError naming the parameter, which the loader relocates to that field.
 
 #include <map>
+#include <memory>
 #include <optional>
 #include <string>
 #include <variant>
@@ -29,32 +30,10 @@ class ParamValues;
 using ParamValue = std::variant<double, long long, bool, std::string, Eigen::VectorXd,
                                 Eigen::MatrixXd, std::vector<ParamValues>>;
 
-/// The value an optional parameter reads as when the model file leaves it out.
-struct Default {
-  ParamValue value;
-};
-/// An optional parameter without a default value: what leaving it out means ("no limit").
-struct WhenAbsent {
-  std::string meaning;
-};
-
-struct ParamSpec {
-  /// Required, or optional with neither a default nor a stated meaning of its absence.
-  ParamSpec(std::string name, ParamKind kind, bool required, std::string doc,
-            std::vector<ParamSpec> fields = {});
-  /// Optional, read as `d.value` when absent; throws nefsim::Error when that value is not of
-  /// `kind`.
-  ParamSpec(std::string name, ParamKind kind, Default d, std::string doc);
-  /// Optional without a default: the model tells absence apart (`ParamValues::has`).
-  ParamSpec(std::string name, ParamKind kind, WhenAbsent absent, std::string doc);
-  std::string name;
-  ParamKind kind = ParamKind::number;
-  bool required = false;                    // else optional: absent unless the model file sets it
-  std::optional<ParamValue> default_value;  // optional only: what an absent parameter reads as
-  std::string absent;                       // optional without a default: what leaving it out means
-  std::string doc;                          // one line for docs and error messages
-  std::vector<ParamSpec> fields;            // records only
-};
+// ParamValues before ParamSpec: a Default holds a ParamValue, a variant whose
+// std::vector<ParamValues> clang (with libstdc++) needs complete to tell whether the variant is
+// trivially destructible.
+struct ParamSpec;
 using ParamSchema = std::vector<ParamSpec>;
 
 /// The parameters given for one object. `object` names it in errors ("cart_pendulum");
@@ -63,7 +42,7 @@ using ParamSchema = std::vector<ParamSpec>;
 class ParamValues {
  public:
   ParamValues() = default;
-  ParamValues(std::string object, std::string prefix = "")
+  explicit ParamValues(std::string object, std::string prefix = "")
       : object_(std::move(object)), prefix_(std::move(prefix)) {}
 
   void set(const std::string& name, ParamValue v) { values_[name] = std::move(v); }
@@ -98,7 +77,36 @@ class ParamValues {
   const ParamValue& get(const std::string& name) const;
   std::string object_, prefix_;
   std::map<std::string, ParamValue> values_;
-  ParamSchema schema_;
+  // Shared, not held: ParamSpec is incomplete here (its default holds a ParamValue), and the
+  // records' items of a long list share their fields' schema.
+  std::shared_ptr<const ParamSchema> schema_;
+};
+
+/// The value an optional parameter reads as when the model file leaves it out.
+struct Default {
+  ParamValue value;
+};
+/// An optional parameter without a default value: what leaving it out means ("no limit").
+struct WhenAbsent {
+  std::string meaning;
+};
+
+struct ParamSpec {
+  /// Required, or optional with neither a default nor a stated meaning of its absence.
+  ParamSpec(std::string name, ParamKind kind, bool required, std::string doc,
+            std::vector<ParamSpec> fields = {});
+  /// Optional, read as `d.value` when absent; throws nefsim::Error when that value is not of
+  /// `kind`.
+  ParamSpec(std::string name, ParamKind kind, Default d, std::string doc);
+  /// Optional without a default: the model tells absence apart (`ParamValues::has`).
+  ParamSpec(std::string name, ParamKind kind, WhenAbsent absent, std::string doc);
+  std::string name;
+  ParamKind kind = ParamKind::number;
+  bool required = false;                    // else optional: absent unless the model file sets it
+  std::optional<ParamValue> default_value;  // optional only: what an absent parameter reads as
+  std::string absent;                       // optional without a default: what leaving it out means
+  std::string doc;                          // one line for docs and error messages
+  std::vector<ParamSpec> fields;            // records only
 };
 
 }  // namespace nefsim

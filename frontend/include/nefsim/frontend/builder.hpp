@@ -13,7 +13,8 @@
 namespace nefsim::frontend {
 
 struct BuildOptions {
-  BuildOptions(double step = 0.001, std::string cache = {})
+  // Implicit, so that `build(net, {0.001})` reads as the step it is.
+  BuildOptions(double step = 0.001, std::string cache = {})  // NOLINT(google-explicit-constructor)
       : dt(step), decoder_cache(std::move(cache)) {}
   double dt;
   /// A folder of decoders solved before (see src/decoder_store.hpp); empty: none.

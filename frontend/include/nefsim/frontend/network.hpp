@@ -150,8 +150,11 @@ class Ensemble {
   const SourceLocation& location() const { return loc_; }
 
   /// The ensemble as a decoded-value endpoint, and its neurons as an endpoint.
-  operator Endpoint() const { return {Endpoint::Kind::ensemble, name_, {}}; }
-  Endpoint operator[](Slice s) const { return Endpoint(*this)[std::move(s)]; }
+  // Implicit, so that an ensemble is an endpoint wherever one is asked for (net.connect(a, b)).
+  operator Endpoint() const {  // NOLINT(google-explicit-constructor)
+    return {Endpoint::Kind::ensemble, name_, {}};
+  }
+  Endpoint operator[](Slice s) const { return static_cast<Endpoint>(*this)[std::move(s)]; }
   Endpoint neurons() const { return {Endpoint::Kind::neurons, name_, {}}; }
 
  private:
@@ -184,8 +187,11 @@ class Node {
   }
   const SourceLocation& location() const { return loc_; }
 
-  operator Endpoint() const { return {Endpoint::Kind::node, name_, {}}; }
-  Endpoint operator[](Slice s) const { return Endpoint(*this)[std::move(s)]; }
+  // Implicit, as the ensemble's.
+  operator Endpoint() const {  // NOLINT(google-explicit-constructor)
+    return {Endpoint::Kind::node, name_, {}};
+  }
+  Endpoint operator[](Slice s) const { return static_cast<Endpoint>(*this)[std::move(s)]; }
 
  private:
   std::string name_;
@@ -229,7 +235,10 @@ class Connection {
   const SourceLocation& location() const { return loc_; }
   /// The post for this connection's error signal, and the probe target for its weights.
   Endpoint learning_rule_input() const { return {Endpoint::Kind::learning_rule, name_, {}}; }
-  operator Endpoint() const { return {Endpoint::Kind::connection, name_, {}}; }
+  // Implicit, as the ensemble's: a connection is a weights probe's target.
+  operator Endpoint() const {  // NOLINT(google-explicit-constructor)
+    return {Endpoint::Kind::connection, name_, {}};
+  }
 
  private:
   Endpoint pre_, post_;

@@ -120,6 +120,6 @@ struct RunReport {
 
 /// "metric theta: rise time 0.5498 s, overshoot 18.09 %, ..., ISC 16.33", as `nefsim run`
 /// prints it, or "metric theta: not computed: <why>".
-std::string metric_line(const MetricReport& metric);
+std::string metric_line(const MetricReport& r);
 
 }  // namespace nefsim
