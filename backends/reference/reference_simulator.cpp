@@ -242,7 +242,9 @@ class ReferenceSimulator final : public Simulator {
   void reserve_probes(std::size_t n) {
     double bytes = 0;
     for (std::size_t p = 0; p < probes_.size(); ++p) {
-      const double samples = static_cast<double>((steps_ + n) / probes_[p].built->period_steps);
+      // Whole samples: one every period_steps steps.
+      const std::size_t whole = (steps_ + n) / probes_[p].built->period_steps;
+      const double samples = static_cast<double>(whole);
       bytes += samples * 8.0 *
                (1.0 + (data_[p].sparse ? 1.0 + 12.0 / 8.0 * data_[p].size / 8.0 : data_[p].size));
     }

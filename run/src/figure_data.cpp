@@ -28,7 +28,7 @@ SignalNames probe_names(const BuiltModel& m, const BuiltProbe& p) {
   SignalNames names;
   for (std::size_t i = 0; i < p.size; ++i) {
     names.labels.push_back(p.target + "[" + std::to_string(i) + "]");
-    names.units.push_back(p.attr == "spikes" ? "1/s" : "");
+    names.units.emplace_back(p.attr == "spikes" ? "1/s" : "");
   }
   return names;
 }

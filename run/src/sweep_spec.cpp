@@ -303,7 +303,7 @@ std::string sweep_json(const SweepSpec& spec) {
 
 std::vector<std::string> axis_columns(const SweepSpec& spec) {
   std::vector<std::string> out;
-  if (spec.models.size() > 1) out.push_back("model");
+  if (spec.models.size() > 1) out.emplace_back("model");
   for (const SweepAxis& a : spec.axes) out.insert(out.end(), a.paths.begin(), a.paths.end());
   return out;
 }
