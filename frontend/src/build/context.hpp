@@ -36,6 +36,11 @@ inline Rng stream(std::uint64_t ensemble_seed, const char* what) {
   return Rng(derive_seed(ensemble_seed, what));
 }
 
+/// "file:line:col: ensemble 'a': ", the prefix of the build's errors about an ensemble.
+inline std::string ensemble_where(const Ensemble& e) {
+  return e.location().prefix() + "ensemble '" + e.name() + "': ";
+}
+
 /// dist.sample(n, d), its errors prefixed by where and which attribute.
 Eigen::MatrixXd sample_or_explain(const Distribution& dist, std::size_t n, std::size_t d, Rng& rng,
                                   const std::string& where, const char* attr);

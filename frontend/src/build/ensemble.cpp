@@ -58,7 +58,7 @@ BuiltEnsemble build_ensemble(const Ensemble& e, std::uint64_t network_seed) {
   b.radius = e.radius();
   b.neuron = e.neuron();
   b.seed = e.seed().value_or(derive_seed(network_seed, "ensemble/" + e.name()));
-  const std::string where = e.location().prefix() + "ensemble '" + e.name() + "': ";
+  const std::string where = ensemble_where(e);
   const std::size_t n = b.n_neurons, d = b.dimensions;
 
   Rng enc_rng = stream(b.seed, "encoders");

@@ -13,9 +13,8 @@ void check_sizes(const Network& net) {
     // Encoders, scaled encoders, five per-neuron vectors, the eval points and the targets of
     // one decode of its value, all doubles.
     require_memory(8.0 * (2.0 * n * d + 2.0 * static_cast<double>(e.n_eval_points()) * d + 5.0 * n),
-                   e.location().prefix() + "ensemble '" + e.name() + "': sampling " +
-                       std::to_string(e.n_neurons()) + " neurons in " +
-                       std::to_string(e.dimensions()) + " dimensions with " +
+                   ensemble_where(e) + "sampling " + std::to_string(e.n_neurons()) +
+                       " neurons in " + std::to_string(e.dimensions()) + " dimensions with " +
                        std::to_string(e.n_eval_points()) + " eval points");
   }
   for (const Node& node : net.nodes())
