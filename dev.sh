@@ -14,7 +14,10 @@
 #   ./dev.sh format          rewrite every C++ file of the project in place with .clang-format
 #   ./dev.sh format-check    fail if a C++ file is not formatted, listing them (CI runs this)
 #   ./dev.sh lint            format-check, then clang-tidy's checks (.clang-tidy) over every
-#                            translation unit
+#                            translation unit, recording the ones that pass in
+#                            .ci/lint-clean.txt (commit it)
+#   ./dev.sh lint-changed    clang-tidy over the translation units not recorded as passed, by
+#                            their content and their headers' (CI runs this; .ci/lint_cache.py)
 set -euo pipefail
 cd "$(dirname "$0")"
 
@@ -66,6 +69,15 @@ check_format() {
 configure() {
   local dir=$1; shift
   cmake -S . -B "$dir" -DCMAKE_BUILD_TYPE=Release "$@" >/dev/null
+}
+
+# clang-tidy reads the compile commands of a build of its own, configured but not built: build/'s
+# commands include GCC's precompiled headers, which clang cannot read, so this one turns them
+# off. It has every target but the fuzz targets (clang-only; their entry functions,
+# fuzz/entries.cpp, are in the tests).
+tidy_dirs="core|models|frontend|backends|run|tests|bench|fuzz|examples"
+configure_tidy() {
+  configure build-tidy -DNEFSIM_PCH=OFF -DNEFSIM_BUILD_BENCH=ON
 }
 
 case "${1:-}" in
@@ -162,20 +174,32 @@ case "${1:-}" in
     # fails at the end.
     failed=()
     check_format || failed+=(format)
-    # clang-tidy reads the compile commands of a build of its own, configured but not built:
-    # build/'s commands include GCC's precompiled headers, which clang cannot read, so this one
-    # turns them off. It has every target but the fuzz targets (clang-only; their entry
-    # functions, fuzz/entries.cpp, are in the tests).
-    configure build-tidy -DNEFSIM_PCH=OFF -DNEFSIM_BUILD_BENCH=ON
-    run-clang-tidy -p build-tidy -j "$jobs" -quiet \
-      "$PWD/(core|models|frontend|backends|run|tests|bench|fuzz|examples)/" || failed+=(clang-tidy)
+    configure_tidy
+    if run-clang-tidy -p build-tidy -j "$jobs" -quiet "$PWD/($tidy_dirs)/"; then
+      .ci/lint_cache.py record build-tidy
+    else
+      failed+=(clang-tidy)
+    fi
     if ((${#failed[@]})); then
       echo "dev.sh: lint FAILED: ${failed[*]}"
       exit 1
     fi
     ;;
+  lint-changed)
+    packages+=(clang-tidy)
+    install_missing
+    configure_tidy
+    mapfile -t pending < <(.ci/lint_cache.py pending build-tidy | grep -E "^$PWD/($tidy_dirs)/" || true)
+    if ((${#pending[@]} == 0)); then
+      echo "dev.sh: every translation unit is recorded as passing clang-tidy (.ci/lint-clean.txt)"
+      exit 0
+    fi
+    echo "dev.sh: clang-tidy over ${#pending[@]} translation units not recorded as passing"
+    run-clang-tidy -p build-tidy -j "$jobs" -quiet "${pending[@]}"
+    .ci/lint_cache.py record build-tidy "${pending[@]}"
+    ;;
   *)
-    echo "usage: ./dev.sh example|test|test-fast|test-sanitize|bench|fuzz [SECONDS]|format|format-check|lint" >&2
+    echo "usage: ./dev.sh example|test|test-fast|test-sanitize|bench|fuzz [SECONDS]|format|format-check|lint|lint-changed" >&2
     exit 2
     ;;
 esac

@@ -42,7 +42,7 @@ void run_model_text(benchmark::State& state, const std::string& text, const std:
   const double sim_seconds = 10.0;
   const auto steps = static_cast<std::size_t>(std::llround(sim_seconds / dt));
   const Backend& ref = backend(backend_name);
-  for (auto _ : state) {
+  for ([[maybe_unused]] auto _ : state) {
     state.PauseTiming();  // compiling the simulator is not part of the run time
     auto sim = ref.compile(model);
     state.ResumeTiming();
@@ -95,7 +95,7 @@ void BM_LoihiMap2048(benchmark::State& state) {
     return;
   }
   text.replace(at, from.size(), to);
-  for (auto _ : state) {
+  for ([[maybe_unused]] auto _ : state) {
     const frontend::ModelFile file = nefsim::parse_model_text(text, "cartpole_spiking_lqr (2048)");
     const loihi::MapReport report =
         loihi::map_report(frontend::build(file.network, {file.run.dt}), "");

@@ -68,7 +68,7 @@ void BM_CommunicationChannel(benchmark::State& state) {
   const auto steps = static_cast<std::size_t>(std::llround(sim_seconds / kDt));
   const Backend& ref = backend("reference");
   std::uint64_t spikes = 0;
-  for (auto _ : state) {
+  for ([[maybe_unused]] auto _ : state) {
     state.PauseTiming();  // compiling the simulator is not part of the run time
     auto sim = ref.compile(model);
     state.ResumeTiming();
@@ -135,7 +135,7 @@ void BM_PesChannel(benchmark::State& state) {
   }
   const auto steps = static_cast<std::size_t>(std::llround(10.0 / kDt));
   const Backend& ref = backend("reference");
-  for (auto _ : state) {
+  for ([[maybe_unused]] auto _ : state) {
     state.PauseTiming();
     auto sim = ref.compile(model);
     state.ResumeTiming();
@@ -170,7 +170,7 @@ void BM_NeuronUpdates(benchmark::State& state) {
     return;
   }
   sim->run_steps(100);  // warm up: voltages and filter past their initial transient
-  for (auto _ : state) sim->run_steps(steps);
+  for ([[maybe_unused]] auto _ : state) sim->run_steps(steps);
   if (sim->spike_counts().at(0) == 0) state.SkipWithError("no neuron spiked");
   const double updates =
       static_cast<double>(n) * static_cast<double>(steps) * static_cast<double>(state.iterations());
@@ -203,7 +203,7 @@ void BM_NeuronGroupStep(benchmark::State& state) {
   Rng state_rng(kSeed + 1);
   auto group = lif.make_group(n, kDt, state_rng);
   std::uint64_t spikes = 0, k = 0;
-  for (auto _ : state) {
+  for ([[maybe_unused]] auto _ : state) {
     for (std::size_t s = 0; s < steps; ++s, ++k) {
       const double x = std::sin(2.0 * std::numbers::pi * static_cast<double>(k + 1) * kDt);
       for (std::size_t i = 0; i < n; ++i) J[i] = b[i] + scaled[i] * x;
@@ -232,7 +232,7 @@ void BM_DecoderSolve(benchmark::State& state) {
   net.connect(ens, out);
   double solve_seconds = 0.0, rmse = 0.0;
   std::size_t eval_points = 0;
-  for (auto _ : state) {
+  for ([[maybe_unused]] auto _ : state) {
     BuiltModel m;
     try {
       m = frontend::build(net, {kDt});

@@ -173,7 +173,8 @@ void PesLearning::step(std::uint64_t t, const std::vector<std::uint32_t>& delive
         if (step == 0.0) continue;
         const double on_step = r.error[k] > 0 ? -step : step;
         for (const auto& [c, delta] : {std::pair{2 * k, on_step}, std::pair{2 * k + 1, -on_step}}) {
-          const double moved = static_cast<double>(w[c] / r.unit) + delta;
+          const std::int32_t mantissa = w[c] / r.unit;  // a whole multiple of the unit
+          const double moved = static_cast<double>(mantissa) + delta;
           double next = stochastic_round(moved);
           if (std::abs(next) > kSevenBits)
             ++weight_clips_, next = std::clamp(next, -kSevenBits, kSevenBits);

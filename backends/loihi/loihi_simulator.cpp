@@ -61,13 +61,16 @@ class ChipRuntime {
   }
 
   void reserve(std::size_t steps) {
+    // A probe keeps one sample per whole period.
+    const auto samples = [&](std::size_t period) -> double {
+      const std::size_t whole = (emu_.counters().steps + steps) / period;
+      return static_cast<double>(whole);
+    };
     double bytes = 0;
     for (std::size_t p = 0; p < probes_.size(); ++p)
-      bytes += static_cast<double>((emu_.counters().steps + steps) / period_[p]) * 8.0 *
-               (1.0 + probes_[p].size);
+      bytes += samples(period_[p]) * 8.0 * (1.0 + probes_[p].size);
     for (std::size_t p = 0; p < weight_probes_.size(); ++p)
-      bytes += static_cast<double>((emu_.counters().steps + steps) / weight_period_[p]) * 8.0 *
-               (1.0 + weight_probes_[p].size);
+      bytes += samples(weight_period_[p]) * 8.0 * (1.0 + weight_probes_[p].size);
     require_memory(bytes,
                    "recording the chip's probes for " + std::to_string(steps) + " more steps");
     for (std::size_t p = 0; p < probes_.size(); ++p)

@@ -97,7 +97,9 @@ std::string code_identity(const void* code) {
         for (int i = 0; i < object->dlpi_phnum; ++i) {
           const ElfW(Phdr)& ph = object->dlpi_phdr[i];
           if (ph.p_type != PT_NOTE) continue;
-          const char* p = reinterpret_cast<const char*>(object->dlpi_addr + ph.p_vaddr);
+          // dl_iterate_phdr gives the object's load address as an integer.
+          const char* p = reinterpret_cast<const char*>(  // NOLINT(performance-no-int-to-ptr)
+              object->dlpi_addr + ph.p_vaddr);
           const char* end = p + ph.p_memsz;
           while (p + sizeof(ElfW(Nhdr)) <= end) {
             ElfW(Nhdr) note;

@@ -101,7 +101,7 @@ Transform Transform::designed(TransformDesignPtr d) {
 Transform Transform::sparse_matrix(Eigen::SparseMatrix<double> m) {
   Transform t;
   t.kind = Kind::sparse;
-  t.sparse = std::move(m);
+  t.sparse.swap(m);  // Eigen 3.4's SparseMatrix has no move assignment
   return t;
 }
 

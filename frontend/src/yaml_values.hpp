@@ -46,6 +46,18 @@ struct Value {
   std::string path;   // "ensembles[0].n_neurons"
   std::string owner;  // "ensemble 'a'", prefixed to messages; empty at the top level
 
+  // yaml-cpp's Node::operator= makes the node it points to refer to the other (so the document
+  // itself changes); a Value assigned to points to the other node instead, as a copy does.
+  Value& operator=(const Value& other) {
+    if (this == &other) return *this;
+    node.reset(other.node);
+    file = other.file;
+    mark = other.mark;
+    path = other.path;
+    owner = other.owner;
+    return *this;
+  }
+
   [[noreturn]] void fail(const std::string& message) const;
   /// The i-th element of a sequence.
   Value at(std::size_t i) const;

@@ -1,7 +1,6 @@
 #include "nefsim/run/sweep_runner.hpp"
 
 #include <fcntl.h>
-#include <signal.h>
 #include <sys/prctl.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -9,6 +8,7 @@
 #include <algorithm>
 #include <cerrno>
 #include <chrono>
+#include <csignal>
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
@@ -190,6 +190,7 @@ pid_t spawn_row(const std::string& exe, const std::vector<std::string>& args,
     throw Error(std::string("sweep: cannot start a row: pipe: ") + std::strerror(error));
   }
   std::vector<char*> argv;
+  argv.reserve(args.size() + 1);
   for (const auto& s : args) argv.push_back(const_cast<char*>(s.c_str()));
   argv.push_back(nullptr);
   const pid_t sweep = getpid();
@@ -379,7 +380,7 @@ int run_rows(const SweepSpec& spec, const std::vector<SweepRow>& rows,
                              "--sweep-row", o.row_ids[i]});
     // A row's probes are only read if its folder is kept; writing them (a large ensemble's
     // spike raster is tens of MB) would otherwise cost the sweep more than the runs.
-    if (!o.keep_runs) args.push_back("--summary-only");
+    if (!o.keep_runs) args.emplace_back("--summary-only");
     Child c{i, spawn_row(o.executable, args, dir, signals.child_mask()), std::nullopt, false};
     if (o.timeout_seconds)
       c.deadline = Clock::now() + std::chrono::duration_cast<Clock::duration>(

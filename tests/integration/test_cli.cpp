@@ -31,7 +31,7 @@ Result nefsim_with_env(const std::string& assignment, const std::string& args) {
 using nefsim::test::read_file;
 
 fs::path temp_dir(const std::string& name) {
-  const fs::path d =
+  fs::path d =
       fs::temp_directory_path() / ("nefsim_cli_" + name + "_" + std::to_string(::getpid()));
   fs::remove_all(d);
   fs::create_directories(d);
@@ -158,7 +158,7 @@ TEST(Cli, FlagshipBalancesThePoleAndReportsTheSevenMetricsAndTheGains) {
 /// DIR/m.yaml: an uncontrolled 1 m pole from 0.1 rad, its state probed, and metric 'theta' on
 /// state[index]. The metric entry is on line 7.
 fs::path falling_pole(const fs::path& dir, const std::string& duration, int index) {
-  const fs::path model = dir / "m.yaml";
+  fs::path model = dir / "m.yaml";
   std::ofstream(model) << "duration: " << duration
                        << "\nnodes:\n"
                           "  - {name: plant, model: {type: cart_pendulum, links: [{mass: 1, "

@@ -37,7 +37,7 @@ struct NengoAdaptiveLif {
   ReferenceLif lif;
   std::vector<double> adaptation, output;
 
-  NengoAdaptiveLif(const Case& params, std::vector<double> v0)
+  NengoAdaptiveLif(const Case& params, const std::vector<double>& v0)
       : p(params),
         lif{p.dt,        p.tau_rc, p.tau_ref, p.min_voltage,
             p.amplitude, kLibm,    v0,        std::vector<double>(v0.size(), 0.0)},
@@ -49,7 +49,7 @@ struct NengoAdaptiveLif {
   std::vector<std::uint32_t> step(const std::vector<double>& J) {
     std::vector<double> j(J.size());
     for (std::size_t i = 0; i < J.size(); ++i) j[i] = J[i] - adaptation[i];
-    const std::vector<std::uint32_t> spikes = lif.step(j);
+    std::vector<std::uint32_t> spikes = lif.step(j);
     std::fill(output.begin(), output.end(), 0.0);
     for (const std::uint32_t i : spikes) output[i] = p.amplitude / p.dt;
     for (std::size_t i = 0; i < J.size(); ++i)
@@ -327,7 +327,10 @@ TEST(AdaptiveLif, RegistryDefaultsAndErrors) {
                                                                                {"tau_ref", NAN},
                                                                                {"min_voltage", 0.5},
                                                                                {"amplitude", 0}}) {
-    const auto e = validation_error([&] { make_neuron_type("adaptive_lif", {{attr, value}}); });
+    // Captured by name: clang 14 does not capture structured bindings.
+    const auto e = validation_error([&a = attr, v = value] {
+      make_neuron_type("adaptive_lif", {{a, v}});
+    });
     EXPECT_EQ(e.object(), "adaptive_lif") << attr;
     EXPECT_EQ(e.attr(), attr);
   }

@@ -14,7 +14,6 @@ namespace nefsim::frontend {
 namespace {
 
 // The model files with nefsim's shipped node models.
-using nefsim::load_model_file;
 using nefsim::parse_model_text;
 
 BuiltModel build_text(const std::string& yaml) {

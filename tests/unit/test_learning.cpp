@@ -24,7 +24,6 @@ namespace nefsim::frontend {
 namespace {
 
 // The model files with nefsim's shipped node models.
-using nefsim::load_model_file;
 using nefsim::parse_model_text;
 
 using test::error_of;

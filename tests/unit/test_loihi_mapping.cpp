@@ -1,8 +1,7 @@
 // Loihi mapping (backends/loihi/mapping.hpp): splitting and validation of models built with
 // the C++ API, and chip profiles (chip_profile.hpp).
 
-#include <stdlib.h>
-
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <string>
@@ -114,7 +113,7 @@ class LoihiChipProfile : public ::testing::Test {
     std::filesystem::remove_all(dir_, ec);
   }
   std::string write(const std::string& name, const std::string& text) {
-    const std::string path = (dir_ / name).string();
+    std::string path = (dir_ / name).string();
     std::ofstream(path) << text;
     return path;
   }

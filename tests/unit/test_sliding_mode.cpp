@@ -115,7 +115,7 @@ TEST(SlidingMode, SurfaceMinimizesTheSlidingMotionsCost) {
   std::vector<Eigen::RowVectorXd> directions;
   for (Eigen::Index i = 0; i < 4; ++i)
     for (const double sign : {-1.0, 1.0})
-      directions.push_back(sign * Eigen::RowVectorXd::Unit(4, i));
+      directions.emplace_back(sign * Eigen::RowVectorXd::Unit(4, i));
   std::mt19937 gen(7);
   std::normal_distribution<double> normal;
   for (int k = 0; k < 8; ++k) {

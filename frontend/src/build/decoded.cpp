@@ -114,8 +114,10 @@ void build_decoded(const ConnectionRequest& r, BuildContext& ctx, BuiltConnectio
     sink_transform = r.sink.gain->asDiagonal() * sink_transform;
   }
   bc.weights = W.sparseView(1.0, 0.0);
-  d.problem = std::make_shared<const DecodeProblem>(DecodeProblem{
-      std::move(eval_points), std::move(targets), r.solver, std::move(sink_transform)});
+  auto problem = std::make_shared<DecodeProblem>(
+      DecodeProblem{std::move(eval_points), std::move(targets), r.solver, {}});
+  problem->transform.swap(sink_transform);  // Eigen 3.4's SparseMatrix does not move
+  d.problem = std::move(problem);
   bc.kind = std::move(d);
 }
 
