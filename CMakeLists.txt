@@ -16,11 +16,14 @@ option(NEFSIM_BUILD_BENCH "Build the Google Benchmark programs" ON)
 # -march=native, whose AVX-512 paths trip GCC 12 false-positive warnings inside Eigen.
 set(NEFSIM_ARCH "auto" CACHE STRING "Target CPU for -march (auto: x86-64-v3 when this CPU has AVX2 and FMA; empty: compiler default)")
 set(NEFSIM_SANITIZE "" CACHE STRING "Sanitizers to build with, e.g. address,undefined")
+option(NEFSIM_BUILD_PYTHON "Build the Python package nefsim (pybind11; frontend/python)" ON)
 option(NEFSIM_FUZZ "Build the libFuzzer targets (fuzz/; clang++ with NEFSIM_SANITIZE=address,undefined, as ./dev.sh fuzz does)" OFF)
 
 # No FMA contraction and no fast-math: the same source gives the same bits whether or
 # not the compiler vectorises a loop, which keeps runs reproducible across thread counts.
 add_compile_options(-Wall -Wextra -ffp-contract=off)
+# The static libraries go into the Python module (a shared object) as well as the executables.
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
 # GCC 12 reports a false -Wrestrict inside std::string's operator+ at -O2 (GCC bug 105329).
 if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
   add_compile_options(-Wno-restrict)
@@ -72,6 +75,9 @@ add_subdirectory(frontend)
 add_subdirectory(backends)
 add_subdirectory(run)
 include(cmake/install.cmake)
+if(NEFSIM_BUILD_PYTHON)
+  add_subdirectory(frontend/python)
+endif()
 
 
 if(NEFSIM_BUILD_TESTS)

@@ -23,7 +23,7 @@ cd "$(dirname "$0")"
 
 packages=(cmake g++ libeigen3-dev libboost-graph-dev libboost-program-options-dev libyaml-cpp-dev
           libopenblas-dev libsleef-dev nlohmann-json3-dev libgtest-dev googletest libbenchmark-dev
-          python3-matplotlib)
+          python3-matplotlib pybind11-dev python3-dev python3-numpy python3-pytest)
 
 install_missing() {
   local missing=()
@@ -110,7 +110,10 @@ case "${1:-}" in
     # alignment, object-size, vptr) are left to ASan, which reports null and out-of-bounds
     # accesses itself; instrumenting every Eigen member access for them costs 40 % of the
     # build. UBSan keeps its arithmetic checks (signed overflow, shifts, float casts, bounds).
+    # The Python package is left out: its module would need the sanitizers' runtime preloaded
+    # into the interpreter. Its tests run in ./dev.sh test.
     configure build-sanitize -DNEFSIM_SANITIZE=address,undefined -DNEFSIM_BUILD_BENCH=OFF \
+      -DNEFSIM_BUILD_PYTHON=OFF \
       -DCMAKE_BUILD_TYPE=RelWithDebInfo \
       -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g1 -DNDEBUG -fno-sanitize=null,alignment,object-size,vptr"
     cmake --build build-sanitize -j "$jobs"
@@ -127,7 +130,8 @@ case "${1:-}" in
     seconds=${2:-60}
     # -O1 with line tables, as for test-sanitize: reports keep file:line, the build stays short.
     configure build-fuzz -DCMAKE_CXX_COMPILER=clang++ -DNEFSIM_FUZZ=ON -DNEFSIM_SANITIZE=address,undefined \
-      -DNEFSIM_BUILD_TESTS=OFF -DNEFSIM_BUILD_BENCH=OFF -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+      -DNEFSIM_BUILD_TESTS=OFF -DNEFSIM_BUILD_BENCH=OFF -DNEFSIM_BUILD_PYTHON=OFF \
+      -DCMAKE_BUILD_TYPE=RelWithDebInfo \
       -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g1 -DNDEBUG"
     cmake --build build-fuzz -j "$jobs" --target fuzz_all
     # Each target over its corpus (which keeps what earlier runs found) and the inputs of the bugs

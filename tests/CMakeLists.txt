@@ -87,6 +87,16 @@ set_tests_properties(Plot.PythonPackage PROPERTIES
   ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/share/nefsim/python;NEFSIM_CLI=$<TARGET_FILE:nefsim>;MPLBACKEND=Agg"
   LABELS integration TIMEOUT 300)
 
+# The Python package (frontend/python): its own tests, under Debian's pytest (dev.sh installs
+# python3-pytest), against the build tree's package and nefsim executable.
+if(NEFSIM_BUILD_PYTHON)
+  add_test(NAME Python.Package
+    COMMAND /usr/bin/python3 -m pytest -q -p no:cacheprovider ${PROJECT_SOURCE_DIR}/tests/python)
+  set_tests_properties(Python.Package PROPERTIES
+    ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python;NEFSIM_CLI=$<TARGET_FILE:nefsim>"
+    LABELS integration TIMEOUT 600)
+endif()
+
 # The installed CMake package and the C++ examples built against it (examples/cpp). Not in a
 # sanitizer build: its libraries need the sanitizer runtime, which the package does not export.
 if(NOT NEFSIM_SANITIZE)

@@ -3,6 +3,8 @@
 #include <dlfcn.h>
 #include <sys/mman.h>
 
+#include <algorithm>
+#include <cctype>
 #include <cstdlib>
 #include <cstring>
 #include <limits>
@@ -10,6 +12,7 @@
 #include <optional>
 #include <string>
 
+#include "nefsim/core/blas_kernels.hpp"
 #include "nefsim/core/errors.hpp"
 
 namespace nefsim::dense {
@@ -39,6 +42,7 @@ struct OpenBlas {
   void (*dpotrs)(const char* uplo, const int* n, const int* nrhs, const double* a, const int* lda,
                  double* b, const int* ldb, int* info);
   void (*set_num_threads)(int n);
+  char* (*corename)();
 };
 
 // The core type to ask for, or none for OpenBLAS's own detection.
@@ -82,6 +86,7 @@ OpenBlas load() {
     bind(lib, b.dpotrf, "dpotrf_");
     bind(lib, b.dpotrs, "dpotrs_");
     bind(lib, b.set_num_threads, "openblas_set_num_threads");
+    bind(lib, b.corename, "openblas_get_corename");
   } catch (...) {
     dlclose(lib);
     throw;
@@ -139,3 +144,17 @@ void cholesky_solve(const Eigen::Ref<const Eigen::MatrixXd>& L, Eigen::MatrixXd&
 }
 
 }  // namespace nefsim::dense
+
+namespace nefsim {
+
+std::string blas_kernels() { return dense::blas().corename(); }
+
+bool blas_kernels_chosen() {
+  const char* preferred = dense::preferred_core();
+  if (!preferred) return true;  // OpenBLAS's own detection, whoever loaded it
+  const std::string in_use = blas_kernels();
+  return std::equal(in_use.begin(), in_use.end(), preferred, preferred + std::strlen(preferred),
+                    [](char a, char b) { return std::toupper(a) == std::toupper(b); });
+}
+
+}  // namespace nefsim

@@ -3,7 +3,8 @@
 # prefix, builds examples/cpp against it with the compiler's default flags (no -march), and
 # checks that the C++ flagship's run folder is the one `nefsim run` writes for
 # examples/cartpole_spiking_lqr.yaml (apart from timings and the model's path), and that
-# the other examples succeed.
+# the other examples succeed; and that the installed Python package (if built) imports from
+# the prefix and runs the flagship as the executable does.
 #   check_installed_package.sh BUILD_DIR SOURCE_DIR
 set -euo pipefail
 build=$(realpath "$1")
@@ -23,3 +24,17 @@ cd "$source"
 /usr/bin/python3 "$source/tests/package/compare_run_folders.py" "$tmp/cli" "$tmp/cpp"
 "$tmp/examples/custom_plant"
 "$tmp/examples/seed_sweep"
+
+# The Python package from the prefix, where a build has it: the flagship's metrics are the
+# executable's, and nefsim.sweep finds the installed executable beside the package.
+site=$(ls -d "$tmp"/prefix/lib/python3*/site-packages 2>/dev/null || true)
+if [ -n "$site" ]; then
+  PYTHONPATH="$site" /usr/bin/python3 - "$tmp/cli/summary.json" "$tmp/prefix/bin/nefsim" <<'PY'
+import json, sys
+import nefsim
+report = nefsim.run(nefsim.load("examples/cartpole_spiking_lqr.yaml"))
+cli = json.load(open(sys.argv[1]))
+assert report.summary["metrics"] == cli["metrics"], "the installed package's run differs"
+assert nefsim._executable() == sys.argv[2], nefsim._executable()
+PY
+fi

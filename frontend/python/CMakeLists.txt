@@ -1,0 +1,43 @@
+# The Python package `nefsim`: the binding module _nefsim (pybind11, over the run API and the
+# frontend's Network) and the package's Python files, laid out in the build tree as they are
+# installed, so that PYTHONPATH=<build>/python imports the same package an install does.
+#
+# Debian's interpreter (/usr/bin/python3, with python3-numpy): the module is built for the
+# Python that find_package finds first, so point Python3_EXECUTABLE at another to build for it.
+set(Python3_EXECUTABLE /usr/bin/python3 CACHE FILEPATH "The Python the nefsim module is built for")
+find_package(Python3 3.9 REQUIRED COMPONENTS Interpreter Development.Module)
+set(PYBIND11_FINDPYTHON ON)
+find_package(pybind11 2.6 REQUIRED CONFIG)
+
+set(NEFSIM_PYTHON_BUILD_DIR ${CMAKE_BINARY_DIR}/python/nefsim)
+pybind11_add_module(_nefsim MODULE
+  src/module.cpp
+  src/errors.cpp
+  src/values.cpp
+  src/callables.cpp
+  src/node_params.cpp
+  src/network.cpp
+  src/run.cpp
+)
+target_include_directories(_nefsim PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
+target_link_libraries(_nefsim PRIVATE nefsim_run)
+set_target_properties(_nefsim PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${NEFSIM_PYTHON_BUILD_DIR})
+
+file(GLOB NEFSIM_PYTHON_FILES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/nefsim/*.py)
+set(NEFSIM_PYTHON_STAMP ${CMAKE_BINARY_DIR}/python/nefsim.stamp)
+add_custom_command(OUTPUT ${NEFSIM_PYTHON_STAMP}
+  COMMAND ${CMAKE_COMMAND} -E copy ${NEFSIM_PYTHON_FILES} ${NEFSIM_PYTHON_BUILD_DIR}
+  COMMAND ${CMAKE_COMMAND} -E touch ${NEFSIM_PYTHON_STAMP}
+  DEPENDS ${NEFSIM_PYTHON_FILES}
+  COMMENT "Copying the nefsim Python package")
+add_custom_target(nefsim_python ALL DEPENDS ${NEFSIM_PYTHON_STAMP} _nefsim)
+# nefsim.sweep runs its rows with the nefsim executable, found beside the package.
+add_dependencies(nefsim_python nefsim)
+
+# <prefix>/lib/pythonX.Y/site-packages/nefsim, where a prefix's Python packages go (put that
+# folder on PYTHONPATH for a prefix Python does not search).
+set(NEFSIM_PYTHON_INSTALL_DIR
+  lib/python${Python3_VERSION_MAJOR}.${Python3_VERSION_MINOR}/site-packages
+  CACHE PATH "Where the nefsim Python package is installed, relative to the prefix")
+install(TARGETS _nefsim LIBRARY DESTINATION ${NEFSIM_PYTHON_INSTALL_DIR}/nefsim)
+install(FILES ${NEFSIM_PYTHON_FILES} DESTINATION ${NEFSIM_PYTHON_INSTALL_DIR}/nefsim)

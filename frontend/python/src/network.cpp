@@ -1,0 +1,387 @@
+// The Network builder, as the C++ one: ensembles, nodes (node models by their registered
+// name, Python callables, constants, passthroughs), connections with transforms (designed ones
+// too), probes and metrics. Keyword arguments are checked by the same setters, so errors name
+// the object and field as they do from C++ and YAML; an unknown keyword is one too.
+
+#include <optional>
+
+#include <pybind11/functional.h>
+#include <pybind11/stl.h>
+
+#include "bindings.hpp"
+#include "callables.hpp"
+#include "nefsim/core/errors.hpp"
+#include "nefsim/models/node_model_types.hpp"
+#include "node_params.hpp"
+
+namespace nefsim::python {
+namespace {
+
+using frontend::Connection;
+using frontend::Endpoint;
+using frontend::Ensemble;
+using frontend::Metric;
+using frontend::Network;
+using frontend::Node;
+using frontend::Probe;
+using frontend::Slice;
+
+/// An endpoint with the number of values it has where that is known, for slices such as
+/// ens[1:] and ens.neurons[-2:].
+struct PyEndpoint {
+  Endpoint e;
+  std::optional<std::size_t> length;
+};
+
+// Takes the keyword arguments one by one, so that the ones left over are refused by name.
+class Kwargs {
+ public:
+  Kwargs(const py::kwargs& kwargs, std::string object) : object_(std::move(object)) {
+    for (const auto& [k, v] : kwargs) left_[py::str(k)] = py::reinterpret_borrow<py::object>(v);
+  }
+  std::optional<py::object> take(const std::string& name) {
+    const auto it = left_.find(name);
+    if (it == left_.end()) return std::nullopt;
+    py::object v = it->second;
+    left_.erase(it);
+    return v;
+  }
+  /// Fails on the first keyword nobody took.
+  void done() const {
+    if (!left_.empty())
+      throw ValidationError(object_, left_.begin()->first, "unknown keyword argument");
+  }
+  py::dict rest() {
+    py::dict d;
+    for (const auto& [k, v] : left_) d[py::str(k)] = v;
+    left_.clear();
+    return d;
+  }
+  const std::string& object() const { return object_; }
+
+ private:
+  std::string object_;
+  std::map<std::string, py::object> left_;
+};
+
+std::size_t count(py::handle v, const std::string& object, const std::string& attr) {
+  if (py::isinstance<py::bool_>(v) || !py::isinstance<py::int_>(v) || v.cast<long long>() < 0)
+    throw ValidationError(object, attr, "expected a whole number >= 0");
+  return v.cast<std::size_t>();
+}
+
+Slice to_slice(py::handle key, const std::optional<std::size_t>& length, const std::string& what) {
+  if (py::isinstance<py::slice>(key)) {
+    const auto s = key.cast<py::slice>();
+    const auto negative = [](py::handle x) { return !x.is_none() && x.cast<long long>() < 0; };
+    if (!length &&
+        (s.attr("stop").is_none() || negative(s.attr("start")) || negative(s.attr("stop"))))
+      throw ValidationError(what, "slice",
+                            "give the slice's start and stop as indices >= 0: the size is not "
+                            "known here");
+    py::ssize_t start = 0, stop = 0, step = 1, n = 0;
+    const auto size = static_cast<py::ssize_t>(length.value_or(PY_SSIZE_T_MAX));
+    if (!s.compute(size, &start, &stop, &step, &n)) throw py::error_already_set();
+    if (step < 0) throw ValidationError(what, "slice", "a negative step is not supported");
+    return Slice::range(static_cast<std::size_t>(start), static_cast<std::size_t>(stop),
+                        static_cast<std::size_t>(step));
+  }
+  Slice s;
+  const auto index = [&](py::handle i) {
+    long long k = i.cast<long long>();
+    if (k < 0 && length) k += static_cast<long long>(*length);
+    if (k < 0) throw ValidationError(what, "index", "a negative index needs a known size");
+    return static_cast<std::size_t>(k);
+  };
+  if (py::isinstance<py::int_>(key)) {
+    s.indices.push_back(index(key));
+  } else {
+    for (const py::handle i : key.cast<py::sequence>()) s.indices.push_back(index(i));
+  }
+  return s;
+}
+
+Endpoint to_endpoint(py::handle v, const std::string& what) {
+  if (py::isinstance<PyEndpoint>(v)) return v.cast<const PyEndpoint&>().e;
+  if (py::isinstance<Ensemble>(v)) return v.cast<const Ensemble&>();
+  if (py::isinstance<Node>(v)) return v.cast<const Node&>();
+  if (py::isinstance<Connection>(v)) return v.cast<const Connection&>();
+  throw ValidationError(what, "target",
+                        "expected an ensemble, node, connection or a slice of one, got " +
+                            std::string(py::str(py::repr(v))));
+}
+
+// A node's slices index its output, or its input for a node without output.
+std::size_t length(const Node& n) { return n.size_out() ? n.size_out() : n.size_in(); }
+
+NodeResolver resolver(const Network& net) {
+  return [&net](const std::string& name, const ParamValues& from, const std::string& param) {
+    const Node* n = net.find_node(name);
+    if (!n) from.fail(param, "there is no node '" + name + "' in the network");
+    return n->model();
+  };
+}
+
+const NodeModelRegistry& registry() { return models::shipped_node_models(); }
+
+frontend::Transform designed(const PyDesign& d, const Network& net, const std::string& what) {
+  const TransformDesignType* type = registry().find_transform_design(d.type);
+  if (!type) {
+    std::string known;
+    for (const auto& n : registry().transform_design_names())
+      known += (known.empty() ? "" : ", ") + n;
+    throw ValidationError(what, "transform",
+                          "no transform design '" + d.type + "' (known: " + known + ")");
+  }
+  const ParamValues values = read_params(d.params, d.type, type->schema);
+  return frontend::Transform::designed(type->make(values, resolver(net)));
+}
+
+Ensemble& add_ensemble(Network& net, const std::string& name, int n_neurons, int dimensions,
+                       const py::kwargs& kwargs) {
+  Ensemble& e = net.ensemble(name, n_neurons, dimensions);
+  Kwargs k(kwargs, "ensemble '" + name + "'");
+  const auto dist = [&](const char* attr, Ensemble& (Ensemble::*set)(DistributionPtr)) {
+    if (auto v = k.take(attr)) (e.*set)(to_distribution(*v, k.object(), attr));
+  };
+  if (auto v = k.take("radius")) e.radius(v->cast<double>());
+  if (auto v = k.take("neuron")) {
+    if (!py::isinstance<PyNeuronType>(*v))
+      throw ValidationError(k.object(), "neuron", "expected a NeuronType such as nefsim.LIF()");
+    e.neuron(v->cast<const PyNeuronType&>().ptr);
+  }
+  dist("encoders", &Ensemble::encoders);
+  dist("intercepts", &Ensemble::intercepts);
+  dist("max_rates", &Ensemble::max_rates);
+  dist("gain", &Ensemble::gain);
+  dist("bias", &Ensemble::bias);
+  dist("eval_points", &Ensemble::eval_points);
+  if (auto v = k.take("n_eval_points"))
+    e.n_eval_points(static_cast<int>(count(*v, k.object(), "n_eval_points")));
+  if (auto v = k.take("seed")) e.seed(v->cast<std::uint64_t>());
+  k.done();
+  return e;
+}
+
+NodeModelPtr node_model(const Network& net, const std::string& name, const py::object& model,
+                        Kwargs& k) {
+  const std::string what = k.object();
+  const auto output = k.take("output");
+  const auto size_in = k.take("size_in");
+  const auto size_out = k.take("size_out");
+  if (!model.is_none()) {
+    if (!py::isinstance<py::str>(model))
+      throw ValidationError(what, "model", "expected a node model's name (nefsim.node_models())");
+    const std::string type_name = model.cast<std::string>();
+    const NodeModelType* type = registry().find_node_model(type_name);
+    if (!type) {
+      std::string known;
+      for (const auto& n : registry().node_model_names()) known += (known.empty() ? "" : ", ") + n;
+      throw ValidationError(what, "model",
+                            "no node model '" + type_name + "' (known: " + known + ")");
+    }
+    if (output || size_in || size_out)
+      throw ValidationError(what, "model",
+                            "a node model takes its parameters, not output or sizes");
+    return type->make(read_params(k.rest(), what, type->schema), resolver(net));
+  }
+  const std::size_t in = size_in ? count(*size_in, what, "size_in") : 0;
+  if (output && py::isinstance<py::function>(*output)) {
+    const auto f = output->cast<py::function>();
+    const std::size_t out =
+        size_out ? count(*size_out, what, "size_out") : python_output_size(f, in, name);
+    return python_node(f, in, out, name);
+  }
+  if (output && !output->is_none()) {
+    if (in) throw ValidationError(what, "size_in", "a constant output takes no input");
+    return constant_node(to_vector(*output, what, "output"));
+  }
+  if (!in)
+    throw ValidationError(what, "output",
+                          "give a node model's name, an output (a function or values) or size_in "
+                          "(a passthrough)");
+  return passthrough_node(in);
+}
+
+Probe::Attr probe_attr(const std::string& name, const std::string& what) {
+  std::string known;
+  for (const Probe::Attr a : {Probe::Attr::decoded, Probe::Attr::spikes, Probe::Attr::voltage,
+                              Probe::Attr::output, Probe::Attr::weights}) {
+    if (Probe::attr_name(a) == name) return a;
+    known += (known.empty() ? "" : ", ") + Probe::attr_name(a);
+  }
+  throw ValidationError(what, "attr", "no probe attribute '" + name + "' (known: " + known + ")");
+}
+
+}  // namespace
+
+void bind_network(py::module_& m) {
+  py::class_<PyEndpoint>(m, "Endpoint", "A connection end or probe target, maybe sliced.")
+      .def("__getitem__",
+           [](const PyEndpoint& p, const py::object& key) {
+             const Slice s = to_slice(key, p.length, p.e.describe());
+             return PyEndpoint{p.e[s], std::nullopt};
+           })
+      .def("__repr__", [](const PyEndpoint& p) { return p.e.describe(); });
+
+  py::class_<Ensemble>(m, "Ensemble")
+      .def_property_readonly("name", &Ensemble::name)
+      .def_property_readonly("n_neurons", py::overload_cast<>(&Ensemble::n_neurons, py::const_))
+      .def_property_readonly("dimensions", py::overload_cast<>(&Ensemble::dimensions, py::const_))
+      .def_property_readonly("neurons",
+                             [](const Ensemble& e) {
+                               return PyEndpoint{e.neurons(), e.n_neurons()};
+                             })
+      .def("__getitem__",
+           [](const Ensemble& e, const py::object& key) {
+             return PyEndpoint{e[to_slice(key, e.dimensions(), e.name())], std::nullopt};
+           })
+      .def("__repr__", [](const Ensemble& e) {
+        return "<Ensemble '" + e.name() + "' " + std::to_string(e.n_neurons()) + " neurons, " +
+               std::to_string(e.dimensions()) + "-D>";
+      });
+
+  py::class_<Node>(m, "Node")
+      .def_property_readonly("name", &Node::name)
+      .def_property_readonly("size_in", &Node::size_in)
+      .def_property_readonly("size_out", &Node::size_out)
+      .def("__getitem__",
+           [](const Node& n, const py::object& key) {
+             return PyEndpoint{n[to_slice(key, length(n), n.name())], std::nullopt};
+           })
+      .def("__repr__",
+           [](const Node& n) { return "<Node '" + n.name() + "' " + n.model()->describe() + ">"; });
+
+  py::class_<Connection>(m, "Connection")
+      .def_property_readonly("label", &Connection::label)
+      .def_property_readonly("learning_rule",
+                             [](const Connection& c) {
+                               return PyEndpoint{c.learning_rule_input(), std::nullopt};
+                             })
+      .def("__repr__", [](const Connection& c) { return "<Connection '" + c.label() + "'>"; });
+
+  py::class_<Probe>(m, "Probe")
+      .def_property_readonly("name", &Probe::name)
+      .def_property_readonly("attr", [](const Probe& p) { return Probe::attr_name(p.attr()); })
+      .def("__repr__", [](const Probe& p) {
+        return "<Probe '" + p.name() + "' of " + p.target().describe() + ">";
+      });
+
+  py::class_<Metric>(m, "Metric")
+      .def_property_readonly("name", &Metric::name)
+      .def_property_readonly("signal", &Metric::signal);
+
+  py::class_<Network>(m, "Network",
+                      "A model description: ensembles, nodes, connections, probes, metrics.")
+      .def(py::init<std::uint64_t>(), py::arg("seed") = 0)
+      .def_property("seed", &Network::seed, &Network::set_seed)
+      .def("ensemble", &add_ensemble, py::arg("name"), py::arg("n_neurons"), py::arg("dimensions"),
+           py::return_value_policy::reference_internal,
+           "Adds an ensemble. Keywords: radius, neuron, encoders, intercepts, max_rates, gain, "
+           "bias, eval_points, n_eval_points, seed.")
+      .def(
+          "node",
+          [](Network& net, const std::string& name, const py::object& model,
+             const py::kwargs& kwargs) -> Node& {
+            Kwargs k(kwargs, "node '" + name + "'");
+            NodeModelPtr nm = node_model(net, name, model, k);
+            k.done();
+            return net.node(name, std::move(nm));
+          },
+          py::arg("name"), py::arg("model") = py::none(),
+          py::return_value_policy::reference_internal,
+          "Adds a node: a node model by name with its parameters (net.node('cart', "
+          "'cart_pendulum', ...)), output=f(t) or f(t, x) with size_in, output=values (a "
+          "constant), or size_in alone (a passthrough).")
+      .def(
+          "connect",
+          [](Network& net, const py::object& pre, const py::object& post,
+             const py::kwargs& kwargs) -> Connection& {
+            const Endpoint a = to_endpoint(pre, "connection"), b = to_endpoint(post, "connection");
+            Kwargs k(kwargs, "connection '" + a.describe() + " -> " + b.describe() + "'");
+            Connection& c = net.connect(a, b);
+            if (auto v = k.take("name")) c.name(v->cast<std::string>());
+            const std::string what = "connection '" + c.label() + "'";
+            if (auto v = k.take("transform")) {
+              c.transform(py::isinstance<PyDesign>(*v)
+                              ? designed(v->cast<const PyDesign&>(), net, what)
+                              : to_transform(*v, what));
+            }
+            if (auto v = k.take("function")) {
+              if (py::isinstance<py::str>(*v)) c.function(named_function(v->cast<std::string>()));
+              else if (py::isinstance<py::function>(*v))
+                c.function(python_function(v->cast<py::function>(), c.label()));
+              else if (!v->is_none())
+                throw ValidationError(what, "function", "expected a function or its name");
+            }
+            if (auto v = k.take("synapse")) c.synapse(to_synapse(*v, what));
+            if (auto v = k.take("solver")) c.solver(v->cast<const PySolver&>().ptr);
+            if (auto v = k.take("eval_points"))
+              c.eval_points(to_distribution(*v, what, "eval_points"));
+            if (auto v = k.take("delay_steps"))
+              c.delay_steps(static_cast<int>(count(*v, what, "delay_steps")));
+            if (auto v = k.take("learning_rule")) c.learning_rule(v->cast<Pes>());
+            k.done();
+            return c;
+          },
+          py::arg("pre"), py::arg("post"), py::return_value_policy::reference_internal,
+          "Connects pre to post. Keywords: name, transform (a number, array, scipy.sparse matrix "
+          "or nefsim.Design), function (a callable or a named function), synapse (default "
+          "Lowpass(0.005); None: none), solver, eval_points, delay_steps, learning_rule.")
+      .def(
+          "probe",
+          [](Network& net, const std::string& name, const py::object& target,
+             const py::kwargs& kwargs) -> Probe& {
+            Kwargs k(kwargs, "probe '" + name + "'");
+            Probe& p = net.probe(name, to_endpoint(target, k.object()));
+            if (auto v = k.take("attr")) p.attr(probe_attr(v->cast<std::string>(), k.object()));
+            if (auto v = k.take("synapse")) p.synapse(to_synapse(*v, k.object()));
+            if (auto v = k.take("sample_every")) p.sample_every(v->cast<double>());
+            if (auto v = k.take("solver")) p.solver(v->cast<const PySolver&>().ptr);
+            k.done();
+            return p;
+          },
+          py::arg("name"), py::arg("target"), py::return_value_policy::reference_internal,
+          "Records target. Keywords: attr (decoded, spikes, voltage, output, weights), synapse "
+          "(default none), sample_every, solver.")
+      .def(
+          "metric",
+          [](Network& net, const std::string& name, const std::string& signal,
+             const py::kwargs& kwargs) -> Metric& {
+            Kwargs k(kwargs, "metric '" + name + "'");
+            Metric& mt = net.metric(name, signal);
+            if (auto v = k.take("index")) mt.index(count(*v, k.object(), "index"));
+            const auto control_index = k.take("control_index");
+            if (auto v = k.take("control"))
+              mt.control(v->cast<std::string>(),
+                         control_index ? count(*control_index, k.object(), "control_index") : 0);
+            else if (control_index)
+              throw ValidationError(k.object(), "control_index", "needs control");
+            if (auto v = k.take("reference")) mt.reference(v->cast<double>());
+            if (auto v = k.take("band")) mt.band(v->cast<double>());
+            if (auto v = k.take("steady_fraction")) mt.steady_fraction(v->cast<double>());
+            k.done();
+            return mt;
+          },
+          py::arg("name"), py::arg("signal"), py::return_value_policy::reference_internal,
+          "A control metric of the probe `signal`. Keywords: index, control, control_index, "
+          "reference, band, steady_fraction.")
+      .def_property_readonly("ensembles",
+                             [](const Network& n) {
+                               std::vector<std::string> names;
+                               for (const auto& e : n.ensembles()) names.push_back(e.name());
+                               return names;
+                             })
+      .def_property_readonly("nodes", [](const Network& n) {
+        std::vector<std::string> names;
+        for (const auto& x : n.nodes()) names.push_back(x.name());
+        return names;
+      });
+
+  m.def(
+      "node_models", [] { return registry().node_model_names(); },
+      "The node-model types nefsim ships (plants, controllers, signals).");
+  m.def("function_names", &named_function_names, "The named functions of model files.");
+}
+
+}  // namespace nefsim::python

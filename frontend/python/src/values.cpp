@@ -1,0 +1,203 @@
+// The values a model is described with: distributions, neuron types, solvers, synapses, PES,
+// and the conversions from Python's numbers and arrays, with the library's own checks.
+
+#include <map>
+
+#include <pybind11/numpy.h>
+#include <pybind11/stl.h>
+
+#include "bindings.hpp"
+#include "nefsim/core/errors.hpp"
+#include "nefsim/core/learning_rule.hpp"
+
+namespace nefsim::python {
+namespace {
+
+using Array = py::array_t<double, py::array::c_style | py::array::forcecast>;
+
+// v as an array of doubles, or a ValidationError naming what it is.
+Array numbers(py::handle v, const std::string& object, const std::string& attr) {
+  if (v.is_none() || py::isinstance<py::str>(v))
+    throw ValidationError(
+        object, attr,
+        "expected numbers, got " + std::string(py::str(py::type::of(v).attr("__name__"))));
+  try {
+    return Array::ensure(v).cast<Array>();
+  } catch (const py::error_already_set&) {
+  } catch (const py::cast_error&) {
+  }
+  PyErr_Clear();
+  throw ValidationError(object, attr, "expected numbers, got " + std::string(py::str(py::repr(v))));
+}
+
+std::map<std::string, double> number_params(const py::kwargs& kwargs, const std::string& object) {
+  std::map<std::string, double> params;
+  for (const auto& [key, value] : kwargs) {
+    const std::string name = py::str(key);
+    if (!py::isinstance<py::float_>(value) && !py::isinstance<py::int_>(value))
+      throw ValidationError(object, name, "expected a number");
+    params[name] = value.cast<double>();
+  }
+  return params;
+}
+
+}  // namespace
+
+Eigen::MatrixXd to_matrix(py::handle v, const std::string& object, const std::string& attr) {
+  const Array a = numbers(v, object, attr);
+  if (a.ndim() > 2)
+    throw ValidationError(object, attr,
+                          "expected at most 2 dimensions, got " + std::to_string(a.ndim()));
+  const auto rows = a.ndim() == 2 ? a.shape(0) : 1;
+  const auto cols = a.ndim() == 0 ? 1 : a.shape(a.ndim() - 1);
+  Eigen::MatrixXd m(rows, cols);
+  const double* data = a.data();
+  for (py::ssize_t r = 0; r < rows; ++r)
+    for (py::ssize_t c = 0; c < cols; ++c) m(r, c) = data[r * cols + c];
+  return m;
+}
+
+Eigen::VectorXd to_vector(py::handle v, const std::string& object, const std::string& attr) {
+  const Array a = numbers(v, object, attr);
+  if (a.ndim() > 1) throw ValidationError(object, attr, "expected a number or a list of numbers");
+  return Eigen::Map<const Eigen::VectorXd>(a.data(), a.size());
+}
+
+DistributionPtr to_distribution(py::handle v, const std::string& object, const std::string& attr) {
+  if (py::isinstance<PyDistribution>(v)) return v.cast<const PyDistribution&>().ptr;
+  // Explicit values: one row per sample (a 1-D array is a column of scalar samples).
+  const Array a = numbers(v, object, attr);
+  Eigen::MatrixXd m = to_matrix(v, object, attr);
+  if (a.ndim() == 1) m.transposeInPlace();
+  return std::make_shared<Samples>(std::move(m));
+}
+
+Synapse to_synapse(py::handle v, const std::string& object) {
+  if (v.is_none()) return Synapse::none();
+  if (py::isinstance<Synapse>(v)) return v.cast<Synapse>();
+  if (py::isinstance<py::float_>(v) || py::isinstance<py::int_>(v)) {
+    try {
+      return Synapse::lowpass(v.cast<double>());
+    } catch (const ValidationError& e) {
+      throw ValidationError(object, "synapse", e.message());
+    }
+  }
+  throw ValidationError(
+      object, "synapse",
+      "expected None, a time constant or a Synapse, got " + std::string(py::str(py::repr(v))));
+}
+
+frontend::Transform to_transform(py::handle v, const std::string& object) {
+  if (py::isinstance<py::float_>(v) || py::isinstance<py::int_>(v))
+    return frontend::Transform::of(v.cast<double>());
+  if (py::hasattr(v, "tocoo")) {  // a scipy.sparse matrix
+    const py::object coo = v.attr("tocoo")();
+    const py::tuple shape = coo.attr("shape");
+    const Eigen::VectorXd rows = to_vector(coo.attr("row"), object, "transform");
+    const Eigen::VectorXd cols = to_vector(coo.attr("col"), object, "transform");
+    const Eigen::VectorXd data = to_vector(coo.attr("data"), object, "transform");
+    std::vector<Eigen::Triplet<double>> entries;
+    for (Eigen::Index k = 0; k < data.size(); ++k)
+      entries.emplace_back(static_cast<int>(rows[k]), static_cast<int>(cols[k]), data[k]);
+    Eigen::SparseMatrix<double> m(shape[0].cast<Eigen::Index>(), shape[1].cast<Eigen::Index>());
+    m.setFromTriplets(entries.begin(), entries.end());
+    return frontend::Transform::sparse_matrix(m);  // Eigen 3.4's SparseMatrix cannot move
+  }
+  const Array a = numbers(v, object, "transform");
+  if (a.ndim() == 0) return frontend::Transform::of(*a.data());
+  if (a.ndim() == 1) return frontend::Transform::diag(to_vector(v, object, "transform"));
+  return frontend::Transform::matrix(to_matrix(v, object, "transform"));
+}
+
+void bind_values(py::module_& m) {
+  py::class_<PyDistribution>(m, "Distribution",
+                             "A distribution of values: gains, intercepts, encoders, eval points.")
+      .def(
+          "sample",
+          [](const PyDistribution& d, std::size_t n, std::size_t dims, std::uint64_t seed) {
+            Rng rng(seed);
+            return d.ptr->sample(n, dims, rng);
+          },
+          py::arg("n"), py::arg("d") = 1, py::arg("seed") = 0)
+      .def("__repr__", [](const PyDistribution& d) { return d.ptr->describe(); });
+  m.def(
+      "Uniform",
+      [](double low, double high) { return PyDistribution{std::make_shared<Uniform>(low, high)}; },
+      py::arg("low"), py::arg("high"), "Uniform on [low, high).");
+  m.def(
+      "Gaussian",
+      [](double mean, double std) { return PyDistribution{std::make_shared<Gaussian>(mean, std)}; },
+      py::arg("mean"), py::arg("std"), "Normal with mean and standard deviation std.");
+  m.def(
+      "Choice",
+      [](const py::object& options, std::vector<double> weights) {
+        Eigen::MatrixXd o = to_matrix(options, "Choice", "options");
+        if (numbers(options, "Choice", "options").ndim() == 1) o.transposeInPlace();
+        return PyDistribution{std::make_shared<Choice>(std::move(o), std::move(weights))};
+      },
+      py::arg("options"), py::arg("weights") = std::vector<double>{},
+      "Rows of options, drawn with probabilities proportional to weights.");
+  m.def(
+      "LinSpace",
+      [](double low, double high) { return PyDistribution{std::make_shared<LinSpace>(low, high)}; },
+      py::arg("low"), py::arg("high"), "Evenly spaced values from low to high inclusive.");
+  m.def(
+      "UniformHypersphere",
+      [](bool surface) { return PyDistribution{std::make_shared<UniformHypersphere>(surface)}; },
+      py::arg("surface") = false, "Uniform in the unit ball, or on its surface.");
+  m.def(
+      "Samples",
+      [](const py::object& values) {
+        return PyDistribution{to_distribution(values, "Samples", "values")};
+      },
+      py::arg("values"), "Explicit values, one row per sample.");
+
+  py::class_<PyNeuronType>(m, "NeuronType", "A neuron type with its parameters.")
+      .def(py::init([](const std::string& name, const py::kwargs& params) {
+             return PyNeuronType{make_neuron_type(name, number_params(params, name))};
+           }),
+           py::arg("name"), "A registered neuron type by name (nefsim.neuron_types()).")
+      .def_property_readonly("name", [](const PyNeuronType& t) { return t.ptr->name(); })
+      .def_property_readonly("params", [](const PyNeuronType& t) { return t.ptr->params(); })
+      .def("__repr__", [](const PyNeuronType& t) { return t.ptr->describe(); });
+  m.def("neuron_types", &neuron_type_names, "The registered neuron types' names.");
+
+  py::class_<PySolver>(m, "Solver", "A decoder solver with its parameters.")
+      .def(py::init([](const std::string& name, const py::kwargs& params) {
+             return PySolver{make_solver(name, number_params(params, name))};
+           }),
+           py::arg("name"), "A registered solver by name (nefsim.solvers()).")
+      .def("__repr__", [](const PySolver& s) { return s.ptr->describe(); });
+  m.def("solvers", &solver_names, "The registered solvers' names.");
+
+  py::class_<Synapse>(m, "Synapse", "A synapse filter: none, Lowpass(tau) or Alpha(tau).")
+      .def_readonly("tau", &Synapse::tau)
+      .def("__eq__", [](const Synapse& a, const Synapse& b) { return a == b; })
+      .def("__repr__", &Synapse::describe);
+  m.def("Lowpass", &Synapse::lowpass, py::arg("tau"), "A first-order lowpass filter.");
+  m.def("Alpha", &Synapse::alpha, py::arg("tau"), "An alpha filter (two lowpasses).");
+
+  py::class_<Pes>(m, "PES", "Prescribed error sensitivity: decoders learned online.")
+      .def(py::init([](double learning_rate, const py::object& pre_synapse) {
+             return Pes::make(learning_rate, to_synapse(pre_synapse, "pes.pre_synapse"));
+           }),
+           py::arg("learning_rate") = 1e-4, py::arg("pre_synapse") = 0.005)
+      .def_readonly("learning_rate", &Pes::learning_rate)
+      .def_readonly("pre_synapse", &Pes::pre_synapse)
+      .def("__repr__", &Pes::describe);
+
+  py::class_<PyDesign>(m, "Design",
+                       "A transform designed when the model is built, such as LQR gains on a "
+                       "plant: nefsim.Design('lqr', plant='cart', Q=..., R=...).")
+      .def(py::init([](std::string type, const py::kwargs& params) {
+             return PyDesign{std::move(type), py::dict(params)};
+           }),
+           py::arg("type"))
+      .def_readonly("type", &PyDesign::type)
+      .def_readonly("params", &PyDesign::params)
+      .def("__repr__", [](const PyDesign& d) {
+        return "Design('" + d.type + "', " + py::repr(d.params).cast<std::string>() + ")";
+      });
+}
+
+}  // namespace nefsim::python
