@@ -38,25 +38,36 @@ class OverrideOrigins {
   const OverrideOrigins* previous_;
 };
 
+/// A YAML::Node whose assignment rebinds the handle. yaml-cpp's Node::operator= makes the node it
+/// points to refer to the other, so the document itself changes: the error locator's walk
+/// (at = child) rewrote the model it walked.
+class NodeHandle : public YAML::Node {
+ public:
+  NodeHandle() = default;
+  // Implicit, as the YAML::Node it stands for.
+  NodeHandle(const YAML::Node& n) : YAML::Node(n) {}  // NOLINT(google-explicit-constructor)
+  NodeHandle(const NodeHandle&) = default;
+  NodeHandle& operator=(const NodeHandle& other) {
+    if (this != &other) reset(other);
+    return *this;
+  }
+  NodeHandle& operator=(const YAML::Node& other) {
+    reset(other);
+    return *this;
+  }
+  ~NodeHandle() = default;
+};
+
 /// A YAML node and its position in the model file.
-struct Value {
-  YAML::Node node;
+// Its implicit move assignment copies the NodeHandle, which throws only yaml-cpp's InvalidNode
+// for a node looked up and not found; no such node is assigned, and nothing needs the move to
+// be noexcept (a vector of Values copies them when it grows, a handle and a few strings).
+struct Value {  // NOLINT(bugprone-exception-escape)
+  NodeHandle node;
   const std::string* file = nullptr;
   YAML::Mark mark;
   std::string path;   // "ensembles[0].n_neurons"
   std::string owner;  // "ensemble 'a'", prefixed to messages; empty at the top level
-
-  // yaml-cpp's Node::operator= makes the node it points to refer to the other (so the document
-  // itself changes); a Value assigned to points to the other node instead, as a copy does.
-  Value& operator=(const Value& other) {
-    if (this == &other) return *this;
-    node.reset(other.node);
-    file = other.file;
-    mark = other.mark;
-    path = other.path;
-    owner = other.owner;
-    return *this;
-  }
 
   [[noreturn]] void fail(const std::string& message) const;
   /// The i-th element of a sequence.
