@@ -258,5 +258,28 @@ TEST(BuilderErrors, NodeWithoutInputCannotBeAPost) {
   }
 }
 
+// Explicit eval points are as many as are given, as in Nengo, for an ensemble and for a
+// connection of its own; n_eval_points, when set, still has to agree.
+TEST(Builder, ExplicitEvalPointsAreAsManyAsGiven) {
+  Network net(1);
+  Eigen::MatrixXd points(7, 1);
+  points << -0.9, -0.6, -0.3, 0.0, 0.3, 0.6, 0.9;
+  net.ensemble("a", 30, 1).eval_points(std::make_shared<Samples>(points));
+  net.node("sink", passthrough_node(1));
+  net.connect(*net.find_ensemble("a"), *net.find_node("sink"));
+  Eigen::MatrixXd own(3, 1);
+  own << -0.5, 0.0, 0.5;
+  net.connect(*net.find_ensemble("a"), *net.find_node("sink"))
+      .name("own")
+      .eval_points(std::make_shared<Samples>(own));
+  const BuiltModel m = build(net, {0.001});
+  EXPECT_EQ(m.ensembles[0].eval_points, points);
+  EXPECT_EQ(m.connections[0].decoded()->solve.n_eval_points, 7u);
+  EXPECT_EQ(m.connections[1].decoded()->solve.n_eval_points, 3u);
+
+  net.ensembles()[0].n_eval_points(5);
+  EXPECT_THROW(build(net, {0.001}), BuildError);
+}
+
 }  // namespace
 }  // namespace nefsim::frontend

@@ -20,12 +20,15 @@ void check_solve_fits(std::size_t n, std::size_t m, const std::string& where) {
                                   " neurons and " + std::to_string(m) + " eval points");
 }
 
-// The pre's own eval points, or the connection's, sampled from its seed and scaled to the radius.
+// The pre's own eval points, or the connection's: as many as the pre's, sampled from its seed
+// and scaled to the radius, or explicit ones, as many as are given (as Nengo's).
 Eigen::MatrixXd eval_points_of(const ConnectionRequest& r, const BuiltEnsemble& pre) {
   if (!r.eval_points) return pre.eval_points;
   Rng rng(r.eval_seed);
-  Eigen::MatrixXd points = sample_or_explain(*r.eval_points, pre.eval_points.rows(), pre.dimensions,
-                                             rng, r.where, "eval_points");
+  const auto* given = dynamic_cast<const Samples*>(r.eval_points.get());
+  const auto m = static_cast<std::size_t>(given ? given->values().rows() : pre.eval_points.rows());
+  Eigen::MatrixXd points =
+      sample_or_explain(*r.eval_points, m, pre.dimensions, rng, r.where, "eval_points");
   if (!dynamic_cast<const Samples*>(r.eval_points.get())) points *= pre.radius;
   require_finite(points, r.where + "eval_points");
   return points;

@@ -78,8 +78,12 @@ BuiltEnsemble build_ensemble(const Ensemble& e, std::uint64_t network_seed) {
                                         format_number(b.radius) + ")");
 
   Rng eval_rng = stream(b.seed, "eval_points");
-  b.eval_points =
-      sample_or_explain(*e.eval_points(), e.n_eval_points(), d, eval_rng, where, "eval_points");
+  // Explicit eval points are as many as are given (as Nengo's), unless n_eval_points says.
+  const auto* given = dynamic_cast<const Samples*>(e.eval_points().get());
+  const std::size_t m = given && !e.n_eval_points_set()
+                            ? static_cast<std::size_t>(given->values().rows())
+                            : e.n_eval_points();
+  b.eval_points = sample_or_explain(*e.eval_points(), m, d, eval_rng, where, "eval_points");
   // Sampled eval points live in the unit ball and are scaled to the radius; explicit ones are
   // already in represented units (as in Nengo).
   if (!dynamic_cast<const Samples*>(e.eval_points().get())) b.eval_points *= b.radius;

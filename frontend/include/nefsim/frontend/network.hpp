@@ -146,6 +146,7 @@ class Ensemble {
   const DistributionPtr& eval_points() const { return eval_points_; }
   /// Set by the user, or Nengo's default max(clip(500 d, 750, 2500), 2 n).
   std::size_t n_eval_points() const;
+  bool n_eval_points_set() const { return n_eval_points_.has_value(); }
   const std::optional<std::uint64_t>& seed() const { return seed_; }
   const SourceLocation& location() const { return loc_; }
 
