@@ -7,6 +7,7 @@ add_library(nefsim_core
   src/lif_kernels.cpp
   src/membrane_lif.cpp
   src/adaptive_lif.cpp
+  src/saturating_rates.cpp
   src/synapse.cpp
   src/learning_rule.cpp
   src/solvers.cpp

@@ -13,6 +13,7 @@
 
 #include "nefsim/core/errors.hpp"
 #include "nefsim/core/format.hpp"
+#include "nefsim/core/neuron_types.hpp"
 
 namespace nefsim::neuron_support {
 
@@ -81,5 +82,22 @@ std::size_t compact_outputs(std::size_t n, std::uint32_t* active, double* value,
   }
   return k;
 }
+
+/// A rate type's neurons: each step's outputs are the rates of the step's currents. Type is a
+/// final class, so its rate() is called directly, not through the vtable.
+template <class Type>
+class RateGroup final : public NeuronGroup {
+ public:
+  RateGroup(const Type& type, std::size_t n) : type_(type), n_(n) {}
+  std::size_t step(const double* J, std::uint32_t* active, double* value) override {
+    return compact_outputs(n_, active, value, [&](std::size_t i) { return type_.rate(J[i]); });
+  }
+  const double* voltage() const override { return nullptr; }
+  std::size_t size() const override { return n_; }
+
+ private:
+  Type type_;
+  std::size_t n_;
+};
 
 }  // namespace nefsim::neuron_support

@@ -10,6 +10,7 @@
 #include "nefsim/core/errors.hpp"
 #include "nefsim/core/format.hpp"
 #include "nefsim/core/membrane_lif.hpp"
+#include "nefsim/core/saturating_rates.hpp"
 #include "neuron_support.hpp"
 #include "registry.hpp"
 
@@ -17,36 +18,6 @@ namespace nefsim {
 namespace {
 
 using namespace neuron_support;
-
-class LifRateGroup final : public NeuronGroup {
- public:
-  LifRateGroup(const Lif& lif, std::size_t n) : lif_(lif), n_(n) {}
-  std::size_t step(const double* J, std::uint32_t* active, double* value) override {
-    return compact_outputs(n_, active, value, [&](std::size_t i) { return lif_.rate(J[i]); });
-  }
-  const double* voltage() const override { return nullptr; }
-  std::size_t size() const override { return n_; }
-
- private:
-  Lif lif_;  // a final class: rate() is called directly, not through the vtable
-  std::size_t n_;
-};
-
-class RectifiedLinearGroup final : public NeuronGroup {
- public:
-  RectifiedLinearGroup(double amplitude, std::size_t n) : amplitude_(amplitude), n_(n) {}
-  std::size_t step(const double* J, std::uint32_t* active, double* value) override {
-    const double a = amplitude_;
-    return compact_outputs(n_, active, value,
-                           [&](std::size_t i) { return a * std::max(J[i], 0.0); });
-  }
-  const double* voltage() const override { return nullptr; }
-  std::size_t size() const override { return n_; }
-
- private:
-  double amplitude_;
-  std::size_t n_;
-};
 
 // Nengo's SpikingRectifiedLinear.step.
 class SpikingRectifiedLinearGroup final : public NeuronGroup {
@@ -190,7 +161,7 @@ void LifRate::gain_bias(const Eigen::VectorXd& max_rates, const Eigen::VectorXd&
 
 std::unique_ptr<NeuronGroup> LifRate::make_group(std::size_t n, double dt, Rng&) const {
   check_group_args(n, dt);
-  return std::make_unique<LifRateGroup>(lif_, n);
+  return std::make_unique<RateGroup<Lif>>(lif_, n);
 }
 
 // --- RectifiedLinear and SpikingRectifiedLinear
@@ -211,7 +182,7 @@ void RectifiedLinear::gain_bias(const Eigen::VectorXd& max_rates, const Eigen::V
 
 std::unique_ptr<NeuronGroup> RectifiedLinear::make_group(std::size_t n, double dt, Rng&) const {
   check_group_args(n, dt);
-  return std::make_unique<RectifiedLinearGroup>(amplitude_, n);
+  return std::make_unique<RateGroup<RectifiedLinear>>(*this, n);
 }
 
 SpikingRectifiedLinear::SpikingRectifiedLinear(double amplitude) : amplitude_(amplitude) {
@@ -279,6 +250,10 @@ const RegistryEntry<NeuronTypePtr> kRegistry[] = {
        return std::make_shared<AdaptiveLifRate>(p.at("tau_n"), p.at("inc_n"), p.at("tau_rc"),
                                                 p.at("tau_ref"), p.at("amplitude"));
      }},
+    {"sigmoid", make_default<Sigmoid>,
+     [](const Params& p) -> NeuronTypePtr { return std::make_shared<Sigmoid>(p.at("tau_ref")); }},
+    {"tanh", make_default<Tanh>,
+     [](const Params& p) -> NeuronTypePtr { return std::make_shared<Tanh>(p.at("tau_ref")); }},
 };
 
 }  // namespace

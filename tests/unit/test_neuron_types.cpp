@@ -367,10 +367,10 @@ TEST(NeuronTypes, EveryTypeReportsItsAmplitude) {
 }
 
 TEST(NeuronTypes, RegistryAndDescribe) {
-  EXPECT_EQ(
-      neuron_type_names(),
-      (std::vector<std::string>{"lif", "lif_rate", "rectified_linear", "spiking_rectified_linear",
-                                "membrane_lif", "adaptive_lif", "adaptive_lif_rate"}));
+  EXPECT_EQ(neuron_type_names(),
+            (std::vector<std::string>{"lif", "lif_rate", "rectified_linear",
+                                      "spiking_rectified_linear", "membrane_lif", "adaptive_lif",
+                                      "adaptive_lif_rate", "sigmoid", "tanh"}));
   const auto lif = make_neuron_type("lif", {{"tau_rc", 0.05}});
   ASSERT_NE(dynamic_cast<const Lif*>(lif.get()), nullptr);
   EXPECT_EQ(lif->params().at("tau_rc"), 0.05);
@@ -385,9 +385,10 @@ TEST(NeuronTypes, RegistryAndDescribe) {
   auto e = validation_error([] { make_neuron_type("izhikevich"); });
   EXPECT_EQ(e.object(), "neuron");
   EXPECT_EQ(e.attr(), "type");
-  EXPECT_EQ(e.message(),
-            "unknown neuron type 'izhikevich'; known: lif, lif_rate, rectified_linear, "
-            "spiking_rectified_linear, membrane_lif, adaptive_lif, adaptive_lif_rate");
+  EXPECT_EQ(
+      e.message(),
+      "unknown neuron type 'izhikevich'; known: lif, lif_rate, rectified_linear, "
+      "spiking_rectified_linear, membrane_lif, adaptive_lif, adaptive_lif_rate, sigmoid, tanh");
   e = validation_error([] { make_neuron_type("lif", {{"tau", 0.1}}); });
   EXPECT_EQ(e.attr(), "tau");
   EXPECT_TRUE(contains(e.message(), "amplitude, min_voltage, tau_rc, tau_ref")) << e.what();

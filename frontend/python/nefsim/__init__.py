@@ -89,6 +89,8 @@ RectifiedLinear = _neuron("rectified_linear", "A rectified linear rate: amplitud
 SpikingRectifiedLinear = _neuron("spiking_rectified_linear", "Spiking rectified linear: amplitude.")
 AdaptiveLIF = _neuron("adaptive_lif", "LIF with adaptation: tau_n, inc_n, tau_rc, tau_ref, ...")
 AdaptiveLIFRate = _neuron("adaptive_lif_rate", "The adaptive LIF's rate: tau_n, inc_n, ...")
+Sigmoid = _neuron("sigmoid", "A sigmoid rate, up to 1 / tau_ref: tau_ref.")
+Tanh = _neuron("tanh", "A tanh rate, from -1 / tau_ref to 1 / tau_ref: tau_ref.")
 
 
 def LstsqL2(reg=0.1):
