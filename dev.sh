@@ -6,6 +6,8 @@
 #                            tests/package/check_installed_package.sh)
 #   ./dev.sh test-fast       build and run the unit tests only (CTest label unit: no CLI, sweep,
 #                            every-example, plot or package test)
+#   ./dev.sh test-nengo [ARGS] Nengo's own test suite against nefsim.nengo.Simulator, when
+#                            Nengo's source is in ../shared/third_party (tests/nengo/)
 #   ./dev.sh test-sanitize   the same under AddressSanitizer and UndefinedBehaviorSanitizer
 #   ./dev.sh bench           build and run the benchmarks (bench/README.md)
 #   ./dev.sh fuzz [SECONDS]  build the libFuzzer targets (fuzz/) with clang++ under ASan and UBSan
@@ -94,6 +96,14 @@ case "${1:-}" in
     configure build -DNEFSIM_BUILD_BENCH=OFF
     cmake --build build -j "$jobs"
     ctest --test-dir build --output-on-failure -j "$jobs"
+    ;;
+  test-nengo)
+    packages+=(python3-pytest-xdist python3-scipy)  # Nengo's suite in parallel, and its scipy tests
+    install_missing
+    configure build -DNEFSIM_BUILD_BENCH=OFF
+    cmake --build build -j "$jobs" --target nefsim_python
+    shift
+    tests/nengo/run_nengo_suite.sh build "$@"
     ;;
   test-fast)
     install_missing
@@ -203,7 +213,7 @@ case "${1:-}" in
     .ci/lint_cache.py record build-tidy "${pending[@]}"
     ;;
   *)
-    echo "usage: ./dev.sh example|test|test-fast|test-sanitize|bench|fuzz [SECONDS]|format|format-check|lint|lint-changed" >&2
+    echo "usage: ./dev.sh example|test|test-fast|test-nengo|test-sanitize|bench|fuzz [SECONDS]|format|format-check|lint|lint-changed" >&2
     exit 2
     ;;
 esac

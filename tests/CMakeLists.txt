@@ -91,10 +91,17 @@ set_tests_properties(Plot.PythonPackage PROPERTIES
 # The Python package (frontend/python): its own tests, under Debian's pytest (dev.sh installs
 # python3-pytest), against the build tree's package and nefsim executable.
 if(NEFSIM_BUILD_PYTHON)
+  # Nengo, where ../shared/third_party has it, for the Nengo backend's comparisons with
+  # nengo.Simulator (test_nengo_backend.py skips itself without it).
+  set(NEFSIM_TEST_PYTHONPATH ${CMAKE_BINARY_DIR}/python)
+  get_filename_component(NEFSIM_NENGO_SOURCE ${PROJECT_SOURCE_DIR}/../shared/third_party/nengo ABSOLUTE)
+  if(EXISTS ${NEFSIM_NENGO_SOURCE}/nengo)
+    string(APPEND NEFSIM_TEST_PYTHONPATH ":${NEFSIM_NENGO_SOURCE}")
+  endif()
   add_test(NAME Python.Package
     COMMAND /usr/bin/python3 -m pytest -q -p no:cacheprovider ${PROJECT_SOURCE_DIR}/tests/python)
   set_tests_properties(Python.Package PROPERTIES
-    ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python;NEFSIM_CLI=$<TARGET_FILE:nefsim>"
+    ENVIRONMENT "PYTHONPATH=${NEFSIM_TEST_PYTHONPATH};NEFSIM_CLI=$<TARGET_FILE:nefsim>"
     LABELS integration TIMEOUT 600)
 endif()
 

@@ -47,7 +47,9 @@ void call_into(const Call& call, std::span<double> out, const std::string& what)
   const py::gil_scoped_acquire gil;
   Array a;
   try {
-    a = returned(call(), what);
+    const py::object r = call();
+    if (out.empty()) return;  // a sink (size_out 0): what it returns, None say, is not used
+    a = returned(r, what);
   } catch (py::error_already_set& e) {
     throw SimulationError(what + " raised " + std::string(e.what()));
   }
@@ -101,6 +103,7 @@ NodeModelPtr python_node(py::function f, std::size_t size_in, std::size_t size_o
 std::size_t python_output_size(const py::function& f, std::size_t size_in,
                                const std::string& node) {
   const py::object r = size_in ? f(0.0, zeros(size_in)) : f(0.0);
+  if (r.is_none()) return 0;  // a sink, as Nengo sizes one
   try {
     return static_cast<std::size_t>(returned(r, "its Python function").size());
   } catch (const SimulationError& e) {

@@ -138,6 +138,17 @@ py::dict built_ensemble(const BuiltEnsemble& e) {
   return d;
 }
 
+py::dict built_connection(const BuiltConnection& c) {
+  py::dict d;
+  d["weights"] = Eigen::MatrixXd(c.weights);  // sink x source, post slices scattered
+  if (const DecodedConnection* dc = c.decoded()) {
+    d["decoders"] = dc->decoders;
+    d["rmses"] = dc->solve.rmses;
+    if (dc->problem) d["eval_points"] = dc->problem->eval_points;
+  }
+  return d;
+}
+
 }  // namespace
 
 void bind_run(py::module_& m) {
@@ -248,6 +259,16 @@ void bind_run(py::module_& m) {
             throw Error("no ensemble '" + name + "'");
           },
           py::arg("name"), "An ensemble's built parameters: encoders, gain, bias, ...")
+      .def(
+          "connection",
+          [](const PySimulator& s, const std::string& label) {
+            for (const BuiltConnection& c : s.sim().model().connections)
+              if (c.label == label) return built_connection(c);
+            throw Error("no connection '" + label + "'");
+          },
+          py::arg("label"),
+          "A connection's built weights (sink x source) and, decoded, its decoders (d x n), "
+          "their RMSEs and eval points.")
       .def(
           "report",
           [](const PySimulator& s) { return std::make_shared<RunReport>(s.sim().report()); },
