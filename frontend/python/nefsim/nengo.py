@@ -10,9 +10,9 @@ Nengo's own seeds, so an ensemble is the ensemble ``nengo.Simulator`` builds; th
 refused with ``nefsim.nengo.Unsupported``, a ``nengo.exceptions.BuildError`` naming the object
 and what it uses.
 
-Processes as node outputs (WhiteSignal, WhiteNoise, Piecewise, PresentInput, ...) are stepped
-by their own make_step, a Python call a step. Not yet translated (refused): processes as noise;
-neuron types other than LIF, LIFRate, RectifiedLinear, SpikingRectifiedLinear, AdaptiveLIF and
+Processes as node outputs (WhiteSignal, WhiteNoise, Piecewise, PresentInput, ...) and as an
+ensemble's noise are stepped by their own make_step, a Python call a step. Not yet translated
+(refused): neuron types other than LIF, LIFRate, RectifiedLinear, SpikingRectifiedLinear, AdaptiveLIF and
 AdaptiveLIFRate; synapses other than Lowpass and Alpha; solvers other than LstsqL2 and Lstsq on
 decoders; Sparse and Convolution transforms; learning rules other than PES; explicit targets as
 a connection's function; probes of connections and of neuron input; Nengo's initial neuron
@@ -90,6 +90,9 @@ class _Translation:
         t = type(ens.neuron_type)
         if t not in _NEURONS:
             raise Unsupported(ens, f"the neuron type {ens.neuron_type}")
+        if ens.neuron_type.initial_state:
+            # nefsim draws its own initial state; running another would be a silent difference.
+            raise Unsupported(ens, "an initial_state for its neurons")
         name, params = _NEURONS[t]
         return nefsim.NeuronType(name, **{p: float(getattr(ens.neuron_type, p)) for p in params})
 
@@ -110,8 +113,6 @@ class _Translation:
     def ensemble(self, ens):
         if isinstance(ens.neuron_type, nengo.Direct):
             return self.direct(ens)
-        if ens.noise is not None:
-            raise Unsupported(ens, "noise")
         # As nengo.builder.ensemble.build_ensemble draws them, in its order, from its seed.
         rng = np.random.RandomState(self.seeds[ens])
         eval_points = gen_eval_points(ens, ens.eval_points, rng=rng)
@@ -132,6 +133,8 @@ class _Translation:
                               seed=_seed(self.seeds[ens]))
         self.names[ens] = e
         self.names[ens.neurons] = e.neurons
+        if ens.noise is not None:
+            self.noise(ens, e, gain)
         self.built[ens] = BuiltEnsemble(
             eval_points=eval_points, encoders=encoders, intercepts=intercepts,
             max_rates=max_rates, scaled_encoders=encoders * (gain / ens.radius)[:, None],
@@ -151,18 +154,31 @@ class _Translation:
             n = self.net.node(name, output=np.asarray(out, dtype=float).ravel())
         self.names[node] = n
 
-    def process_step(self, node):
-        """The node's process, stepped in Python by its own make_step once a step (a Python
-        call a step; its random numbers are drawn from the node's seed, not in the order
-        nengo.Simulator draws them)."""
-        p = node.output
-        shape_in, shape_out = (node.size_in,), (node.size_out,)
-        state = p.make_state(shape_in, shape_out, self.dt)
-        step = p.make_step(shape_in, shape_out, self.dt,
-                           rng=np.random.RandomState(self.seeds[node]), state=state)
-        if node.size_in:
+    def stepper(self, process, size_in, size_out, seed):
+        """A process stepped in Python by its own make_step once a step (a Python call a step;
+        its random numbers are drawn from `seed`, not in the order nengo.Simulator draws
+        them)."""
+        shape_in, shape_out = (size_in,), (size_out,)
+        state = process.make_state(shape_in, shape_out, self.dt)
+        step = process.make_step(shape_in, shape_out, self.dt,
+                                 rng=np.random.RandomState(seed % 2**32), state=state)
+        if size_in:
             return lambda t, x: step(t, x)
         return lambda t: step(t)
+
+    def process_step(self, node):
+        return self.stepper(node.output, node.size_in, node.size_out, self.seeds[node])
+
+    def noise(self, ens, e, gain):
+        """Nengo adds an ensemble's noise to its neurons' input currents as they are; a
+        connection into .neurons is scaled by the gains, so it carries the noise over them."""
+        if not np.all(gain != 0):
+            raise Unsupported(ens, "noise on neurons with a zero gain")
+        n = ens.n_neurons
+        source = self.net.node(f"noise{len(self.built)}",
+                               output=self.stepper(ens.noise, 0, n, self.seeds[ens] + 2),
+                               size_out=n)
+        self.net.connect(source, e.neurons, transform=1.0 / gain, synapse=None)
 
     def end(self, obj, sl, conn, size):
         """obj[sl] as a nefsim endpoint; `size` is what the slice indexes (its output for a
