@@ -138,26 +138,23 @@ double MembraneLif::rate(double J) const {
 // line J = gain x + bias passes through (c, J_th) and (1, J_1).
 void MembraneLif::gain_bias(const Eigen::VectorXd& max_rates, const Eigen::VectorXd& intercepts,
                             Eigen::VectorXd& gain, Eigen::VectorXd& bias) const {
-  check_sizes(max_rates, intercepts);
-  gain.resize(max_rates.size());
-  bias.resize(max_rates.size());
   const double j_th = threshold_current();
-  for (Eigen::Index i = 0; i < max_rates.size(); ++i) {
-    const double r = max_rates[i], c = intercepts[i];
-    check_tuning(i, r, c);
-    const double rise = 1.0 / r - tau_ref_;
-    if (!(rise > 0))
-      throw ValidationError("neuron", "max_rates",
-                            neuron_prefix(i) + "max rate " + format_number(r) +
-                                " Hz needs a period above tau_ref = " + format_number(tau_ref_) +
-                                " s; lower the max rate or tau_ref");
-    const double one_minus_a = -std::expm1(-rise / tau_mem());
-    const double above = (1 - one_minus_a) * (v_th_ - v_reset_) / one_minus_a;
-    const double j_1 = g_leak_ * (v_th_ + above - v_leak_);
-    gain[i] = (j_1 - j_th) / (1 - c);
-    bias[i] = j_th - gain[i] * c;
-    check_gain(i, gain[i], bias[i], r, c);
-  }
+  fill_gain_bias(max_rates, intercepts, gain, bias,
+                 [&](Eigen::Index i, double r, double c, double& g, double& b) {
+                   const double rise = 1.0 / r - tau_ref_;
+                   if (!(rise > 0))
+                     throw ValidationError(
+                         "neuron", "max_rates",
+                         neuron_prefix(i) + "max rate " + format_number(r) +
+                             " Hz needs a period above tau_ref = " + format_number(tau_ref_) +
+                             " s; lower the max rate or tau_ref");
+                   const double one_minus_a = -std::expm1(-rise / tau_mem());
+                   const double above = (1 - one_minus_a) * (v_th_ - v_reset_) / one_minus_a;
+                   const double j_1 = g_leak_ * (v_th_ + above - v_leak_);
+                   g = (j_1 - j_th) / (1 - c);
+                   b = j_th - g * c;
+                   check_gain(i, g, b, r, c);
+                 });
 }
 
 std::unique_ptr<NeuronGroup> MembraneLif::make_group(std::size_t n, double dt, Rng& rng) const {

@@ -83,6 +83,20 @@ std::size_t compact_outputs(std::size_t n, std::uint32_t* active, double* value,
   return k;
 }
 
+/// gain_bias's frame, shared by every type: the sizes checked, gain and bias sized, each
+/// neuron's max rate and intercept checked, then fill(i, max_rate, intercept, gain_i, bias_i).
+template <class Fill>
+void fill_gain_bias(const Eigen::VectorXd& max_rates, const Eigen::VectorXd& intercepts,
+                    Eigen::VectorXd& gain, Eigen::VectorXd& bias, Fill fill) {
+  check_sizes(max_rates, intercepts);
+  gain.resize(max_rates.size());
+  bias.resize(max_rates.size());
+  for (Eigen::Index i = 0; i < max_rates.size(); ++i) {
+    check_tuning(i, max_rates[i], intercepts[i]);
+    fill(i, max_rates[i], intercepts[i], gain[i], bias[i]);
+  }
+}
+
 /// A rate type's neurons: each step's outputs are the rates of the step's currents. Type is a
 /// final class, so its rate() is called directly, not through the vtable.
 template <class Type>

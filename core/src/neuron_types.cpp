@@ -47,38 +47,31 @@ class SpikingRectifiedLinearGroup final : public NeuronGroup {
 void lif_gain_bias(double tau_rc, double tau_ref, const Eigen::VectorXd& max_rates,
                    const Eigen::VectorXd& intercepts, Eigen::VectorXd& gain,
                    Eigen::VectorXd& bias) {
-  check_sizes(max_rates, intercepts);
   const double inv_tau_ref = tau_ref > 0 ? 1.0 / tau_ref : std::numeric_limits<double>::infinity();
-  gain.resize(max_rates.size());
-  bias.resize(max_rates.size());
-  for (Eigen::Index i = 0; i < max_rates.size(); ++i) {
-    const double r = max_rates[i], c = intercepts[i];
-    check_tuning(i, r, c);
-    if (r > inv_tau_ref)  // (at 1/tau_ref exactly the gain is infinite, caught below)
-      throw ValidationError("neuron", "max_rates",
-                            neuron_prefix(i) + "max rate " + format_number(r) +
-                                " Hz exceeds 1/tau_ref = " + format_number(inv_tau_ref) +
-                                " Hz; lower the max rate or tau_ref");
-    const double x = 1.0 / (1 - std::exp((tau_ref - 1.0 / r) / tau_rc));
-    gain[i] = (1 - x) / (c - 1.0);
-    bias[i] = 1 - gain[i] * c;
-    check_gain(i, gain[i], bias[i], r, c);
-  }
+  fill_gain_bias(
+      max_rates, intercepts, gain, bias,
+      [&](Eigen::Index i, double r, double c, double& g, double& b) {
+        if (r > inv_tau_ref)  // (at 1/tau_ref exactly the gain is infinite, caught below)
+          throw ValidationError("neuron", "max_rates",
+                                neuron_prefix(i) + "max rate " + format_number(r) +
+                                    " Hz exceeds 1/tau_ref = " + format_number(inv_tau_ref) +
+                                    " Hz; lower the max rate or tau_ref");
+        const double x = 1.0 / (1 - std::exp((tau_ref - 1.0 / r) / tau_rc));
+        g = (1 - x) / (c - 1.0);
+        b = 1 - g * c;
+        check_gain(i, g, b, r, c);
+      });
 }
 
 // Nengo's RectifiedLinear.gain_bias, shared with the spiking version.
 void relu_gain_bias(const Eigen::VectorXd& max_rates, const Eigen::VectorXd& intercepts,
                     Eigen::VectorXd& gain, Eigen::VectorXd& bias) {
-  check_sizes(max_rates, intercepts);
-  gain.resize(max_rates.size());
-  bias.resize(max_rates.size());
-  for (Eigen::Index i = 0; i < max_rates.size(); ++i) {
-    const double r = max_rates[i], c = intercepts[i];
-    check_tuning(i, r, c);
-    gain[i] = r / (1 - c);
-    bias[i] = -c * gain[i];
-    check_gain(i, gain[i], bias[i], r, c);
-  }
+  fill_gain_bias(max_rates, intercepts, gain, bias,
+                 [](Eigen::Index i, double r, double c, double& g, double& b) {
+                   g = r / (1 - c);
+                   b = -c * g;
+                   check_gain(i, g, b, r, c);
+                 });
 }
 
 }  // namespace

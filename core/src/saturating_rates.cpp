@@ -16,28 +16,25 @@ template <class Inverse, class Bias>
 void saturating_gain_bias(const char* type, double tau_ref, const Eigen::VectorXd& max_rates,
                           const Eigen::VectorXd& intercepts, Eigen::VectorXd& gain,
                           Eigen::VectorXd& bias, Inverse inverse, Bias bias_of) {
-  check_sizes(max_rates, intercepts);
-  gain.resize(max_rates.size());
-  bias.resize(max_rates.size());
-  for (Eigen::Index i = 0; i < max_rates.size(); ++i) {
-    const double r = max_rates[i], c = intercepts[i];
-    check_tuning(i, r, c);
-    if (!(r < 1.0 / tau_ref))
-      throw ValidationError("neuron", "max_rates",
-                            neuron_prefix(i) + "max rate " + format_number(r) + " Hz of a " + type +
-                                " must be below 1 / tau_ref = " + format_number(1.0 / tau_ref) +
-                                " Hz");
-    const double j = inverse(r);
-    gain[i] = j / (1.0 - c);
-    bias[i] = bias_of(j, gain[i], c);
-    // Finite, but of either sign: below half of 1 / tau_ref a Sigmoid's gain is negative, as
-    // in Nengo.
-    if (!std::isfinite(gain[i]) || !std::isfinite(bias[i]))
-      throw ValidationError("neuron", "max_rates",
-                            neuron_prefix(i) + "max rate " + format_number(r) +
-                                " Hz and intercept " + format_number(c) + " give gain " +
-                                format_number(gain[i]) + " and bias " + format_number(bias[i]));
-  }
+  fill_gain_bias(
+      max_rates, intercepts, gain, bias,
+      [&](Eigen::Index i, double r, double c, double& g, double& b) {
+        if (!(r < 1.0 / tau_ref))
+          throw ValidationError(
+              "neuron", "max_rates",
+              neuron_prefix(i) + "max rate " + format_number(r) + " Hz of a " + type +
+                  " must be below 1 / tau_ref = " + format_number(1.0 / tau_ref) + " Hz");
+        const double j = inverse(r);
+        g = j / (1.0 - c);
+        b = bias_of(j, g, c);
+        // Finite, but of either sign: below half of 1 / tau_ref a Sigmoid's gain is
+        // negative, as in Nengo.
+        if (!std::isfinite(g) || !std::isfinite(b))
+          throw ValidationError("neuron", "max_rates",
+                                neuron_prefix(i) + "max rate " + format_number(r) +
+                                    " Hz and intercept " + format_number(c) + " give gain " +
+                                    format_number(g) + " and bias " + format_number(b));
+      });
 }
 
 }  // namespace
