@@ -301,3 +301,18 @@ def test_openblas_runs_the_executables_kernels():
     out = subprocess.run(["/usr/bin/python3", "-c", code], capture_output=True, text=True,
                          check=True).stdout.split()
     assert out in (["True", "0"], ["False", "1"])
+
+
+def test_a_failed_call_adds_nothing():
+    net = nefsim.Network()
+    with pytest.raises(nefsim.ValidationError, match="ensemble 'x'.radius: expected a number"):
+        net.ensemble("x", 10, 1, radius="big")
+    assert net.ensembles == []
+    x = net.ensemble("x", 10, 1)  # the name is still free
+    with pytest.raises(nefsim.ValidationError, match="probe 'p'.sample_every"):
+        net.probe("p", x, sample_every="often")
+    net.probe("p", x)
+    with pytest.raises(nefsim.ValidationError, match="solver: expected a nefsim.Solver"):
+        net.connect(x, x, solver="lstsq")
+    report = nefsim.run(net, duration=0.01)  # no half-made connection or probe in it
+    assert report.probes == ["p"]

@@ -40,6 +40,8 @@ struct PyDesign {
   py::dict params;
 };
 
+/// A Python or NumPy number, not a bool.
+bool is_number(py::handle v);
 /// A Distribution, or explicit values (a number or an array: every row one sample).
 /// Anything else is a ValidationError naming object.attr.
 DistributionPtr to_distribution(py::handle v, const std::string& object, const std::string& attr);

@@ -46,6 +46,19 @@ class Kwargs {
     left_.erase(it);
     return v;
   }
+  /// The keyword as T, or a ValidationError naming it and what it must be.
+  template <class T>
+  std::optional<T> take_as(const std::string& name, const char* expected) {
+    const auto v = take(name);
+    if (!v) return std::nullopt;
+    try {
+      return v->cast<T>();
+    } catch (const py::cast_error&) {
+    }
+    throw ValidationError(
+        object_, name,
+        std::string("expected ") + expected + ", got " + std::string(py::str(py::repr(*v))));
+  }
   /// Fails on the first keyword nobody took.
   void done() const {
     if (!left_.empty())
@@ -139,17 +152,15 @@ frontend::Transform designed(const PyDesign& d, const Network& net, const std::s
 
 Ensemble& add_ensemble(Network& net, const std::string& name, int n_neurons, int dimensions,
                        const py::kwargs& kwargs) {
-  Ensemble& e = net.ensemble(name, n_neurons, dimensions);
+  // Made and checked before the network holds it, so that a failed call adds nothing.
+  Ensemble e(name, n_neurons, dimensions);
   Kwargs k(kwargs, "ensemble '" + name + "'");
   const auto dist = [&](const char* attr, Ensemble& (Ensemble::*set)(DistributionPtr)) {
     if (auto v = k.take(attr)) (e.*set)(to_distribution(*v, k.object(), attr));
   };
-  if (auto v = k.take("radius")) e.radius(v->cast<double>());
-  if (auto v = k.take("neuron")) {
-    if (!py::isinstance<PyNeuronType>(*v))
-      throw ValidationError(k.object(), "neuron", "expected a NeuronType such as nefsim.LIF()");
-    e.neuron(v->cast<const PyNeuronType&>().ptr);
-  }
+  if (auto v = k.take_as<double>("radius", "a number")) e.radius(*v);
+  if (auto v = k.take_as<PyNeuronType>("neuron", "a NeuronType such as nefsim.LIF()"))
+    e.neuron(v->ptr);
   dist("encoders", &Ensemble::encoders);
   dist("intercepts", &Ensemble::intercepts);
   dist("max_rates", &Ensemble::max_rates);
@@ -158,9 +169,9 @@ Ensemble& add_ensemble(Network& net, const std::string& name, int n_neurons, int
   dist("eval_points", &Ensemble::eval_points);
   if (auto v = k.take("n_eval_points"))
     e.n_eval_points(static_cast<int>(count(*v, k.object(), "n_eval_points")));
-  if (auto v = k.take("seed")) e.seed(v->cast<std::uint64_t>());
+  if (auto v = k.take_as<std::uint64_t>("seed", "a whole number >= 0")) e.seed(*v);
   k.done();
-  return e;
+  return net.ensemble(name, n_neurons, dimensions) = std::move(e);
 }
 
 NodeModelPtr node_model(const Network& net, const std::string& name, const py::object& model,
@@ -299,8 +310,8 @@ void bind_network(py::module_& m) {
              const py::kwargs& kwargs) -> Connection& {
             const Endpoint a = to_endpoint(pre, "connection"), b = to_endpoint(post, "connection");
             Kwargs k(kwargs, "connection '" + a.describe() + " -> " + b.describe() + "'");
-            Connection& c = net.connect(a, b);
-            if (auto v = k.take("name")) c.name(v->cast<std::string>());
+            Connection c(a, b);  // added once checked: a failed call adds nothing
+            if (auto v = k.take_as<std::string>("name", "a string")) c.name(*v);
             const std::string what = "connection '" + c.label() + "'";
             if (auto v = k.take("transform")) {
               c.transform(py::isinstance<PyDesign>(*v)
@@ -315,14 +326,14 @@ void bind_network(py::module_& m) {
                 throw ValidationError(what, "function", "expected a function or its name");
             }
             if (auto v = k.take("synapse")) c.synapse(to_synapse(*v, what));
-            if (auto v = k.take("solver")) c.solver(v->cast<const PySolver&>().ptr);
+            if (auto v = k.take_as<PySolver>("solver", "a nefsim.Solver")) c.solver(v->ptr);
             if (auto v = k.take("eval_points"))
               c.eval_points(to_distribution(*v, what, "eval_points"));
             if (auto v = k.take("delay_steps"))
               c.delay_steps(static_cast<int>(count(*v, what, "delay_steps")));
-            if (auto v = k.take("learning_rule")) c.learning_rule(v->cast<Pes>());
+            if (auto v = k.take_as<Pes>("learning_rule", "a nefsim.PES")) c.learning_rule(*v);
             k.done();
-            return c;
+            return net.connect(a, b) = std::move(c);
           },
           py::arg("pre"), py::arg("post"), py::return_value_policy::reference_internal,
           "Connects pre to post. Keywords: name, transform (a number, array, scipy.sparse matrix "
@@ -333,13 +344,14 @@ void bind_network(py::module_& m) {
           [](Network& net, const std::string& name, const py::object& target,
              const py::kwargs& kwargs) -> Probe& {
             Kwargs k(kwargs, "probe '" + name + "'");
-            Probe& p = net.probe(name, to_endpoint(target, k.object()));
-            if (auto v = k.take("attr")) p.attr(probe_attr(v->cast<std::string>(), k.object()));
+            Probe p(name, to_endpoint(target, k.object()));  // added once checked
+            if (auto v = k.take_as<std::string>("attr", "a string"))
+              p.attr(probe_attr(*v, k.object()));
             if (auto v = k.take("synapse")) p.synapse(to_synapse(*v, k.object()));
-            if (auto v = k.take("sample_every")) p.sample_every(v->cast<double>());
-            if (auto v = k.take("solver")) p.solver(v->cast<const PySolver&>().ptr);
+            if (auto v = k.take_as<double>("sample_every", "a number")) p.sample_every(*v);
+            if (auto v = k.take_as<PySolver>("solver", "a nefsim.Solver")) p.solver(v->ptr);
             k.done();
-            return p;
+            return net.probe(name, p.target()) = std::move(p);
           },
           py::arg("name"), py::arg("target"), py::return_value_policy::reference_internal,
           "Records target. Keywords: attr (decoded, spikes, voltage, output, weights), synapse "
@@ -349,19 +361,19 @@ void bind_network(py::module_& m) {
           [](Network& net, const std::string& name, const std::string& signal,
              const py::kwargs& kwargs) -> Metric& {
             Kwargs k(kwargs, "metric '" + name + "'");
-            Metric& mt = net.metric(name, signal);
+            Metric mt(name, signal);  // added once checked
             if (auto v = k.take("index")) mt.index(count(*v, k.object(), "index"));
             const auto control_index = k.take("control_index");
-            if (auto v = k.take("control"))
-              mt.control(v->cast<std::string>(),
+            if (auto v = k.take_as<std::string>("control", "a probe's name"))
+              mt.control(*v,
                          control_index ? count(*control_index, k.object(), "control_index") : 0);
             else if (control_index)
               throw ValidationError(k.object(), "control_index", "needs control");
-            if (auto v = k.take("reference")) mt.reference(v->cast<double>());
-            if (auto v = k.take("band")) mt.band(v->cast<double>());
-            if (auto v = k.take("steady_fraction")) mt.steady_fraction(v->cast<double>());
+            if (auto v = k.take_as<double>("reference", "a number")) mt.reference(*v);
+            if (auto v = k.take_as<double>("band", "a number")) mt.band(*v);
+            if (auto v = k.take_as<double>("steady_fraction", "a number")) mt.steady_fraction(*v);
             k.done();
-            return mt;
+            return net.metric(name, signal) = std::move(mt);
           },
           py::arg("name"), py::arg("signal"), py::return_value_policy::reference_internal,
           "A control metric of the probe `signal`. Keywords: index, control, control_index, "

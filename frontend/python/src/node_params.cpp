@@ -10,12 +10,6 @@ namespace {
 ParamValues read_at(const py::dict& kwargs, const std::string& object, const ParamSchema& schema,
                     const std::string& prefix);
 
-bool is_number(py::handle v) {
-  return !py::isinstance<py::bool_>(v) &&
-         (py::isinstance<py::float_>(v) || py::isinstance<py::int_>(v) ||
-          py::isinstance(v, py::module_::import("numpy").attr("number")));
-}
-
 // A list of rows (2-D), as YAML's nested lists.
 bool is_nested(py::handle v) {
   return py::module_::import("numpy").attr("ndim")(v).cast<int>() == 2;

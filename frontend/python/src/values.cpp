@@ -34,17 +34,14 @@ std::map<std::string, double> number_params(const py::kwargs& kwargs, const std:
   std::map<std::string, double> params;
   for (const auto& [key, value] : kwargs) {
     const std::string name = py::str(key);
-    if (!py::isinstance<py::float_>(value) && !py::isinstance<py::int_>(value))
-      throw ValidationError(object, name, "expected a number");
+    if (!is_number(value)) throw ValidationError(object, name, "expected a number");
     params[name] = value.cast<double>();
   }
   return params;
 }
 
-}  // namespace
-
-Eigen::MatrixXd to_matrix(py::handle v, const std::string& object, const std::string& attr) {
-  const Array a = numbers(v, object, attr);
+// The array as a matrix: a 0-D one 1 x 1, a 1-D one a row.
+Eigen::MatrixXd matrix_of(const Array& a, const std::string& object, const std::string& attr) {
   if (a.ndim() > 2)
     throw ValidationError(object, attr,
                           "expected at most 2 dimensions, got " + std::to_string(a.ndim()));
@@ -57,6 +54,26 @@ Eigen::MatrixXd to_matrix(py::handle v, const std::string& object, const std::st
   return m;
 }
 
+// Explicit values, one row per sample: a 1-D array is a column of scalar samples.
+Eigen::MatrixXd samples_of(py::handle v, const std::string& object, const std::string& attr) {
+  const Array a = numbers(v, object, attr);
+  Eigen::MatrixXd m = matrix_of(a, object, attr);
+  if (a.ndim() == 1) m.transposeInPlace();
+  return m;
+}
+
+}  // namespace
+
+bool is_number(py::handle v) {
+  return !py::isinstance<py::bool_>(v) &&
+         (py::isinstance<py::float_>(v) || py::isinstance<py::int_>(v) ||
+          py::isinstance(v, py::module_::import("numpy").attr("number")));
+}
+
+Eigen::MatrixXd to_matrix(py::handle v, const std::string& object, const std::string& attr) {
+  return matrix_of(numbers(v, object, attr), object, attr);
+}
+
 Eigen::VectorXd to_vector(py::handle v, const std::string& object, const std::string& attr) {
   const Array a = numbers(v, object, attr);
   if (a.ndim() > 1) throw ValidationError(object, attr, "expected a number or a list of numbers");
@@ -65,17 +82,13 @@ Eigen::VectorXd to_vector(py::handle v, const std::string& object, const std::st
 
 DistributionPtr to_distribution(py::handle v, const std::string& object, const std::string& attr) {
   if (py::isinstance<PyDistribution>(v)) return v.cast<const PyDistribution&>().ptr;
-  // Explicit values: one row per sample (a 1-D array is a column of scalar samples).
-  const Array a = numbers(v, object, attr);
-  Eigen::MatrixXd m = to_matrix(v, object, attr);
-  if (a.ndim() == 1) m.transposeInPlace();
-  return std::make_shared<Samples>(std::move(m));
+  return std::make_shared<Samples>(samples_of(v, object, attr));
 }
 
 Synapse to_synapse(py::handle v, const std::string& object) {
   if (v.is_none()) return Synapse::none();
   if (py::isinstance<Synapse>(v)) return v.cast<Synapse>();
-  if (py::isinstance<py::float_>(v) || py::isinstance<py::int_>(v)) {
+  if (is_number(v)) {
     try {
       return Synapse::lowpass(v.cast<double>());
     } catch (const ValidationError& e) {
@@ -88,8 +101,7 @@ Synapse to_synapse(py::handle v, const std::string& object) {
 }
 
 frontend::Transform to_transform(py::handle v, const std::string& object) {
-  if (py::isinstance<py::float_>(v) || py::isinstance<py::int_>(v))
-    return frontend::Transform::of(v.cast<double>());
+  if (is_number(v)) return frontend::Transform::of(v.cast<double>());
   if (py::hasattr(v, "tocoo")) {  // a scipy.sparse matrix
     const py::object coo = v.attr("tocoo")();
     const py::tuple shape = coo.attr("shape");
@@ -131,9 +143,8 @@ void bind_values(py::module_& m) {
   m.def(
       "Choice",
       [](const py::object& options, std::vector<double> weights) {
-        Eigen::MatrixXd o = to_matrix(options, "Choice", "options");
-        if (numbers(options, "Choice", "options").ndim() == 1) o.transposeInPlace();
-        return PyDistribution{std::make_shared<Choice>(std::move(o), std::move(weights))};
+        return PyDistribution{
+            std::make_shared<Choice>(samples_of(options, "Choice", "options"), std::move(weights))};
       },
       py::arg("options"), py::arg("weights") = std::vector<double>{},
       "Rows of options, drawn with probabilities proportional to weights.");
