@@ -72,3 +72,18 @@ def test_loihi_backend_reports_energy():
         sim.run(0.2)
     assert sim.data[p].shape == (200, 2)
     assert sim.report().summary["loihi"]["energy_total_uj"] > 0
+
+
+def test_reset_starts_processes_afresh():
+    with nengo.Network(seed=1) as net:
+        noise = nengo.Node(nengo.processes.WhiteNoise())
+        p = nengo.Probe(noise)
+    with nefsim.nengo.Simulator(net) as sim:
+        sim.run(0.05)
+        first = sim.data[p].copy()
+        sim.reset()
+        sim.run(0.05)
+        np.testing.assert_array_equal(sim.data[p], first)
+        sim.reset(seed=sim.seed + 1)
+        sim.run(0.05)
+        assert not np.array_equal(sim.data[p], first)

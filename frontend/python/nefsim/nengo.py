@@ -66,12 +66,17 @@ def _seed(seed):
 
 
 class _Translation:
-    """A nengo.Network as a nefsim Network, with the names each Nengo object got."""
+    """A nengo.Network as a nefsim Network, with the names each Nengo object got. `seeds` are
+    Nengo's build seeds of an earlier translation (a reset keeps them: an unseeded network's
+    are drawn at random); `process_seed` seeds the processes, as nengo.Simulator's seed does."""
 
-    def __init__(self, network, dt):
+    def __init__(self, network, dt, process_seed, seeds=None):
         self.dt = dt
-        self.seeds, self.seeded = {}, {}
-        seed_network(network, seeds=self.seeds, seeded=self.seeded)
+        self.process_seed = process_seed
+        if seeds is None:
+            seeds, seeded = {}, {}
+            seed_network(network, seeds=seeds, seeded=seeded)
+        self.seeds = seeds
         self.net = nefsim.Network(seed=_seed(self.seeds[network]))
         self.built = {}  # ensemble -> BuiltEnsemble
         self.names = {}  # Nengo object -> nefsim object
@@ -156,12 +161,13 @@ class _Translation:
 
     def stepper(self, process, size_in, size_out, seed):
         """A process stepped in Python by its own make_step once a step (a Python call a step;
-        its random numbers are drawn from `seed`, not in the order nengo.Simulator draws
-        them)."""
+        its random numbers are drawn from `seed` and the simulator's seed, not in the order
+        nengo.Simulator draws them)."""
         shape_in, shape_out = (size_in,), (size_out,)
         state = process.make_state(shape_in, shape_out, self.dt)
         step = process.make_step(shape_in, shape_out, self.dt,
-                                 rng=np.random.RandomState(seed % 2**32), state=state)
+                                 rng=np.random.RandomState((seed + self.process_seed) % 2**32),
+                                 state=state)
         if size_in:
             return lambda t, x: step(t, x)
         return lambda t: step(t)
@@ -318,26 +324,31 @@ class Simulator:
     and map figures).
     """
 
-    unsupported = []
-
     def __init__(self, network, dt=0.001, seed=None, model=None, progress_bar=None,
                  optimize=True, backend="reference", chip=""):
         if model is not None:
             raise Unsupported("Simulator", "a prebuilt nengo.builder.Model")
         self.network = network
         self.backend, self.chip = backend, chip
-        self._translation = _Translation(network, float(dt))
         self._dt = float(dt)
+        if seed is None:  # as nengo.Simulator chooses its seed
+            seed = network.seed + 1 if network.seed is not None else np.random.randint(2**31 - 1)
         self.seed = seed
         self.closed = False
         self.data = _Data(self)
-        self._sim = None
+        self._translation = None
         self.reset()
 
     def reset(self, seed=None):
-        """Back to time 0, with the same network."""
+        """Back to time 0, with the same ensembles and decoders. The translation is made
+        again, with Nengo's build seeds kept, so that processes start afresh (their steps hold
+        state) from the simulator's seed, or `seed`."""
         if self.closed:
             raise SimulatorClosed("Simulator closed.")
+        if seed is not None:
+            self.seed = seed
+        kept = self._translation.seeds if self._translation else None
+        self._translation = _Translation(self.network, self._dt, self.seed, kept)
         self._sim = nefsim.Simulator(self._translation.net, dt=self._dt, backend=self.backend,
                                      chip=self.chip)
 
