@@ -269,11 +269,14 @@ class ReferenceSimulator final : public Simulator {
         deliver(n, n.probes_after_advance);
       }
     }
+    // Probes record before the synapses filter this step's arrivals: a filtered probe reads
+    // the previous step's filter output, as a connection's post does (Nengo's probe synapse
+    // is an update too), and an unfiltered one this step's value.
+    ++steps_;
+    record_probes();
     for (Conn& c : conns_)
       if (c.filter) c.filter->step(c.current_slot(), c.filtered.data());
     for (Learner* l : learners_) filter_activity(*l);
-    ++steps_;
-    record_probes();
     for (Conn& c : conns_) {
       double* slot = c.current_slot();
       std::fill(slot, slot + c.size, 0.0);

@@ -16,8 +16,9 @@
 //      previous step, then delivers with the new weights.
 //   3. Nodes advance their state with this step's input (a node without direct feedthrough,
 //      such as a plant, reads its input only here).
-//   4. Synapses filter this step's arrivals, learning rules their pre activities; probes
-//      record; arrival slots are cleared.
+//   4. Probes record (a filtered probe, like a connection, the previous step's filter
+//      output), synapses filter this step's arrivals, learning rules their pre activities,
+//      and arrival slots are cleared.
 // Nothing in a step allocates: buffers are sized at compile and probe storage is reserved
 // before each run.
 

@@ -1,0 +1,75 @@
+"""``sim.data``: probes' arrays, and ensembles' and connections' built parameters, as Nengo's."""
+
+import collections
+
+import numpy as np
+
+from nengo.builder.connection import BuiltConnection
+
+
+class SimulationData(collections.abc.Mapping):
+    def __init__(self, sim):
+        self._sim = sim
+
+    def __getitem__(self, key):
+        t = self._sim._translation
+        if key in t.probes:
+            return self._probe(key)
+        if key in t.built:
+            return t.built[key]
+        if key in t.connections:
+            return self._connection(key)
+        raise KeyError(key)
+
+    def _probe(self, probe):
+        t = self._sim._translation
+        if probe in t.constants:
+            value, period = t.constants[probe]
+            return self._repeated(value, period)
+        if probe in t.derived:  # a decoded connection's weights, fixed at build
+            _, conn = t.derived[probe]
+            period = 1 if probe.sample_every is None else probe.sample_every / self._sim.dt
+            return self._repeated(self._connection(conn).weights, period)
+        x = self._sim._sim.data[t.probes[probe]]
+        period = t.subsampled.get(probe)
+        if period is not None:  # Nengo's sampling rule for a period of no whole step count
+            steps = np.arange(1, len(x) + 1)
+            x = x[steps % period < 1]
+        if probe in t.reshaped:
+            shape, left = t.reshaped[probe]
+            x = x.reshape((len(x),) + shape)
+            if left is not None:
+                x = left @ x
+        return x
+
+    def _repeated(self, value, period):
+        """The samples of an unchanging value: one per step that Nengo's rule samples."""
+        steps = np.arange(1, self._sim.n_steps + 1)
+        n = np.count_nonzero(steps % period < 1)
+        return np.broadcast_to(value, (n,) + np.shape(value))
+
+    def _connection(self, conn):
+        """As Nengo's: a decoded connection's weights are its transform times its decoders,
+        or for a full-weight solver the post's scaled encoders times those (neurons to
+        neurons); other connections' are the transform."""
+        t = self._sim._translation
+        name, transform = t.connections[conn]
+        built = self._sim._sim.connection(name)
+        if "decoders" in built:
+            weights = built["weights"]
+            if conn.solver.weights:
+                encoders = t.built[conn.post_obj].scaled_encoders
+                weights = encoders[:, conn.post_slice] @ weights
+        else:
+            weights = transform
+        return BuiltConnection(eval_points=built.get("eval_points"),
+                               solver_info={"rmses": built.get("rmses")},
+                               weights=weights, transform=conn.transform)
+
+    def __iter__(self):
+        t = self._sim._translation
+        return iter(list(t.probes) + list(t.built) + list(t.connections))
+
+    def __len__(self):
+        t = self._sim._translation
+        return len(t.probes) + len(t.built) + len(t.connections)

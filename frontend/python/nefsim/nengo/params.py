@@ -1,0 +1,121 @@
+"""Nengo's parameter objects (neuron types, synapses, solvers, transforms) as nefsim's: one
+function per kind, each refusing with Unsupported what the engine does not run."""
+
+import nefsim  # noqa: I001  (before numpy: nefsim's OpenBLAS kernels)
+
+import numpy as np
+
+import nengo
+from nengo.exceptions import BuildError
+
+from .errors import Unsupported
+
+# Nengo type -> (nefsim name, the parameters passed on by their Nengo names).
+NEURONS = {
+    nengo.LIF: ("lif", ("tau_rc", "tau_ref", "min_voltage", "amplitude")),
+    nengo.LIFRate: ("lif_rate", ("tau_rc", "tau_ref", "amplitude")),
+    nengo.AdaptiveLIF: ("adaptive_lif",
+                        ("tau_n", "inc_n", "tau_rc", "tau_ref", "min_voltage", "amplitude")),
+    nengo.AdaptiveLIFRate: ("adaptive_lif_rate", ("tau_n", "inc_n", "tau_rc", "tau_ref",
+                                                  "amplitude")),
+    nengo.RectifiedLinear: ("rectified_linear", ("amplitude",)),
+    nengo.Sigmoid: ("sigmoid", ("tau_ref",)),
+    nengo.Tanh: ("tanh", ("tau_ref",)),
+    nengo.SpikingRectifiedLinear: ("spiking_rectified_linear", ("amplitude",)),
+}
+
+
+def neuron_type(neurons, obj):
+    t = type(neurons)
+    if t not in NEURONS:
+        raise Unsupported(obj, f"the neuron type {neurons}")
+    name, params = NEURONS[t]
+    return nefsim.NeuronType(name, **{p: float(getattr(neurons, p)) for p in params})
+
+
+def synapse(syn, obj):
+    if syn is None:
+        return None
+    if type(syn) is nengo.Lowpass:
+        return None if syn.tau == 0 else nefsim.Lowpass(float(syn.tau))
+    if type(syn) is nengo.Alpha:
+        return None if syn.tau == 0 else nefsim.Alpha(float(syn.tau))
+    raise Unsupported(obj, f"the synapse {syn}")
+
+
+def solver(solv, obj):
+    # A compositional solver's full weights are its decoders times the post's scaled
+    # encoders (Nengo solves Y E for them, equal but for rounding), which is what a
+    # decoded connection into an ensemble applies.
+    if solv.weights and not (solv.compositional and isinstance(
+            getattr(obj, "post_obj", None), nengo.Ensemble)):
+        raise Unsupported(obj, f"the full-weight solver {solv}")
+    if type(solv) is nengo.solvers.LstsqL2:
+        return nefsim.LstsqL2(reg=float(solv.reg))
+    if type(solv) is nengo.solvers.Lstsq:
+        return nefsim.Lstsq(rcond=float(solv.rcond))
+    raise Unsupported(obj, f"the solver {solv}")
+
+
+class _Coo:
+    """A sparse matrix by its coordinates, in the shape nefsim's transform takes (scipy's
+    ``tocoo()``: row, col, data, shape), so that no scipy is needed."""
+
+    def __init__(self, shape, row, col, data):
+        self.shape, self.row, self.col, self.data = shape, row, col, data
+
+    def tocoo(self):
+        return self
+
+
+def _convolution_matrix(t, kernel):
+    """A Convolution or ConvolutionTranspose as the sparse matrix it applies: Nengo's own
+    convolution step applied to each unit input, a column each (it is linear)."""
+    from nengo.builder.signal import Signal
+    from nengo.builder.transforms import ConvInc, ConvTransposeInc
+
+    op_class = ConvTransposeInc if isinstance(t, nengo.transforms.ConvolutionTranspose) \
+        else ConvInc
+    w, x, y = Signal(kernel), Signal(shape=t.size_in), Signal(shape=t.size_out)
+    signals = {w: kernel, x: np.zeros(t.size_in), y: np.zeros(t.size_out)}
+    step = op_class(w, x, y, t).make_step(signals, dt=0.001, rng=None)
+    rows, cols, data = [], [], []
+    for j in range(t.size_in):
+        signals[x][:] = 0
+        signals[x][j] = 1
+        signals[y][:] = 0
+        step()
+        (nz,) = np.nonzero(signals[y])
+        rows.append(nz)
+        cols.append(np.full(len(nz), j))
+        data.append(signals[y][nz])
+    return _Coo((t.size_out, t.size_in), np.concatenate(rows), np.concatenate(cols),
+                np.concatenate(data))
+
+
+def transform(conn, rng, decoded):
+    """The connection's transform as nefsim takes it (a number, a matrix or a sparse one), and
+    as Nengo's sim.data holds it (its sample: a matrix, a SparseMatrix, a kernel), sampled as
+    Nengo samples it, from the connection's seed (after its eval points)."""
+    t = conn.transform
+    if isinstance(t, nengo.transforms.NoTransform):
+        return 1.0, np.array(1.0)
+    if type(t) is nengo.transforms.Dense:
+        w = np.asarray(t.sample(rng=rng), dtype=float)
+        return (float(w) if w.ndim == 0 else w), w
+    if isinstance(t, (nengo.transforms.Sparse, nengo.transforms.Convolution,
+                      nengo.transforms.ConvolutionTranspose)):
+        kind = "sparse" if isinstance(t, nengo.transforms.Sparse) else "convolution"
+        if decoded:  # as Nengo's builder refuses it
+            raise BuildError(f"Applying a {kind} transform to a decoded connection is not "
+                             "supported")
+        w = t.sample(rng=rng)
+        if kind == "convolution":
+            if t.dimensions > 2:
+                raise Unsupported(conn, f"the {t.dimensions}-D convolution {t}")
+            return _convolution_matrix(t, np.asarray(w, dtype=float)), w
+        if hasattr(w, "tocoo"):  # a scipy.sparse matrix
+            return w, w
+        indices = np.asarray(w.indices)  # a nengo.transforms.SparseMatrix
+        return _Coo(w.shape, indices[:, 0], indices[:, 1], np.asarray(w.data, dtype=float)), w
+    raise Unsupported(conn, f"the transform {t}")

@@ -1,0 +1,341 @@
+"""A nengo.Network as a nefsim Network, object for object (nengo-loihi's design). What Nengo
+samples (seeds, eval points, encoders, gains and biases) is sampled by Nengo's own functions
+from Nengo's own seeds, so an ensemble is the ensemble nengo.Simulator builds; nefsim then
+solves the decoders and runs every step in C++."""
+
+import collections
+
+import nefsim  # noqa: I001  (before numpy: nefsim's OpenBLAS kernels)
+
+import numpy as np
+
+import nengo
+from nengo.builder.connection import get_eval_points
+from nengo.builder.ensemble import BuiltEnsemble, gen_eval_points, get_gain_bias
+from nengo.builder.network import seed_network
+from nengo.dists import Distribution, get_samples
+from nengo.exceptions import BuildError
+from nengo.utils.numpy import is_array_like
+
+from . import params
+from .errors import Unsupported
+
+_PROBE_ATTRS = {
+    (nengo.Ensemble, "decoded_output"): "decoded",
+    (nengo.ensemble.Neurons, "output"): "spikes",  # spikes (amplitude / dt), or rates
+    (nengo.ensemble.Neurons, "voltage"): "voltage",
+    (nengo.Node, "output"): "output",
+}
+
+
+def _seed(seed):
+    return int(seed) % (2**63)
+
+
+class Translation:
+    """A nengo.Network as a nefsim Network, with the names each Nengo object got. `seeds` are
+    Nengo's build seeds of an earlier translation (a reset keeps them: an unseeded network's
+    are drawn at random); `process_seed` seeds the processes, as nengo.Simulator's seed does."""
+
+    def __init__(self, network, dt, process_seed, seeds=None):
+        self.dt = dt
+        self.process_seed = process_seed
+        if seeds is None:
+            seeds, seeded = {}, {}
+            seed_network(network, seeds=seeds, seeded=seeded)
+        self.seeds = seeds
+        self.net = nefsim.Network(seed=_seed(self.seeds[network]))
+        self.built = {}  # ensemble -> BuiltEnsemble
+        self.names = {}  # Nengo object -> nefsim object
+        self.probes = {}  # nengo.Probe -> nefsim probe name
+        self.subsampled = {}  # nengo.Probe -> its period in steps, not a whole number
+        self.constants = {}  # nengo.Probe -> (value, period in steps), of an unchanging value
+        self.derived = {}  # nengo.Probe -> (what, object), read from the built model
+        self.reshaped = {}  # nengo.Probe -> the shape of one sample, recorded flat
+        self.connection_args = {}  # nengo.Connection -> (nefsim pre, connect's keywords)
+        self.learned = {}  # nengo.Connection -> the nefsim connection, for learning ones
+        self.connections = {}  # nengo.Connection -> (nefsim name, Nengo's transform)
+        for ens in network.all_ensembles:
+            self.ensemble(ens)
+        for node in network.all_nodes:
+            self.node(node)
+        for k, conn in enumerate(network.all_connections):
+            self.connection(conn, f"conn{k}")
+        for k, probe in enumerate(network.all_probes):
+            self.probe(probe, f"probe{k}")
+
+    def neuron_type(self, ens):
+        if ens.neuron_type.initial_state:
+            # nefsim draws its own initial state; running another would be a silent difference.
+            raise Unsupported(ens, "an initial_state for its neurons")
+        return params.neuron_type(ens.neuron_type, ens)
+
+    def direct(self, ens):
+        """A Direct-mode ensemble is the value it is given: a passthrough node, whose
+        connections compute their functions on it exactly, each step."""
+        self.names[ens] = self.net.node(f"ens{len(self.built)}", size_in=ens.dimensions)
+        eval_points = gen_eval_points(ens, ens.eval_points,
+                                      rng=np.random.RandomState(self.seeds[ens]))
+        self.built[ens] = BuiltEnsemble(
+            eval_points=eval_points, encoders=np.identity(ens.dimensions), intercepts=None,
+            max_rates=None, scaled_encoders=np.identity(ens.dimensions), gain=None, bias=None)
+
+    def decoded(self, obj):
+        """Whether obj's value is decoded from neurons (not a node, nor a Direct ensemble)."""
+        return isinstance(obj, nengo.Ensemble) and not isinstance(obj.neuron_type, nengo.Direct)
+
+    def ensemble(self, ens):
+        if isinstance(ens.neuron_type, nengo.Direct):
+            return self.direct(ens)
+        # As nengo.builder.ensemble.build_ensemble draws them, in its order, from its seed.
+        rng = np.random.RandomState(self.seeds[ens])
+        eval_points = gen_eval_points(ens, ens.eval_points, rng=rng)
+        if isinstance(ens.encoders, Distribution):
+            encoders = get_samples(ens.encoders, ens.n_neurons, ens.dimensions, rng=rng)
+        else:
+            encoders = np.array(ens.encoders, dtype=float, ndmin=2)
+        encoders = np.asarray(encoders, dtype=float)
+        if ens.normalize_encoders:
+            norms = np.linalg.norm(encoders, axis=1, keepdims=True)
+            if np.any(norms == 0):
+                raise BuildError(
+                    f"NaNs detected in '{ens}' encoders. This usually means that you had "
+                    "zero-length encoders that were normalized, resulting in NaNs. Ensure all "
+                    "encoders have non-zero length, or set `normalize_encoders=False`.")
+            encoders = encoders / norms
+        elif not np.allclose(np.linalg.norm(encoders, axis=1), 1):
+            raise Unsupported(ens, "normalize_encoders=False with encoders not of unit length")
+        gain, bias, max_rates, intercepts = get_gain_bias(ens, rng)
+        e = self.net.ensemble(f"ens{len(self.built)}", ens.n_neurons, ens.dimensions,
+                              radius=float(ens.radius), neuron=self.neuron_type(ens),
+                              encoders=encoders, gain=gain, bias=bias,
+                              eval_points=nefsim.Samples(eval_points),
+                              seed=_seed(self.seeds[ens]))
+        self.names[ens] = e
+        self.names[ens.neurons] = e.neurons
+        if ens.noise is not None:
+            self.noise(ens, e, gain)
+        self.built[ens] = BuiltEnsemble(
+            eval_points=eval_points, encoders=encoders, intercepts=intercepts,
+            max_rates=max_rates, scaled_encoders=encoders * (gain / ens.radius)[:, None],
+            gain=gain, bias=bias)
+
+    def node(self, node):
+        name = f"node{len(self.names)}"
+        out = node.output
+        if out is None:
+            n = self.net.node(name, size_in=node.size_in)
+        elif isinstance(out, nengo.Process):
+            n = self.net.node(name, output=self.process_step(node), size_in=node.size_in,
+                              size_out=node.size_out)
+        elif callable(out):
+            n = self.net.node(name, output=out, size_in=node.size_in, size_out=node.size_out)
+        elif is_array_like(out):
+            n = self.net.node(name, output=np.asarray(out, dtype=float).ravel())
+        else:
+            raise BuildError(f"Invalid node output type '{type(out).__name__}'")
+        self.names[node] = n
+
+    def stepper(self, process, size_in, size_out, seed):
+        """A process stepped in Python by its own make_step once a step (a Python call a step;
+        its random numbers are drawn from `seed` and the simulator's seed, not in the order
+        nengo.Simulator draws them)."""
+        shape_in, shape_out = (size_in,), (size_out,)
+        state = process.make_state(shape_in, shape_out, self.dt)
+        step = process.make_step(shape_in, shape_out, self.dt,
+                                 rng=np.random.RandomState((seed + self.process_seed) % 2**32),
+                                 state=state)
+        if size_in:
+            return lambda t, x: step(t, x)
+        return lambda t: step(t)
+
+    def process_step(self, node):
+        return self.stepper(node.output, node.size_in, node.size_out, self.seeds[node])
+
+    def noise(self, ens, e, gain):
+        """Nengo adds an ensemble's noise to its neurons' input currents as they are; a
+        connection into .neurons is scaled by the gains, so it carries the noise over them."""
+        if not np.all(gain != 0):
+            raise Unsupported(ens, "noise on neurons with a zero gain")
+        n = ens.n_neurons
+        source = self.net.node(f"noise{len(self.built)}",
+                               output=self.stepper(ens.noise, 0, n, self.seeds[ens] + 2),
+                               size_out=n)
+        self.net.connect(source, e.neurons, transform=1.0 / gain, synapse=None)
+
+    def end(self, obj, sl, conn, size):
+        """obj[sl] as a nefsim endpoint; `size` is what the slice indexes (its output for a
+        pre, its input for a post, as Nengo's ObjView)."""
+        if obj not in self.names:
+            raise Unsupported(conn, f"{obj} as an end")
+        e = self.names[obj]
+        if isinstance(sl, slice) and sl == slice(None):
+            return e
+        return e[[int(i) for i in np.atleast_1d(np.arange(size)[sl])]]
+
+    def learning_rule(self, conn, transform):
+        """`transform`: the sampled transform, as Nengo checks it."""
+        rule = conn.learning_rule_type
+        # Nengo's build checks, in its order, before what nefsim runs.
+        for r in rule.values() if isinstance(rule, dict) else np.atleast_1d(rule):
+            if r.modifies not in ("decoders", "weights", "encoders"):
+                raise BuildError(f"Unknown target {r.modifies!r}")
+            if r.modifies in ("decoders", "weights") and np.ndim(transform) < 2 \
+                    and not self.decoded(conn.pre_obj):
+                raise BuildError("'transform' must be a 2-dimensional array for learning")
+        if (type(rule) is nengo.PES and isinstance(conn.post_obj, nengo.ensemble.Neurons)
+                and not isinstance(conn.post_slice, slice)):
+            raise BuildError("PES learning rule does not support advanced indexing on "
+                             "non-decoded connections")
+        if type(rule) is not nengo.PES or not self.decoded(conn.pre_obj):
+            raise Unsupported(conn, f"the learning rule {rule}")
+        return nefsim.PES(learning_rate=float(rule.learning_rate),
+                          pre_synapse=params.synapse(rule.pre_synapse, conn))
+
+    def connection(self, conn, name):
+        decoded = self.decoded(conn.pre_obj)
+        rng = np.random.RandomState(self.seeds[conn])
+        kw = dict(name=name, synapse=params.synapse(conn.synapse, conn))
+        points = None
+        if decoded:
+            kw["solver"] = params.solver(conn.solver, conn)
+            if conn.eval_points is not None:
+                # As nengo.builder.connection draws them, first from the connection's seed.
+                model = collections.namedtuple("Model", "params")(self.built)
+                points = np.asarray(get_eval_points(model, conn, rng), dtype=float)
+                kw["eval_points"] = nefsim.Samples(points)
+        kw["transform"], sampled = params.transform(conn, rng, decoded)
+        if isinstance(conn.post_obj, nengo.connection.LearningRule):
+            kw["transform"] = self.local_error(conn, kw["transform"])
+        if conn.function is not None:
+            kw["function"] = (conn.function if callable(conn.function)
+                              else self.targets(conn, points))
+        if conn.learning_rule_type is not None:
+            kw["learning_rule"] = self.learning_rule(conn, sampled)
+        self.connections[conn] = (name, sampled)
+        pre = self.end(conn.pre_obj, conn.pre_slice, conn, conn.pre_obj.size_out)
+        c = self.net.connect(pre, self.end(conn.post_obj, conn.post_slice, conn,
+                                           conn.post_obj.size_in), **kw)
+        self.connection_args[conn] = (pre, kw)
+        if conn.learning_rule_type is not None:
+            self.names[conn.learning_rule] = c.learning_rule
+            self.learned[conn] = c
+
+    def local_error(self, conn, transform):
+        """Nengo's PES on a connection into neurons takes its error in the post ensemble's
+        space and encodes it per neuron (the post's scaled encoders, sliced as the
+        connection is); nefsim takes the error per neuron, so the encoding joins the error
+        connection's transform."""
+        learning = conn.post_obj.connection
+        if not isinstance(learning.post_obj, nengo.ensemble.Neurons):
+            return transform
+        encoders = self.built[learning.post_obj.ensemble].scaled_encoders[learning.post_slice]
+        if not isinstance(transform, (float, np.ndarray)):
+            raise Unsupported(conn, f"a {type(transform).__name__} transform into an error")
+        matrix = transform if np.ndim(transform) == 2 else \
+            np.diag(np.broadcast_to(transform, conn.size_out))
+        return encoders @ matrix
+
+    def targets(self, conn, points):
+        """Explicit targets (Nengo's function given as an array, a row per eval point) as the
+        function that returns each eval point's row: nefsim evaluates a connection's function
+        at exactly the eval points it is given, and sizes it by a call at 0."""
+        if points is None or not self.decoded(conn.pre_obj):
+            raise Unsupported(conn, "explicit targets without the connection's eval points")
+        values = np.asarray(conn.function, dtype=float)
+        rows = {}
+        for x, y in zip(points[:, conn.pre_slice], values):
+            key = np.ascontiguousarray(x).tobytes()
+            if key in rows and not np.array_equal(rows[key], y):
+                raise Unsupported(conn, "explicit targets differing at one eval point")
+            rows[key] = y
+
+        def target(x):
+            key = np.ascontiguousarray(x, dtype=float).tobytes()
+            if key not in rows and not np.any(x):
+                return np.zeros(values.shape[1])  # the sizing call
+            return rows[key]
+
+        return target
+
+    def probe(self, probe, name):
+        target = probe.target
+        obj = target.obj if isinstance(target, nengo.base.ObjView) else target
+        attr = probe.attr
+        if isinstance(obj, nengo.Connection) and attr in ("output", "weights"):
+            return getattr(self, f"probe_connection_{attr}")(probe, obj, name)
+        if isinstance(obj, nengo.Ensemble) and attr == "scaled_encoders":
+            return self.constant(probe, self.built[obj].scaled_encoders)
+        key = (type(obj), attr)
+        if key not in _PROBE_ATTRS or obj not in self.names:
+            raise Unsupported(probe, f"probing {attr} of {obj}")
+        end = self.names[obj]
+        if isinstance(target, nengo.base.ObjView):
+            end = self.end(obj, target.slice, probe, obj.size_out)
+        kw = self.probe_options(probe)
+        kw["attr"] = _PROBE_ATTRS[key]
+        if self.decoded(obj):
+            kw["solver"] = params.solver(probe.solver, probe)
+        elif isinstance(obj, nengo.Ensemble):
+            kw["attr"] = "output"  # a Direct ensemble's node
+        self.net.probe(name, end, **kw)
+        self.probes[probe] = name
+
+    def probe_options(self, probe):
+        kw = dict(synapse=params.synapse(probe.synapse, probe))
+        if probe.sample_every is not None:
+            period = probe.sample_every / self.dt
+            if period == round(period):
+                kw["sample_every"] = float(probe.sample_every)
+            else:  # sampled every step here, and by Nengo's rule in sim.data
+                self.subsampled[probe] = period
+        return kw
+
+    def constant(self, probe, value):
+        """A probe of a value that does not change in the run: sim.data repeats it, once a
+        sample (a synapse would filter it from 0, which is not translated)."""
+        if probe.synapse is not None:
+            raise Unsupported(probe, "a synapse on a probe of a constant")
+        self.probe_options(probe)  # a period of no whole step count is noted
+        period = 1 if probe.sample_every is None else probe.sample_every / self.dt
+        self.constants[probe] = (np.asarray(value, dtype=float), period)
+        self.probes[probe] = None
+
+    def probe_connection_weights(self, probe, conn, name):
+        """Nengo's weights: the transform times the decoders for a decoded connection (which
+        PES changes, recorded by nefsim), else the transform."""
+        cname, sampled = self.connections[conn]
+        if conn.learning_rule_type is None:
+            if self.decoded(conn.pre_obj):
+                self.derived[probe] = ("weights", conn)
+                self.probes[probe] = None
+                return
+            return self.constant(probe, sampled)
+        kw = self.probe_options(probe)
+        self.net.probe(name, self.learned[conn], attr="weights", **kw)
+        self.probes[probe] = name
+        # nefsim learns transform x decoders; a full-weight solver's weights are the post's
+        # scaled encoders times those, which PES keeps so (its error is encoded alike).
+        encoders = (self.built[conn.post_obj].scaled_encoders[:, conn.post_slice]
+                    if conn.solver.weights else None)
+        self.reshaped[probe] = ((conn.size_out, conn.pre_obj.n_neurons), encoders)
+
+    def probe_connection_output(self, probe, conn, name):
+        """A connection's output (after its synapse and transform, and the gains of a post's
+        neurons) as Nengo probes it: a copy of the connection into a node of its size."""
+        if conn.learning_rule_type is not None:
+            raise Unsupported(probe, "probing the output of a learning connection")
+        pre, kw = self.connection_args[conn]
+        kw = dict(kw, name=f"{name}_connection")
+        if isinstance(conn.post_obj, nengo.ensemble.Neurons):
+            t = kw["transform"]
+            if not isinstance(t, (float, np.ndarray)):
+                raise Unsupported(probe, f"probing the output of a {type(t).__name__} transform")
+            # The transform as a matrix (a number or a vector is its diagonal), then the gains.
+            matrix = t if np.ndim(t) == 2 else np.diag(np.broadcast_to(t, conn.size_out))
+            gain = self.built[conn.post_obj.ensemble].gain[conn.post_slice]
+            kw["transform"] = gain[:, None] * matrix
+        sink = self.net.node(f"{name}_output", size_in=conn.size_out)
+        self.net.connect(pre, sink, **kw)
+        self.net.probe(name, sink, attr="output", **self.probe_options(probe))
+        self.probes[probe] = name
