@@ -1,15 +1,22 @@
 #!/usr/bin/python3
-"""Nengo's communication channel (100 + 100 LIF, 10 s, its input a WhiteSignal), built and run
-by nengo.Simulator and by nefsim.nengo.Simulator, alternately, ROUNDS times; prints the medians
+"""nefsim.nengo.Simulator against nengo.Simulator, and a Nengo network against nefsim's own
+model file, each pair measured alternately ROUNDS times in this one script; prints medians
 and their ratios. Needs Nengo on PYTHONPATH:
 
     PYTHONPATH=build/python:../shared/third_party/nengo bench/nengo_vs_nefsim.py [ROUNDS]
 
-The WhiteSignal is stepped by its own make_step, a Python call a step, on both simulators;
-nefsim runs everything else in C++.
+1. Nengo's communication channel (100 + 100 LIF, 10 s, its input a WhiteSignal), built and
+   run by both simulators. nefsim.nengo steps the WhiteSignal through its period once at
+   build and replays it in C++, so no Python runs per step.
+2. The decoders of a 2048-neuron ensemble (Nengo's defaults, 1-D): the build of both.
+3. The flagship spiking-LQR cartpole (examples/cartpole_spiking_lqr.yaml, 10 s) as a
+   nengo.Network whose plant is nefsim's cart_pendulum (nefsim.nengo.NodeModel), built and
+   run by nefsim.nengo.Simulator, against the model file built and run by the library
+   ``nefsim run`` calls.
 """
 import nefsim  # noqa: I001  (before numpy: nefsim's OpenBLAS kernels)
 
+import os
 import statistics
 import sys
 import time
@@ -17,6 +24,9 @@ import time
 import nengo
 
 import nefsim.nengo
+
+FLAGSHIP = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "examples",
+                        "cartpole_spiking_lqr.yaml")
 
 
 def channel():
@@ -30,27 +40,67 @@ def channel():
     return net
 
 
-def measure(Simulator, **kw):
-    net = channel()
+def big_ensemble():
+    with nengo.Network(seed=0) as net:
+        a = nengo.Ensemble(2048, 1)
+        nengo.Connection(a, nengo.Node(size_in=1))
+    return net
+
+
+def flagship():
+    """examples/cartpole_spiking_lqr.yaml as a nengo.Network, value for value."""
+    cart = nefsim.nengo.NodeModel("cart_pendulum", cart_mass=1.0,
+                                  links=[{"mass": 1.0, "length": 2.0}], gravity=9.81,
+                                  initial_angles=[0.2])
+    with nengo.Network(seed=0) as net:
+        plant = nengo.Node(cart)
+        ctrl = nengo.Ensemble(100, 1, radius=15)
+        nengo.Connection(plant, ctrl, transform=cart.lqr(Q=[1, 1, 1.0e4, 1.0e3], R=20),
+                         synapse=None)
+        nengo.Connection(ctrl, plant, synapse=0.005)
+        nengo.Probe(plant)
+        nengo.Probe(ctrl, synapse=0.005)
+        nengo.Probe(ctrl.neurons)
+    return net
+
+
+def timed(make_sim, seconds):
     start = time.perf_counter()
-    sim = Simulator(net, **kw)
+    sim = make_sim()
     built = time.perf_counter()
-    sim.run(10.0)
+    if seconds:
+        sim.run(seconds)
     done = time.perf_counter()
     sim.close()
     return built - start, done - built
 
 
+def compare(title, a_name, a, b_name, b, rounds, seconds, parts=("build", "run")):
+    times = {a_name: [], b_name: []}
+    for _ in range(rounds):
+        times[a_name].append(timed(a, seconds))
+        times[b_name].append(timed(b, seconds))
+    print(title)
+    rows = [(i, what) for i, what in enumerate(parts)] + [(None, "total")]
+    for i, what in rows:
+        def med(name):
+            return statistics.median(sum(t) if i is None else t[i] for t in times[name])
+        ta, tb = med(a_name), med(b_name)
+        print(f"  {what:6s} {a_name} {ta:8.4f} s   {b_name} {tb:8.4f} s   ratio {ta / tb:6.1f}x")
+
+
 def main():
     rounds = int(sys.argv[1]) if len(sys.argv) > 1 else 5
-    nengo_times, nefsim_times = [], []
-    for _ in range(rounds):
-        nengo_times.append(measure(nengo.Simulator, progress_bar=False))
-        nefsim_times.append(measure(nefsim.nengo.Simulator))
-    for i, what in enumerate(("build", "run 10 s")):
-        n = statistics.median(t[i] for t in nengo_times)
-        f = statistics.median(t[i] for t in nefsim_times)
-        print(f"{what:9s} nengo.Simulator {n:8.4f} s   nefsim.nengo {f:8.4f} s   ratio {n / f:6.1f}x")
+    quiet = dict(progress_bar=False)
+    compare("1. communication channel, 10 s", "nengo.Simulator",
+            lambda: nengo.Simulator(channel(), **quiet), "nefsim.nengo",
+            lambda: nefsim.nengo.Simulator(channel(), **quiet), rounds, 10.0)
+    compare("2. decoders of a 2048-neuron ensemble (build)", "nengo.Simulator",
+            lambda: nengo.Simulator(big_ensemble(), **quiet), "nefsim.nengo",
+            lambda: nefsim.nengo.Simulator(big_ensemble(), **quiet), rounds, 0.0, ("build",))
+    compare("3. flagship cartpole, 10 s", "nefsim.nengo (nengo.Network)",
+            lambda: nefsim.nengo.Simulator(flagship(), **quiet), "nefsim (model file)",
+            lambda: nefsim.Simulator(nefsim.load(FLAGSHIP)), rounds, 10.0)
 
 
 if __name__ == "__main__":

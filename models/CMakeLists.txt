@@ -8,6 +8,7 @@ add_library(nefsim_models
   src/sliding_mode.cpp
   src/mpc.cpp
   src/gate.cpp
+  src/sampled_signal.cpp
   src/spike_encoder.cpp
   src/devices/lui_board.cpp
   src/node_model_types.cpp

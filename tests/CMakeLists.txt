@@ -12,6 +12,7 @@ add_executable(nefsim_unit_tests
   unit/test_saturating_rates.cpp
   unit/test_synapse.cpp
   unit/test_node_models.cpp
+  unit/test_sampled_signal.cpp
   unit/test_solvers.cpp
   unit/test_model_file.cpp
   unit/test_yaml_values.cpp

@@ -234,6 +234,10 @@ class Lowering {
         chip_.host.probes.push_back(bp);
         continue;
       }
+      if (bp.kind == BuiltProbe::Kind::current)
+        throw BuildError("loihi: probe '" + bp.name +
+                         "': the neurons' input current is not read from the chip (probe their "
+                         "voltage or spikes)");
       std::vector<std::size_t> comps(bp.neuron_slice.begin(), bp.neuron_slice.end());
       const ChipEnsemble& ce = ens_[bp.ensemble_index];
       chip_.state_probes.push_back({p, ce.block, std::move(comps), ce.amplitude / m_.dt});

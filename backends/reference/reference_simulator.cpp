@@ -452,6 +452,11 @@ class ReferenceSimulator final : public Simulator {
           d.values.insert(d.values.end(), v, v + b.size);
           break;
         }
+        case BuiltProbe::Kind::current: {
+          const std::vector<double>& J = ens_[b.ensemble_index].J;
+          for (std::size_t i : b.neuron_slice) d.values.push_back(J[i]);
+          break;
+        }
         case BuiltProbe::Kind::voltage: {
           const double* v = ens_[b.ensemble_index].group->voltage();
           for (std::size_t i : b.neuron_slice) d.values.push_back(v[i]);

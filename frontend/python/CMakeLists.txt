@@ -16,6 +16,7 @@ pybind11_add_module(_nefsim MODULE
   src/values.cpp
   src/callables.cpp
   src/node_params.cpp
+  src/node_models.cpp
   src/network.cpp
   src/run.cpp
 )

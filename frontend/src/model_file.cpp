@@ -134,9 +134,7 @@ Pes read_learning_rule(const Value& v) {
 }
 
 Probe::Attr read_attr(const Value& v) {
-  const std::vector<Probe::Attr> attrs{Probe::Attr::decoded, Probe::Attr::spikes,
-                                       Probe::Attr::voltage, Probe::Attr::output,
-                                       Probe::Attr::weights};
+  const std::vector<Probe::Attr>& attrs = Probe::all_attrs();
   std::vector<std::string> names;
   names.reserve(attrs.size());
   for (const auto a : attrs) names.push_back(Probe::attr_name(a));

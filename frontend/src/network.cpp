@@ -345,11 +345,18 @@ Probe::Probe(std::string name, Endpoint target)
   solver_ = std::make_shared<LstsqL2>(0.1);
 }
 
+const std::vector<Probe::Attr>& Probe::all_attrs() {
+  static const std::vector<Attr> all{Attr::decoded, Attr::spikes,  Attr::voltage,
+                                     Attr::current, Attr::output, Attr::weights};
+  return all;
+}
+
 std::string Probe::attr_name(Attr a) {
   switch (a) {
     case Attr::decoded: return "decoded";
     case Attr::spikes: return "spikes";
     case Attr::voltage: return "voltage";
+    case Attr::current: return "current";
     case Attr::output: return "output";
     case Attr::weights: return "weights";
   }
@@ -359,12 +366,14 @@ std::string Probe::attr_name(Attr a) {
 Probe& Probe::attr(Attr a) {
   const bool ok =
       (target_.kind == Endpoint::Kind::ensemble && a == Attr::decoded) ||
-      (target_.kind == Endpoint::Kind::neurons && (a == Attr::spikes || a == Attr::voltage)) ||
+      (target_.kind == Endpoint::Kind::neurons &&
+       (a == Attr::spikes || a == Attr::voltage || a == Attr::current)) ||
       (target_.kind == Endpoint::Kind::node && a == Attr::output) ||
       (target_.kind == Endpoint::Kind::connection && a == Attr::weights);
   require(ok, "probe '" + name_ + "'", "attr",
           std::string("'") + attr_name(a) + "' cannot be probed on '" + target_.describe() +
-              "' (an ensemble has 'decoded', its .neurons 'spikes' and 'voltage', a node 'output', "
+              "' (an ensemble has 'decoded', its .neurons 'spikes', 'voltage' and 'current', a node "
+              "'output', "
               "a learning connection 'weights')");
   attr_ = a;
   return *this;

@@ -5,6 +5,7 @@
 #include "nefsim/models/devices/lui_board.hpp"
 #include "nefsim/models/gate.hpp"
 #include "nefsim/models/lqr_controller.hpp"
+#include "nefsim/models/sampled_signal.hpp"
 #include "nefsim/models/spike_encoder.hpp"
 
 namespace nefsim::models {
@@ -17,6 +18,7 @@ void add_shipped_node_models(NodeModelRegistry& registry) {
       .add(sliding_mode_node_type())
       .add(mpc_node_type())
       .add(gate_node_type())
+      .add(sampled_signal_node_type())
       .add(spike_encoder_node_type())
       .add(lui_board_node_type())
       .add(lqr_transform_type());

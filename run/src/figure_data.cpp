@@ -42,7 +42,8 @@ std::vector<ProbeInfo> probe_info(const BuiltModel& m) {
     ProbeInfo info{
         p.name,       p.target,    p.attr, p.size,      static_cast<double>(p.period_steps) * m.dt,
         names.labels, names.units, "",     std::nullopt};
-    if (p.kind == BuiltProbe::Kind::spikes || p.kind == BuiltProbe::Kind::voltage)
+    if (p.kind == BuiltProbe::Kind::spikes || p.kind == BuiltProbe::Kind::voltage ||
+        p.kind == BuiltProbe::Kind::current)
       info.ensemble = m.ensembles[p.ensemble_index].name;
     if (p.kind == BuiltProbe::Kind::weights) {  // L, row-major: [rows, pre neurons]
       const Eigen::MatrixXd& L = m.connections[p.connection_index].learned()->initial;

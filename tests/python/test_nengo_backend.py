@@ -87,3 +87,98 @@ def test_reset_starts_processes_afresh():
         sim.reset(seed=sim.seed + 1)
         sim.run(0.05)
         assert not np.array_equal(sim.data[p], first)
+
+
+def both(net, seconds, **kw):
+    """The network run by nengo.Simulator and by nefsim.nengo.Simulator."""
+    with nengo.Simulator(net, progress_bar=False, **kw) as ref:
+        ref.run(seconds)
+    with nefsim.nengo.Simulator(net, progress_bar=False, **kw) as sim:
+        sim.run(seconds)
+    return ref, sim
+
+
+def test_a_filtered_probe_reads_as_nengos():
+    # A probe's synapse is an update in Nengo (its value one step behind the filter's input):
+    # on a node's output, where nothing is random, the samples are Nengo's to rounding.
+    with nengo.Network(seed=1) as net:
+        u = nengo.Node(lambda t: np.sin(10 * t))
+        raw, low, alpha = (nengo.Probe(u), nengo.Probe(u, synapse=0.03),
+                           nengo.Probe(u, synapse=nengo.Alpha(0.01)))
+    ref, sim = both(net, 0.2)
+    for p in (raw, low, alpha):
+        np.testing.assert_allclose(sim.data[p], ref.data[p], rtol=0, atol=1e-12)
+
+
+def test_a_seeded_white_signal_is_nengos_and_replayed_in_cpp():
+    # A seeded process draws from its own seed, as in nengo.Simulator; a WhiteSignal repeats
+    # with its period, so it is stepped through one period at build and replayed in C++.
+    with nengo.Network(seed=1) as net:
+        u = nengo.Node(nengo.processes.WhiteSignal(period=0.1, high=20, seed=7), size_out=2)
+        p = nengo.Probe(u)
+    ref, sim = both(net, 0.25)  # two and a half periods
+    np.testing.assert_array_equal(sim.data[p], ref.data[p])
+    assert "sampled_signal" in repr(sim._translation.names[u])
+
+
+def test_input_probes_are_nengos():
+    # Ensemble.input (what its connections give) and Neurons.input (J = bias + E x + gain w)
+    # for constant inputs through no synapse: exact but for rounding.
+    with nengo.Network(seed=2) as net:
+        x = nengo.Node([0.3, -0.2])
+        w = nengo.Node([1.5])
+        a = nengo.Ensemble(20, 2, radius=1.3)
+        nengo.Connection(x, a, synapse=None)
+        nengo.Connection(x[0], a[1], transform=0.5, synapse=None)
+        nengo.Connection(w, a.neurons[3:6], transform=np.ones((3, 1)), synapse=None)
+        pe, pn = nengo.Probe(a, "input"), nengo.Probe(a.neurons, "input")
+    ref, sim = both(net, 0.01)
+    np.testing.assert_allclose(sim.data[pe], ref.data[pe], rtol=0, atol=1e-12)
+    np.testing.assert_allclose(sim.data[pn], ref.data[pn], rtol=0, atol=1e-9)
+
+
+@pytest.mark.parametrize("transform", [
+    nengo.transforms.Sparse((4, 3), indices=[[0, 0], [1, 2], [3, 1]], init=[0.5, -1.0, 2.0]),
+    nengo.transforms.Convolution(2, (3, 1), kernel_size=(2,), strides=(1,), padding="same",
+                                 init=np.arange(4.0).reshape(2, 1, 2) - 1.5),
+])
+def test_sparse_and_convolution_transforms_are_nengos(transform):
+    # Into neurons (Nengo applies them only to non-decoded connections); read back through
+    # the neurons' input current, whose bias is the only other term.
+    with nengo.Network(seed=3) as net:
+        x = nengo.Node([0.2, -0.7, 0.4])
+        a = nengo.Ensemble(transform.size_out, 1)
+        nengo.Connection(x, a.neurons, transform=transform, synapse=None)
+        p = nengo.Probe(a.neurons, "input")
+    ref, sim = both(net, 0.003)
+    np.testing.assert_allclose(sim.data[p], ref.data[p], rtol=0, atol=1e-12)
+
+
+def flagship_network():
+    cart = nefsim.nengo.NodeModel("cart_pendulum", cart_mass=1.0,
+                                  links=[{"mass": 1.0, "length": 2.0}], gravity=9.81,
+                                  initial_angles=[0.2])
+    with nengo.Network(seed=0) as net:
+        plant = nengo.Node(cart)
+        ctrl = nengo.Ensemble(100, 1, radius=15)
+        nengo.Connection(plant, ctrl, transform=cart.lqr(Q=[1, 1, 1.0e4, 1.0e3], R=20),
+                         synapse=None)
+        nengo.Connection(ctrl, plant, synapse=0.005)
+        p = nengo.Probe(plant)
+    return cart, net, p
+
+
+def test_a_nefsim_plant_balances_in_a_nengo_network_on_both_simulators():
+    # nefsim's cart_pendulum as a Nengo process: native on nefsim.nengo, stepped through the
+    # binding on nengo.Simulator. The same LQR gains as the model file's; both keep the pole up.
+    cart, net, p = flagship_network()
+    K = cart.lqr(Q=[1, 1, 1.0e4, 1.0e3], R=20)
+    assert K.shape == (1, 4)
+    ref, sim = both(net, 3.0)
+    for data in (ref.data[p], sim.data[p]):
+        assert data.shape == (3000, 4)
+        assert abs(data[0, 2] - 0.2) < 0.01  # the initial angle
+        assert np.abs(data[-500:, 2]).max() < 0.05  # balanced
+    # nengo.Simulator's probe reads the plant's output (the state at the step's start), one
+    # step behind nefsim's (the state after the step's advance).
+    assert np.abs(ref.data[p][1:, 2] - sim.data[p][:-1, 2]).max() < 0.02

@@ -150,7 +150,7 @@ TEST(ControlModelErrors, LandOnTheOffendingField) {
             "m.yaml:2:29: nodes[0].model.type: node 'p': unknown node model type 'cart_pendulm' "
             "(did you mean "
             "'cart_pendulum'?); known: cart_pendulum, lqr, pid, sliding_mode, mpc, gate, "
-            "spike_encoder, lui_board");
+            "sampled_signal, spike_encoder, lui_board");
   EXPECT_NE(
       fails_with("nodes:\n  - name: plant\n    model: {type: cart_pendulum, links: [{mass: 1, "
                  "length: 2}, {mass: 0}]}\n")

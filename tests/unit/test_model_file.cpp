@@ -460,7 +460,7 @@ TEST(ModelFileErrors, BadValues) {
                "probes[0].attr", "probe 'p': 'voltage' cannot be probed on 'stim'");
   expect_error(with_objects("probes:\n  - {name: p, target: a, attr: volts}\n"), 7, 32,
                "probes[0].attr",
-               "unknown probe attribute 'volts'; known: decoded, spikes, voltage, output");
+               "unknown probe attribute 'volts'; known: decoded, spikes, voltage, current, output");
   expect_error(with_objects("probes:\n  - {name: p, target: a, sample_every: 0}\n"), 7, 40,
                "probes[0].sample_every", "must be > 0");
 }

@@ -32,6 +32,10 @@ ParamValues minimal_params(const std::string& type) {
     p.set("R", Eigen::MatrixXd(Eigen::MatrixXd::Constant(1, 1, 1.0)));
   }
   if (type == "spike_encoder") p.set("rate", 100.0);
+  if (type == "sampled_signal") {
+    p.set("values", Eigen::MatrixXd(Eigen::MatrixXd::Constant(3, 2, 0.5)));
+    p.set("dt", 0.001);
+  }
   return p;
 }
 

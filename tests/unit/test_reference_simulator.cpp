@@ -70,6 +70,46 @@ TEST(ReferenceSimulator, LowpassSynapseMatchesTheZeroOrderHoldStepResponse) {
   }
 }
 
+TEST(ReferenceSimulator, AFilteredProbeReadsTheFilterOneStepLateAsAConnectionDoes) {
+  // Nengo's probe synapse is an update, as a connection's is: the probe of a unit step through
+  // Lowpass(tau) reads 1 - exp(-(s - 1) dt / tau) at step s, the same as the passthrough node
+  // fed by that synapse (the test above), not the value one step ahead.
+  const double tau = 0.01, dt = 0.001;
+  Network net;
+  net.node("one", constant_node(Eigen::VectorXd::Ones(1)));
+  net.probe("filtered", *net.find_node("one")).synapse(Synapse::lowpass(tau));
+  const auto sim = run(net, 20, dt);
+  const ProbeData& p = probe(*sim, "filtered");
+  ASSERT_EQ(p.samples(), 20u);
+  for (std::size_t s = 1; s <= 20; ++s)
+    EXPECT_NEAR(p.at(s - 1, 0), 1.0 - std::exp(-(s - 1.0) * dt / tau), 1e-12) << "step " << s;
+}
+
+TEST(ReferenceSimulator, ACurrentProbeRecordsBiasPlusEncodedInputPlusNeuronInput) {
+  // J = bias + gain e x / radius + gain w (a .neurons connection is scaled by the gains, as
+  // Nengo's): x = 0.3 through no synapse, and 2 into neuron 1's input.
+  Network net(3);
+  auto& a = net.ensemble("a", 2, 1).radius(2.0);
+  net.node("x", constant_node(Eigen::VectorXd::Constant(1, 0.3)));
+  net.node("w", constant_node(Eigen::VectorXd::Constant(1, 2.0)));
+  net.connect(*net.find_node("x"), a).synapse(Synapse::none());
+  net.connect(*net.find_node("w"), a.neurons()[frontend::Slice{{1}, std::nullopt}])
+      .synapse(Synapse::none());
+  net.probe("J", a.neurons()).attr(frontend::Probe::Attr::current);
+  const BuiltModel m = frontend::build(net, {0.001});
+  const auto sim = run(net, 3);
+  const ProbeData& p = probe(*sim, "J");
+  ASSERT_EQ(p.samples(), 3u);
+  const BuiltEnsemble& e = m.ensembles[0];
+  for (std::size_t s = 0; s < 3; ++s)
+    for (Eigen::Index i = 0; i < 2; ++i) {
+      const double direct = i == 1 ? e.gain[1] * 2.0 : 0.0;
+      EXPECT_NEAR(p.at(s, static_cast<std::size_t>(i)),
+                  e.bias[i] + e.scaled_encoders(i, 0) * 0.3 + direct, 1e-12);
+    }
+  EXPECT_NEAR(e.scaled_encoders(0, 0), e.gain[0] * e.encoders(0, 0) / 2.0, 1e-12);
+}
+
 TEST(ReferenceSimulator, SpikesArriveExactlyDelayStepsLaterThroughSparseFanOut) {
   // Neurons 0 and 2 of a 3-neuron ensemble reach a 2-input node through a sparse transform
   // with a 3-step delay and no synapse: out[s + 3] = W * spikes[s].

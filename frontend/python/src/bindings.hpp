@@ -9,6 +9,7 @@
 
 #include "nefsim/core/distributions.hpp"
 #include "nefsim/core/neuron_types.hpp"
+#include "nefsim/core/node_model_registry.hpp"
 #include "nefsim/core/solvers.hpp"
 #include "nefsim/core/synapse.hpp"
 #include "nefsim/frontend/network.hpp"
@@ -21,6 +22,7 @@ void bind_errors(py::module_& m);
 void bind_values(py::module_& m);
 void bind_network(py::module_& m);
 void bind_run(py::module_& m);
+void bind_node_models(py::module_& m);
 
 // The values' Python forms hold the library's shared pointers to const objects, which
 // pybind11 cannot hold directly.
@@ -39,6 +41,18 @@ struct PyDesign {
   std::string type;
   py::dict params;
 };
+
+/// A registered node model made on its own (nefsim.NodeModel('cart_pendulum', ...)), to step
+/// from Python, to design a transform on, or to put into a network as it is.
+struct PyNodeModel {
+  NodeModelPtr ptr;
+};
+
+/// The shipped node models and transform designs.
+const NodeModelRegistry& registry();
+/// Finds a design's nodes by name in `find` (a network's, or a dict of node models).
+TransformDesignPtr make_design(const PyDesign& d, const NodeResolver& find,
+                               const std::string& what);
 
 /// A Python or NumPy number, not a bool.
 bool is_number(py::handle v);

@@ -135,19 +135,8 @@ NodeResolver resolver(const Network& net) {
   };
 }
 
-const NodeModelRegistry& registry() { return models::shipped_node_models(); }
-
 frontend::Transform designed(const PyDesign& d, const Network& net, const std::string& what) {
-  const TransformDesignType* type = registry().find_transform_design(d.type);
-  if (!type) {
-    std::string known;
-    for (const auto& n : registry().transform_design_names())
-      known += (known.empty() ? "" : ", ") + n;
-    throw ValidationError(what, "transform",
-                          "no transform design '" + d.type + "' (known: " + known + ")");
-  }
-  const ParamValues values = read_params(d.params, d.type, type->schema);
-  return frontend::Transform::designed(type->make(values, resolver(net)));
+  return frontend::Transform::designed(make_design(d, resolver(net), what));
 }
 
 Ensemble& add_ensemble(Network& net, const std::string& name, int n_neurons, int dimensions,
@@ -180,6 +169,11 @@ NodeModelPtr node_model(const Network& net, const std::string& name, const py::o
   const auto output = k.take("output");
   const auto size_in = k.take("size_in");
   const auto size_out = k.take("size_out");
+  if (py::isinstance<PyNodeModel>(model)) {  // made before, with its parameters
+    if (output || size_in || size_out || !k.rest().empty())
+      throw ValidationError(what, "model", "a nefsim.NodeModel comes with its parameters");
+    return model.cast<const PyNodeModel&>().ptr;
+  }
   if (!model.is_none()) {
     if (!py::isinstance<py::str>(model))
       throw ValidationError(what, "model", "expected a node model's name (nefsim.node_models())");
@@ -216,8 +210,7 @@ NodeModelPtr node_model(const Network& net, const std::string& name, const py::o
 
 Probe::Attr probe_attr(const std::string& name, const std::string& what) {
   std::string known;
-  for (const Probe::Attr a : {Probe::Attr::decoded, Probe::Attr::spikes, Probe::Attr::voltage,
-                              Probe::Attr::output, Probe::Attr::weights}) {
+  for (const Probe::Attr a : Probe::all_attrs()) {
     if (Probe::attr_name(a) == name) return a;
     known += (known.empty() ? "" : ", ") + Probe::attr_name(a);
   }

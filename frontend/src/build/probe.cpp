@@ -1,5 +1,5 @@
 // Probes, by what they record: a learning connection's weights, a neuron state read straight
-// from the neurons (voltages, unfiltered spikes), or a value fed by a connection into the
+// from the neurons (voltages, input currents, unfiltered spikes), or a value fed by a connection into the
 // probe (decoded values, node outputs, filtered spikes), built by the connection units.
 
 #include <cmath>
@@ -32,8 +32,14 @@ void weights_probe(const Probe& probe, const ResolvedEnd& target, BuiltProbe& bp
 }
 
 void neuron_state_probe(const Probe& probe, const ResolvedEnd& target, BuiltProbe& bp) {
-  bp.kind =
-      probe.attr() == Probe::Attr::voltage ? BuiltProbe::Kind::voltage : BuiltProbe::Kind::spikes;
+  const Probe::Attr a = probe.attr();
+  if (a != Probe::Attr::spikes && !probe.synapse().is_none())
+    throw BuildError(probe.location().prefix() + "probe '" + probe.name() + "': a " +
+                     Probe::attr_name(a) +
+                     " probe records the neurons' state, unfiltered; remove its synapse");
+  bp.kind = a == Probe::Attr::voltage   ? BuiltProbe::Kind::voltage
+            : a == Probe::Attr::current ? BuiltProbe::Kind::current
+                                        : BuiltProbe::Kind::spikes;
   bp.ensemble_index = target.index;
   bp.neuron_slice = target.indices;
 }
@@ -77,7 +83,8 @@ void build_probes(BuildContext& ctx) {
     bp.attr = Probe::attr_name(probe.attr());
     const bool raw_spikes = probe.attr() == Probe::Attr::spikes && probe.synapse().is_none();
     if (target.kind == Endpoint::Kind::connection) weights_probe(probe, target, bp);
-    else if (probe.attr() == Probe::Attr::voltage || raw_spikes)
+    else if (probe.attr() == Probe::Attr::voltage || probe.attr() == Probe::Attr::current ||
+             raw_spikes)
       neuron_state_probe(probe, target, bp);
     else
       ctx.model.connections.push_back(

@@ -144,17 +144,18 @@ inline std::optional<std::size_t> BuiltConnection::pre_ensemble() const {
 struct BuiltProbe {
   std::string name;
   /// connection: fed by a connection into the probe (decoded values, node outputs, filtered
-  /// spikes); voltage: read from the neurons; spikes: unfiltered spikes, recorded sparsely
+  /// spikes); voltage and current (the input current J): read from the neurons; spikes:
+  /// unfiltered spikes, recorded sparsely
   /// straight from the neurons that fired; weights: a learning connection's matrix L,
   /// row-major (sample value r * n + j is post row r, pre neuron j).
-  enum class Kind { connection, voltage, spikes, weights } kind = Kind::connection;
+  enum class Kind { connection, voltage, current, spikes, weights } kind = Kind::connection;
   std::size_t size = 0;                   // values per sample
   std::size_t period_steps = 1;           // sample every this many steps
-  std::size_t ensemble_index = 0;         // voltage and spike probes: the ensemble
-  std::vector<std::size_t> neuron_slice;  // voltage and spike probes: the neurons recorded
+  std::size_t ensemble_index = 0;         // neuron state probes: the ensemble
+  std::vector<std::size_t> neuron_slice;  // neuron state probes: the neurons recorded
   std::size_t connection_index = 0;       // weights probes: the learning connection
   std::string target;                     // "b", "a.neurons", for headers and reports
-  std::string attr;                       // "decoded", "spikes", "voltage", "output", "weights"
+  std::string attr;  // "decoded", "spikes", "voltage", "current", "output", "weights"
 };
 
 /// A control metric of a probed response, computed from the probes when a run ends.

@@ -256,7 +256,11 @@ class Connection {
 
 class Probe {
  public:
-  enum class Attr { decoded, spikes, voltage, output, weights };
+  /// current: the neurons' input current J (bias, encoded input and direct neuron input), as
+  /// Nengo's Neurons.input.
+  enum class Attr { decoded, spikes, voltage, current, output, weights };
+  /// Every attribute, in the order of the enum.
+  static const std::vector<Attr>& all_attrs();
   /// The default attribute follows the target: decoded for an ensemble, spikes for neurons,
   /// output for a node, weights for a (learning) connection.
   Probe(std::string name, Endpoint target);

@@ -10,9 +10,13 @@ decoders (activities, Gram matrix, solve) and every step run in C++. A Nengo fea
 lacks is refused with ``nefsim.nengo.Unsupported``, a ``nengo.exceptions.BuildError`` naming the
 object and what it uses; params.py lists what is translated.
 
-Processes as node outputs (WhiteSignal, WhiteNoise, Piecewise, PresentInput, ...) and as an
-ensemble's noise are stepped by their own make_step, a Python call a step.
+nefsim's own node models (plants and controllers) go into a nengo.Network as
+``nengo.Node(nefsim.nengo.NodeModel("cart_pendulum", ...))`` and run natively. Processes whose
+output repeats (WhiteSignal, PresentInput) are stepped through one period when the network is
+built and replayed in C++; other processes as node outputs (WhiteNoise, Piecewise, ...) and as
+an ensemble's noise are stepped by their own make_step, a Python call a step.
 """
 
 from .errors import Unsupported  # noqa: F401  (the package's API)
+from .node_model import NodeModel  # noqa: F401
 from .simulator import Simulator  # noqa: F401

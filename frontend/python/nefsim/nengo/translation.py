@@ -19,17 +19,32 @@ from nengo.utils.numpy import is_array_like
 
 from . import params
 from .errors import Unsupported
+from .node_model import NodeModel
 
 _PROBE_ATTRS = {
     (nengo.Ensemble, "decoded_output"): "decoded",
     (nengo.ensemble.Neurons, "output"): "spikes",  # spikes (amplitude / dt), or rates
     (nengo.ensemble.Neurons, "voltage"): "voltage",
+    (nengo.ensemble.Neurons, "input"): "current",  # J: bias, encoded and direct input
     (nengo.Node, "output"): "output",
 }
 
 
 def _seed(seed):
     return int(seed) % (2**63)
+
+
+def _period_steps(process, dt):
+    """The steps after which the process's output repeats, for those whose make_step says so
+    (WhiteSignal indexes one period of samples by step; PresentInput cycles its inputs),
+    else None."""
+    if type(process) is nengo.processes.WhiteSignal:
+        return 2 * int(np.ceil(process.period / dt / 2.0))
+    if type(process) is nengo.processes.PresentInput:
+        steps = len(process.inputs) * float(process.presentation_time) / dt
+        if abs(steps - round(steps)) < 1e-9 and round(steps) > 0:
+            return int(round(steps))
+    return None
 
 
 class Translation:
@@ -59,6 +74,10 @@ class Translation:
             self.ensemble(ens)
         for node in network.all_nodes:
             self.node(node)
+        self.inputs = {}  # nengo.Ensemble -> the node its decoded input passes through
+        for probe in network.all_probes:
+            if probe.attr == "input" and isinstance(probe.obj, nengo.Ensemble):
+                self.input_node(probe.obj)
         for k, conn in enumerate(network.all_connections):
             self.connection(conn, f"conn{k}")
         for k, probe in enumerate(network.all_probes):
@@ -126,8 +145,7 @@ class Translation:
         if out is None:
             n = self.net.node(name, size_in=node.size_in)
         elif isinstance(out, nengo.Process):
-            n = self.net.node(name, output=self.process_step(node), size_in=node.size_in,
-                              size_out=node.size_out)
+            n = self.process_node(name, node)
         elif callable(out):
             n = self.net.node(name, output=out, size_in=node.size_in, size_out=node.size_out)
         elif is_array_like(out):
@@ -136,21 +154,40 @@ class Translation:
             raise BuildError(f"Invalid node output type '{type(out).__name__}'")
         self.names[node] = n
 
-    def stepper(self, process, size_in, size_out, seed):
-        """A process stepped in Python by its own make_step once a step (a Python call a step;
-        its random numbers are drawn from `seed` and the simulator's seed, not in the order
-        nengo.Simulator draws them)."""
+    def make_step(self, process, size_in, size_out, seed):
+        """The process's own step function. A process with its own seed draws from it, as in
+        nengo.Simulator (the same numbers); an unseeded one from `seed` and the simulator's
+        seed (nengo.Simulator draws those in the order of its operators, which this
+        translation does not have)."""
         shape_in, shape_out = (size_in,), (size_out,)
         state = process.make_state(shape_in, shape_out, self.dt)
-        step = process.make_step(shape_in, shape_out, self.dt,
-                                 rng=np.random.RandomState((seed + self.process_seed) % 2**32),
+        parent = np.random.RandomState((seed + self.process_seed) % 2**32)
+        return process.make_step(shape_in, shape_out, self.dt, rng=process.get_rng(parent),
                                  state=state)
+
+    def stepper(self, process, size_in, size_out, seed):
+        """A process stepped in Python by its own make_step, a Python call a step."""
+        step = self.make_step(process, size_in, size_out, seed)
         if size_in:
             return lambda t, x: step(t, x)
         return lambda t: step(t)
 
-    def process_step(self, node):
-        return self.stepper(node.output, node.size_in, node.size_out, self.seeds[node])
+    def process_node(self, name, node):
+        """A process node. One whose output repeats with a period of whole steps (WhiteSignal,
+        PresentInput) is stepped through one period here and replayed in C++ (a
+        sampled_signal node); any other is stepped in Python each step."""
+        process, seed = node.output, self.seeds[node]
+        if isinstance(process, NodeModel):
+            return self.net.node(name, process.model)
+        period = _period_steps(process, self.dt) if node.size_in == 0 else None
+        if period is not None:
+            step = self.make_step(process, 0, node.size_out, seed)
+            values = np.array([step(k * self.dt) for k in range(1, period + 2)], dtype=float)
+            values = values.reshape(period + 1, node.size_out)
+            if np.array_equal(values[0], values[-1]):  # it repeats as its definition says
+                return self.net.node(name, "sampled_signal", values=values[:-1], dt=self.dt)
+        return self.net.node(name, output=self.stepper(process, node.size_in, node.size_out, seed),
+                             size_in=node.size_in, size_out=node.size_out)
 
     def noise(self, ens, e, gain):
         """Nengo adds an ensemble's noise to its neurons' input currents as they are; a
@@ -163,12 +200,22 @@ class Translation:
                                size_out=n)
         self.net.connect(source, e.neurons, transform=1.0 / gain, synapse=None)
 
-    def end(self, obj, sl, conn, size):
+    def input_node(self, ens):
+        """Nengo's Ensemble.input (the sum of what its connections give, after their synapses)
+        as a passthrough node that those connections feed instead, into the ensemble with no
+        synapse: the same sum, the same step."""
+        if ens in self.inputs or not self.decoded(ens):
+            return
+        node = self.net.node(f"{self.names[ens].name}_input", size_in=ens.dimensions)
+        self.net.connect(node, self.names[ens], synapse=None)
+        self.inputs[ens] = node
+
+    def end(self, obj, sl, conn, size, post=False):
         """obj[sl] as a nefsim endpoint; `size` is what the slice indexes (its output for a
         pre, its input for a post, as Nengo's ObjView)."""
         if obj not in self.names:
             raise Unsupported(conn, f"{obj} as an end")
-        e = self.names[obj]
+        e = self.inputs[obj] if post and obj in self.inputs else self.names[obj]
         if isinstance(sl, slice) and sl == slice(None):
             return e
         return e[[int(i) for i in np.atleast_1d(np.arange(size)[sl])]]
@@ -215,7 +262,7 @@ class Translation:
         self.connections[conn] = (name, sampled)
         pre = self.end(conn.pre_obj, conn.pre_slice, conn, conn.pre_obj.size_out)
         c = self.net.connect(pre, self.end(conn.post_obj, conn.post_slice, conn,
-                                           conn.post_obj.size_in), **kw)
+                                           conn.post_obj.size_in, post=True), **kw)
         self.connection_args[conn] = (pre, kw)
         if conn.learning_rule_type is not None:
             self.names[conn.learning_rule] = c.learning_rule
@@ -264,6 +311,14 @@ class Translation:
         attr = probe.attr
         if isinstance(obj, nengo.Connection) and attr in ("output", "weights"):
             return getattr(self, f"probe_connection_{attr}")(probe, obj, name)
+        if isinstance(obj, nengo.Ensemble) and attr == "input" and obj in self.inputs:
+            kw = self.probe_options(probe)
+            end = self.inputs[obj]
+            if isinstance(target, nengo.base.ObjView):
+                end = self.end(obj, target.slice, probe, obj.size_in, post=True)
+            self.net.probe(name, end, attr="output", **kw)
+            self.probes[probe] = name
+            return
         if isinstance(obj, nengo.Ensemble) and attr == "scaled_encoders":
             return self.constant(probe, self.built[obj].scaled_encoders)
         key = (type(obj), attr)

@@ -8,8 +8,8 @@
 
 namespace nefsim::models {
 
-/// Every shipped type: cart_pendulum, lqr, pid, sliding_mode, mpc, gate, spike_encoder,
-/// lui_board, and the `lqr` transform.
+/// Every shipped type: cart_pendulum, lqr, pid, sliding_mode, mpc, gate, sampled_signal,
+/// spike_encoder, lui_board, and the `lqr` transform.
 const NodeModelRegistry& shipped_node_models();
 /// Adds them to `registry`.
 void add_shipped_node_models(NodeModelRegistry& registry);
