@@ -8,6 +8,8 @@ add_library(nefsim_core
   src/membrane_lif.cpp
   src/adaptive_lif.cpp
   src/saturating_rates.cpp
+  src/rates_to_spikes.cpp
+  src/izhikevich.cpp
   src/synapse.cpp
   src/learning_rule.cpp
   src/solvers.cpp

@@ -10,6 +10,8 @@ add_executable(nefsim_unit_tests
   unit/test_neuron_types.cpp
   unit/test_adaptive_lif.cpp
   unit/test_saturating_rates.cpp
+  unit/test_rates_to_spikes.cpp
+  unit/test_izhikevich.cpp
   unit/test_synapse.cpp
   unit/test_node_models.cpp
   unit/test_solvers.cpp

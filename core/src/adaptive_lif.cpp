@@ -19,11 +19,12 @@ using Params = std::map<std::string, double>;
 // kernel), untouched.
 class AdaptiveGroup final : public NeuronGroup {
  public:
-  AdaptiveGroup(std::unique_ptr<NeuronGroup> inner, double dt, double tau_n, double inc_n)
+  AdaptiveGroup(std::unique_ptr<NeuronGroup> inner, double dt, double tau_n, double inc_n,
+                const NeuronState& initial)
       : inner_(std::move(inner)),
         dt_over_tau_n_(dt / tau_n),
         inc_n_(inc_n),
-        n_(inner_->size(), 0.0),
+        n_(initial_or(initial, "adaptation", inner_->size(), [] { return 0.0; })),
         J_(inner_->size()),
         output_(inner_->size(), 0.0) {}
 
@@ -74,6 +75,12 @@ LifRate checked_lif_rate(double tau_rc, double tau_ref, double amplitude) {
   return LifRate(tau_rc, tau_ref, amplitude);
 }
 
+// The inner LIF's part of an AdaptiveLIF's initial state.
+NeuronState without_adaptation(NeuronState initial) {
+  initial.erase("adaptation");
+  return initial;
+}
+
 }  // namespace
 
 // --- AdaptiveLif
@@ -91,8 +98,10 @@ void AdaptiveLif::gain_bias(const Eigen::VectorXd& max_rates, const Eigen::Vecto
   lif_.gain_bias(max_rates, intercepts, gain, bias);
 }
 
-std::unique_ptr<NeuronGroup> AdaptiveLif::make_group(std::size_t n, double dt, Rng& rng) const {
-  return std::make_unique<AdaptiveGroup>(lif_.make_group(n, dt, rng), dt, tau_n_, inc_n_);
+std::unique_ptr<NeuronGroup> AdaptiveLif::new_group(std::size_t n, double dt, Rng& rng,
+                                                    const NeuronState& initial) const {
+  return std::make_unique<AdaptiveGroup>(lif_.make_group(n, dt, rng, without_adaptation(initial)),
+                                         dt, tau_n_, inc_n_, initial);
 }
 
 // --- AdaptiveLifRate
@@ -112,8 +121,10 @@ void AdaptiveLifRate::gain_bias(const Eigen::VectorXd& max_rates, const Eigen::V
   lif_rate_.gain_bias(max_rates, intercepts, gain, bias);
 }
 
-std::unique_ptr<NeuronGroup> AdaptiveLifRate::make_group(std::size_t n, double dt, Rng& rng) const {
-  return std::make_unique<AdaptiveGroup>(lif_rate_.make_group(n, dt, rng), dt, tau_n_, inc_n_);
+std::unique_ptr<NeuronGroup> AdaptiveLifRate::new_group(std::size_t n, double dt, Rng& rng,
+                                                        const NeuronState& initial) const {
+  return std::make_unique<AdaptiveGroup>(lif_rate_.make_group(n, dt, rng), dt, tau_n_, inc_n_,
+                                         initial);
 }
 
 const double* adaptation(const NeuronGroup& group) {

@@ -9,6 +9,7 @@
 #include "lif_step.hpp"
 #include "nefsim/core/neuron_types.hpp"
 #include "nefsim/core/rng.hpp"
+#include "neuron_support.hpp"
 
 namespace nefsim::lif_kernels {
 namespace {
@@ -37,7 +38,8 @@ std::size_t step_portable(const Constants& c, State& s, const double* J, std::si
 // Nengo's LIF: its state, and the step of the kernel it was given.
 class LifGroup final : public NeuronGroup {
  public:
-  LifGroup(const Lif& type, std::size_t n, double dt, Rng& rng, const Named& kernel)
+  LifGroup(const Lif& type, std::size_t n, double dt, Rng& rng, const Named& kernel,
+           const NeuronState& initial)
       : constants_{dt,
                    type.tau_rc(),
                    type.tau_ref(),
@@ -45,11 +47,17 @@ class LifGroup final : public NeuronGroup {
                    type.min_voltage(),
                    type.amplitude() / dt},
         kernel_(kernel.kernel),
-        v_(n),
-        rt_(n, 0.0),
+        v_(neuron_support::initial_or(initial, "voltage", n, [&] { return rng.uniform(); })),
+        rt_(neuron_support::initial_or(initial, "refractory_time", n, [] { return 0.0; })),
         partial_(n),
         scratch_(n + kScratchPad) {
-    for (auto& v : v_) v = rng.uniform();
+    // The kernel integrates the part of a step after the refractory period only for the
+    // neurons listed in partial_; a given refractory time may end within the first step.
+    for (std::size_t i = 0; i < n; ++i) {
+      const double r = rt_[i] - dt;
+      partial_[n_partial_] = static_cast<std::uint32_t>(i);
+      n_partial_ += (r > 0) & (r < dt);
+    }
   }
 
   std::size_t step(const double* J, std::uint32_t* active, double* value) override {
@@ -96,8 +104,8 @@ std::vector<Named> detect() {
 }  // namespace
 
 std::unique_ptr<NeuronGroup> make_lif_group(const Lif& type, std::size_t n, double dt, Rng& rng,
-                                            const Named& kernel) {
-  return std::make_unique<LifGroup>(type, n, dt, rng, kernel);
+                                            const Named& kernel, const NeuronState& initial) {
+  return std::make_unique<LifGroup>(type, n, dt, rng, kernel, initial);
 }
 
 const std::vector<Named>& available() {

@@ -23,13 +23,16 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <map>
 #include <memory>
+#include <string>
 #include <vector>
 
 namespace nefsim {
 class Lif;
 class NeuronGroup;
 class Rng;
+using NeuronState = std::map<std::string, std::vector<double>>;
 }  // namespace nefsim
 
 namespace nefsim::lif_kernels {
@@ -70,9 +73,10 @@ struct Named {
 // The kernels this CPU can run, fastest first; Lif::make_group uses the first.
 const std::vector<Named>& available();
 
-// n neurons of `type` stepped by `kernel`, with voltages U(0, 1) drawn from rng.
+// n neurons of `type` stepped by `kernel`, with the voltages and refractory times in `initial`
+// (valid for n neurons), else voltages U(0, 1) drawn from rng and none refractory.
 std::unique_ptr<NeuronGroup> make_lif_group(const Lif& type, std::size_t n, double dt, Rng& rng,
-                                            const Named& kernel);
+                                            const Named& kernel, const NeuronState& initial = {});
 
 // The per-instruction-set kernels (defined on x86-64 only).
 std::size_t step_avx2(const Constants& c, State& s, const double* J, std::size_t n,

@@ -22,7 +22,8 @@ constexpr const char* kType = "membrane_lif";
 // within one spike at any input (the paper's inputs reach 10 kHz per unit of state).
 class MembraneLifGroup final : public NeuronGroup {
  public:
-  MembraneLifGroup(const MembraneLif& type, std::size_t n, double dt, Rng& rng)
+  MembraneLifGroup(const MembraneLif& type, std::size_t n, double dt, Rng& rng,
+                   const NeuronState& initial)
       : dt_(dt),
         tau_(type.tau_mem()),
         inv_g_(1.0 / type.g_leak()),
@@ -33,10 +34,9 @@ class MembraneLifGroup final : public NeuronGroup {
         tau_ref_(type.tau_ref()),
         spike_(type.amplitude() / dt),
         em1_dt_(std::expm1(-dt / type.tau_mem())),
-        v_(n),
-        rt_(n, 0.0) {
-    for (auto& v : v_) v = v_reset_ + (v_th_ - v_reset_) * rng.uniform();
-  }
+        v_(initial_or(initial, "voltage", n,
+                      [&] { return v_reset_ + (v_th_ - v_reset_) * rng.uniform(); })),
+        rt_(initial_or(initial, "refractory_time", n, [] { return 0.0; })) {}
 
   std::size_t step(const double* J, std::uint32_t* active, double* value) override {
     return compact_outputs(v_.size(), active, value,
@@ -157,9 +157,9 @@ void MembraneLif::gain_bias(const Eigen::VectorXd& max_rates, const Eigen::Vecto
                  });
 }
 
-std::unique_ptr<NeuronGroup> MembraneLif::make_group(std::size_t n, double dt, Rng& rng) const {
-  check_group_args(n, dt);
-  return std::make_unique<MembraneLifGroup>(*this, n, dt, rng);
+std::unique_ptr<NeuronGroup> MembraneLif::new_group(std::size_t n, double dt, Rng& rng,
+                                                    const NeuronState& initial) const {
+  return std::make_unique<MembraneLifGroup>(*this, n, dt, rng, initial);
 }
 
 }  // namespace nefsim

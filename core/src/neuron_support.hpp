@@ -8,6 +8,7 @@
 #include <cstdint>
 #include <limits>
 #include <string>
+#include <vector>
 
 #include <Eigen/Dense>
 
@@ -45,6 +46,18 @@ inline void check_sizes(const Eigen::VectorXd& max_rates, const Eigen::VectorXd&
 }
 
 inline std::string neuron_prefix(Eigen::Index i) { return "neuron " + std::to_string(i) + ": "; }
+
+/// State variable `name` of n neurons: its values in `initial` (checked by make_group), else n
+/// values of default_value(), called in neuron order (a default drawn from the group's rng is
+/// drawn only when no values are given).
+template <class Default>
+std::vector<double> initial_or(const NeuronState& initial, const std::string& name, std::size_t n,
+                               Default default_value) {
+  if (const auto it = initial.find(name); it != initial.end()) return it->second;
+  std::vector<double> values(n);
+  for (auto& v : values) v = default_value();
+  return values;
+}
 
 // The checks shared by every type's gain_bias, before its own formula.
 inline void check_tuning(Eigen::Index i, double max_rate, double intercept) {

@@ -9,7 +9,9 @@
 #include "nefsim/core/adaptive_lif.hpp"
 #include "nefsim/core/errors.hpp"
 #include "nefsim/core/format.hpp"
+#include "nefsim/core/izhikevich.hpp"
 #include "nefsim/core/membrane_lif.hpp"
+#include "nefsim/core/rates_to_spikes.hpp"
 #include "nefsim/core/saturating_rates.hpp"
 #include "neuron_support.hpp"
 #include "registry.hpp"
@@ -22,10 +24,11 @@ using namespace neuron_support;
 // Nengo's SpikingRectifiedLinear.step.
 class SpikingRectifiedLinearGroup final : public NeuronGroup {
  public:
-  SpikingRectifiedLinearGroup(double amplitude, std::size_t n, double dt, Rng& rng)
-      : dt_(dt), spike_(amplitude / dt), v_(n) {
-    for (auto& v : v_) v = rng.uniform();
-  }
+  SpikingRectifiedLinearGroup(double amplitude, std::size_t n, double dt, Rng& rng,
+                              const NeuronState& initial)
+      : dt_(dt),
+        spike_(amplitude / dt),
+        v_(initial_or(initial, "voltage", n, [&] { return rng.uniform(); })) {}
   std::size_t step(const double* J, std::uint32_t* active, double* value) override {
     return compact_outputs(v_.size(), active, value, [&](std::size_t i) {
       // std::max(J, 0) keeps a NaN current, as numpy.maximum does.
@@ -91,7 +94,40 @@ void NeuronType::max_rates_intercepts(const Eigen::VectorXd& gain, const Eigen::
   for (Eigen::Index i = 0; i < gain.size(); ++i) max_rates[i] = scale * rate(gain[i] + bias[i]);
 }
 
-std::string NeuronType::describe() const { return describe_call(name(), params()); }
+std::unique_ptr<NeuronGroup> NeuronType::make_group(std::size_t n, double dt, Rng& rng,
+                                                    const NeuronState& initial) const {
+  check_group_args(n, dt);
+  check_initial_state(n, initial);
+  return new_group(n, dt, rng, initial);
+}
+
+void NeuronType::check_initial_state(std::size_t n, const NeuronState& initial) const {
+  const std::vector<std::string> names = state_names();
+  for (const auto& [key, values] : initial) {
+    if (std::find(names.begin(), names.end(), key) == names.end())
+      throw ValidationError(name(), "initial_state",
+                            "unknown state variable '" + key + "'; " + name() + " has " +
+                                (names.empty() ? std::string("none") : join(names)));
+    if (values.size() != n)
+      throw ValidationError(name(), "initial_state",
+                            "'" + key + "' has " + std::to_string(values.size()) + " values for " +
+                                std::to_string(n) + " neurons");
+    for (std::size_t i = 0; i < n; ++i)
+      if (!std::isfinite(values[i]))
+        throw ValidationError(name(), "initial_state",
+                              "'" + key + "' of neuron " + std::to_string(i) + " is " +
+                                  format_number(values[i]) + "; it must be finite");
+  }
+}
+
+std::string NeuronType::describe() const {
+  const std::string call = describe_call(name(), params());
+  if (!base()) return call;
+  // The base first, as Nengo's RegularSpiking(Tanh()) takes it.
+  const std::size_t open = call.find('(') + 1;
+  return call.substr(0, open) + base()->describe() + (call[open] == ')' ? "" : ", ") +
+         call.substr(open);
+}
 
 // --- Lif
 
@@ -124,9 +160,9 @@ void Lif::gain_bias(const Eigen::VectorXd& max_rates, const Eigen::VectorXd& int
   lif_gain_bias(tau_rc_, tau_ref_, max_rates, intercepts, gain, bias);
 }
 
-std::unique_ptr<NeuronGroup> Lif::make_group(std::size_t n, double dt, Rng& rng) const {
-  check_group_args(n, dt);
-  return lif_kernels::make_lif_group(*this, n, dt, rng, lif_kernels::available().front());
+std::unique_ptr<NeuronGroup> Lif::new_group(std::size_t n, double dt, Rng& rng,
+                                            const NeuronState& initial) const {
+  return lif_kernels::make_lif_group(*this, n, dt, rng, lif_kernels::available().front(), initial);
 }
 
 // --- LifRate
@@ -152,8 +188,8 @@ void LifRate::gain_bias(const Eigen::VectorXd& max_rates, const Eigen::VectorXd&
   lif_.gain_bias(max_rates, intercepts, gain, bias);
 }
 
-std::unique_ptr<NeuronGroup> LifRate::make_group(std::size_t n, double dt, Rng&) const {
-  check_group_args(n, dt);
+std::unique_ptr<NeuronGroup> LifRate::new_group(std::size_t n, double, Rng&,
+                                                const NeuronState&) const {
   return std::make_unique<RateGroup<Lif>>(lif_, n);
 }
 
@@ -173,8 +209,8 @@ void RectifiedLinear::gain_bias(const Eigen::VectorXd& max_rates, const Eigen::V
   relu_gain_bias(max_rates, intercepts, gain, bias);
 }
 
-std::unique_ptr<NeuronGroup> RectifiedLinear::make_group(std::size_t n, double dt, Rng&) const {
-  check_group_args(n, dt);
+std::unique_ptr<NeuronGroup> RectifiedLinear::new_group(std::size_t n, double, Rng&,
+                                                        const NeuronState&) const {
   return std::make_unique<RateGroup<RectifiedLinear>>(*this, n);
 }
 
@@ -193,10 +229,9 @@ void SpikingRectifiedLinear::gain_bias(const Eigen::VectorXd& max_rates,
   relu_gain_bias(max_rates, intercepts, gain, bias);
 }
 
-std::unique_ptr<NeuronGroup> SpikingRectifiedLinear::make_group(std::size_t n, double dt,
-                                                                Rng& rng) const {
-  check_group_args(n, dt);
-  return std::make_unique<SpikingRectifiedLinearGroup>(amplitude_, n, dt, rng);
+std::unique_ptr<NeuronGroup> SpikingRectifiedLinear::new_group(std::size_t n, double dt, Rng& rng,
+                                                               const NeuronState& initial) const {
+  return std::make_unique<SpikingRectifiedLinearGroup>(amplitude_, n, dt, rng, initial);
 }
 
 // --- Registry
@@ -247,13 +282,76 @@ const RegistryEntry<NeuronTypePtr> kRegistry[] = {
      [](const Params& p) -> NeuronTypePtr { return std::make_shared<Sigmoid>(p.at("tau_ref")); }},
     {"tanh", make_default<Tanh>,
      [](const Params& p) -> NeuronTypePtr { return std::make_shared<Tanh>(p.at("tau_ref")); }},
+    {"izhikevich", make_default<Izhikevich>,
+     [](const Params& p) -> NeuronTypePtr {
+       return std::make_shared<Izhikevich>(p.at("tau_recovery"), p.at("coupling"),
+                                           p.at("reset_voltage"), p.at("reset_recovery"));
+     }},
 };
+
+// The types made around a base type (YAML `base:`, Python `base=`): each from its base and its
+// own numeric parameters, over the defaults make_default gives.
+struct WrapperEntry {
+  const char* name;
+  NeuronTypePtr (*make_default)(NeuronTypePtr base);
+  NeuronTypePtr (*make)(NeuronTypePtr base, const Params& p);  // p holds every parameter
+};
+
+template <SpikeConversion C>
+constexpr WrapperEntry rates_to_spikes(const char* name) {
+  return {name,
+          [](NeuronTypePtr base) -> NeuronTypePtr {
+            return std::make_shared<RatesToSpikes>(C, std::move(base));
+          },
+          [](NeuronTypePtr base, const Params& p) -> NeuronTypePtr {
+            return std::make_shared<RatesToSpikes>(C, std::move(base), p.at("amplitude"));
+          }};
+}
+
+const WrapperEntry kWrappers[] = {
+    rates_to_spikes<SpikeConversion::regular>("regular_spiking"),
+    rates_to_spikes<SpikeConversion::stochastic>("stochastic_spiking"),
+    rates_to_spikes<SpikeConversion::poisson>("poisson_spiking"),
+};
+
+const WrapperEntry* find_wrapper(const std::string& name) {
+  for (const WrapperEntry& w : kWrappers)
+    if (name == w.name) return &w;
+  return nullptr;
+}
 
 }  // namespace
 
-std::vector<std::string> neuron_type_names() { return registered_names<NeuronTypePtr>(kRegistry); }
+std::vector<std::string> neuron_type_names() {
+  std::vector<std::string> names = registered_names<NeuronTypePtr>(kRegistry);
+  for (const WrapperEntry& w : kWrappers) names.emplace_back(w.name);
+  return names;
+}
 
-NeuronTypePtr make_neuron_type(const std::string& name, const Params& params) {
+bool neuron_type_takes_base(const std::string& name) { return find_wrapper(name) != nullptr; }
+
+Params neuron_type_defaults(const std::string& name) {
+  if (const WrapperEntry* w = find_wrapper(name))
+    return w->make_default(std::make_shared<LifRate>())->params();  // any rate base will do
+  return make_neuron_type(name)->params();
+}
+
+NeuronTypePtr make_neuron_type(const std::string& name, const Params& params, NeuronTypePtr base) {
+  if (const WrapperEntry* w = find_wrapper(name)) {
+    if (!base)
+      throw ValidationError(name, "base",
+                            "needs a base rate type, e.g. {type: " + name + ", base: lif_rate}");
+    return w->make(base, merged_params(name, w->make_default(base)->params(), params));
+  }
+  const std::vector<std::string> names = neuron_type_names();
+  if (std::find(names.begin(), names.end(), name) == names.end())
+    throw ValidationError("neuron", "type",
+                          "unknown neuron type '" + name + "'; known: " + join(names));
+  if (base) {
+    std::vector<std::string> wrappers;
+    for (const WrapperEntry& w : kWrappers) wrappers.emplace_back(w.name);
+    throw ValidationError(name, "base", "takes no base type (only " + join(wrappers) + " do)");
+  }
   return make_registered<NeuronTypePtr>(kRegistry, "neuron", "neuron type", name, params);
 }
 

@@ -41,6 +41,22 @@ std::vector<std::string> registered_names(std::span<const RegistryEntry<Ptr>> re
   return names;
 }
 
+/// `given` over `defaults`, the parameters of the object `name`; throws ValidationError for a
+/// parameter it does not take.
+inline Params merged_params(const std::string& name, Params defaults, const Params& given) {
+  for (const auto& [key, value] : given) {
+    auto it = defaults.find(key);
+    if (it == defaults.end()) {
+      std::vector<std::string> known;
+      for (const auto& kv : defaults) known.push_back(kv.first);
+      throw ValidationError(name, key,
+                            "unknown parameter '" + key + "'; " + name + " takes: " + join(known));
+    }
+    it->second = value;
+  }
+  return defaults;
+}
+
 /// The object registered as `name` with `params` over its defaults. `what` names the kind in
 /// errors ("neuron type", "solver"); `object` is the ValidationError object for an unknown name.
 template <class Ptr>
@@ -48,18 +64,7 @@ Ptr make_registered(std::span<const RegistryEntry<Ptr>> registry, const std::str
                     const std::string& what, const std::string& name, const Params& params) {
   for (const auto& r : registry) {
     if (name != r.name) continue;
-    Params all = r.make_default()->params();
-    for (const auto& [key, value] : params) {
-      auto it = all.find(key);
-      if (it == all.end()) {
-        std::vector<std::string> known;
-        for (const auto& kv : all) known.push_back(kv.first);
-        throw ValidationError(
-            name, key, "unknown parameter '" + key + "'; " + name + " takes: " + join(known));
-      }
-      it->second = value;
-    }
-    return r.make(all);
+    return r.make(merged_params(name, r.make_default()->params(), params));
   }
   throw ValidationError(
       object, "type",

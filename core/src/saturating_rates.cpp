@@ -53,8 +53,8 @@ void Sigmoid::gain_bias(const Eigen::VectorXd& max_rates, const Eigen::VectorXd&
       [](double j, double g, double) { return j - g; });
 }
 
-std::unique_ptr<NeuronGroup> Sigmoid::make_group(std::size_t n, double dt, Rng&) const {
-  check_group_args(n, dt);
+std::unique_ptr<NeuronGroup> Sigmoid::new_group(std::size_t n, double, Rng&,
+                                                const NeuronState&) const {
   return std::make_unique<RateGroup<Sigmoid>>(*this, n);
 }
 
@@ -72,8 +72,8 @@ void Tanh::gain_bias(const Eigen::VectorXd& max_rates, const Eigen::VectorXd& in
       [](double, double g, double c) { return -g * c; });
 }
 
-std::unique_ptr<NeuronGroup> Tanh::make_group(std::size_t n, double dt, Rng&) const {
-  check_group_args(n, dt);
+std::unique_ptr<NeuronGroup> Tanh::new_group(std::size_t n, double, Rng&,
+                                             const NeuronState&) const {
   return std::make_unique<RateGroup<Tanh>>(*this, n);
 }
 

@@ -4,12 +4,14 @@
 
 #include <algorithm>
 #include <cmath>
+#include <string>
 #include <vector>
 
 #include <gtest/gtest.h>
 
 #include "allocation_counter.hpp"
 #include "lif_kernels.hpp"  // core's private header: the kernels behind the LIF step
+#include "nefsim/core/adaptive_lif.hpp"
 #include "nefsim/core/distributions.hpp"
 #include "nefsim/core/errors.hpp"
 #include "nefsim/core/neuron_types.hpp"
@@ -359,9 +361,12 @@ TEST(NeuronTypes, ConstructorValidation) {
 // and the inverse of gain_bias scales max rates, by amplitude(), not by a parameter's name.
 TEST(NeuronTypes, EveryTypeReportsItsAmplitude) {
   for (const std::string& name : neuron_type_names()) {
-    EXPECT_EQ(make_neuron_type(name)->amplitude(), 1.0) << name;
-    if (make_neuron_type(name)->params().count("amplitude")) {
-      EXPECT_EQ(make_neuron_type(name, {{"amplitude", 2.5}})->amplitude(), 2.5) << name;
+    // A wrapper's amplitude is its own, whatever its base's.
+    const NeuronTypePtr base =
+        neuron_type_takes_base(name) ? make_neuron_type("lif_rate", {{"amplitude", 3.0}}) : nullptr;
+    EXPECT_EQ(make_neuron_type(name, {}, base)->amplitude(), 1.0) << name;
+    if (neuron_type_defaults(name).count("amplitude")) {
+      EXPECT_EQ(make_neuron_type(name, {{"amplitude", 2.5}}, base)->amplitude(), 2.5) << name;
     }
   }
 }
@@ -370,7 +375,8 @@ TEST(NeuronTypes, RegistryAndDescribe) {
   EXPECT_EQ(neuron_type_names(),
             (std::vector<std::string>{"lif", "lif_rate", "rectified_linear",
                                       "spiking_rectified_linear", "membrane_lif", "adaptive_lif",
-                                      "adaptive_lif_rate", "sigmoid", "tanh"}));
+                                      "adaptive_lif_rate", "sigmoid", "tanh", "izhikevich",
+                                      "regular_spiking", "stochastic_spiking", "poisson_spiking"}));
   const auto lif = make_neuron_type("lif", {{"tau_rc", 0.05}});
   ASSERT_NE(dynamic_cast<const Lif*>(lif.get()), nullptr);
   EXPECT_EQ(lif->params().at("tau_rc"), 0.05);
@@ -382,15 +388,122 @@ TEST(NeuronTypes, RegistryAndDescribe) {
   EXPECT_EQ(make_neuron_type("rectified_linear")->describe(), "rectified_linear(amplitude=1)");
   EXPECT_EQ(make_neuron_type("spiking_rectified_linear")->name(), "spiking_rectified_linear");
 
-  auto e = validation_error([] { make_neuron_type("izhikevich"); });
+  auto e = validation_error([] { make_neuron_type("hodgkin_huxley"); });
   EXPECT_EQ(e.object(), "neuron");
   EXPECT_EQ(e.attr(), "type");
-  EXPECT_EQ(
-      e.message(),
-      "unknown neuron type 'izhikevich'; known: lif, lif_rate, rectified_linear, "
-      "spiking_rectified_linear, membrane_lif, adaptive_lif, adaptive_lif_rate, sigmoid, tanh");
+  EXPECT_EQ(e.message(),
+            "unknown neuron type 'hodgkin_huxley'; known: lif, lif_rate, rectified_linear, "
+            "spiking_rectified_linear, membrane_lif, adaptive_lif, adaptive_lif_rate, sigmoid, "
+            "tanh, izhikevich, regular_spiking, stochastic_spiking, poisson_spiking");
   e = validation_error([] { make_neuron_type("lif", {{"tau", 0.1}}); });
   EXPECT_EQ(e.attr(), "tau");
   EXPECT_TRUE(contains(e.message(), "amplitude, min_voltage, tau_rc, tau_ref")) << e.what();
   EXPECT_EQ(validation_error([] { make_neuron_type("lif", {{"tau_rc", -1}}); }).attr(), "tau_rc");
+}
+
+// Nengo's LIF from a given state (lif_initial_state_nengo.py prints these figures with Nengo
+// 4.0.0): the voltages and refractory times that nengo.LIF(initial_state={"refractory_time":
+// Uniform(-0.001, 0.004)}).make_state(8, rng=RandomState(7)) draws, some refractory into the
+// first step (the kernels' partial list at the start), stepped at constant currents. Every
+// kernel spikes at Nengo's steps; the portable one (the C library's log1p and expm1, as numpy)
+// ends at Nengo's voltages exactly, and each kernel at those of the transcription of Nengo's
+// step with its own functions.
+TEST(Lif, InitialStateIsNengos) {
+  const std::vector<double> v0{0.07630828937395717, 0.7799187922401146, 0.4384092314408935,
+                               0.7234651778309412,  0.9779895119966027, 0.5384958704104337,
+                               0.5011204636599379,  0.07205113335976154};
+  const std::vector<double> rt0{0.00034219490050935576, 0.0014994125041277997,
+                                0.0023961499806047027,  0.003018695180521877,
+                                0.0009047056657426919,  -0.0006703182654704744,
+                                0.00044072799653996765, 0.0035479676385980685};
+  const std::vector<double> J{1.5, 3.0, 12.0, 6.0, 0.5, 20.0, 2.2, 40.0};
+  const std::vector<std::string> nengo_spikes{
+      "000000000000000000001000000000000000000000001000000000000000",
+      "001000000000100000000010000000001000000000010000000001000000",
+      "001000100100010001000100100010001000100100010001000100100010",
+      "000100001000001000001000010000010000100000100000100001000001",
+      "000000000000000000000000000000000000000000000000000000000000",
+      "100100100100100100100100100100100100100100100100100100100100",
+      "000000100000000000000100000000000001000000000000010000000000",
+      "000101001010010100101001010010100101001010010100101001010010"};
+  const std::vector<double> nengo_voltage{
+      0.7208269612604398,  0.6479082252718165, 0.0, 0.0, 0.5237976965128968,
+      0.02853998994710451, 0.7745149357364807, 0.0};
+  const double dt = 0.001;
+  const NeuronState initial{{"voltage", v0}, {"refractory_time", rt0}};
+  for (const auto& kernel : lif_kernels::available()) {
+    SCOPED_TRACE(kernel.name);
+    Rng rng(1);
+    auto g = lif_kernels::make_lif_group(Lif(), J.size(), dt, rng, kernel, initial);
+    ASSERT_TRUE(std::equal(v0.begin(), v0.end(), g->voltage()));
+    ReferenceLif same{dt, 0.02, 0.002, 0.0, 1.0, {kernel.log1p, kernel.expm1}, v0, rt0};
+    std::vector<std::string> spikes(J.size());
+    for (int s = 0; s < 60; ++s) {
+      const Outputs out = step(*g, J);
+      ASSERT_EQ(out.active, same.step(J)) << "step " << s;
+      for (std::size_t i = 0; i < J.size(); ++i)
+        spikes[i] += std::count(out.active.begin(), out.active.end(), i) ? '1' : '0';
+    }
+    EXPECT_EQ(spikes, nengo_spikes);
+    EXPECT_TRUE(std::equal(same.voltage.begin(), same.voltage.end(), g->voltage()));
+    for (std::size_t i = 0; i < J.size(); ++i) {
+      if (std::string(kernel.name) == "portable") EXPECT_EQ(g->voltage()[i], nengo_voltage[i]);
+      else EXPECT_NEAR(g->voltage()[i], nengo_voltage[i], 1e-12);
+    }
+  }
+  // Through the type, as an ensemble's group is made: the given state, and no draw from rng.
+  Rng rng(1);
+  auto g = Lif().make_group(J.size(), dt, rng, initial);
+  EXPECT_TRUE(std::equal(v0.begin(), v0.end(), g->voltage()));
+  EXPECT_EQ(rng.uniform(), Rng(1).uniform());
+}
+
+// A given voltage alone: the refractory times stay 0 and the rng is not drawn from; a given
+// refractory time alone: the voltages are the default draw, as without any initial state.
+TEST(Lif, PartialInitialState) {
+  Rng a(4), b(4);
+  auto drawn = Lif().make_group(3, 0.001, a);
+  auto with_rt = Lif().make_group(3, 0.001, b, {{"refractory_time", {0.0, 0.0, 0.0}}});
+  EXPECT_TRUE(std::equal(drawn->voltage(), drawn->voltage() + 3, with_rt->voltage()));
+  const std::vector<double> J(3, 5.0);
+  for (int s = 0; s < 100; ++s) ASSERT_EQ(step(*drawn, J).active, step(*with_rt, J).active);
+}
+
+TEST(NeuronTypes, InitialStateIsChecked) {
+  Rng rng(1);
+  auto e = validation_error([&] { Lif().make_group(2, 0.001, rng, {{"voltag", {0.1, 0.2}}}); });
+  EXPECT_EQ(e.object(), "lif");
+  EXPECT_EQ(e.attr(), "initial_state");
+  EXPECT_EQ(e.message(), "unknown state variable 'voltag'; lif has voltage, refractory_time");
+  e = validation_error([&] { Lif().make_group(3, 0.001, rng, {{"voltage", {0.1, 0.2}}}); });
+  EXPECT_EQ(e.message(), "'voltage' has 2 values for 3 neurons");
+  e = validation_error([&] {
+    Lif().make_group(2, 0.001, rng, {{"refractory_time", {0.1, std::nan("")}}});
+  });
+  EXPECT_EQ(e.message(), "'refractory_time' of neuron 1 is nan; it must be finite");
+  e = validation_error([&] { LifRate().make_group(2, 0.001, rng, {{"voltage", {0.1, 0.2}}}); });
+  EXPECT_EQ(e.message(), "unknown state variable 'voltage'; lif_rate has none");
+  // Every state variable a type names is one it takes.
+  for (const std::string& name : neuron_type_names()) {
+    const NeuronTypePtr t = make_neuron_type(
+        name, {}, neuron_type_takes_base(name) ? make_neuron_type("adaptive_lif_rate") : nullptr);
+    NeuronState initial;
+    for (const std::string& s : t->state_names()) initial[s] = {0.25, 0.5};
+    EXPECT_NO_THROW(t->make_group(2, 0.001, rng, initial)) << name;
+  }
+}
+
+// AdaptiveLIF's adaptation, given, is where the first step starts from (Nengo's order: the LIF
+// step with J - n, then n decays toward inc_n * output).
+TEST(AdaptiveLif, GivenAdaptation) {
+  Rng rng(1);
+  const double dt = 0.001, tau_n = 0.1, inc_n = 0.05;
+  auto g =
+      make_neuron_type("adaptive_lif", {{"tau_n", tau_n}, {"inc_n", inc_n}})
+          ->make_group(1, dt, rng,
+                       {{"voltage", {0.5}}, {"refractory_time", {0.0}}, {"adaptation", {2.0}}});
+  const std::vector<double> J{1.5};
+  step(*g, J);  // J - n = -0.5: no spike
+  EXPECT_DOUBLE_EQ(adaptation(*g)[0], 2.0 + (dt / tau_n) * (0.0 - 2.0));
+  EXPECT_DOUBLE_EQ(g->voltage()[0], 0.5 - (-0.5 - 0.5) * std::expm1(-dt / 0.02));
 }

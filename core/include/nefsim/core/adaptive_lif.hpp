@@ -27,12 +27,17 @@ class AdaptiveLif final : public NeuronType {
                  Eigen::VectorXd& gain, Eigen::VectorXd& bias) const override;
   double threshold_current() const override { return 1.0; }
   double amplitude() const override { return lif_.amplitude(); }
-  /// LIF's initial voltages (~ U(0, 1), from rng as Lif draws them), no adaptation.
-  std::unique_ptr<NeuronGroup> make_group(std::size_t n, double dt, Rng& rng) const override;
+  /// LIF's state (voltages ~ U(0, 1), drawn from rng as Lif draws them) and "adaptation",
+  /// 0 by default.
+  std::vector<std::string> state_names() const override {
+    return {"voltage", "refractory_time", "adaptation"};
+  }
   double tau_n() const { return tau_n_; }
   double inc_n() const { return inc_n_; }
 
  private:
+  std::unique_ptr<NeuronGroup> new_group(std::size_t n, double dt, Rng& rng,
+                                         const NeuronState& initial) const override;
   Lif lif_;  // the step (its fastest kernel), the rate curve and gain/bias
   double tau_n_, inc_n_;
 };
@@ -49,11 +54,13 @@ class AdaptiveLifRate final : public NeuronType {
                  Eigen::VectorXd& gain, Eigen::VectorXd& bias) const override;
   double threshold_current() const override { return 1.0; }
   double amplitude() const override { return lif_rate_.amplitude(); }
-  std::unique_ptr<NeuronGroup> make_group(std::size_t n, double dt, Rng& rng) const override;
+  std::vector<std::string> state_names() const override { return {"adaptation"}; }
   double tau_n() const { return tau_n_; }
   double inc_n() const { return inc_n_; }
 
  private:
+  std::unique_ptr<NeuronGroup> new_group(std::size_t n, double dt, Rng& rng,
+                                         const NeuronState& initial) const override;
   LifRate lif_rate_;
   double tau_n_, inc_n_;
 };

@@ -40,8 +40,8 @@ class MembraneLif final : public NeuronType {
                  Eigen::VectorXd& gain, Eigen::VectorXd& bias) const override;
   /// g_leak (V_th - V_leak): the current that holds V at threshold.
   double threshold_current() const override { return g_leak_ * (v_th_ - v_leak_); }
-  /// Initial voltages ~ U(V_reset, V_th).
-  std::unique_ptr<NeuronGroup> make_group(std::size_t n, double dt, Rng& rng) const override;
+  /// "voltage" (~ U(V_reset, V_th) by default) and "refractory_time" (0 by default), as LIF's.
+  std::vector<std::string> state_names() const override { return {"voltage", "refractory_time"}; }
 
   double c_mem() const { return c_mem_; }
   double g_leak() const { return g_leak_; }
@@ -54,6 +54,8 @@ class MembraneLif final : public NeuronType {
   double tau_mem() const { return c_mem_ / g_leak_; }
 
  private:
+  std::unique_ptr<NeuronGroup> new_group(std::size_t n, double dt, Rng& rng,
+                                         const NeuronState& initial) const override;
   double c_mem_, g_leak_, v_leak_, v_th_, v_reset_, v_min_, tau_ref_, amplitude_;
 };
 

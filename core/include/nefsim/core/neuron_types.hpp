@@ -5,7 +5,8 @@
 // one population of it.
 //
 // Adding a type: one class here (or in its own header) plus one line in the registry in
-// neuron_types.cpp; the YAML key is its name().
+// neuron_types.cpp; the YAML key is its name(). A type that wraps another (a rate-to-spike
+// type, rates_to_spikes.hpp) is registered in the registry's list of wrappers instead.
 
 #include <cstddef>
 #include <cstdint>
@@ -33,6 +34,10 @@ class NeuronGroup {
   virtual const double* voltage() const = 0;
   virtual std::size_t size() const = 0;
 };
+
+/// Initial values of a group's state variables by Nengo's name ("voltage", "refractory_time",
+/// ...), one per neuron: Nengo's NeuronType.initial_state, already sampled.
+using NeuronState = std::map<std::string, std::vector<double>>;
 
 class NeuronType {
  public:
@@ -63,13 +68,32 @@ class NeuronType {
   /// The inverse of gain_bias (Nengo's max_rates_intercepts), for ensembles given explicit
   /// gains and biases: intercept = (threshold_current - bias) / gain, max rate = rate(gain + bias)
   /// without the amplitude (which gain_bias ignores).
-  void max_rates_intercepts(const Eigen::VectorXd& gain, const Eigen::VectorXd& bias,
-                            Eigen::VectorXd& max_rates, Eigen::VectorXd& intercepts) const;
-  /// State for n neurons stepped with dt; initial state drawn from rng as Nengo does
-  /// (LIF: voltage ~ U(0, 1), no neuron refractory).
-  virtual std::unique_ptr<NeuronGroup> make_group(std::size_t n, double dt, Rng& rng) const = 0;
-  /// "lif(tau_rc=0.02, tau_ref=0.002)".
+  /// (Virtual for the types whose Nengo inverts numerically, and the wrappers, which delegate.)
+  virtual void max_rates_intercepts(const Eigen::VectorXd& gain, const Eigen::VectorXd& bias,
+                                    Eigen::VectorXd& max_rates, Eigen::VectorXd& intercepts) const;
+  /// State for n neurons stepped with dt. A state variable given in `initial` starts at those
+  /// values; the others start as Nengo's defaults, drawn from rng (LIF: voltage ~ U(0, 1), no
+  /// neuron refractory). The draws of the defaults do not depend on what `initial` holds
+  /// besides their own variable, so an empty `initial` draws as before. Throws
+  /// ValidationError for a bad dt or `initial` (check_initial_state).
+  std::unique_ptr<NeuronGroup> make_group(std::size_t n, double dt, Rng& rng,
+                                          const NeuronState& initial = {}) const;
+  /// Nengo's names of the type's state variables, the keys `initial` may hold (none for a
+  /// stateless rate type).
+  virtual std::vector<std::string> state_names() const { return {}; }
+  /// Throws ValidationError (object name(), attr "initial_state") unless every entry of
+  /// `initial` names one of state_names() and holds n finite values.
+  void check_initial_state(std::size_t n, const NeuronState& initial) const;
+  /// The type this one wraps (a rate-to-spike type's base rate type), or nullptr.
+  virtual const NeuronType* base() const { return nullptr; }
+  /// "lif(tau_rc=0.02, tau_ref=0.002)"; a wrapper's base is its first argument:
+  /// "regular_spiking(tanh(tau_ref=0.0025), amplitude=1)".
   std::string describe() const;
+
+ protected:
+  /// make_group's work, after its checks: dt > 0, n fits the active indices, `initial` valid.
+  virtual std::unique_ptr<NeuronGroup> new_group(std::size_t n, double dt, Rng& rng,
+                                                 const NeuronState& initial) const = 0;
 };
 using NeuronTypePtr = std::shared_ptr<const NeuronType>;
 
@@ -89,13 +113,16 @@ class Lif final : public NeuronType {
   void gain_bias(const Eigen::VectorXd& max_rates, const Eigen::VectorXd& intercepts,
                  Eigen::VectorXd& gain, Eigen::VectorXd& bias) const override;
   double threshold_current() const override { return 1.0; }
-  std::unique_ptr<NeuronGroup> make_group(std::size_t n, double dt, Rng& rng) const override;
+  /// "voltage" (~ U(0, 1) by default) and "refractory_time" (0 by default: not refractory).
+  std::vector<std::string> state_names() const override { return {"voltage", "refractory_time"}; }
   double tau_rc() const { return tau_rc_; }
   double tau_ref() const { return tau_ref_; }
   double min_voltage() const { return min_voltage_; }
   double amplitude() const override { return amplitude_; }
 
  private:
+  std::unique_ptr<NeuronGroup> new_group(std::size_t n, double dt, Rng& rng,
+                                         const NeuronState& initial) const override;
   double tau_rc_, tau_ref_, min_voltage_, amplitude_;
 };
 
@@ -110,10 +137,11 @@ class LifRate final : public NeuronType {
   void gain_bias(const Eigen::VectorXd& max_rates, const Eigen::VectorXd& intercepts,
                  Eigen::VectorXd& gain, Eigen::VectorXd& bias) const override;
   double threshold_current() const override { return 1.0; }
-  std::unique_ptr<NeuronGroup> make_group(std::size_t n, double dt, Rng& rng) const override;
   double amplitude() const override { return lif_.amplitude(); }
 
  private:
+  std::unique_ptr<NeuronGroup> new_group(std::size_t n, double dt, Rng& rng,
+                                         const NeuronState& initial) const override;
   Lif lif_;  // shares the rate curve and gain/bias
 };
 
@@ -128,10 +156,11 @@ class RectifiedLinear final : public NeuronType {
   void gain_bias(const Eigen::VectorXd& max_rates, const Eigen::VectorXd& intercepts,
                  Eigen::VectorXd& gain, Eigen::VectorXd& bias) const override;
   double threshold_current() const override { return 0.0; }
-  std::unique_ptr<NeuronGroup> make_group(std::size_t n, double dt, Rng& rng) const override;
   double amplitude() const override { return amplitude_; }
 
  private:
+  std::unique_ptr<NeuronGroup> new_group(std::size_t n, double dt, Rng& rng,
+                                         const NeuronState& initial) const override;
   double amplitude_;
 };
 
@@ -148,17 +177,27 @@ class SpikingRectifiedLinear final : public NeuronType {
   void gain_bias(const Eigen::VectorXd& max_rates, const Eigen::VectorXd& intercepts,
                  Eigen::VectorXd& gain, Eigen::VectorXd& bias) const override;
   double threshold_current() const override { return 0.0; }
-  std::unique_ptr<NeuronGroup> make_group(std::size_t n, double dt, Rng& rng) const override;
+  std::vector<std::string> state_names() const override { return {"voltage"}; }
   double amplitude() const override { return amplitude_; }
 
  private:
+  std::unique_ptr<NeuronGroup> new_group(std::size_t n, double dt, Rng& rng,
+                                         const NeuronState& initial) const override;
   double amplitude_;
 };
 
 /// Creates a registered neuron type from its name and parameters (unset ones keep their
-/// defaults). Throws ValidationError for an unknown name or parameter, or a bad value.
+/// defaults), and for a type that wraps another (neuron_type_takes_base) its base, e.g.
+/// make_neuron_type("regular_spiking", {}, make_neuron_type("tanh")). Throws ValidationError for
+/// an unknown name or parameter, a bad value, a missing base, or a base given to another type.
 NeuronTypePtr make_neuron_type(const std::string& name,
-                               const std::map<std::string, double>& params = {});
+                               const std::map<std::string, double>& params = {},
+                               NeuronTypePtr base = nullptr);
+/// True for a type made around a base type (regular_spiking, stochastic_spiking,
+/// poisson_spiking).
+bool neuron_type_takes_base(const std::string& name);
+/// The parameters of the registered type `name` (without its base) and their defaults.
+std::map<std::string, double> neuron_type_defaults(const std::string& name);
 /// Names of the registered neuron types, for help texts and error messages.
 std::vector<std::string> neuron_type_names();
 

@@ -18,9 +18,10 @@ class Sigmoid final : public NeuronType {
   void gain_bias(const Eigen::VectorXd& max_rates, const Eigen::VectorXd& intercepts,
                  Eigen::VectorXd& gain, Eigen::VectorXd& bias) const override;
   double threshold_current() const override { return 0.0; }  // the intercept's current
-  std::unique_ptr<NeuronGroup> make_group(std::size_t n, double dt, Rng& rng) const override;
 
  private:
+  std::unique_ptr<NeuronGroup> new_group(std::size_t n, double dt, Rng& rng,
+                                         const NeuronState& initial) const override;
   double tau_ref_;
 };
 
@@ -35,9 +36,10 @@ class Tanh final : public NeuronType {
   void gain_bias(const Eigen::VectorXd& max_rates, const Eigen::VectorXd& intercepts,
                  Eigen::VectorXd& gain, Eigen::VectorXd& bias) const override;
   double threshold_current() const override { return 0.0; }  // the intercept's current
-  std::unique_ptr<NeuronGroup> make_group(std::size_t n, double dt, Rng& rng) const override;
 
  private:
+  std::unique_ptr<NeuronGroup> new_group(std::size_t n, double dt, Rng& rng,
+                                         const NeuronState& initial) const override;
   double tau_ref_;
 };
 
