@@ -53,18 +53,18 @@ DistributionPtr read_choice(const Value& v) {
   return v.guard([&] { return std::make_shared<Choice>(options, weights); });
 }
 
-/// Numeric parameters by name, checked against those of the default instance; the key
-/// `skip` (the neuron type's "type") is allowed but not a parameter.
+/// Numeric parameters by name, checked against those of the default instance; the keys in
+/// `skip` (a neuron type's "type" and "base") are allowed but not parameters.
 std::map<std::string, double> read_params(const Fields& f,
                                           const std::map<std::string, double>& defaults,
-                                          const std::string& skip) {
-  std::vector<std::string> allowed;
-  if (!skip.empty()) allowed.push_back(skip);
+                                          const std::vector<std::string>& skip) {
+  std::vector<std::string> allowed = skip;
   for (const auto& [name, unused] : defaults) allowed.push_back(name);
   f.check_known(allowed);
   std::map<std::string, double> params;
   for (const auto& [key, value] : f.entries())
-    if (key.node.Scalar() != skip) params[key.node.Scalar()] = read_double(value);
+    if (std::find(skip.begin(), skip.end(), key.node.Scalar()) == skip.end())
+      params[key.node.Scalar()] = read_double(value);
   return params;
 }
 
@@ -202,7 +202,7 @@ SolverPtr read_solver(const Value& v) {
   const auto [name, arg] = single_entry(v, solver_names(), "solver");
   if (is_null(arg)) return arg.guard([n = name] { return make_solver(n); });
   const Fields f(arg);
-  const auto params = read_params(f, make_solver(name)->params(), "");
+  const auto params = read_params(f, make_solver(name)->params(), {});
   return f.guard([&, n = name] { return make_solver(n, params); });
 }
 
@@ -213,8 +213,13 @@ NeuronTypePtr read_neuron(const Value& v) {
   }
   const Fields f(v);
   const std::string type = read_neuron_type_name(f.require("type"));
-  const auto params = read_params(f, make_neuron_type(type)->params(), "type");
-  return f.guard([&] { return make_neuron_type(type, params); });
+  // A wrapper (regular_spiking, ...) names its base as a neuron type of its own.
+  const bool wraps = neuron_type_takes_base(type);
+  const NeuronTypePtr base = wraps ? read_neuron(f.require("base")) : nullptr;
+  const auto params = read_params(
+      f, neuron_type_defaults(type),
+      wraps ? std::vector<std::string>{"type", "base"} : std::vector<std::string>{"type"});
+  return f.guard([&] { return make_neuron_type(type, params, base); });
 }
 
 ValueFunction read_function(const Value& v) {

@@ -91,6 +91,28 @@ AdaptiveLIF = _neuron("adaptive_lif", "LIF with adaptation: tau_n, inc_n, tau_rc
 AdaptiveLIFRate = _neuron("adaptive_lif_rate", "The adaptive LIF's rate: tau_n, inc_n, ...")
 Sigmoid = _neuron("sigmoid", "A sigmoid rate, up to 1 / tau_ref: tau_ref.")
 Tanh = _neuron("tanh", "A tanh rate, from -1 / tau_ref to 1 / tau_ref: tau_ref.")
+Izhikevich = _neuron(
+    "izhikevich", "Izhikevich's neuron: tau_recovery, coupling, reset_voltage, reset_recovery."
+)
+
+
+def _rates_to_spikes(name, doc):
+    def make(base, **params):
+        return NeuronType(name, base=base, **params)
+
+    make.__doc__ = doc
+    return make
+
+
+RegularSpiking = _rates_to_spikes(
+    "regular_spiking", "A rate type's rates as regularly spaced spikes: (base, amplitude=1)."
+)
+StochasticSpiking = _rates_to_spikes(
+    "stochastic_spiking", "A rate type's rates as stochastically rounded spikes: (base, amplitude)."
+)
+PoissonSpiking = _rates_to_spikes(
+    "poisson_spiking", "A rate type's rates as Poisson spikes: (base, amplitude=1)."
+)
 
 
 def LstsqL2(reg=0.1):

@@ -164,12 +164,34 @@ void bind_values(py::module_& m) {
       py::arg("values"), "Explicit values, one row per sample.");
 
   py::class_<PyNeuronType>(m, "NeuronType", "A neuron type with its parameters.")
-      .def(py::init([](const std::string& name, const py::kwargs& params) {
-             return PyNeuronType{make_neuron_type(name, number_params(params, name))};
+      .def(py::init([](const std::string& name, const py::object& base, const py::kwargs& params) {
+             NeuronTypePtr base_type;
+             if (!base.is_none()) {
+               if (!py::isinstance<PyNeuronType>(base))
+                 throw ValidationError(name, "base",
+                                       "expected a NeuronType such as nefsim.Tanh(), got " +
+                                           std::string(py::str(py::repr(base))));
+               base_type = base.cast<const PyNeuronType&>().ptr;
+             }
+             return PyNeuronType{
+                 make_neuron_type(name, number_params(params, name), std::move(base_type))};
            }),
-           py::arg("name"), "A registered neuron type by name (nefsim.neuron_types()).")
+           py::arg("name"), py::arg("base") = py::none(),
+           "A registered neuron type by name (nefsim.neuron_types()), with its numeric "
+           "parameters; a rate-to-spike type (regular_spiking, stochastic_spiking, "
+           "poisson_spiking) also takes its base rate type, e.g. NeuronType('regular_spiking', "
+           "base=NeuronType('tanh')).")
       .def_property_readonly("name", [](const PyNeuronType& t) { return t.ptr->name(); })
       .def_property_readonly("params", [](const PyNeuronType& t) { return t.ptr->params(); })
+      .def_property_readonly("base",
+                             [](const PyNeuronType& t) -> py::object {
+                               const NeuronType* b = t.ptr->base();
+                               if (!b) return py::none();
+                               // Shares the wrapper's ownership: the base lives as long as it.
+                               return py::cast(PyNeuronType{NeuronTypePtr(t.ptr, b)});
+                             })
+      .def_property_readonly("state_names",
+                             [](const PyNeuronType& t) { return t.ptr->state_names(); })
       .def("__repr__", [](const PyNeuronType& t) { return t.ptr->describe(); });
   m.def("neuron_types", &neuron_type_names, "The registered neuron types' names.");
 
