@@ -141,6 +141,14 @@ class Lowering {
     blk.ensemble = e;
     const std::string where = ens_name(e);
     ce.neuron = lower_neuron(*b.neuron, blk, m_.dt, where);
+    if (!b.initial_state.empty()) {
+      std::vector<std::string> names;
+      for (const auto& kv : b.initial_state) names.push_back(kv.first);
+      // The chip's voltages are discretized per block after lowering, and its compartments
+      // start at rest; mapping given voltages would need both, so they are refused, not dropped.
+      throw BuildError("loihi: " + where + ": initial_state (" + join(names) +
+                       ") cannot be mapped: every compartment starts at voltage 0 on the chip");
+    }
     // nengo-loihi limits intercepts to 0.95 so that gains stay within the weights' range.
     ce.intercepts = b.intercepts.cwiseMin(kInterceptLimit);
     const auto clipped = (b.intercepts.array() > kInterceptLimit).count();

@@ -144,7 +144,7 @@ class ReferenceSimulator final : public Simulator {
       EnsembleRun& r = ens_.emplace_back();
       r.built = &e;
       Rng rng(derive_seed(e.seed, "neuron_state"));
-      r.group = e.neuron->make_group(e.n_neurons, model_.dt, rng);
+      r.group = e.neuron->make_group(e.n_neurons, model_.dt, rng, e.initial_state);
       r.x.assign(e.dimensions, 0.0);
       r.J.assign(e.n_neurons, 0.0);
       r.value.assign(e.n_neurons, 0.0);
@@ -298,11 +298,12 @@ class ReferenceSimulator final : public Simulator {
     require_finite_currents(e);
     e.n_active = e.group->step(e.J.data(), e.active.data(), e.value.data());
     if (e.spikes_per_value > 0) {
-      // A step may hold several spikes of one neuron (spiking_rectified_linear, membrane_lif).
+      // A step may hold several spikes of one neuron (spiking_rectified_linear, membrane_lif,
+      // regular_spiking), or negative ones (a rate-to-spike tanh), each counted once.
       // A non-finite or absurd output (a NaN or infinite current) counts as no spikes rather
       // than as undefined behaviour in the conversion.
       double spikes = 0;
-      for (std::size_t a = 0; a < e.n_active; ++a) spikes += e.value[a];
+      for (std::size_t a = 0; a < e.n_active; ++a) spikes += std::abs(e.value[a]);
       spikes *= e.spikes_per_value;
       if (spikes > 0 && spikes < 1e18) e.spikes += static_cast<std::uint64_t>(std::llround(spikes));
     } else if (b.neuron->spiking()) {

@@ -344,7 +344,8 @@ class Loader {
     Fields f(v);
     const std::string name = read_name(f, "ensemble", objects_);
     f.check_known({"name", "n_neurons", "dimensions", "radius", "neuron", "max_rates", "intercepts",
-                   "gain", "bias", "encoders", "eval_points", "n_eval_points", "seed"});
+                   "gain", "bias", "encoders", "eval_points", "n_eval_points", "initial_state",
+                   "seed"});
     check_gain_bias_pair(f);
     const int n = yaml::read_int(f.require("n_neurons"));
     const int d = yaml::read_int(f.require("dimensions"));
@@ -360,8 +361,23 @@ class Loader {
       if (const auto x = f.get("encoders")) e.encoders(yaml::read_distribution(*x));
       if (const auto x = f.get("eval_points")) e.eval_points(yaml::read_distribution(*x));
       if (const auto x = f.get("n_eval_points")) e.n_eval_points(yaml::read_int(*x));
+      if (const auto x = f.get("initial_state")) initial_state(e, *x);
       if (const auto x = f.get("seed")) e.seed(yaml::read_uint64(*x));
     });
+  }
+
+  // {variable: distribution, ...}, each variable one of the neuron type's (checked here, for
+  // the line; the builder checks the sampled values).
+  static void initial_state(Ensemble& e, const Value& v) {
+    const Fields f(v);
+    const std::vector<std::string> names = e.neuron()->state_names();
+    for (const auto& [key, value] : f.entries()) {
+      const std::string variable = key.node.Scalar();
+      if (std::find(names.begin(), names.end(), variable) == names.end())
+        key.fail("unknown state variable '" + variable + "' of neuron type '" + e.neuron()->name() +
+                 "'; it has " + (names.empty() ? "none" : join(names)));
+      e.initial_state(variable, yaml::read_distribution(value));
+    }
   }
 
   void connection(const Value& v) {

@@ -214,6 +214,14 @@ Ensemble& Ensemble::n_eval_points(int n) {
   return *this;
 }
 
+Ensemble& Ensemble::initial_state(const std::string& variable, DistributionPtr d) {
+  require(!variable.empty(), "ensemble '" + name_ + "'", "initial_state",
+          "a state variable's name must not be empty");
+  require_set(d, "ensemble '" + name_ + "'", "initial_state");
+  initial_state_[variable] = std::move(d);
+  return *this;
+}
+
 Ensemble& Ensemble::seed(std::uint64_t s) {
   seed_ = s;
   return *this;

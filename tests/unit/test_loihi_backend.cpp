@@ -208,6 +208,14 @@ TEST(LoihiBackend, RefusesWhatTheChipCannotRun) {
             "  - {name: a, n_neurons: 2, dimensions: 1}\nconnections:\n  - {pre: stim, post: "
             "a.neurons, transform: [[0.1], [0.1]]}\n",
         "a node cannot drive an ensemble's neurons");
+  fails(base + "  - {name: a, n_neurons: 2, dimensions: 1, initial_state: {voltage: [0, 0.5]}}\n",
+        "loihi: ensemble 'a': initial_state (voltage) cannot be mapped");
+  fails(base +
+            "  - {name: a, n_neurons: 2, dimensions: 1, neuron: {type: regular_spiking, base: "
+            "lif_rate}}\n",
+        "ensemble 'a': neuron type 'regular_spiking' cannot run on the chip");
+  fails(base + "  - {name: a, n_neurons: 2, dimensions: 1, neuron: izhikevich}\n",
+        "ensemble 'a': neuron type 'izhikevich' cannot run on the chip");
 }
 
 TEST(LoihiBackend, FlagshipBalancesOnTheChip) {

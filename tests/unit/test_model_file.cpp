@@ -278,6 +278,56 @@ TEST(ModelFile, EnsembleOptionsAndDistributions) {
   EXPECT_NE(dynamic_cast<const Gaussian*>(ens[2].eval_points().get()), nullptr);
 }
 
+// A rate-to-spike type names its base as a neuron type of its own; initial_state maps the
+// type's state variables to distributions.
+TEST(ModelFile, WrappedNeuronAndInitialState) {
+  const ModelFile m = parse(R"(ensembles:
+  - name: a
+    n_neurons: 2
+    dimensions: 1
+    neuron: {type: regular_spiking, base: {type: tanh, tau_ref: 0.002}, amplitude: 0.5}
+    initial_state: {voltage: [0.25, 0.5]}
+  - name: b
+    n_neurons: 3
+    dimensions: 1
+    neuron: {type: poisson_spiking, base: lif_rate}
+  - name: c
+    n_neurons: 3
+    dimensions: 1
+    initial_state: {voltage: {uniform: [0, 0.5]}, refractory_time: 0.001}
+)");
+  const auto& ens = m.network.ensembles();
+  EXPECT_EQ(ens[0].neuron()->describe(), "regular_spiking(tanh(tau_ref=0.002), amplitude=0.5)");
+  const auto* v = dynamic_cast<const Samples*>(ens[0].initial_state().at("voltage").get());
+  ASSERT_NE(v, nullptr);
+  EXPECT_EQ(v->values(), (Eigen::MatrixXd(2, 1) << 0.25, 0.5).finished());
+  EXPECT_EQ(ens[1].neuron()->describe(),
+            "poisson_spiking(lif_rate(amplitude=1, tau_rc=0.02, tau_ref=0.002), amplitude=1)");
+  EXPECT_NE(dynamic_cast<const Uniform*>(ens[2].initial_state().at("voltage").get()), nullptr);
+  EXPECT_EQ(ens[2].initial_state().size(), 2u);
+}
+
+TEST(ModelFileErrors, WrappedNeuronAndInitialState) {
+  expect_error(
+      "ensembles:\n  - {name: a, n_neurons: 1, dimensions: 1, neuron: {type: "
+      "regular_spiking}}\n",
+      2, 52, "ensembles[0].neuron.base", "missing required key 'base'");
+  expect_error(
+      "ensembles:\n  - {name: a, n_neurons: 1, dimensions: 1, neuron: {type: tanh, "
+      "base: lif_rate}}\n",
+      2, 65, "ensembles[0].neuron.base", "unknown key 'base'; allowed keys: type, tau_ref");
+  expect_error(
+      "ensembles:\n  - {name: a, n_neurons: 1, dimensions: 1, neuron: {type: "
+      "regular_spiking, base: lif}}\n",
+      2, 82, "ensembles[0].neuron.base", "'lif' is a spiking type");
+  expect_error(
+      "ensembles:\n  - {name: a, n_neurons: 1, dimensions: 1, initial_state: "
+      "{volts: [0]}}\n",
+      2, 60, "ensembles[0].initial_state.volts",
+      "unknown state variable 'volts' of neuron type 'lif'; it has voltage, "
+      "refractory_time");
+}
+
 TEST(ModelFile, ConnectionOptions) {
   const ModelFile m = parse(with_objects(R"(connections:
   - {pre: stim, post: "a[0]", transform: 2.0, function: square, synapse: {alpha: 0.01}}

@@ -169,6 +169,20 @@ Ensemble& add_ensemble(Network& net, const std::string& name, int n_neurons, int
   dist("eval_points", &Ensemble::eval_points);
   if (auto v = k.take("n_eval_points"))
     e.n_eval_points(static_cast<int>(count(*v, k.object(), "n_eval_points")));
+  if (auto v = k.take("initial_state")) {
+    if (!py::isinstance<py::dict>(*v))
+      throw ValidationError(k.object(), "initial_state",
+                            "expected a dict of state variable -> values or distribution, got " +
+                                std::string(py::str(py::repr(*v))));
+    for (const auto& [key, value] : v->cast<py::dict>()) {
+      if (!py::isinstance<py::str>(key))
+        throw ValidationError(
+            k.object(), "initial_state",
+            "a state variable's name must be a str, got " + std::string(py::str(py::repr(key))));
+      const std::string variable = py::str(key);
+      e.initial_state(variable, to_distribution(value, k.object(), "initial_state." + variable));
+    }
+  }
   if (auto v = k.take_as<std::uint64_t>("seed", "a whole number >= 0")) e.seed(*v);
   k.done();
   return net.ensemble(name, n_neurons, dimensions) = std::move(e);
@@ -289,7 +303,9 @@ void bind_network(py::module_& m) {
       .def("ensemble", &add_ensemble, py::arg("name"), py::arg("n_neurons"), py::arg("dimensions"),
            py::return_value_policy::reference_internal,
            "Adds an ensemble. Keywords: radius, neuron, encoders, intercepts, max_rates, gain, "
-           "bias, eval_points, n_eval_points, seed.")
+           "bias, eval_points, n_eval_points, initial_state (a dict of the neuron type's state "
+           "variables, e.g. {'voltage': array}, to arrays of n_neurons values or distributions), "
+           "seed.")
       .def(
           "node",
           [](Network& net, const std::string& name, const py::object& model,

@@ -77,6 +77,19 @@ BuiltEnsemble build_ensemble(const Ensemble& e, std::uint64_t network_seed) {
   require_finite(b.scaled_encoders, where + "encoders scaled by gain / radius (radius " +
                                         format_number(b.radius) + ")");
 
+  for (const auto& [variable, dist] : e.initial_state()) {
+    Rng state_rng(derive_seed(b.seed, "initial_state/" + variable));
+    const std::string attr = "initial_state." + variable;
+    const Eigen::VectorXd values =
+        sample_or_explain(*dist, n, 1, state_rng, where, attr.c_str()).col(0);
+    b.initial_state[variable].assign(values.begin(), values.end());
+  }
+  try {
+    b.neuron->check_initial_state(n, b.initial_state);
+  } catch (const ValidationError& err) {
+    throw BuildError(where + "initial_state: " + err.message());
+  }
+
   Rng eval_rng = stream(b.seed, "eval_points");
   // Explicit eval points are as many as are given (as Nengo's), unless n_eval_points says.
   const auto* given = dynamic_cast<const Samples*>(e.eval_points().get());

@@ -34,6 +34,9 @@ struct BuiltEnsemble {
   Eigen::VectorXd gain, bias, max_rates, intercepts;
   Eigen::MatrixXd eval_points;  // m x d, in represented units (scaled by radius)
   std::uint64_t seed = 0;       // the ensemble's own seed, derived from the network's
+  /// The neurons' given initial state (valid for the neuron type and n_neurons); the variables
+  /// not in it start at the type's defaults.
+  NeuronState initial_state;
 };
 
 struct BuiltNode {

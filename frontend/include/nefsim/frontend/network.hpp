@@ -9,6 +9,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <deque>
+#include <map>
 #include <optional>
 #include <string>
 #include <unordered_map>
@@ -125,6 +126,12 @@ class Ensemble {
   Ensemble& bias(DistributionPtr d);
   Ensemble& eval_points(DistributionPtr d);
   Ensemble& n_eval_points(int n);  // >= 1
+  /// The initial values of the neurons' state variable `variable` (Nengo's name, e.g. "voltage"
+  /// or "refractory_time": NeuronType::state_names), sampled n_neurons x 1 at build time from
+  /// the ensemble's seeded stream, instead of the neuron type's default (Nengo's
+  /// neuron_type.initial_state). Explicit values are a Samples of n_neurons rows. The name is
+  /// checked against the neuron type when the model is built.
+  Ensemble& initial_state(const std::string& variable, DistributionPtr d);
   Ensemble& seed(std::uint64_t s);
   Ensemble& location(SourceLocation loc) {
     loc_ = std::move(loc);
@@ -147,6 +154,7 @@ class Ensemble {
   /// Set by the user, or Nengo's default max(clip(500 d, 750, 2500), 2 n).
   std::size_t n_eval_points() const;
   bool n_eval_points_set() const { return n_eval_points_.has_value(); }
+  const std::map<std::string, DistributionPtr>& initial_state() const { return initial_state_; }
   const std::optional<std::uint64_t>& seed() const { return seed_; }
   const SourceLocation& location() const { return loc_; }
 
@@ -170,6 +178,7 @@ class Ensemble {
   DistributionPtr encoders_, intercepts_, max_rates_, eval_points_, gain_, bias_;
   bool tuning_set_ = false;
   std::optional<std::size_t> n_eval_points_;
+  std::map<std::string, DistributionPtr> initial_state_;
   std::optional<std::uint64_t> seed_;
   SourceLocation loc_;
 };
