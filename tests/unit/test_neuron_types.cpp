@@ -447,8 +447,11 @@ TEST(Lif, InitialStateIsNengos) {
     EXPECT_EQ(spikes, nengo_spikes);
     EXPECT_TRUE(std::equal(same.voltage.begin(), same.voltage.end(), g->voltage()));
     for (std::size_t i = 0; i < J.size(); ++i) {
-      if (std::string(kernel.name) == "portable") EXPECT_EQ(g->voltage()[i], nengo_voltage[i]);
-      else EXPECT_NEAR(g->voltage()[i], nengo_voltage[i], 1e-12);
+      if (std::string(kernel.name) == "portable") {
+        EXPECT_EQ(g->voltage()[i], nengo_voltage[i]);
+      } else {
+        EXPECT_NEAR(g->voltage()[i], nengo_voltage[i], 1e-12);
+      }
     }
   }
   // Through the type, as an ensemble's group is made: the given state, and no draw from rng.

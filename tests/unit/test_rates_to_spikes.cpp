@@ -172,7 +172,9 @@ TEST(RatesToSpikes, StochasticAndPoissonStatistics) {
     for (std::size_t i = 0; i < J.size(); ++i) {
       const double mean = J[i] * dt, m = sum[i] / steps, var = sum2[i] / steps - m * m;
       EXPECT_NEAR(m, mean, 4 * std::sqrt(mean / steps)) << i;
-      if (std::string(name) == "poisson_spiking") EXPECT_NEAR(var, mean, 0.05 * mean) << i;
+      if (std::string(name) == "poisson_spiking") {
+        EXPECT_NEAR(var, mean, 0.05 * mean) << i;
+      }
     }
   }
   Rng rng(6);
