@@ -208,10 +208,17 @@ class Lowering {
   }
 
   double chip_tau(const BuiltConnection& c) const {
-    if (c.synapse.kind == Synapse::Kind::alpha)
-      throw BuildError("loihi: " + conn_name(c) +
-                       ": an Alpha synapse cannot run on the chip (its compartments have one "
-                       "first-order current filter); use a Lowpass synapse");
+    // The chip's compartments have one first-order current filter: Lowpass (tau = 0 is no
+    // filter, as none is) or nothing.
+    if (c.synapse.kind != Synapse::Kind::lowpass && !c.synapse.is_none()) {
+      const std::string what = c.synapse.kind == Synapse::Kind::alpha ? "an Alpha synapse"
+                               : c.synapse.kind == Synapse::Kind::triangle
+                                   ? "a Triangle synapse"
+                                   : "a LinearFilter synapse";
+      throw BuildError("loihi: " + conn_name(c) + ": " + what + " (" + c.synapse.describe() +
+                       ") cannot run on the chip (its compartments have one first-order "
+                       "current filter); use a Lowpass synapse");
+    }
     if (c.delay_steps > 0)
       throw BuildError("loihi: " + conn_name(c) + ": a delay of " + std::to_string(c.delay_steps) +
                        " steps cannot run on the chip (the emulator, like nengo-loihi's, has no "

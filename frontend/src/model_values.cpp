@@ -182,12 +182,31 @@ Synapse read_synapse(const Value& v) {
     return v.guard([&] { return Synapse::lowpass(tau); });
   }
   if (!v.node.IsMap())
-    v.fail("expected a time constant, none, {lowpass: tau} or {alpha: tau}, got " +
-           describe(v.node));
-  const auto [kind, arg] = single_entry(v, {"lowpass", "alpha"}, "synapse");
+    v.fail(
+        "expected a time constant, none, {lowpass: tau}, {alpha: tau}, {triangle: t} or "
+        "{linear_filter: {num, den, analog}}, got " +
+        describe(v.node));
+  const auto [kind, arg] =
+      single_entry(v, {"lowpass", "alpha", "linear_filter", "triangle"}, "synapse");
+  if (kind == "linear_filter") {
+    if (!arg.node.IsMap())
+      arg.fail("expected {num: [...], den: [...], analog: true}, got " + describe(arg.node));
+    const Fields f(arg);
+    f.check_known({"num", "den", "analog"});
+    const auto coefficients = [&](std::string_view key) {
+      const Eigen::VectorXd c = read_vector(f.require(key));
+      return std::vector<double>(c.data(), c.data() + c.size());
+    };
+    std::vector<double> num = coefficients("num"), den = coefficients("den");
+    const auto analog = f.get("analog");
+    const bool is_analog = analog ? read_bool(*analog) : true;
+    return f.guard([&] { return Synapse::linear_filter(num, den, is_analog); });
+  }
   const double tau = read_double(arg);
-  return arg.guard([&, lowpass = kind == "lowpass"] {
-    return lowpass ? Synapse::lowpass(tau) : Synapse::alpha(tau);
+  return arg.guard([&] {
+    if (kind == "lowpass") return Synapse::lowpass(tau);
+    if (kind == "alpha") return Synapse::alpha(tau);
+    return Synapse::triangle(tau);
   });
 }
 

@@ -19,7 +19,8 @@ namespace nefsim::frontend::yaml {
 /// {uniform_hypersphere: {surface: bool}}, or explicit values: a number (one value for every
 /// row), a list of numbers (n x 1) or a list of lists (n x d).
 DistributionPtr read_distribution(const Value& v);
-/// A number (Lowpass(tau)), none or null, {lowpass: tau} or {alpha: tau}.
+/// A number (Lowpass(tau)), none or null, {lowpass: tau}, {alpha: tau}, {triangle: t} or
+/// {linear_filter: {num: [...], den: [...], analog: true}}.
 Synapse read_synapse(const Value& v);
 /// A solver name, or {name: {parameter: value, ...}}.
 SolverPtr read_solver(const Value& v);

@@ -197,7 +197,23 @@ TEST(LoihiBackend, RefusesWhatTheChipCannotRun) {
             "  - {name: a, n_neurons: 10, dimensions: 1}\n  - {name: b, n_neurons: 10, dimensions: "
             "1}\n"
             "connections:\n  - {pre: a, post: b, synapse: {alpha: 0.01}}\n",
-        "Alpha synapse");
+        "connection 'a -> b': an Alpha synapse (Alpha(0.01)) cannot run on the chip");
+  for (const std::string syn : {"{triangle: 0.01}", "{linear_filter: {num: [1], den: [0.01, 1]}}"})
+    for (const char* name : {"loihi", "loihi_float"}) try {
+        backend(name).compile(build_yaml(
+            "bad", base +
+                       "  - {name: a, n_neurons: 10, dimensions: 1}\n  - {name: b, n_neurons: 10, "
+                       "dimensions: 1}\nconnections:\n  - {pre: a, post: b, synapse: " +
+                       syn + "}\n"));
+        ADD_FAILURE() << "no error for " << syn << " on " << name;
+      } catch (const BuildError& e) {
+        const std::string what = e.what();
+        EXPECT_NE(what.find("connection 'a -> b': a "), std::string::npos) << what;
+        EXPECT_NE(what.find(" cannot run on the chip"), std::string::npos) << what;
+        EXPECT_NE(what.find(syn[1] == 't' ? "Triangle(0.01)" : "LinearFilter([1], [0.01, 1])"),
+                  std::string::npos)
+            << what;
+      }
   fails(base +
             "  - {name: a, n_neurons: 10, dimensions: 1}\n  - {name: b, n_neurons: 10, dimensions: "
             "1}\n"

@@ -329,6 +329,23 @@ TEST(ModelFile, ConnectionOptions) {
   EXPECT_EQ(c[6].post().slice.expand(), std::vector<std::size_t>{0});
 }
 
+TEST(ModelFile, Synapses) {
+  const ModelFile m = parse(with_objects(R"(connections:
+  - {pre: stim, post: a, synapse: 0}
+  - {pre: stim, post: a, synapse: {alpha: 0}}
+  - {pre: stim, post: a, synapse: {triangle: 0.01}}
+  - {pre: stim, post: a, synapse: {linear_filter: {num: [1], den: [0.005, 1]}}}
+  - {pre: stim, post: a, synapse: {linear_filter: {num: [0.1], den: [1, -0.9], analog: false}}}
+)"));
+  const auto& c = m.network.connections();
+  ASSERT_EQ(c.size(), 5u);
+  EXPECT_EQ(c[0].synapse(), Synapse::lowpass(0));
+  EXPECT_EQ(c[1].synapse(), Synapse::alpha(0));
+  EXPECT_EQ(c[2].synapse(), Synapse::triangle(0.01));
+  EXPECT_EQ(c[3].synapse(), Synapse::linear_filter({1}, {0.005, 1}));
+  EXPECT_EQ(c[4].synapse(), Synapse::linear_filter({0.1}, {1, -0.9}, false));
+}
+
 TEST(ModelFile, ProbeOptions) {
   const ModelFile m = parse(with_objects(R"(probes:
   - {name: v, target: a.neurons, attr: voltage, sample_every: 0.01}
@@ -468,8 +485,19 @@ TEST(ModelFileErrors, BadValues) {
 TEST(ModelFileErrors, TimeConstants) {
   const std::string objects =
       with_objects("connections:\n  - pre: stim\n    post: a\n    synapse: ");
-  expect_error(objects + "0\n", 9, 14, "connections[0].synapse",
-               "connection 'stim -> a': synapse.tau: must be > 0");
+  expect_error(objects + "-0.005\n", 9, 14, "connections[0].synapse",
+               "connection 'stim -> a': synapse.tau: must be >= 0 (got -0.005)");
+  expect_error(objects + "{triangle: -1}\n", 9, 25, "connections[0].synapse.triangle",
+               "synapse.t: must be >= 0");
+  expect_error(objects + "{linear_filter: {num: [1], den: [0, 1]}}\n", 9, 46,
+               "connections[0].synapse.linear_filter.den",
+               "its leading coefficient must be non-zero");
+  expect_error(objects + "{linear_filter: {num: [1, 2, 3], den: [1, 1]}}\n", 9, 36,
+               "connections[0].synapse.linear_filter.num", "the filter must be proper");
+  expect_error(objects + "{linear_filter: {num: [1]}}\n", 9, 30,
+               "connections[0].synapse.linear_filter.den", "missing required key 'den'");
+  expect_error(objects + "{linear_filter: {num: [1], den: [1, 1], analgo: true}}\n", 9, 54,
+               "connections[0].synapse.linear_filter.analgo", "did you mean 'analog'?");
   expect_error(objects + "{alpha: -0.01}\n", 9, 22, "connections[0].synapse.alpha", "synapse.tau");
   expect_error(objects + "{lowpas: 0.01}\n", 9, 15, "connections[0].synapse.lowpas",
                "unknown synapse 'lowpas' (did you mean 'lowpass'?)");

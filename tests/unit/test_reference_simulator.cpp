@@ -70,6 +70,48 @@ TEST(ReferenceSimulator, LowpassSynapseMatchesTheZeroOrderHoldStepResponse) {
   }
 }
 
+TEST(ReferenceSimulator, LowpassZeroIsAOneStepDelaySoALoopThroughItRuns) {
+  // out = 1 + out through Lowpass(0): no filtering, but as in Nengo the value is read a step
+  // late, so the loop is no algebraic loop and out after s steps is s (with no synapse it
+  // would be refused).
+  const auto loop = [](Synapse s) {
+    Network net;
+    net.node("one", constant_node(Eigen::VectorXd::Ones(1)));
+    net.node("out", passthrough_node(1));
+    net.connect(*net.find_node("one"), *net.find_node("out")).synapse(Synapse::none());
+    net.connect(*net.find_node("out"), *net.find_node("out")).synapse(s);
+    net.probe("out", *net.find_node("out"));
+    return net;
+  };
+  const auto sim = run(loop(Synapse::lowpass(0)), 20);
+  const ProbeData& p = probe(*sim, "out");
+  for (std::size_t s = 1; s <= 20; ++s) EXPECT_EQ(p.at(s - 1, 0), static_cast<double>(s)) << s;
+  EXPECT_THROW(frontend::build(loop(Synapse::none()), {0.001}), BuildError);
+  // Triangle(0) passes through too, with the same delay.
+  const auto tri = run(loop(Synapse::triangle(0)), 20);
+  for (std::size_t s = 1; s <= 20; ++s)
+    EXPECT_EQ(probe(*tri, "out").at(s - 1, 0), static_cast<double>(s)) << s;
+}
+
+TEST(ReferenceSimulator, LinearFilterSynapseIsReadAStepLate) {
+  // A unit step through a second-order LinearFilter: the value visible at step s is the
+  // filter's output after s - 1 steps (0 at the first step).
+  const Synapse syn = Synapse::linear_filter({1}, {1.5831434944115278e-05, 0.00238732414637843, 1});
+  Network net;
+  net.node("one", constant_node(Eigen::VectorXd::Ones(1)));
+  net.node("out", passthrough_node(1));
+  net.connect(*net.find_node("one"), *net.find_node("out")).synapse(syn);
+  net.probe("out", *net.find_node("out"));
+  const auto sim = run(net, 100);
+  FilterState f(discretize(syn, 0.001), 1);
+  double expected = 0;
+  for (std::size_t s = 0; s < 100; ++s) {
+    EXPECT_EQ(probe(*sim, "out").at(s, 0), expected) << s;
+    const double one = 1;
+    f.step(&one, &expected);
+  }
+}
+
 TEST(ReferenceSimulator, SpikesArriveExactlyDelayStepsLaterThroughSparseFanOut) {
   // Neurons 0 and 2 of a 3-neuron ensemble reach a 2-input node through a sparse transform
   // with a 3-step delay and no synapse: out[s + 3] = W * spikes[s].
