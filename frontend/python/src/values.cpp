@@ -181,12 +181,84 @@ void bind_values(py::module_& m) {
       .def("__repr__", [](const PySolver& s) { return s.ptr->describe(); });
   m.def("solvers", &solver_names, "The registered solvers' names.");
 
-  py::class_<Synapse>(m, "Synapse", "A synapse filter: none, Lowpass(tau) or Alpha(tau).")
-      .def_readonly("tau", &Synapse::tau)
+  // The transfer function Nengo gives a LinearFilter: Lowpass [1] / [tau, 1], Alpha [1] /
+  // [tau^2, 2 tau, 1]; None for the others.
+  const auto transfer = [](const Synapse& s, bool numerator) -> py::object {
+    switch (s.kind) {
+      case Synapse::Kind::lowpass:
+        return py::cast(numerator ? std::vector<double>{1.0} : std::vector<double>{s.tau, 1.0});
+      case Synapse::Kind::alpha:
+        return py::cast(numerator ? std::vector<double>{1.0}
+                                  : std::vector<double>{s.tau * s.tau, 2 * s.tau, 1.0});
+      case Synapse::Kind::linear_filter: return py::cast(numerator ? s.num : s.den);
+      default: return py::none();
+    }
+  };
+  py::class_<Synapse>(m, "Synapse",
+                      "A synapse filter: Lowpass(tau), Alpha(tau), LinearFilter(num, den, "
+                      "analog) or Triangle(t). Every synapse delays by one step, as Nengo's "
+                      "do; synapse=None is a direct connection.")
+      .def_property_readonly("kind",
+                             [](const Synapse& s) {
+                               switch (s.kind) {
+                                 case Synapse::Kind::lowpass: return "lowpass";
+                                 case Synapse::Kind::alpha: return "alpha";
+                                 case Synapse::Kind::linear_filter: return "linear_filter";
+                                 case Synapse::Kind::triangle: return "triangle";
+                                 case Synapse::Kind::none: break;
+                               }
+                               return "none";
+                             })
+      .def_readonly("tau", &Synapse::tau, "Lowpass' or Alpha's time constant (Triangle's t).")
+      .def_property_readonly(
+          "t",
+          [](const Synapse& s) -> py::object {
+            return s.kind == Synapse::Kind::triangle ? py::cast(s.tau) : py::none();
+          },
+          "Triangle's length in seconds (None for the others).")
+      .def_property_readonly(
+          "num", [=](const Synapse& s) { return transfer(s, true); },
+          "The transfer function's numerator, highest power first (None for Triangle).")
+      .def_property_readonly(
+          "den", [=](const Synapse& s) { return transfer(s, false); },
+          "The transfer function's denominator, highest power first (None for Triangle).")
+      .def_property_readonly(
+          "analog",
+          [](const Synapse& s) { return s.kind != Synapse::Kind::linear_filter || s.analog; },
+          "Whether num and den are in s (continuous) rather than z (discrete).")
+      .def(
+          "discretize",
+          [](const Synapse& s, double dt) {
+            const DiscreteFilter f = discretize(s, dt);
+            return py::make_tuple(f.a, f.b);
+          },
+          py::arg("dt"),
+          "The discrete filter at step dt as (a, b): y[k] = sum_i a[i] y[k-1-i] + sum_j b[j] "
+          "x[k-j], y[k] depending on x[k] as in Nengo; the simulator reads it a step later.")
       .def("__eq__", [](const Synapse& a, const Synapse& b) { return a == b; })
       .def("__repr__", &Synapse::describe);
-  m.def("Lowpass", &Synapse::lowpass, py::arg("tau"), "A first-order lowpass filter.");
-  m.def("Alpha", &Synapse::alpha, py::arg("tau"), "An alpha filter (two lowpasses).");
+  m.def("Lowpass", &Synapse::lowpass, py::arg("tau"),
+        "A first-order lowpass filter, 1 / (tau s + 1); tau = 0 does not filter but still "
+        "delays by one step, as Nengo's Lowpass(0).");
+  m.def("Alpha", &Synapse::alpha, py::arg("tau"),
+        "An alpha filter (two lowpasses), 1 / (tau s + 1)^2; tau = 0 as Lowpass(0).");
+  m.def(
+      "LinearFilter",
+      [](py::handle num, py::handle den, bool analog) {
+        const auto coefficients = [](py::handle v, const char* attr) {
+          const Eigen::VectorXd c = to_vector(v, "synapse", attr);
+          return std::vector<double>(c.data(), c.data() + c.size());
+        };
+        return Synapse::linear_filter(coefficients(num, "num"), coefficients(den, "den"), analog);
+      },
+      py::arg("num"), py::arg("den"), py::arg("analog") = true,
+      "A linear filter num / den, highest power first, as Nengo's LinearFilter: in s, "
+      "discretised by zero-order hold at the simulator's dt (analog=True), or in z as given "
+      "(analog=False). Without direct feedthrough (len(num) < len(den)) the output depends on "
+      "this step's input, as in Nengo.");
+  m.def("Triangle", &Synapse::triangle, py::arg("t"),
+        "Nengo's triangular FIR filter of length t seconds (round(t / dt) + 1 taps); t = 0 "
+        "passes its input through (with the one-step delay).");
 
   py::class_<Pes>(m, "PES", "Prescribed error sensitivity: decoders learned online.")
       .def(py::init([](double learning_rate, const py::object& pre_synapse) {
