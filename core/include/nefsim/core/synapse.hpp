@@ -66,6 +66,10 @@ struct DiscreteFilter {
 ///            feedthrough (num shorter than den) the numerator's leading zero is dropped, so
 ///            that y[k] depends on x[k] rather than only on x[k-1].
 ///   Triangle: the FIR taps (n, n-1, ..., 1) / (n (n + 1) / 2), n = round(t/dt) + 1.
+/// The filter runs in this direct form, whose rounding grows as its poles exp(-dt/tau) near 1,
+/// roughly as eps / (dt/tau)^order: against Nengo's state-space stepping, a third-order filter
+/// of 2 and 5 ms (Lowpass(0.002) after Alpha(0.005)) agrees within 1e-14 relative at dt = 1e-3,
+/// 1.4e-11 at 1e-4 and 5e-9 at 1e-5.
 /// Throws ValidationError("simulator", "dt", ...) unless dt > 0, and ValidationError
 /// ("synapse", ...) when the discrete filter would have non-finite coefficients or an
 /// unreasonable number of taps.
