@@ -182,11 +182,13 @@ Eigen::MatrixXd Lstsq::solve(const ActivitySource& A, const Eigen::MatrixXd& Y,
   const auto t0 = Clock::now();
   check_problem(name(), A, Y);
   const Eigen::MatrixXd full = materialise(name(), A);
-  Eigen::CompleteOrthogonalDecomposition<Eigen::MatrixXd> cod(full.rows(), full.cols());
-  cod.setThreshold(rcond_);  // before compute(): the rank it decides shapes the decomposition
-  cod.compute(full);
-  Eigen::MatrixXd X = cod.solve(Y);
-  info.method = "complete-orthogonal";
+  // numpy.linalg.lstsq's cut-off: singular values at most rcond * the largest are zero. (A
+  // rank-revealing QR's pivots are not singular values: on LIF activities its rank, and so
+  // its decoders, differed from Nengo's.)
+  Eigen::BDCSVD<Eigen::MatrixXd> svd(full, Eigen::ComputeThinU | Eigen::ComputeThinV);
+  svd.setThreshold(rcond_);
+  Eigen::MatrixXd X = svd.solve(Y);
+  info.method = "svd";
   info.rmses = rmses(activities_from(full), X, Y);
   info.seconds = seconds_since(t0);
   return X;

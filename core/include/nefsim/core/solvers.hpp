@@ -70,8 +70,9 @@ class LstsqL2 final : public Solver {
   double reg_;
 };
 
-/// Unregularised least squares (minimum-norm, by complete orthogonal decomposition), with
-/// singular values below rcond * the largest treated as zero (Nengo's Lstsq, rcond 0.01).
+/// Unregularised least squares (minimum-norm, by singular value decomposition), with
+/// singular values at most rcond * the largest treated as zero (Nengo's Lstsq, rcond 0.01,
+/// as numpy.linalg.lstsq).
 class Lstsq final : public Solver {
  public:
   explicit Lstsq(double rcond = 0.01);
