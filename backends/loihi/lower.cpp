@@ -353,8 +353,13 @@ class Lowering {
   }
 
   // Decoders for the chip: the connection's own problem solved against the chip's rates.
+  // Explicit decoders (a problem without a solver) are used as given.
   Eigen::MatrixXd resolve(std::size_t ci, const DecodedConnection& d) {
     const auto& prob = *d.problem;
+    if (!prob.solver) {
+      chip_.solves[ci] = d.solve;
+      return d.decoders;
+    }
     SolveInfo info;
     Eigen::MatrixXd D = chip_decoders(m_.connections[ci], d, prob.targets, info);
     chip_.solves[ci] =
@@ -368,6 +373,10 @@ class Lowering {
                                 const Eigen::MatrixXd& targets, SolveInfo& info) {
     const ChipEnsemble& pre = ens_[d.ensemble];
     const auto& prob = *d.problem;
+    if (!prob.solver)
+      throw BuildError("loihi: " + conn_name(c) +
+                       ": explicit decoders leave no eval points to scale a learned "
+                       "connection's weights by; give it a solver");
     const TuningCurves tuning{
         m_.ensembles[d.ensemble].encoders, pre.intercepts, pre.scaled_encoders, pre.bias,
         [&](const double* J, double* out, std::size_t k) { pre.neuron.rates(J, out, k); }};

@@ -29,7 +29,9 @@ void print_summary(const RunReport& r) {
               count(r.ensembles.size(), "ensemble").c_str(), count(r.nodes.size(), "node").c_str(),
               count(r.probe_info.size(), "probe").c_str());
   for (const DecoderReport& d : r.decoders)
-    if (!d.into_probe)
+    if (!d.into_probe && d.solve.n_eval_points == 0)
+      std::printf("  decoders %s: %s\n", d.connection.c_str(), d.solve.solver.c_str());
+    else if (!d.into_probe)
       std::printf("  decoders %s: rmse %.4g over %zu eval points (%.3f s)%s%s\n",
                   d.connection.c_str(), d.solve.rmses.size() ? d.solve.rmses.mean() : 0.0,
                   d.solve.n_eval_points, d.solve.seconds,

@@ -369,8 +369,8 @@ class Loader {
     // The name is optional; without one, messages name the connection by its ends.
     const std::string name = f.get("name") ? read_name(f, "connection", connection_names_) : "";
     if (name.empty()) f.set_owner("connection");
-    f.check_known({"pre", "post", "name", "transform", "function", "synapse", "solver",
-                   "eval_points", "delay_steps", "learning_rule"});
+    f.check_known({"pre", "post", "name", "transform", "function", "synapse", "solver", "decoders",
+                   "weights", "eval_points", "delay_steps", "learning_rule"});
     const Endpoint pre = read_endpoint(f.require("pre"));
     if (pre.kind == Endpoint::Kind::learning_rule)
       f.require("pre").fail("a learning rule is an error input; it can only be a post");
@@ -384,6 +384,12 @@ class Loader {
       if (const auto x = f.get("function")) c.function(yaml::read_function(*x));
       if (const auto x = f.get("synapse")) c.synapse(yaml::read_synapse(*x));
       if (const auto x = f.get("solver")) c.solver(yaml::read_solver(*x));
+      if (const auto x = f.get("decoders")) {
+        if (f.get("solver"))
+          x->fail("explicit decoders replace the solve; give solver or decoders");
+        c.decoders(yaml::read_matrix(*x));
+      }
+      if (const auto x = f.get("weights")) c.weights(yaml::read_bool(*x));
       if (const auto x = f.get("eval_points")) c.eval_points(yaml::read_distribution(*x));
       if (const auto x = f.get("delay_steps")) c.delay_steps(yaml::read_int(*x));
       if (const auto x = f.get("learning_rule")) {

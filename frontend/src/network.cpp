@@ -299,6 +299,21 @@ Connection& Connection::solver(SolverPtr s) {
   return *this;
 }
 
+Connection& Connection::decoders(Eigen::MatrixXd d) {
+  const std::string obj = "connection '" + label() + "'";
+  require(d.size() > 0, obj, "decoders",
+          "must be a non-empty matrix (pre neurons x output values), got " +
+              std::to_string(d.rows()) + "x" + std::to_string(d.cols()));
+  require(d.allFinite(), obj, "decoders", "must be finite");
+  decoders_ = std::move(d);
+  return *this;
+}
+
+Connection& Connection::weights(bool full) {
+  weights_ = full;
+  return *this;
+}
+
 Connection& Connection::eval_points(DistributionPtr d) {
   require_set(d, "connection '" + label() + "'", "eval_points");
   eval_points_ = std::move(d);

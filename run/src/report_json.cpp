@@ -124,7 +124,8 @@ std::string summary_json(const RunReport& r, const SummaryOptions& options) {
     Json o{{"solver", d.solve.solver},
            {"method", d.solve.method},
            {"n_eval_points", d.solve.n_eval_points},
-           {"rmse", number(d.solve.rmses.size() ? d.solve.rmses.mean() : 0.0)},
+           // null for explicit decoders, which no eval points measure
+           {"rmse", d.solve.rmses.size() ? number(d.solve.rmses.mean()) : Json(nullptr)},
            {"seconds", number(d.solve.seconds)}};
     // A learning connection's decoders are where learning starts; its weights probe shows the rest.
     if (!d.learning_rule.empty()) o["learning_rule"] = d.learning_rule;

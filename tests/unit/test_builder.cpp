@@ -281,5 +281,93 @@ TEST(Builder, ExplicitEvalPointsAreAsManyAsGiven) {
   EXPECT_THROW(build(net, {0.001}), BuildError);
 }
 
+// Explicit decoders (Nengo's NoSolver) and full weights, from a model file.
+TEST(Builder, ExplicitDecodersAndFullWeights) {
+  const BuiltModel m = build_text(R"(ensembles:
+  - {name: a, n_neurons: 3, dimensions: 1}
+  - {name: b, n_neurons: 4, dimensions: 2}
+connections:
+  - {pre: a, post: "b[1]", name: given, decoders: [[1], [2], [3]], transform: 2}
+  - {pre: a, post: "b[1]", name: full, decoders: [[1], [2], [3]], transform: 2, weights: true}
+  - {pre: a, post: "b[0]", name: nnls, solver: nnls, weights: true}
+  - {pre: a, post: "b[0]", name: l2, weights: true}
+)");
+  ASSERT_EQ(m.connections.size(), 4u);
+  const Eigen::RowVector3d D(1, 2, 3);
+  const BuiltConnection& given = m.connections[0];
+  EXPECT_EQ(given.sink, SinkKind::ensemble);
+  ASSERT_NE(given.decoded(), nullptr);
+  EXPECT_EQ(given.decoded()->decoders, Eigen::MatrixXd(D));
+  EXPECT_EQ(given.decoded()->solve.solver, "explicit decoders");
+  EXPECT_EQ(given.decoded()->solve.rmses.size(), 0);
+  EXPECT_EQ(given.decoded()->problem->solver, nullptr);
+  Eigen::MatrixXd expected = Eigen::MatrixXd::Zero(2, 3);
+  expected.row(1) = 2 * D;
+  EXPECT_EQ(Eigen::MatrixXd(given.weights), expected);
+
+  // Full weights: the post's scaled encoders x transform x decoders, into its neurons.
+  const BuiltEnsemble& b = m.ensembles[1];
+  const BuiltConnection& full = m.connections[1];
+  EXPECT_EQ(full.sink, SinkKind::neurons);
+  EXPECT_EQ(full.sink_index, 1u);
+  const Eigen::MatrixXd W = b.scaled_encoders.col(1) * (2 * D);
+  EXPECT_LT((Eigen::MatrixXd(full.weights) - W).cwiseAbs().maxCoeff(), 1e-12 * W.norm());
+
+  // A non-compositional solver solves for them: one NNLS per post neuron, targets its input
+  // currents x * scaled_encoders(j, 0) at the eval points.
+  const BuiltConnection& nnls = m.connections[2];
+  EXPECT_EQ(nnls.sink, SinkKind::neurons);
+  const Eigen::MatrixXd Wn(nnls.weights);
+  ASSERT_EQ(Wn.rows(), 4);
+  ASSERT_EQ(Wn.cols(), 3);
+  EXPECT_GE(Wn.minCoeff(), 0.0);
+  EXPECT_EQ(nnls.decoded()->decoders, Wn);
+  EXPECT_EQ(nnls.decoded()->solve.solver, "nnls()");
+  EXPECT_EQ(nnls.decoded()->solve.rmses.size(), 4);
+  const DecodeProblem& problem = *nnls.decoded()->problem;
+  ASSERT_EQ(problem.targets.cols(), 4);
+  EXPECT_LT((problem.targets - problem.eval_points.col(0) * b.scaled_encoders.col(0).transpose())
+                .cwiseAbs()
+                .maxCoeff(),
+            1e-12);
+  EXPECT_EQ(Eigen::MatrixXd(problem.transform), Eigen::MatrixXd::Identity(4, 4));
+
+  // A compositional solver's full weights are its decoders times the encoders.
+  const BuiltConnection& l2 = m.connections[3];
+  EXPECT_EQ(l2.decoded()->decoders.rows(), 1);
+  const Eigen::MatrixXd Wl = b.scaled_encoders.col(0) * l2.decoded()->decoders;
+  EXPECT_LT((Eigen::MatrixXd(l2.weights) - Wl).cwiseAbs().maxCoeff(), 1e-12 * Wl.norm());
+}
+
+TEST(BuilderErrors, ExplicitDecodersAndFullWeights) {
+  const std::string objects = R"(nodes:
+  - {name: s, output: 1.0}
+ensembles:
+  - {name: a, n_neurons: 3, dimensions: 1}
+  - {name: b, n_neurons: 4, dimensions: 1}
+connections:
+)";
+  std::string msg =
+      build_error(objects + "  - {pre: a, post: b, decoders: [[1, 2], [3, 4], [5, 6]]}\n");
+  EXPECT_NE(msg.find("model.yaml:7:5: connections[0]: connection 'a -> b'.decoders: expected 3x1 "
+                     "(pre 'a' neurons x the 1 values the connection decodes), got 3x2"),
+            std::string::npos)
+      << msg;
+  msg = build_error(objects + "  - {pre: s, post: b, decoders: [[1]]}\n");
+  EXPECT_NE(msg.find("connection 's -> b'.decoders: only a decoded connection"), std::string::npos)
+      << msg;
+  msg = build_error(objects +
+                    "  - {pre: a, post: b.neurons, transform: [[1], [1], [1], [1]], "
+                    "weights: true}\n");
+  EXPECT_NE(msg.find("connection 'a -> b.neurons'.weights: full weights need"), std::string::npos)
+      << msg;
+  msg = build_error(objects + "  - {pre: a, post: b, solver: nnls, decoders: [[1], [2], [3]]}\n");
+  EXPECT_NE(msg.find("explicit decoders replace the solve"), std::string::npos) << msg;
+  msg = build_error(objects + "  - {pre: a, post: b, decoders: [[1], [.nan], [3]]}\n");
+  EXPECT_NE(msg.find("decoders[1][0]: connection 'a -> b': expected a finite number"),
+            std::string::npos)
+      << msg;
+}
+
 }  // namespace
 }  // namespace nefsim::frontend

@@ -22,6 +22,30 @@ ConnectionUnit connection_unit(Endpoint::Kind pre) {
   return it->second;
 }
 
+namespace {
+
+// Explicit decoders need a decoded connection; full weights one from an ensemble into an
+// ensemble (Nengo's rule for weight solvers) that does not learn.
+void check_decoders_and_weights(const Connection& conn, const ResolvedEnd& pre,
+                                const ResolvedEnd& post, const std::string& where) {
+  const std::string obj = where.substr(0, where.size() - 2);  // without the ": "
+  if (conn.decoders() && pre.kind != Endpoint::Kind::ensemble)
+    throw ValidationError(obj, "decoders",
+                          "only a decoded connection (pre an ensemble) has decoders; pre '" +
+                              conn.pre().describe() + "' is not one");
+  if (!conn.weights()) return;
+  if (pre.kind != Endpoint::Kind::ensemble || post.kind != Endpoint::Kind::ensemble)
+    throw ValidationError(obj, "weights",
+                          "full weights need an ensemble's decoded value as pre and an "
+                          "ensemble as post (got '" +
+                              conn.pre().describe() + "' -> '" + conn.post().describe() + "')");
+  if (conn.learning_rule())
+    throw ValidationError(obj, "weights",
+                          "a learning rule learns decoders; full weights cannot learn");
+}
+
+}  // namespace
+
 void build_connections(BuildContext& ctx) {
   const Network& net = ctx.net;
   for (std::size_t c = 0; c < net.connections().size(); ++c) {
@@ -37,7 +61,15 @@ void build_connections(BuildContext& ctx) {
     require_memory(8.0 * (static_cast<double>(bc.delay_steps) + 1) *
                        static_cast<double>(ctx.graph.post[c].full_size),
                    where + "a delay of " + std::to_string(bc.delay_steps) + " steps");
-    const Sink sink = sink_of(ctx.graph.post[c], ctx.model.ensembles);
+    const ResolvedEnd& post = ctx.graph.post[c];
+    check_decoders_and_weights(conn, pre, post, where);
+    const Sink decoded_sink = sink_of(post, ctx.model.ensembles);
+    // Full weights feed the post's neurons, with its gains already in its scaled encoders.
+    const Sink sink =
+        conn.weights()
+            ? Sink{SinkKind::neurons, post.index, ctx.model.ensembles[post.index].n_neurons,
+                   iota(ctx.model.ensembles[post.index].n_neurons), nullptr}
+            : decoded_sink;
     bc.sink = sink.kind;
     bc.sink_index = sink.index;
     const ConnectionRequest request{
@@ -49,7 +81,9 @@ void build_connections(BuildContext& ctx) {
         sink,
         conn.eval_points(),
         conn.solver(),
-        derive_seed(net.seed(), "connection/" + conn.label() + "/eval_points")};
+        derive_seed(net.seed(), "connection/" + conn.label() + "/eval_points"),
+        conn.decoders() ? &*conn.decoders() : nullptr,
+        conn.weights() ? &decoded_sink : nullptr};
     connection_unit(pre.kind)(request, ctx, bc);
     add_learning(conn, request, bc);
     ctx.model.connections.push_back(std::move(bc));

@@ -26,6 +26,10 @@ struct ConnectionRequest {
   DistributionPtr eval_points;  // decoded: the connection's own, or null for its pre's
   SolverPtr solver;             // decoded
   std::uint64_t eval_seed = 0;  // decoded with eval points of its own
+  const Eigen::MatrixXd* decoders = nullptr;  // decoded: explicit, n_pre x mid (Nengo's NoSolver)
+  /// Decoded with full weights: the post ensemble's decoded-value sink (its dimensions), while
+  /// `sink` is its neurons' input, which the weights feed.
+  const Sink* encoded = nullptr;
 };
 
 /// A unit fills the connection's kind and weights.

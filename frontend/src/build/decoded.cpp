@@ -86,39 +86,79 @@ Eigen::MatrixXd solve_decoders(const ConnectionRequest& r, BuildContext& ctx,
   return decoders;
 }
 
+// Explicit decoders (Nengo's NoSolver values, n_pre x mid) as the model's mid x n_pre.
+Eigen::MatrixXd given_decoders(const ConnectionRequest& r, const BuiltEnsemble& pre,
+                               DecodedConnection& d) {
+  const Eigen::MatrixXd& given = *r.decoders;
+  const auto n = static_cast<Eigen::Index>(pre.n_neurons), mid = static_cast<Eigen::Index>(r.mid);
+  if (given.rows() != n || given.cols() != mid)
+    throw ValidationError(r.where.substr(0, r.where.size() - 2), "decoders",
+                          "expected " + std::to_string(n) + "x" + std::to_string(mid) + " (pre '" +
+                              pre.name + "' neurons x the " + std::to_string(mid) +
+                              " values the connection decodes), got " +
+                              std::to_string(given.rows()) + "x" + std::to_string(given.cols()));
+  d.solve = SolveReport{Eigen::VectorXd(), 0.0, 0, "explicit decoders", "given"};
+  return given.transpose();
+}
+
 }  // namespace
 
 void build_decoded(const ConnectionRequest& r, BuildContext& ctx, BuiltConnection& bc) {
   const BuiltEnsemble& pre = ctx.model.ensembles[r.pre.index];
-  Eigen::MatrixXd eval_points = eval_points_of(r, pre);
-  Eigen::MatrixXd targets = targets_of(r, eval_points);
-  SolveInfo info;
   DecodedConnection d;
   d.ensemble = r.pre.index;
-  d.decoders = solve_decoders(r, ctx, pre, eval_points, targets, info);
-  require_finite(d.decoders, r.where + "decoders, for targets up to " +
-                                 format_number(targets.cwiseAbs().maxCoeff()));
-  // Finite decoders can still miss by more than a double holds (targets near 1e308, from a
-  // radius or a function that large): an infinite RMSE says the solve means nothing.
-  require_finite(
-      info.rmses,
-      r.where + "decoders' RMSE over the eval points (are the targets within a double's range?)");
-  d.solve = SolveReport{info.rmses, info.seconds, static_cast<std::size_t>(eval_points.rows()),
-                        r.solver->describe(), info.method};
 
   // The transform with its rows scattered into the post slice, kept sparse (a scalar on 10,000
   // dimensions is 10,000 entries, not 10^8); weights are its product with the decoders, scaled
-  // by the gains of a neuron sink.
+  // by the gains of a neuron sink. Full weights: the post's scaled encoders times that, into
+  // the post's neurons (Nengo's weights = encoders transform decoders).
+  const Sink& decoded_sink = r.encoded ? *r.encoded : r.sink;
   Eigen::SparseMatrix<double> sink_transform =
-      sparse_transform(r.transform, r.mid, r.sink.rows, r.sink.size);
+      sparse_transform(r.transform, r.mid, decoded_sink.rows, decoded_sink.size);
+  if (r.encoded) {
+    const Eigen::MatrixXd encode =
+        ctx.model.ensembles[r.sink.index].scaled_encoders * sink_transform;  // n_post x mid
+    sink_transform = encode.sparseView(1.0, 0.0);
+  }
+
+  Eigen::MatrixXd eval_points, targets;
+  if (r.decoders) {
+    d.decoders = given_decoders(r, pre, d);
+    eval_points.resize(0, static_cast<Eigen::Index>(pre.dimensions));
+  } else {
+    eval_points = eval_points_of(r, pre);
+    targets = targets_of(r, eval_points);
+    // A non-compositional solver's full weights are solved for directly: its targets are the
+    // post neurons' input currents, targets x (encoders transform)^T (Nengo's build_decoders),
+    // and the problem's transform is then the identity on the post's neurons.
+    if (r.encoded && !r.solver->compositional()) {
+      targets = targets * Eigen::MatrixXd(sink_transform).transpose();
+      Eigen::SparseMatrix<double> identity(sink_transform.rows(), sink_transform.rows());
+      identity.setIdentity();
+      sink_transform.swap(identity);
+    }
+    SolveInfo info;
+    d.decoders = solve_decoders(r, ctx, pre, eval_points, targets, info);
+    require_finite(d.decoders, r.where + "decoders, for targets up to " +
+                                   format_number(targets.cwiseAbs().maxCoeff()));
+    // Finite decoders can still miss by more than a double holds (targets near 1e308, from a
+    // radius or a function that large): an infinite RMSE says the solve means nothing.
+    require_finite(info.rmses, r.where +
+                                   "decoders' RMSE over the eval points (are the targets "
+                                   "within a double's range?)");
+    d.solve = SolveReport{info.rmses, info.seconds, static_cast<std::size_t>(eval_points.rows()),
+                          r.solver->describe(), info.method};
+  }
+
   Eigen::MatrixXd W = sink_transform * d.decoders;  // sink x n
   if (r.sink.gain) {
     W = r.sink.gain->asDiagonal() * W;
     sink_transform = r.sink.gain->asDiagonal() * sink_transform;
   }
   bc.weights = W.sparseView(1.0, 0.0);
-  auto problem = std::make_shared<DecodeProblem>(
-      DecodeProblem{std::move(eval_points), std::move(targets), r.solver, {}});
+  // Explicit decoders leave the problem without a solver: a backend uses them as given.
+  auto problem = std::make_shared<DecodeProblem>(DecodeProblem{
+      std::move(eval_points), std::move(targets), r.decoders ? nullptr : r.solver, {}});
   problem->transform.swap(sink_transform);  // Eigen 3.4's SparseMatrix does not move
   d.problem = std::move(problem);
   bc.kind = std::move(d);

@@ -209,6 +209,17 @@ class Connection {
   Connection& function(ValueFunction f);
   Connection& synapse(Synapse s);
   Connection& solver(SolverPtr s);
+  /// Explicit decoders (Nengo's NoSolver(values)): pre.n_neurons x the values the function
+  /// (or the pre slice) gives, used instead of a solve, so no eval points are drawn and the
+  /// solver is not consulted. Non-empty and finite; the shape is checked at build.
+  Connection& decoders(Eigen::MatrixXd d);
+  /// Full weights (Nengo's solver weights=True), for a decoded connection into an ensemble:
+  /// it feeds the post's neurons through post.n_neurons x pre.n_neurons weights instead of
+  /// the post's decoded input. A compositional solver's (and explicit decoders') weights are
+  /// the post's scaled encoders times the transform times the decoders; a non-compositional
+  /// solver (NNLS, LstsqDrop) solves for them directly, its targets the post neurons' input
+  /// currents (targets x transform^T x scaled encoders^T), as Nengo's build_decoders.
+  Connection& weights(bool full);
   /// Eval points for the decoder solve instead of the pre ensemble's.
   Connection& eval_points(DistributionPtr d);
   /// Whole steps between a value leaving pre and reaching post.
@@ -230,6 +241,9 @@ class Connection {
   const ValueFunction& function() const { return function_; }
   const Synapse& synapse() const { return synapse_; }
   const SolverPtr& solver() const { return solver_; }
+  /// Unset: solved.
+  const std::optional<Eigen::MatrixXd>& decoders() const { return decoders_; }
+  bool weights() const { return weights_; }
   const DistributionPtr& eval_points() const { return eval_points_; }
   std::size_t delay_steps() const { return delay_steps_; }
   const std::optional<Pes>& learning_rule() const { return learning_rule_; }
@@ -248,6 +262,8 @@ class Connection {
   ValueFunction function_;
   Synapse synapse_;
   SolverPtr solver_;
+  std::optional<Eigen::MatrixXd> decoders_;
+  bool weights_ = false;
   DistributionPtr eval_points_;
   std::size_t delay_steps_ = 0;
   std::optional<Pes> learning_rule_;
