@@ -103,6 +103,37 @@ def Lstsq(rcond=0.01):
     return Solver("lstsq", rcond=rcond)
 
 
+def LstsqL2nz(reg=0.1):
+    """Nengo's LstsqL2nz: L2 regularization per neuron, reg * max|A| scaled by the square root
+    of the fraction of eval points where the neuron is active."""
+    return Solver("lstsq_l2nz", reg=reg)
+
+
+def Nnls():
+    """Non-negative least squares (Nengo's Nnls), by Lawson and Hanson's active-set method."""
+    return Solver("nnls")
+
+
+def NnlsL2(reg=0.1):
+    """Nengo's NnlsL2: non-negative least squares on the L2-regularized normal equations, the
+    targets clipped at zero."""
+    return Solver("nnls_l2", reg=reg)
+
+
+def NnlsL2nz(reg=0.1):
+    """Nengo's NnlsL2nz: NnlsL2 with LstsqL2nz's per-neuron regularization."""
+    return Solver("nnls_l2nz", reg=reg)
+
+
+def LstsqDrop(drop=0.25, solver1=None, solver2=None):
+    """Nengo's LstsqDrop: decoders from solver1 (default LstsqL2(reg=0.001)), the fraction
+    `drop` of them nearest zero set to zero, the rest solved again by solver2 (default
+    LstsqL2(reg=0.1)). As a model file's {lstsq_drop: {drop, reg1, reg2}} when both are
+    LstsqL2."""
+    return _nefsim._lstsq_drop(float(drop), LstsqL2(0.001) if solver1 is None else solver1,
+                               LstsqL2(0.1) if solver2 is None else solver2)
+
+
 def lqr(plant, Q, R, **params):
     """The LQR gains -K designed on the plant node named `plant` when the model is built, as
     ``transform: {lqr: {plant, Q, R}}`` in a model file."""

@@ -326,7 +326,29 @@ void bind_network(py::module_& m) {
                 throw ValidationError(what, "function", "expected a function or its name");
             }
             if (auto v = k.take("synapse")) c.synapse(to_synapse(*v, what));
+            const bool has_solver = kwargs.contains("solver");
             if (auto v = k.take_as<PySolver>("solver", "a nefsim.Solver")) c.solver(v->ptr);
+            if (auto v = k.take("decoders")) {
+              // Nengo's NoSolver(values): pre neurons x decoded values, always 2-D.
+              if (has_solver)
+                throw ValidationError(what, "decoders",
+                                      "explicit decoders replace the solve; give solver or "
+                                      "decoders");
+              const int ndim = py::module_::import("numpy").attr("ndim")(*v).cast<int>();
+              if (ndim != 2)
+                throw ValidationError(what, "decoders",
+                                      "expected a 2-D array (pre neurons x decoded values), got " +
+                                          std::to_string(ndim) + " dimensions");
+              c.decoders(to_matrix(*v, what, "decoders"));
+            }
+            if (auto v = k.take("weights")) {
+              const py::object numpy_bool = py::module_::import("numpy").attr("bool_");
+              if (!py::isinstance<py::bool_>(*v) && !py::isinstance(*v, numpy_bool))
+                throw ValidationError(
+                    what, "weights",
+                    "expected True or False, got " + std::string(py::str(py::repr(*v))));
+              c.weights(v->cast<bool>());
+            }
             if (auto v = k.take("eval_points"))
               c.eval_points(to_distribution(*v, what, "eval_points"));
             if (auto v = k.take("delay_steps"))
@@ -338,7 +360,9 @@ void bind_network(py::module_& m) {
           py::arg("pre"), py::arg("post"), py::return_value_policy::reference_internal,
           "Connects pre to post. Keywords: name, transform (a number, array, scipy.sparse matrix "
           "or nefsim.Design), function (a callable or a named function), synapse (default "
-          "Lowpass(0.005); None: none), solver, eval_points, delay_steps, learning_rule.")
+          "Lowpass(0.005); None: none), solver, decoders (explicit, pre neurons x decoded "
+          "values, instead of solver), weights (True: full post x pre neuron weights), "
+          "eval_points, delay_steps, learning_rule.")
       .def(
           "probe",
           [](Network& net, const std::string& name, const py::object& target,

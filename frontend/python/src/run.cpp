@@ -144,7 +144,8 @@ py::dict built_connection(const BuiltConnection& c) {
   if (const DecodedConnection* dc = c.decoded()) {
     d["decoders"] = dc->decoders;
     d["rmses"] = dc->solve.rmses;
-    if (dc->problem) d["eval_points"] = dc->problem->eval_points;
+    // None for explicit decoders, as Nengo's NoSolver connections have no eval points.
+    if (dc->problem && dc->problem->solver) d["eval_points"] = dc->problem->eval_points;
   }
   return d;
 }

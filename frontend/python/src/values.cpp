@@ -3,6 +3,7 @@
 
 #include <map>
 
+#include <pybind11/eigen.h>
 #include <pybind11/numpy.h>
 #include <pybind11/stl.h>
 
@@ -178,8 +179,37 @@ void bind_values(py::module_& m) {
              return PySolver{make_solver(name, number_params(params, name))};
            }),
            py::arg("name"), "A registered solver by name (nefsim.solvers()).")
+      .def(
+          "solve",
+          [](const PySolver& s, const py::object& A, const py::object& Y) {
+            const Eigen::MatrixXd a = to_matrix(A, s.ptr->name(), "A");
+            const bool vector = py::module_::import("numpy").attr("ndim")(Y).cast<int>() == 1;
+            Eigen::MatrixXd y = to_matrix(Y, s.ptr->name(), "Y");
+            if (vector) y.transposeInPlace();
+            SolveInfo info;
+            const Eigen::MatrixXd x = s.ptr->solve(a, y, info);
+            py::dict d;
+            d["rmses"] = info.rmses;
+            d["method"] = info.method;
+            d["time"] = info.seconds;
+            return py::make_tuple(vector ? py::cast(Eigen::VectorXd(x.col(0))) : py::cast(x), d);
+          },
+          py::arg("A"), py::arg("Y"),
+          "(X, info) with A X ~ Y: A the activities (eval points x neurons), Y the targets (eval "
+          "points x values, or a vector), as a Nengo solver's __call__(A, Y).")
+      .def_property_readonly("name", [](const PySolver& s) { return s.ptr->name(); })
+      .def_property_readonly("params", [](const PySolver& s) { return s.ptr->params(); })
+      .def_property_readonly("compositional",
+                             [](const PySolver& s) { return s.ptr->compositional(); })
       .def("__repr__", [](const PySolver& s) { return s.ptr->describe(); });
   m.def("solvers", &solver_names, "The registered solvers' names.");
+  m.def(
+      "_lstsq_drop",
+      [](double drop, const PySolver& solver1, const PySolver& solver2) {
+        return PySolver{std::make_shared<LstsqDrop>(drop, solver1.ptr, solver2.ptr)};
+      },
+      py::arg("drop"), py::arg("solver1"), py::arg("solver2"),
+      "Nengo's LstsqDrop with any two solvers (nefsim.LstsqDrop).");
 
   py::class_<Synapse>(m, "Synapse", "A synapse filter: none, Lowpass(tau) or Alpha(tau).")
       .def_readonly("tau", &Synapse::tau)
