@@ -65,7 +65,7 @@ Params with_adaptation(Params p, double tau_n, double inc_n) {
 // The LIF parameters checked as this type's, so that an error names "adaptive_lif", not "lif".
 Lif checked_lif(double tau_rc, double tau_ref, double min_voltage, double amplitude) {
   check_lif_params("adaptive_lif", tau_rc, tau_ref, amplitude);
-  require(std::isfinite(min_voltage) && min_voltage <= 0, "adaptive_lif", "min_voltage", "<= 0",
+  require(!std::isnan(min_voltage) && min_voltage <= 0, "adaptive_lif", "min_voltage", "<= 0",
           min_voltage);
   return Lif(tau_rc, tau_ref, min_voltage, amplitude);
 }

@@ -134,8 +134,9 @@ std::string NeuronType::describe() const {
 Lif::Lif(double tau_rc, double tau_ref, double min_voltage, double amplitude)
     : tau_rc_(tau_rc), tau_ref_(tau_ref), min_voltage_(min_voltage), amplitude_(amplitude) {
   check_lif_params("lif", tau_rc, tau_ref, amplitude);
-  // Nengo's bound; the step relies on it (a voltage above 1 is always a spike).
-  require(std::isfinite(min_voltage) && min_voltage <= 0, "lif", "min_voltage", "<= 0",
+  // Nengo's bound; the step relies on it (a voltage above 1 is always a spike). -inf is no
+  // floor at all, as in Nengo.
+  require(!std::isnan(min_voltage) && min_voltage <= 0, "lif", "min_voltage", "<= 0",
           min_voltage);
 }
 

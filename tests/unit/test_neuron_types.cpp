@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -149,8 +150,8 @@ TEST(GainBias, Errors) {
 //   restructured step is Nengo's formula operation for operation;
 // - with the C library's (Nengo's own), the same spikes and voltages within 1e-12.
 // The cases: a refractory period that is a whole number of steps, one that is not, none, and a
-// negative voltage floor with negative currents; 303 neurons leave a tail after the last whole
-// vector of 4 and of 8.
+// negative voltage floor (and none, -inf) with negative currents; 303 neurons leave a tail
+// after the last whole vector of 4 and of 8.
 TEST(Lif, EveryKernelMatchesNengoStep) {
   struct Case {
     double dt, tau_rc, tau_ref, min_voltage, amplitude;
@@ -159,7 +160,8 @@ TEST(Lif, EveryKernelMatchesNengoStep) {
   ASSERT_STREQ(kernels.back().name, "portable");
   for (const auto& kernel : kernels) {
     for (const Case c : {Case{0.001, 0.02, 0.002, 0, 1}, Case{0.001, 0.02, 0.0015, 0, 1},
-                         Case{0.0005, 0.05, 0.0, 0, 2}, Case{0.001, 0.01, 0.003, -1, 1}}) {
+                         Case{0.0005, 0.05, 0.0, 0, 2}, Case{0.001, 0.01, 0.003, -1, 1},
+                         Case{0.001, 0.01, 0.003, -std::numeric_limits<double>::infinity(), 1}}) {
       SCOPED_TRACE(std::string(kernel.name) + ", tau_ref " + std::to_string(c.tau_ref));
       const std::size_t n = 303;
       const Lif lif(c.tau_rc, c.tau_ref, c.min_voltage, c.amplitude);
@@ -344,6 +346,7 @@ TEST(NeuronTypes, ConstructorValidation) {
   EXPECT_EQ(e.message(), "must be > 0 (got -1)");
   EXPECT_EQ(validation_error([] { Lif(0.02, -0.001); }).attr(), "tau_ref");
   EXPECT_EQ(validation_error([] { Lif(0.02, 0.002, 0.5); }).attr(), "min_voltage");
+  EXPECT_EQ(validation_error([] { Lif(0.02, 0.002, std::nan("")); }).attr(), "min_voltage");
   EXPECT_EQ(validation_error([] { Lif(0.02, 0.002, 0, 0); }).attr(), "amplitude");
   EXPECT_EQ(validation_error([] { Lif(NAN); }).attr(), "tau_rc");
   EXPECT_EQ(validation_error([] { Lif(0.02, INFINITY); }).attr(), "tau_ref");

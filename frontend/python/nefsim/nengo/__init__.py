@@ -8,7 +8,9 @@ What Nengo samples (seeds, eval points, encoders, gains and biases) is sampled b
 functions from Nengo's own seeds, so an ensemble is the ensemble ``nengo.Simulator`` builds; the
 decoders (activities, Gram matrix, solve) and every step run in C++. A Nengo feature the engine
 lacks is refused with ``nefsim.nengo.Unsupported``, a ``nengo.exceptions.BuildError`` naming the
-object and what it uses; params.py lists what is translated.
+object and what it uses; params.py lists what is translated. The neurons start from the state
+Nengo's builder draws (make_state, from the ensemble's seed + 1), so the spikes are
+``nengo.Simulator``'s.
 
 nefsim's own node models (plants and controllers) go into a nengo.Network as
 ``nengo.Node(nefsim.nengo.NodeModel("cart_pendulum", ...))`` and run natively. Processes whose

@@ -56,8 +56,8 @@ class SimulationData(collections.abc.Mapping):
         name, transform = t.connections[conn]
         built = self._sim._sim.connection(name)
         if "decoders" in built:
-            weights = built["weights"]
-            if conn.solver.weights:
+            weights = built["weights"]  # n_post x n_pre where nefsim solved full weights
+            if conn.solver.weights and conn.learning_rule_type is not None:
                 encoders = t.built[conn.post_obj].scaled_encoders
                 weights = encoders[:, conn.post_slice] @ weights
         else:

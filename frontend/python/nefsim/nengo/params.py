@@ -22,39 +22,95 @@ NEURONS = {
     nengo.Sigmoid: ("sigmoid", ("tau_ref",)),
     nengo.Tanh: ("tanh", ("tau_ref",)),
     nengo.SpikingRectifiedLinear: ("spiking_rectified_linear", ("amplitude",)),
+    nengo.Izhikevich: ("izhikevich", ("tau_recovery", "coupling", "reset_voltage",
+                                      "reset_recovery")),
 }
+
+# Nengo's rate-to-spike wrappers (and their subclasses, such as the test suite's SpikingTanh:
+# a RegularSpiking of a Tanh) -> nefsim's, which take the base type.
+RATES_TO_SPIKES = (
+    (nengo.RegularSpiking, "regular_spiking"),
+    (nengo.StochasticSpiking, "stochastic_spiking"),
+    (nengo.PoissonSpiking, "poisson_spiking"),
+)
 
 
 def neuron_type(neurons, obj):
+    for nengo_type, name in RATES_TO_SPIKES:
+        if isinstance(neurons, nengo_type):
+            return nefsim.NeuronType(name, base=neuron_type(neurons.base_type, obj),
+                                     amplitude=float(neurons.amplitude))
     t = type(neurons)
     if t not in NEURONS:
         raise Unsupported(obj, f"the neuron type {neurons}")
-    name, params = NEURONS[t]
-    return nefsim.NeuronType(name, **{p: float(getattr(neurons, p)) for p in params})
+    name, names = NEURONS[t]
+    return nefsim.NeuronType(name, **{p: float(getattr(neurons, p)) for p in names})
 
 
 def synapse(syn, obj):
+    """None, or Nengo's synapse as nefsim's; a time constant of 0 is a filter that passes its
+    input through, a step late (Nengo's update), unlike None."""
     if syn is None:
         return None
     if type(syn) is nengo.Lowpass:
-        return None if syn.tau == 0 else nefsim.Lowpass(float(syn.tau))
+        return nefsim.Lowpass(float(syn.tau))
     if type(syn) is nengo.Alpha:
-        return None if syn.tau == 0 else nefsim.Alpha(float(syn.tau))
+        return nefsim.Alpha(float(syn.tau))
+    if type(syn) is nengo.synapses.Triangle:
+        return nefsim.Triangle(float(syn.t))
+    if type(syn) is nengo.LinearFilter:
+        if syn.method != "zoh":
+            raise Unsupported(obj, f"the {syn.method!r} discretisation of {syn}")
+        if syn.y0 not in (None, 0):
+            raise Unsupported(obj, f"the initial value y0={syn.y0} of {syn}")
+        return nefsim.LinearFilter(np.asarray(syn.num, dtype=float).tolist(),
+                                   np.asarray(syn.den, dtype=float).tolist(), analog=syn.analog)
     raise Unsupported(obj, f"the synapse {syn}")
 
 
 def solver(solv, obj):
-    # A compositional solver's full weights are its decoders times the post's scaled
-    # encoders (Nengo solves Y E for them, equal but for rounding), which is what a
-    # decoded connection into an ensemble applies.
-    if solv.weights and not (solv.compositional and isinstance(
-            getattr(obj, "post_obj", None), nengo.Ensemble)):
-        raise Unsupported(obj, f"the full-weight solver {solv}")
-    if type(solv) is nengo.solvers.LstsqL2:
+    """Nengo's solver as nefsim's (its weights flag is the connection's: see connection)."""
+    s = nengo.solvers
+    t = type(solv)
+    if t is s.LstsqL2:
         return nefsim.LstsqL2(reg=float(solv.reg))
-    if type(solv) is nengo.solvers.Lstsq:
+    if t is s.Lstsq:
         return nefsim.Lstsq(rcond=float(solv.rcond))
+    if t is s.LstsqL2nz:
+        return nefsim.LstsqL2nz(reg=float(solv.reg))
+    if t is s.Nnls:
+        return nefsim.Nnls()
+    if t in (s.NnlsL2, s.NnlsL2nz):
+        return (nefsim.NnlsL2 if t is s.NnlsL2 else nefsim.NnlsL2nz)(reg=float(solv.reg))
+    if t is s.LstsqDrop:
+        return nefsim.LstsqDrop(drop=float(solv.drop), solver1=solver(solv.solver1, obj),
+                                solver2=solver(solv.solver2, obj))
     raise Unsupported(obj, f"the solver {solv}")
+
+
+def connection_solver(conn, n_neurons, size_mid, learning):
+    """A decoded connection's solve as connect's keywords: a solver, or explicit decoders
+    (NoSolver), and weights=True for Nengo's full-weight solvers into an ensemble (PES learns
+    the decoders of a compositional one instead: the same weights, encoded alike)."""
+    solv = conn.solver
+    if type(solv) is nengo.solvers.NoSolver:
+        if solv.weights:
+            raise Unsupported(conn, f"the full-weight solver {solv}")
+        values = (np.zeros((n_neurons, size_mid)) if solv.values is None
+                  else np.asarray(solv.values, dtype=float))
+        return dict(decoders=values)
+    kw = dict(solver=solver(solv, conn))
+    if solv.weights:
+        if not isinstance(conn.post_obj, nengo.Ensemble):
+            raise Unsupported(conn, f"the full-weight solver {solv} into {conn.post_obj}")
+        if not solv.compositional and not isinstance(conn.transform, (
+                nengo.transforms.Dense, nengo.transforms.NoTransform)):
+            raise BuildError("Non-compositional solvers only work with Dense transforms")
+        if not learning:
+            kw["weights"] = True
+        elif not solv.compositional:
+            raise Unsupported(conn, f"learning with the full-weight solver {solv}")
+    return kw
 
 
 class _Coo:

@@ -83,11 +83,14 @@ class Translation:
         for k, probe in enumerate(network.all_probes):
             self.probe(probe, f"probe{k}")
 
-    def neuron_type(self, ens):
-        if ens.neuron_type.initial_state:
-            # nefsim draws its own initial state; running another would be a silent difference.
-            raise Unsupported(ens, "an initial_state for its neurons")
-        return params.neuron_type(ens.neuron_type, ens)
+    def initial_state(self, ens):
+        """The neurons' initial state as nengo.builder.neurons draws it (the neuron type's
+        make_state, from the ensemble's seed + 1), so the spikes are nengo.Simulator's."""
+        n = ens.n_neurons
+        state = ens.neuron_type.make_state(n, rng=np.random.RandomState(self.seeds[ens] + 1))
+        # Arrays only: a stochastic type's RandomState is nefsim's own stream.
+        return {k: np.asarray(v, dtype=float).ravel() for k, v in state.items()
+                if isinstance(v, np.ndarray) and v.size == n}
 
     def direct(self, ens):
         """A Direct-mode ensemble is the value it is given: a passthrough node, whose
@@ -126,7 +129,9 @@ class Translation:
             raise Unsupported(ens, "normalize_encoders=False with encoders not of unit length")
         gain, bias, max_rates, intercepts = get_gain_bias(ens, rng)
         e = self.net.ensemble(f"ens{len(self.built)}", ens.n_neurons, ens.dimensions,
-                              radius=float(ens.radius), neuron=self.neuron_type(ens),
+                              radius=float(ens.radius),
+                              neuron=params.neuron_type(ens.neuron_type, ens),
+                              initial_state=self.initial_state(ens),
                               encoders=encoders, gain=gain, bias=bias,
                               eval_points=nefsim.Samples(eval_points),
                               seed=_seed(self.seeds[ens]))
@@ -245,7 +250,8 @@ class Translation:
         kw = dict(name=name, synapse=params.synapse(conn.synapse, conn))
         points = None
         if decoded:
-            kw["solver"] = params.solver(conn.solver, conn)
+            kw.update(params.connection_solver(conn, conn.pre_obj.n_neurons, conn.size_mid,
+                                               conn.learning_rule_type is not None))
             if conn.eval_points is not None:
                 # As nengo.builder.connection draws them, first from the connection's seed.
                 model = collections.namedtuple("Model", "params")(self.built)
