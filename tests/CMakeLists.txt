@@ -30,6 +30,7 @@ add_executable(nefsim_unit_tests
   unit/test_loihi_emulator.cpp
   unit/test_loihi_mapping.cpp
   unit/test_learning.cpp
+  unit/test_learning_rules.cpp
   unit/test_sweep_tables.cpp
   unit/test_few_neuron.cpp
   unit/test_run_api.cpp

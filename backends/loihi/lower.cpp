@@ -277,7 +277,16 @@ class Lowering {
       const BuiltConnection& c = m_.connections[ci];
       const LearnedConnection* learned = c.learned();
       if (!learned) continue;
-      const Synapse& pre_synapse = learned->rule.pre_synapse;
+      const Pes* pes = std::get_if<Pes>(&learned->rule);
+      if (!pes)
+        throw BuildError("loihi: " + conn_name(c) + ": " + rule_name(learned->rule) +
+                         " cannot run on the chip (nefsim's chip learns with PES only); run it "
+                         "on the reference backend");
+      if (!learned->decoded())
+        throw BuildError("loihi: " + conn_name(c) +
+                         ": PES from an ensemble's neurons cannot run on the chip (it learns "
+                         "decoders); learn from the ensemble's decoded value");
+      const Synapse& pre_synapse = pes->pre_synapse;
       if (pre_synapse.kind != Synapse::Kind::lowpass)
         throw BuildError("loihi: " + conn_name(c) +
                          ": PES on the chip needs a Lowpass pre_synapse (the chip's trace is a "
@@ -419,7 +428,7 @@ class Lowering {
   void learned_connection(std::size_t ci) {
     const BuiltConnection& c = m_.connections[ci];
     const LearnedConnection& learn = *c.learned();
-    const DecodedConnection& dec = learn.decoded;
+    const DecodedConnection& dec = *learn.decoded();  // plan_learning refused the others
     const BuiltEnsemble& pre = m_.ensembles[dec.ensemble];
     const double per = per_spike(dec.ensemble);
     const std::size_t d = learn.rows.size(), n = pre.n_neurons;
@@ -454,7 +463,8 @@ class Lowering {
     ls.per_spike = per;
     // Nengo's step: delta L = -(learning_rate dt / n) e a; in readout weights (L x per_spike /
     // scale) and over the 4 steps of a learning epoch.
-    ls.rate = 4.0 * learn.rule.learning_rate * m_.dt / static_cast<double>(n) * per / scale;
+    ls.rate = 4.0 * std::get<Pes>(learn.rule).learning_rate * m_.dt / static_cast<double>(n) * per /
+              scale;
 
     // On the host: readout slot r goes to the post's row rows[r].
     const std::size_t sink_size = static_cast<std::size_t>(c.weights.rows());

@@ -47,7 +47,7 @@ MapReport map_report(const BuiltModel& model, const std::string& chip) {
     const DiscreteSynapse& ds =
         m.pieces[m.block_first_piece[ls.block]].discrete.synapses[ls.synapse];
     const double step = ds.unit / ds.q_per_weight;
-    r.learning.push_back({ls.label, model.connections[ls.connection].learned()->rule.describe(),
+    r.learning.push_back({ls.label, describe(model.connections[ls.connection].learned()->rule),
                           ls.scale, step, 127.0 * step, mags[k]});
   }
   r.warnings = m.warnings;

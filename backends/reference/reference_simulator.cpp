@@ -37,29 +37,68 @@ struct FanOut {
 struct EnsembleRun;
 struct Conn;
 
-// A connection that learns with PES: its matrix L (learned rows x n), the pre neurons'
-// outputs filtered by the rule's pre synapse, and the error connections into it. L is
-// row-major: the update, which touches every weight every step, runs along contiguous rows
-// and vectorizes; a spike reads one weight per row (few rows: the post's dimensions).
+// One ensemble's neuron outputs as a learning rule reads them: through the rule's synapse, up
+// to and including this step's outputs (Nengo builds a rule's synapses in "set" mode, so its
+// rules read the filter's output of the same step), or without one this step's outputs. The
+// step's outputs are scattered densely for the filter and cleared again, so the cost is the
+// filter's n plus the spikes.
+struct Activity {
+  const EnsembleRun* ens = nullptr;
+  std::unique_ptr<FilterState> filter;  // null: no synapse
+  std::vector<double> outputs, filtered;
+
+  Activity(const EnsembleRun& e, std::size_t n, const Synapse& synapse, double dt)
+      : ens(&e), outputs(n, 0.0) {
+    if (synapse.is_none()) return;
+    filter = std::make_unique<FilterState>(discretize(synapse, dt), n);
+    filtered.assign(n, 0.0);
+  }
+  const double* read() const { return filter ? filtered.data() : outputs.data(); }
+  void advance();  // takes in this step's outputs
+  void clear();    // once read
+};
+
+// A connection that learns: its matrix L (rows x columns), the activities its rule reads (the
+// pre's, and for BCM and Oja the post's and theta), and for PES the error connections into it.
+// L is row-major: the update, which touches every weight every step, runs along contiguous
+// rows and vectorizes; a spike reads one weight per row.
 struct Learner {
+  enum class Rule { pes, bcm, oja };
   const LearnedConnection* spec;
+  Rule rule;
   Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> L;
-  double alpha;  // -learning_rate * dt / n
-  const EnsembleRun* pre = nullptr;
-  FilterState activity_filter;
-  std::vector<double> spikes, activity;  // this step's pre outputs (dense), and filtered
+  double alpha;  // PES: -learning_rate * dt / columns; BCM, Oja: learning_rate * dt
+  double beta = 0;
+  std::unique_ptr<Activity> pre, post, theta;
+  // The pre activities by column (a copy when the columns are a slice of the neurons), and the
+  // columns each pre neuron feeds: column_list[column_start[i] .. column_start[i+1]).
+  bool identity_columns = true;
+  std::vector<double> pre_columns;
+  std::vector<std::uint32_t> column_start, column_list;
   std::vector<const Conn*> errors;
   std::vector<double> error;
 
   Learner(const LearnedConnection& l, double dt)
       : spec(&l),
+        rule(std::holds_alternative<Pes>(l.rule)   ? Rule::pes
+             : std::holds_alternative<Bcm>(l.rule) ? Rule::bcm
+                                                   : Rule::oja),
         L(l.initial),
-        alpha(-l.rule.learning_rate * dt / static_cast<double>(l.initial.cols())),
-        activity_filter(discretize(l.rule.pre_synapse, dt),
-                        static_cast<std::size_t>(l.initial.cols())),
-        spikes(static_cast<std::size_t>(l.initial.cols()), 0.0),
-        activity(spikes.size(), 0.0),
-        error(static_cast<std::size_t>(l.initial.rows()), 0.0) {}
+        error(static_cast<std::size_t>(l.initial.rows()), 0.0) {
+    std::visit(Overloaded{[&](const Pes& r) {
+                            alpha = -r.learning_rate * dt /
+                                    static_cast<double>(std::max<Eigen::Index>(1, L.cols()));
+                          },
+                          [&](const Bcm& r) { alpha = r.learning_rate * dt; },
+                          [&](const Oja& r) {
+                            alpha = r.learning_rate * dt;
+                            beta = r.beta;
+                          }},
+               l.rule);
+  }
+
+  // The activities, sized for the pre ensemble (and the post's, for BCM and Oja).
+  void attach(const EnsembleRun& pre_ens, const EnsembleRun* post_ens, double dt);
 };
 
 struct Conn {
@@ -112,6 +151,37 @@ struct EnsembleRun {
   // dt / amplitude where a step may hold several spikes of a neuron, else 0
   double spikes_per_value = 0;
 };
+
+void Activity::advance() {
+  for (std::size_t a = 0; a < ens->n_active; ++a) outputs[ens->active[a]] = ens->value[a];
+  if (filter) filter->step(outputs.data(), filtered.data());
+}
+
+void Activity::clear() {
+  for (std::size_t a = 0; a < ens->n_active; ++a) outputs[ens->active[a]] = 0.0;
+}
+
+void Learner::attach(const EnsembleRun& pre_ens, const EnsembleRun* post_ens, double dt) {
+  const std::size_t n = pre_ens.built->n_neurons;
+  pre = std::make_unique<Activity>(pre_ens, n, pre_synapse(spec->rule), dt);
+  if (const Bcm* b = std::get_if<Bcm>(&spec->rule)) {
+    post = std::make_unique<Activity>(*post_ens, post_ens->built->n_neurons, b->post_synapse, dt);
+    theta = std::make_unique<Activity>(*post_ens, post_ens->built->n_neurons, b->theta_synapse, dt);
+  } else if (const Oja* o = std::get_if<Oja>(&spec->rule)) {
+    post = std::make_unique<Activity>(*post_ens, post_ens->built->n_neurons, o->post_synapse, dt);
+  }
+  const auto& cols = spec->columns;
+  identity_columns = cols.size() == n;
+  for (std::size_t c = 0; identity_columns && c < cols.size(); ++c) identity_columns = cols[c] == c;
+  pre_columns.assign(cols.size(), 0.0);
+  column_start.assign(n + 1, 0);
+  for (std::size_t i : cols) ++column_start[i + 1];
+  for (std::size_t i = 0; i < n; ++i) column_start[i + 1] += column_start[i];
+  column_list.assign(cols.size(), 0);
+  std::vector<std::uint32_t> next(column_start.begin(), column_start.end() - 1);
+  for (std::size_t c = 0; c < cols.size(); ++c)
+    column_list[next[cols[c]]++] = static_cast<std::uint32_t>(c);
+}
 
 struct NodeRun {
   const BuiltNode* built;
@@ -210,8 +280,11 @@ class ReferenceSimulator final : public Simulator {
                    [&](const DecodedConnection& d) { ens_[d.ensemble].out.push_back(&c); },
                    [&](const NeuronConnection& n) { ens_[n.ensemble].out.push_back(&c); },
                    [&](const LearnedConnection& l) {
-                     ens_[l.decoded.ensemble].out.push_back(&c);
-                     c.learner->pre = &ens_[l.decoded.ensemble];
+                     ens_[l.ensemble()].out.push_back(&c);
+                     // BCM and Oja read the post's neurons (their sink, by the graph check).
+                     const EnsembleRun* post =
+                         b.sink == SinkKind::neurons ? &ens_[b.sink_index] : nullptr;
+                     c.learner->attach(ens_[l.ensemble()], post, model_.dt);
                      learners_.push_back(c.learner.get());
                    },
                    [&](const NodeConnection& n) { wire_node_source(c, n); },
@@ -274,9 +347,9 @@ class ReferenceSimulator final : public Simulator {
     // is an update too), and an unfiltered one this step's value.
     ++steps_;
     record_probes();
+    for (Learner* l : learners_) learn(*l);
     for (Conn& c : conns_)
       if (c.filter) c.filter->step(c.current_slot(), c.filtered.data());
-    for (Learner* l : learners_) filter_activity(*l);
     for (Conn& c : conns_) {
       double* slot = c.current_slot();
       std::fill(slot, slot + c.size, 0.0);
@@ -314,7 +387,6 @@ class ReferenceSimulator final : public Simulator {
     for (Conn* c : e.out) {
       double* slot = c->arrival_slot();
       if (c->learner) {
-        learn(*c->learner);
         deliver_learned(*c->learner, e, slot);
         continue;
       }
@@ -322,21 +394,59 @@ class ReferenceSimulator final : public Simulator {
     }
   }
 
-  // PES, before this step's spikes are delivered: L += alpha * e (x) a, with the error visible
-  // this step (filtered at the end of the previous step, or this step's arrivals without a
-  // synapse) and the activities filtered up to the previous step, as Nengo reads them before
-  // its synapses update. A zero error, or learning rate 0, leaves L untouched.
+  // The step's delta, once the step has delivered and its probes recorded (Nengo's rules
+  // compute delta after its weights are read; weights += delta runs in the next step, before
+  // they are read again). Every rule reads the activities filtered up to this step's outputs,
+  // and PES the error visible this step (filtered at the end of the previous step, or this
+  // step's arrivals without a synapse). A zero coefficient leaves its row untouched.
   static void learn(Learner& l) {
-    std::fill(l.error.begin(), l.error.end(), 0.0);
-    for (const Conn* c : l.errors) add_into(l.error.data(), c->visible(), l.error.size());
-    if (l.alpha == 0.0) return;
-    const std::size_t n = l.activity.size();
-    const double* a = l.activity.data();
-    for (Eigen::Index r = 0; r < l.L.rows(); ++r) {
-      const double c = l.alpha * l.error[static_cast<std::size_t>(r)];
-      if (c == 0.0) continue;
-      double* row = l.L.row(r).data();
-      for (std::size_t j = 0; j < n; ++j) row[j] += c * a[j];
+    l.pre->advance();
+    if (l.post) l.post->advance();
+    if (l.theta) l.theta->advance();
+    if (l.rule == Learner::Rule::pes) {
+      std::fill(l.error.begin(), l.error.end(), 0.0);
+      for (const Conn* c : l.errors) add_into(l.error.data(), c->visible(), l.error.size());
+    }
+    if (l.alpha != 0.0) update(l);
+    l.pre->clear();
+    if (l.post) l.post->clear();
+    if (l.theta) l.theta->clear();
+  }
+
+  // Nengo's SimPES, SimBCM and SimOja, row by row: row r of L reads post neuron rows[r].
+  static void update(Learner& l) {
+    const double* a = l.pre->read();
+    if (!l.identity_columns) {
+      const auto& cols = l.spec->columns;
+      for (std::size_t c = 0; c < cols.size(); ++c) l.pre_columns[c] = a[cols[c]];
+      a = l.pre_columns.data();
+    }
+    const std::size_t n = l.pre_columns.size();
+    const auto& rows = l.spec->rows;
+    const double* post = l.post ? l.post->read() : nullptr;
+    const double* theta = l.theta ? l.theta->read() : nullptr;
+    for (std::size_t r = 0; r < rows.size(); ++r) {
+      double* row = l.L.row(static_cast<Eigen::Index>(r)).data();
+      switch (l.rule) {
+        case Learner::Rule::pes:
+        case Learner::Rule::bcm: {
+          // PES: alpha e_r; BCM: alpha p (p - theta).
+          const double c = l.rule == Learner::Rule::pes
+                               ? l.alpha * l.error[r]
+                               : l.alpha * post[rows[r]] * (post[rows[r]] - theta[rows[r]]);
+          if (c == 0.0) continue;
+          for (std::size_t j = 0; j < n; ++j) row[j] += c * a[j];
+          break;
+        }
+        case Learner::Rule::oja: {
+          // delta = alpha p a - beta (alpha p^2) w, in Nengo's order of operations.
+          const double p = post[rows[r]];
+          if (p == 0.0) continue;
+          const double ap = l.alpha * p, forget = l.alpha * p * p;
+          for (std::size_t j = 0; j < n; ++j) row[j] += -l.beta * row[j] * forget + ap * a[j];
+          break;
+        }
+      }
     }
   }
 
@@ -346,19 +456,18 @@ class ReferenceSimulator final : public Simulator {
     const double* L = l.L.data();
     const std::size_t n = static_cast<std::size_t>(l.L.cols());
     for (std::size_t a = 0; a < e.n_active; ++a) {
-      const double* w = L + e.active[a];
+      const std::uint32_t i = e.active[a];
       const double v = e.value[a];
-      for (std::size_t r = 0; r < rows.size(); ++r) slot[rows[r]] += scale[r] * w[r * n] * v;
+      if (l.identity_columns) {
+        const double* w = L + i;
+        for (std::size_t r = 0; r < rows.size(); ++r) slot[rows[r]] += scale[r] * w[r * n] * v;
+        continue;
+      }
+      for (std::uint32_t p = l.column_start[i], end = l.column_start[i + 1]; p < end; ++p) {
+        const double* w = L + l.column_list[p];
+        for (std::size_t r = 0; r < rows.size(); ++r) slot[rows[r]] += scale[r] * w[r * n] * v;
+      }
     }
-  }
-
-  // The rule's pre synapse over this step's pre outputs, scattered densely for the filter and
-  // cleared again, so the cost is the filter's n plus the spikes.
-  static void filter_activity(Learner& l) {
-    const EnsembleRun& e = *l.pre;
-    for (std::size_t a = 0; a < e.n_active; ++a) l.spikes[e.active[a]] = e.value[a];
-    l.activity_filter.step(l.spikes.data(), l.activity.data());
-    for (std::size_t a = 0; a < e.n_active; ++a) l.spikes[e.active[a]] = 0.0;
   }
 
   // A non-finite current (an input that overflowed through a huge transform) would leave NaN

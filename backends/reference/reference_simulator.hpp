@@ -11,14 +11,18 @@
 //   2. Each unit delivers its output as events: a fired neuron adds its output times its
 //      fan-out column (precomputed, column-major weights) into the connection's arrival slot
 //      for step k + delay, so delivery costs spikes x fan-out, not neurons x targets. A node
-//      delivers its whole output the same way. A connection that learns (PES) first updates
-//      its weights from the error visible this step and the pre activities filtered up to the
-//      previous step, then delivers with the new weights.
+//      delivers its whole output the same way; a connection that learns, with its current
+//      matrix.
 //   3. Nodes advance their state with this step's input (a node without direct feedthrough,
 //      such as a plant, reads its input only here).
 //   4. Probes record (a filtered probe, like a connection, the previous step's filter
-//      output), synapses filter this step's arrivals, learning rules their pre activities,
-//      and arrival slots are cleared.
+//      output; a weights probe the matrix this step delivered with). Then each learning rule
+//      filters this step's activities and adds its delta to its matrix, for the next step's
+//      delivery: from those activities (its synapses' outputs including this step; Nengo
+//      builds them in "set" mode) and, for PES, the error visible this step. This is Nengo's
+//      order: its weights += delta runs before the weights are read, and its rules compute
+//      the next delta after. Then synapses filter this step's arrivals, and arrival slots are
+//      cleared.
 // Nothing in a step allocates: buffers are sized at compile and probe storage is reserved
 // before each run.
 

@@ -4,20 +4,68 @@
 
 #include "nefsim/core/errors.hpp"
 #include "nefsim/core/format.hpp"
+#include "nefsim/core/overloaded.hpp"
 
 namespace nefsim {
+namespace {
+
+void require_rate(const std::string& rule, const std::string& attr, double value) {
+  if (!std::isfinite(value) || value < 0)
+    throw ValidationError(rule, attr,
+                          "must be >= 0 and finite (got " + format_number(value) + ")" +
+                              (attr == "learning_rate" ? "; 0 turns learning off" : ""));
+}
+
+}  // namespace
 
 Pes Pes::make(double learning_rate, Synapse pre_synapse) {
-  if (!std::isfinite(learning_rate) || learning_rate < 0)
-    throw ValidationError(
-        "pes", "learning_rate",
-        "must be >= 0 and finite (got " + format_number(learning_rate) + "); 0 turns learning off");
+  require_rate("pes", "learning_rate", learning_rate);
   return {learning_rate, pre_synapse};
 }
 
 std::string Pes::describe() const {
   return "pes(learning_rate=" + format_number(learning_rate) +
          ", pre_synapse=" + pre_synapse.describe() + ")";
+}
+
+Bcm Bcm::make(double learning_rate, Synapse pre_synapse, std::optional<Synapse> post_synapse,
+              Synapse theta_synapse) {
+  require_rate("bcm", "learning_rate", learning_rate);
+  return {learning_rate, pre_synapse, post_synapse.value_or(pre_synapse), theta_synapse};
+}
+
+std::string Bcm::describe() const {
+  return "bcm(learning_rate=" + format_number(learning_rate) +
+         ", pre_synapse=" + pre_synapse.describe() + ", post_synapse=" + post_synapse.describe() +
+         ", theta_synapse=" + theta_synapse.describe() + ")";
+}
+
+Oja Oja::make(double learning_rate, Synapse pre_synapse, std::optional<Synapse> post_synapse,
+              double beta) {
+  require_rate("oja", "learning_rate", learning_rate);
+  require_rate("oja", "beta", beta);
+  return {learning_rate, beta, pre_synapse, post_synapse.value_or(pre_synapse)};
+}
+
+std::string Oja::describe() const {
+  return "oja(learning_rate=" + format_number(learning_rate) + ", beta=" + format_number(beta) +
+         ", pre_synapse=" + pre_synapse.describe() + ", post_synapse=" + post_synapse.describe() +
+         ")";
+}
+
+std::string describe(const LearningRule& rule) {
+  return std::visit([](const auto& r) { return r.describe(); }, rule);
+}
+
+std::string rule_name(const LearningRule& rule) {
+  return std::visit(Overloaded{[](const Pes&) { return std::string("PES"); },
+                               [](const Bcm&) { return std::string("BCM"); },
+                               [](const Oja&) { return std::string("Oja"); }},
+                    rule);
+}
+
+const Synapse& pre_synapse(const LearningRule& rule) {
+  return std::visit([](const auto& r) -> const Synapse& { return r.pre_synapse; }, rule);
 }
 
 }  // namespace nefsim

@@ -91,18 +91,23 @@ ResolvedEnd resolve(const Network& net, const Endpoint& end, bool as_post,
     const std::string at = learned.location().prefix() + "connection '" + learned.label() + "': ";
     const ResolvedEnd pre = resolve(net, learned.pre(), false, at + "pre ");
     const ResolvedEnd post = resolve(net, learned.post(), true, at + "post ");
-    if (pre.kind != Endpoint::Kind::ensemble)
-      throw BuildError(at +
-                       "PES learns decoders, so pre must be an ensemble's decoded value (got '" +
-                       learned.pre().describe() + "')");
+    const LearningRule& rule = *learned.learning_rule();
+    if (const char* end_name = learning_ends_problem(rule, pre.kind, post.kind))
+      throw BuildError(at + learning_ends_message(rule, end_name, learned.pre(), learned.post()));
     if (post.kind == Endpoint::Kind::learning_rule)
       throw BuildError(at + "a learning connection cannot itself feed a learning rule");
-    // The error has the learned output's size; a weights probe records post x pre neurons.
+    if (end.kind == Endpoint::Kind::learning_rule && !takes_error(rule))
+      throw BuildError(where + "'" + end.describe() + "': connection '" + end.name +
+                       "' learns with " + rule_name(rule) +
+                       ", which takes no error (only PES has an error input)");
+    // The error has the learned output's size; a weights probe records post x pre neurons
+    // (all of a decoded pre's, the slice of a pre of neurons).
     r.full_size = post.indices.size();
     if (end.kind == Endpoint::Kind::connection) {
       if (!end.slice.all())
         throw BuildError(where + "a weights probe records the whole matrix; remove the slice");
-      r.full_size *= net.ensembles()[pre.index].n_neurons();
+      r.full_size *= pre.kind == Endpoint::Kind::ensemble ? net.ensembles()[pre.index].n_neurons()
+                                                          : pre.indices.size();
     }
     found = true;
   }
@@ -145,7 +150,9 @@ std::size_t unit_vertex(const Network& net, const ResolvedEnd& r) {
 }
 
 // The unit that reads a connection's value: its post's, or for an error into a learning rule
-// the learning connection's pre ensemble, which applies the rule before it delivers spikes.
+// the learning connection's pre ensemble. The rule reads its error at the step's end, but an
+// error loop without a synapse through the learning connection is still refused as an
+// algebraic loop (its value would be this step's output of its own learning).
 std::size_t reader_vertex(const Network& net, const ResolvedEnd& post) {
   if (post.kind != Endpoint::Kind::learning_rule) return unit_vertex(net, post);
   return unit_vertex(net, resolve(net, net.connections()[post.index].pre(), false, ""));
@@ -170,16 +177,16 @@ struct CycleFinder : boost::dfs_visitor<> {
   }
 };
 
-// A learning connection needs a name (its error's address) and a decoded pre.
-void check_learning(const Connection& conn, const ResolvedEnd& pre, const std::string& where) {
+// A learning connection needs a name (its error's address) and ends its rule can learn.
+void check_learning(const Connection& conn, const ResolvedEnd& pre, const ResolvedEnd& post,
+                    const std::string& where) {
   if (!conn.learning_rule()) return;
   if (conn.name().empty())
     throw BuildError(
         where + "a learning connection needs a name (its error arrives at '<name>.learning_rule')");
-  if (pre.kind != Endpoint::Kind::ensemble)
-    throw BuildError(where +
-                     "PES learns decoders, so pre must be an ensemble's decoded value (got '" +
-                     conn.pre().describe() + "')");
+  const LearningRule& rule = *conn.learning_rule();
+  if (const char* end = learning_ends_problem(rule, pre.kind, post.kind))
+    throw BuildError(where + learning_ends_message(rule, end, conn.pre(), conn.post()));
 }
 
 // A connection's ends resolved, and its kinds and sizes checked: pre slice -> function ->
@@ -219,7 +226,7 @@ std::size_t check_connection(const Network& net, const Connection& conn, const s
   if (pre.kind == Endpoint::Kind::learning_rule || pre.kind == Endpoint::Kind::connection)
     throw BuildError(where + "pre '" + conn.pre().describe() +
                      "' is not a value a connection can read");
-  check_learning(conn, pre, where);
+  check_learning(conn, pre, post, where);
   return mid;
 }
 

@@ -120,17 +120,45 @@ NodeModelPtr frontend_node_model(const Fields& f) {
   });
 }
 
-/// {pes: {learning_rate: 1.0e-4, pre_synapse: 0.005}}, both optional (Nengo's defaults).
-Pes read_learning_rule(const Value& v) {
-  const auto [kind, arg] = yaml::single_entry(v, {"pes"}, "learning rule");
-  Pes rule;
-  if (yaml::is_null(arg)) return rule;
-  const Fields p(arg);
-  p.check_known({"learning_rate", "pre_synapse"});
-  double rate = rule.learning_rate;
-  if (const auto x = p.get("learning_rate")) rate = yaml::read_double(*x);
-  if (const auto x = p.get("pre_synapse")) rule.pre_synapse = yaml::read_synapse(*x);
-  return p.guard([&] { return Pes::make(rate, rule.pre_synapse); });
+/// {pes: {learning_rate: 1.0e-4, pre_synapse: 0.005}},
+/// {bcm: {learning_rate: 1.0e-9, pre_synapse: 0.005, post_synapse: 0.005, theta_synapse: 1.0}}
+/// or {oja: {learning_rate: 1.0e-6, beta: 1.0, pre_synapse: 0.005, post_synapse: 0.005}}, every
+/// field optional (Nengo's defaults; an unset post_synapse is the pre_synapse).
+LearningRule read_learning_rule(const Value& v) {
+  const auto [kind, arg] = yaml::single_entry(v, {"pes", "bcm", "oja"}, "learning rule");
+  if (kind == "pes") {
+    Pes rule;
+    if (yaml::is_null(arg)) return rule;
+    const Fields p(arg);
+    p.check_known({"learning_rate", "pre_synapse"});
+    double rate = rule.learning_rate;
+    if (const auto x = p.get("learning_rate")) rate = yaml::read_double(*x);
+    if (const auto x = p.get("pre_synapse")) rule.pre_synapse = yaml::read_synapse(*x);
+    return p.guard([&] { return Pes::make(rate, rule.pre_synapse); });
+  }
+  const bool bcm = kind == "bcm";
+  const Bcm bcm_defaults;
+  const Oja oja_defaults;
+  double rate = bcm ? bcm_defaults.learning_rate : oja_defaults.learning_rate;
+  double beta = oja_defaults.beta;
+  Synapse pre = bcm_defaults.pre_synapse, theta = bcm_defaults.theta_synapse;
+  std::optional<Synapse> post;
+  if (!yaml::is_null(arg)) {
+    const Fields p(arg);
+    if (bcm) p.check_known({"learning_rate", "pre_synapse", "post_synapse", "theta_synapse"});
+    else p.check_known({"learning_rate", "beta", "pre_synapse", "post_synapse"});
+    if (const auto x = p.get("learning_rate")) rate = yaml::read_double(*x);
+    if (const auto x = p.get("pre_synapse")) pre = yaml::read_synapse(*x);
+    if (const auto x = p.get("post_synapse")) post = yaml::read_synapse(*x);
+    if (const auto x = p.get("theta_synapse")) theta = yaml::read_synapse(*x);
+    if (const auto x = p.get("beta")) beta = yaml::read_double(*x);
+    return p.guard([&]() -> LearningRule {
+      if (bcm) return Bcm::make(rate, pre, post, theta);
+      return Oja::make(rate, pre, post, beta);
+    });
+  }
+  if (bcm) return Bcm::make(rate, pre, post, theta);
+  return Oja::make(rate, pre, post, beta);
 }
 
 Probe::Attr read_attr(const Value& v) {

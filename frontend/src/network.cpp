@@ -6,6 +6,7 @@
 
 #include "nefsim/core/errors.hpp"
 #include "nefsim/core/format.hpp"
+#include "nefsim/core/overloaded.hpp"
 
 namespace nefsim::frontend {
 namespace {
@@ -314,17 +315,45 @@ Connection& Connection::delay_steps(int steps) {
   return *this;
 }
 
-Connection& Connection::learning_rule(Pes rule) {
+Connection& Connection::learning_rule(LearningRule rule) {
   const std::string obj = "connection '" + label() + "'";
-  require(pre_.kind == Endpoint::Kind::ensemble, obj, "learning_rule",
-          "PES learns decoders, so pre must be an ensemble's decoded value (got '" +
-              pre_.describe() + "')");
+  if (const char* why = learning_ends_problem(rule, pre_.kind, post_.kind))
+    throw ValidationError(obj, "learning_rule", learning_ends_message(rule, why, pre_, post_));
   try {
-    learning_rule_ = Pes::make(rule.learning_rate, rule.pre_synapse);
+    // Made again, so a rule built field by field is checked as one made by make().
+    learning_rule_ = std::visit(
+        Overloaded{
+            [](const Pes& r) -> LearningRule { return Pes::make(r.learning_rate, r.pre_synapse); },
+            [](const Bcm& r) -> LearningRule {
+              return Bcm::make(r.learning_rate, r.pre_synapse, r.post_synapse, r.theta_synapse);
+            },
+            [](const Oja& r) -> LearningRule {
+              return Oja::make(r.learning_rate, r.pre_synapse, r.post_synapse, r.beta);
+            }},
+        rule);
   } catch (const ValidationError& e) {
     throw ValidationError(obj, "learning_rule." + e.attr(), e.message());
   }
   return *this;
+}
+
+const char* learning_ends_problem(const LearningRule& rule, Endpoint::Kind pre,
+                                  Endpoint::Kind post) {
+  if (takes_error(rule))
+    return pre == Endpoint::Kind::ensemble || pre == Endpoint::Kind::neurons ? nullptr : "pre";
+  if (pre != Endpoint::Kind::neurons) return "pre";
+  if (post != Endpoint::Kind::neurons) return "post";
+  return nullptr;
+}
+
+std::string learning_ends_message(const LearningRule& rule, const std::string& end,
+                                  const Endpoint& pre, const Endpoint& post) {
+  if (takes_error(rule))
+    return "PES learns decoders, so pre must be an ensemble's decoded value or its neurons "
+           "(got '" +
+           pre.describe() + "')";
+  return rule_name(rule) + " learns neuron-to-neuron weights, so " + end +
+         " must be an ensemble's neurons (got '" + (end == "pre" ? pre : post).describe() + "')";
 }
 
 // ------------------------------------------------------------------------------------- Probe

@@ -139,7 +139,7 @@ RunReport Simulation::report_with(std::vector<ProbeData> probes) const {
                                    : (decoded ? &decoded->solve : nullptr);
     if (!solve) continue;
     r.decoders.push_back({c.label, *solve, c.sink == SinkKind::probe, backend_solves != nullptr,
-                          c.learned() ? c.learned()->rule.describe() : ""});
+                          c.learned() ? describe(c.learned()->rule) : ""});
   }
   r.gains = m.gains;
   r.probes = std::move(probes);

@@ -175,8 +175,8 @@ connections:
       error(head + "  - {name: c, pre: a, post: b, learning_rule: {pes: {learning_rate: -1}}}\n")
           .find("connections[0].learning_rule.pes.learning_rate: connection 'c': must be >= 0"),
       std::string::npos);
-  EXPECT_NE(error(head + "  - {name: c, pre: a, post: b, learning_rule: {bcm: {}}}\n")
-                .find("unknown learning rule 'bcm'"),
+  EXPECT_NE(error(head + "  - {name: c, pre: a, post: b, learning_rule: {stdp: {}}}\n")
+                .find("unknown learning rule 'stdp'"),
             std::string::npos);
   EXPECT_NE(error(head + "  - {pre: a, post: b, learning_rule: {pes: {}}}\n").find("needs a name"),
             std::string::npos);

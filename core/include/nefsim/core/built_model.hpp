@@ -89,16 +89,27 @@ struct NeuronConnection {
   std::size_t ensemble = 0;
 };
 
-/// A decoded connection whose decoders learn, with its rule's record. The learned matrix L
-/// (post slice x n) is the transform times the decoders; row r reaches sink entry rows[r]
-/// scaled by row_scale[r] (the gain of a neuron sink, else 1). The connection's `weights`
-/// hold the same initial values, for backends that only read them.
+/// A connection that learns, with its rule. The learned matrix L (rows x columns) multiplies
+/// the pre ensemble's neuron outputs: through decoders (`source` a DecodedConnection: L is the
+/// transform times the decoders, columns every neuron, PES), or straight (a NeuronConnection:
+/// L is the transform, column c fed by pre neuron columns[c], the pre slice). Row r reaches
+/// sink entry rows[r] scaled by row_scale[r] (the gain of a neuron sink, else 1); for BCM and
+/// Oja the sink is the post ensemble's neurons and rows[r] is the post neuron that row r
+/// reads. The connection's `weights` hold the same initial values, for backends that only
+/// read them.
 struct LearnedConnection {
-  DecodedConnection decoded;
-  Pes rule;
+  std::variant<DecodedConnection, NeuronConnection> source;
+  LearningRule rule;
   std::vector<std::size_t> rows;
+  std::vector<std::size_t> columns;  // the pre neuron feeding each column of L
   Eigen::VectorXd row_scale;
   Eigen::MatrixXd initial;
+
+  const DecodedConnection* decoded() const { return std::get_if<DecodedConnection>(&source); }
+  std::size_t ensemble() const {
+    const DecodedConnection* d = decoded();
+    return d ? d->ensemble : std::get<NeuronConnection>(source).ensemble;
+  }
 };
 
 /// A node's output: sliced, through `function` (empty: the identity), then the weights.
@@ -121,7 +132,8 @@ struct BuiltConnection {
   Synapse synapse;
   std::size_t delay_steps = 0;  // whole steps between emission and arrival
 
-  /// The decoders of a decoded or learned connection; nullptr for the other kinds.
+  /// The decoders of a decoded connection or of a learned one that has them; nullptr for the
+  /// other kinds.
   const DecodedConnection* decoded() const;
   const LearnedConnection* learned() const { return std::get_if<LearnedConnection>(&kind); }
   const NodeConnection* node_source() const { return std::get_if<NodeConnection>(&kind); }
@@ -131,12 +143,13 @@ struct BuiltConnection {
 
 inline const DecodedConnection* BuiltConnection::decoded() const {
   if (const auto* d = std::get_if<DecodedConnection>(&kind)) return d;
-  if (const auto* l = learned()) return &l->decoded;
+  if (const auto* l = learned()) return l->decoded();
   return nullptr;
 }
 
 inline std::optional<std::size_t> BuiltConnection::pre_ensemble() const {
   if (const auto* d = decoded()) return d->ensemble;
+  if (const auto* l = learned()) return l->ensemble();
   if (const auto* n = std::get_if<NeuronConnection>(&kind)) return n->ensemble;
   return std::nullopt;
 }
@@ -146,7 +159,8 @@ struct BuiltProbe {
   /// connection: fed by a connection into the probe (decoded values, node outputs, filtered
   /// spikes); voltage: read from the neurons; spikes: unfiltered spikes, recorded sparsely
   /// straight from the neurons that fired; weights: a learning connection's matrix L,
-  /// row-major (sample value r * n + j is post row r, pre neuron j).
+  /// row-major (sample value r * columns + j is post row r, column j: pre neuron j of a
+  /// decoded pre, entry j of the pre slice of a pre of neurons).
   enum class Kind { connection, voltage, spikes, weights } kind = Kind::connection;
   std::size_t size = 0;                   // values per sample
   std::size_t period_steps = 1;           // sample every this many steps

@@ -213,9 +213,11 @@ class Connection {
   Connection& eval_points(DistributionPtr d);
   /// Whole steps between a value leaving pre and reaching post.
   Connection& delay_steps(int steps);  // 0 to 10,000,000
-  /// Learn the decoders online with PES; the error arrives through connections whose post is
-  /// learning_rule_input(). Needs an ensemble (decoded) pre, and (checked at build) a name.
-  Connection& learning_rule(Pes rule);
+  /// Learn online (nefsim/core/learning_rule.hpp), and (checked at build) a name. PES learns
+  /// the decoders of an ensemble pre or the weights of a pre of neurons; its error arrives
+  /// through connections whose post is learning_rule_input(). BCM and Oja learn the weights of
+  /// a connection from an ensemble's neurons to an ensemble's neurons, and take no error.
+  Connection& learning_rule(LearningRule rule);
   Connection& location(SourceLocation loc) {
     loc_ = std::move(loc);
     return *this;
@@ -232,7 +234,7 @@ class Connection {
   const SolverPtr& solver() const { return solver_; }
   const DistributionPtr& eval_points() const { return eval_points_; }
   std::size_t delay_steps() const { return delay_steps_; }
-  const std::optional<Pes>& learning_rule() const { return learning_rule_; }
+  const std::optional<LearningRule>& learning_rule() const { return learning_rule_; }
   const SourceLocation& location() const { return loc_; }
   /// The post for this connection's error signal, and the probe target for its weights.
   Endpoint learning_rule_input() const { return {Endpoint::Kind::learning_rule, name_, {}}; }
@@ -250,9 +252,17 @@ class Connection {
   SolverPtr solver_;
   DistributionPtr eval_points_;
   std::size_t delay_steps_ = 0;
-  std::optional<Pes> learning_rule_;
+  std::optional<LearningRule> learning_rule_;
   SourceLocation loc_;
 };
+
+/// Which end of a connection with these end kinds cannot take `rule` ("pre" or "post"), or
+/// nullptr: PES needs an ensemble or its neurons as pre, BCM and Oja neurons at both ends.
+const char* learning_ends_problem(const LearningRule& rule, Endpoint::Kind pre,
+                                  Endpoint::Kind post);
+/// The message for learning_ends_problem's answer `end`.
+std::string learning_ends_message(const LearningRule& rule, const std::string& end,
+                                  const Endpoint& pre, const Endpoint& post);
 
 class Probe {
  public:
