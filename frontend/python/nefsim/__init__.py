@@ -35,6 +35,7 @@ if not _nefsim.blas_kernels_chosen():
         "before numpy for the same bits)", RuntimeWarning, stacklevel=2)
 from ._nefsim import (  # noqa: F401  (the package's API)
     Alpha,
+    BCM,
     BuildError,
     Choice,
     Connection,
@@ -51,6 +52,7 @@ from ._nefsim import (  # noqa: F401  (the package's API)
     Network,
     NeuronType,
     Node,
+    Oja,
     PES,
     Probe,
     Report,

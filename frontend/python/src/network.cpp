@@ -28,6 +28,16 @@ using frontend::Slice;
 
 /// An endpoint with the number of values it has where that is known, for slices such as
 /// ens[1:] and ens.neurons[-2:].
+// A nefsim.PES, BCM or Oja, or a ValidationError naming the keyword.
+LearningRule learning_rule(const py::object& v, const std::string& object) {
+  if (py::isinstance<Pes>(v)) return v.cast<Pes>();
+  if (py::isinstance<Bcm>(v)) return v.cast<Bcm>();
+  if (py::isinstance<Oja>(v)) return v.cast<Oja>();
+  throw ValidationError(
+      object, "learning_rule",
+      "expected a nefsim.PES, nefsim.BCM or nefsim.Oja, got " + std::string(py::str(py::repr(v))));
+}
+
 struct PyEndpoint {
   Endpoint e;
   std::optional<std::size_t> length;
@@ -331,14 +341,15 @@ void bind_network(py::module_& m) {
               c.eval_points(to_distribution(*v, what, "eval_points"));
             if (auto v = k.take("delay_steps"))
               c.delay_steps(static_cast<int>(count(*v, what, "delay_steps")));
-            if (auto v = k.take_as<Pes>("learning_rule", "a nefsim.PES")) c.learning_rule(*v);
+            if (auto v = k.take("learning_rule")) c.learning_rule(learning_rule(*v, what));
             k.done();
             return net.connect(a, b) = std::move(c);
           },
           py::arg("pre"), py::arg("post"), py::return_value_policy::reference_internal,
           "Connects pre to post. Keywords: name, transform (a number, array, scipy.sparse matrix "
           "or nefsim.Design), function (a callable or a named function), synapse (default "
-          "Lowpass(0.005); None: none), solver, eval_points, delay_steps, learning_rule.")
+          "Lowpass(0.005); None: none), solver, eval_points, delay_steps, learning_rule (a "
+          "nefsim.PES, BCM or Oja).")
       .def(
           "probe",
           [](Network& net, const std::string& name, const py::object& target,

@@ -1,5 +1,6 @@
-// The values a model is described with: distributions, neuron types, solvers, synapses, PES,
-// and the conversions from Python's numbers and arrays, with the library's own checks.
+// The values a model is described with: distributions, neuron types, solvers, synapses,
+// learning rules (PES, BCM, Oja), and the conversions from Python's numbers and arrays, with
+// the library's own checks.
 
 #include <map>
 
@@ -196,6 +197,42 @@ void bind_values(py::module_& m) {
       .def_readonly("learning_rate", &Pes::learning_rate)
       .def_readonly("pre_synapse", &Pes::pre_synapse)
       .def("__repr__", &Pes::describe);
+
+  // An unset post_synapse is the pre_synapse (Nengo's Default); None is no synapse.
+  const auto post_synapse = [](const py::object& v, const std::string& object) {
+    return v.is(py::ellipsis()) ? std::nullopt : std::optional<Synapse>(to_synapse(v, object));
+  };
+  py::class_<Bcm>(m, "BCM",
+                  "Bienenstock-Cooper-Munro: neuron-to-neuron weights learned from the pre and "
+                  "post activities and the post's mean (theta).")
+      .def(py::init([post_synapse](double learning_rate, const py::object& pre,
+                                   const py::object& post, const py::object& theta) {
+             return Bcm::make(learning_rate, to_synapse(pre, "bcm.pre_synapse"),
+                              post_synapse(post, "bcm.post_synapse"),
+                              to_synapse(theta, "bcm.theta_synapse"));
+           }),
+           py::arg("learning_rate") = 1e-9, py::arg("pre_synapse") = 0.005,
+           py::arg_v("post_synapse", py::ellipsis(), "pre_synapse"), py::arg("theta_synapse") = 1.0)
+      .def_readonly("learning_rate", &Bcm::learning_rate)
+      .def_readonly("pre_synapse", &Bcm::pre_synapse)
+      .def_readonly("post_synapse", &Bcm::post_synapse)
+      .def_readonly("theta_synapse", &Bcm::theta_synapse)
+      .def("__repr__", &Bcm::describe);
+  py::class_<Oja>(m, "Oja",
+                  "Oja: neuron-to-neuron weights learned Hebbian-ly, with a forgetting term "
+                  "beta * post^2 * weight.")
+      .def(py::init([post_synapse](double learning_rate, const py::object& pre,
+                                   const py::object& post, double beta) {
+             return Oja::make(learning_rate, to_synapse(pre, "oja.pre_synapse"),
+                              post_synapse(post, "oja.post_synapse"), beta);
+           }),
+           py::arg("learning_rate") = 1e-6, py::arg("pre_synapse") = 0.005,
+           py::arg_v("post_synapse", py::ellipsis(), "pre_synapse"), py::arg("beta") = 1.0)
+      .def_readonly("learning_rate", &Oja::learning_rate)
+      .def_readonly("beta", &Oja::beta)
+      .def_readonly("pre_synapse", &Oja::pre_synapse)
+      .def_readonly("post_synapse", &Oja::post_synapse)
+      .def("__repr__", &Oja::describe);
 
   py::class_<PyDesign>(m, "Design",
                        "A transform designed when the model is built, such as LQR gains on a "
