@@ -159,3 +159,37 @@ def test_rules_have_nengos_defaults():
     assert nefsim.Oja().beta == nengo.Oja().beta
     assert nefsim.BCM(pre_synapse=0.02).post_synapse == nefsim.Lowpass(0.02)
     assert nefsim.BCM(post_synapse=None).post_synapse == nefsim.BCM(pre_synapse=None).pre_synapse
+
+
+def test_bad_rules_and_ends_name_the_connection_and_field():
+    with pytest.raises(nefsim.ValidationError, match=r"bcm\.learning_rate: must be >= 0"):
+        nefsim.BCM(learning_rate=-1)
+    with pytest.raises(nefsim.ValidationError, match=r"oja\.beta: must be >= 0"):
+        nefsim.Oja(beta=-0.5)
+    net = nefsim.Network()
+    a = net.ensemble("a", 5, 1)
+    b = net.ensemble("b", 4, 1)
+    with pytest.raises(nefsim.ValidationError,
+                       match=r"connection 'a -> b.neurons'.learning_rule: BCM learns "
+                             r"neuron-to-neuron weights, so pre must be an ensemble's neurons"):
+        net.connect(a, b.neurons, learning_rule=nefsim.BCM())
+    with pytest.raises(nefsim.ValidationError, match=r"learning_rule: expected a nefsim.PES"):
+        net.connect(a.neurons, b.neurons, learning_rule="oja")
+    c = net.connect(a.neurons, b.neurons, transform=np.zeros((4, 5)), name="c",
+                    learning_rule=nefsim.Oja())
+    net.connect(net.node("s", output=1.0), c.learning_rule)
+    with pytest.raises(nefsim.BuildError, match="learns with Oja, which takes no error"):
+        nefsim.Simulator(net)
+
+
+def test_weights_probe_of_a_neuron_slice_is_post_by_slice():
+    net = nefsim.Network(seed=1)
+    a = net.ensemble("a", 8, 1)
+    b = net.ensemble("b", 6, 1)
+    c = net.connect(a.neurons[2:7], b.neurons[0:3], transform=np.full((3, 5), 0.01), name="c",
+                    learning_rule=nefsim.BCM(1e-9))
+    p = net.probe("w", c)
+    with nefsim.Simulator(net) as sim:
+        sim.run_steps(3)
+        assert sim.data[p].shape == (3, 15)
+        np.testing.assert_array_equal(sim.data[p][0], np.full(15, 0.01))
