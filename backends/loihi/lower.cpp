@@ -275,6 +275,10 @@ class Lowering {
     learning_of_.assign(m_.connections.size(), npos);
     for (std::size_t ci = 0; ci < m_.connections.size(); ++ci) {
       const BuiltConnection& c = m_.connections[ci];
+      if (c.learned_encoders)
+        throw BuildError("loihi: " + conn_name(c) +
+                         ": Voja cannot run on the chip (the chip's encoders are fixed); run it "
+                         "on the reference backend");
       const LearnedConnection* learned = c.learned();
       if (!learned) continue;
       const Pes* pes = std::get_if<Pes>(&learned->rule);

@@ -93,12 +93,28 @@ struct Learner {
                           [&](const Oja& r) {
                             alpha = r.learning_rate * dt;
                             beta = r.beta;
-                          }},
+                          },
+                          [&](const Voja&) { alpha = 0; }},  // an EncoderLearner's
                l.rule);
   }
 
   // The activities, sized for the pre ensemble (and the post's, for BCM and Oja).
   void attach(const EnsembleRun& pre_ens, const EnsembleRun* post_ens, double dt);
+};
+
+// A connection whose rule (Voja) learns its post ensemble's scaled encoders E: the ensemble
+// encodes with E (column-major, as the built ones) instead of its built encoders.
+struct EncoderLearner {
+  const LearnedEncoders* spec;
+  EnsembleRun* ens = nullptr;
+  Eigen::MatrixXd E;  // n x d
+  double alpha;       // learning_rate * dt
+  std::unique_ptr<Activity> post;
+  std::vector<const Conn*> signals;  // into the rule: the learning signal is 1 + their sum
+
+  EncoderLearner(const LearnedEncoders& l, double dt)
+      : spec(&l), alpha(l.rule.learning_rate * dt) {}
+  void attach(EnsembleRun& e, double dt);
 };
 
 struct Conn {
@@ -114,6 +130,7 @@ struct Conn {
   bool node_identity = true;
   std::vector<double> gathered, mapped;
   std::unique_ptr<Learner> learner;
+  std::unique_ptr<EncoderLearner> encoder_learner;
 
   Conn(const BuiltConnection& c, double dt)
       : built(&c),
@@ -127,6 +144,8 @@ struct Conn {
       filtered.assign(size, 0.0);
     }
     if (const LearnedConnection* l = c.learned()) learner = std::make_unique<Learner>(*l, dt);
+    if (c.learned_encoders)
+      encoder_learner = std::make_unique<EncoderLearner>(*c.learned_encoders, dt);
   }
   // The ring slots of the current step k (k % slots) and of its arrivals ((k + delay) % slots),
   // kept as cursors rather than recomputed: a division per use costs more than the delivery.
@@ -147,6 +166,7 @@ struct EnsembleRun {
   std::vector<std::uint32_t> active;
   std::size_t n_active = 0;
   std::vector<Conn*> in_value, in_current, out;
+  const double* encoders = nullptr;  // n x d, column-major: the built ones, or Voja's
   std::uint64_t spikes = 0;
   // dt / amplitude where a step may hold several spikes of a neuron, else 0
   double spikes_per_value = 0;
@@ -163,7 +183,11 @@ void Activity::clear() {
 
 void Learner::attach(const EnsembleRun& pre_ens, const EnsembleRun* post_ens, double dt) {
   const std::size_t n = pre_ens.built->n_neurons;
-  pre = std::make_unique<Activity>(pre_ens, n, pre_synapse(spec->rule), dt);
+  const Synapse pre_synapse =
+      std::visit(Overloaded{[](const Voja&) { return Synapse::none(); },  // not a Learner's
+                            [](const auto& r) { return r.pre_synapse; }},
+                 spec->rule);
+  pre = std::make_unique<Activity>(pre_ens, n, pre_synapse, dt);
   if (const Bcm* b = std::get_if<Bcm>(&spec->rule)) {
     post = std::make_unique<Activity>(*post_ens, post_ens->built->n_neurons, b->post_synapse, dt);
     theta = std::make_unique<Activity>(*post_ens, post_ens->built->n_neurons, b->theta_synapse, dt);
@@ -181,6 +205,13 @@ void Learner::attach(const EnsembleRun& pre_ens, const EnsembleRun* post_ens, do
   std::vector<std::uint32_t> next(column_start.begin(), column_start.end() - 1);
   for (std::size_t c = 0; c < cols.size(); ++c)
     column_list[next[cols[c]]++] = static_cast<std::uint32_t>(c);
+}
+
+void EncoderLearner::attach(EnsembleRun& e, double dt) {
+  ens = &e;
+  E = e.built->scaled_encoders;
+  e.encoders = E.data();
+  post = std::make_unique<Activity>(e, e.built->n_neurons, spec->rule.post_synapse, dt);
 }
 
 struct NodeRun {
@@ -213,6 +244,7 @@ class ReferenceSimulator final : public Simulator {
     for (const auto& e : model_.ensembles) {
       EnsembleRun& r = ens_.emplace_back();
       r.built = &e;
+      r.encoders = e.scaled_encoders.data();
       Rng rng(derive_seed(e.seed, "neuron_state"));
       r.group = e.neuron->make_group(e.n_neurons, model_.dt, rng);
       r.x.assign(e.dimensions, 0.0);
@@ -276,6 +308,10 @@ class ReferenceSimulator final : public Simulator {
   // Each kind of connection joins its source here, the one place that tells them apart.
   void wire(Conn& c) {
     const BuiltConnection& b = *c.built;
+    if (c.encoder_learner) {
+      c.encoder_learner->attach(ens_[c.encoder_learner->spec->ensemble], model_.dt);
+      encoder_learners_.push_back(c.encoder_learner.get());
+    }
     std::visit(Overloaded{
                    [&](const DecodedConnection& d) { ens_[d.ensemble].out.push_back(&c); },
                    [&](const NeuronConnection& n) { ens_[n.ensemble].out.push_back(&c); },
@@ -295,7 +331,11 @@ class ReferenceSimulator final : public Simulator {
       case SinkKind::neurons: ens_[b.sink_index].in_current.push_back(&c); break;
       case SinkKind::node: nodes_[b.sink_index].inputs.push_back(&c); break;
       case SinkKind::probe: break;
-      case SinkKind::learning_rule: conns_[b.sink_index].learner->errors.push_back(&c); break;
+      case SinkKind::learning_rule:
+        if (Conn& rule = conns_[b.sink_index]; rule.encoder_learner)
+          rule.encoder_learner->signals.push_back(&c);
+        else rule.learner->errors.push_back(&c);
+        break;
     }
   }
 
@@ -348,6 +388,7 @@ class ReferenceSimulator final : public Simulator {
     ++steps_;
     record_probes();
     for (Learner* l : learners_) learn(*l);
+    for (EncoderLearner* l : encoder_learners_) learn_encoders(*l);
     for (Conn& c : conns_)
       if (c.filter) c.filter->step(c.current_slot(), c.filtered.data());
     for (Conn& c : conns_) {
@@ -367,7 +408,7 @@ class ReferenceSimulator final : public Simulator {
     for (std::size_t j = 0; j < d; ++j) {
       const double xj = e.x[j];
       if (xj == 0.0) continue;
-      const double* col = b.scaled_encoders.col(static_cast<Eigen::Index>(j)).data();
+      const double* col = e.encoders + j * n;
       for (std::size_t i = 0; i < n; ++i) e.J[i] += col[i] * xj;
     }
     for (const Conn* c : e.in_current) add_into(e.J.data(), c->visible(), n);
@@ -448,6 +489,28 @@ class ReferenceSimulator final : public Simulator {
         }
       }
     }
+  }
+
+  // Nengo's SimVoja, after the step as the other rules: E += alpha s (scale p x^T - p E), with
+  // x the ensemble's input this step, p its outputs filtered up to this step and s the
+  // learning signal visible this step.
+  static void learn_encoders(EncoderLearner& l) {
+    l.post->advance();
+    double signal = 1.0;
+    for (const Conn* c : l.signals) signal += c->visible()[0];
+    const double a = l.alpha * signal;
+    if (a != 0.0) {
+      const double* p = l.post->read();
+      const double* x = l.ens->x.data();
+      const double* scale = l.spec->scale.data();
+      const std::size_t n = static_cast<std::size_t>(l.E.rows());
+      for (Eigen::Index j = 0; j < l.E.cols(); ++j) {
+        double* col = l.E.col(j).data();
+        const double xj = x[j];
+        for (std::size_t i = 0; i < n; ++i) col[i] += a * (scale[i] * (p[i] * xj) - p[i] * col[i]);
+      }
+    }
+    l.post->clear();
   }
 
   static void deliver_learned(const Learner& l, const EnsembleRun& e, double* slot) {
@@ -567,6 +630,11 @@ class ReferenceSimulator final : public Simulator {
           break;
         }
         case BuiltProbe::Kind::weights: {
+          if (const EncoderLearner* v = conns_[b.connection_index].encoder_learner.get()) {
+            for (Eigen::Index i = 0; i < v->E.rows(); ++i)  // row-major, as recorded
+              for (Eigen::Index j = 0; j < v->E.cols(); ++j) d.values.push_back(v->E(i, j));
+            break;
+          }
           const auto& L = conns_[b.connection_index].learner->L;  // row-major, as recorded
           d.values.insert(d.values.end(), L.data(), L.data() + L.size());
           break;
@@ -609,6 +677,7 @@ class ReferenceSimulator final : public Simulator {
   std::deque<NodeRun> nodes_;
   std::vector<ProbeRun> probes_;
   std::vector<Learner*> learners_;
+  std::vector<EncoderLearner*> encoder_learners_;
   std::vector<ProbeData> data_;
   std::size_t steps_ = 0;
 };

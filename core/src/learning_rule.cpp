@@ -53,6 +53,16 @@ std::string Oja::describe() const {
          ")";
 }
 
+Voja Voja::make(double learning_rate, Synapse post_synapse) {
+  require_rate("voja", "learning_rate", learning_rate);
+  return {learning_rate, post_synapse};
+}
+
+std::string Voja::describe() const {
+  return "voja(learning_rate=" + format_number(learning_rate) +
+         ", post_synapse=" + post_synapse.describe() + ")";
+}
+
 std::string describe(const LearningRule& rule) {
   return std::visit([](const auto& r) { return r.describe(); }, rule);
 }
@@ -60,12 +70,9 @@ std::string describe(const LearningRule& rule) {
 std::string rule_name(const LearningRule& rule) {
   return std::visit(Overloaded{[](const Pes&) { return std::string("PES"); },
                                [](const Bcm&) { return std::string("BCM"); },
-                               [](const Oja&) { return std::string("Oja"); }},
+                               [](const Oja&) { return std::string("Oja"); },
+                               [](const Voja&) { return std::string("Voja"); }},
                     rule);
-}
-
-const Synapse& pre_synapse(const LearningRule& rule) {
-  return std::visit([](const auto& r) -> const Synapse& { return r.pre_synapse; }, rule);
 }
 
 }  // namespace nefsim

@@ -99,15 +99,20 @@ ResolvedEnd resolve(const Network& net, const Endpoint& end, bool as_post,
     if (end.kind == Endpoint::Kind::learning_rule && !takes_error(rule))
       throw BuildError(where + "'" + end.describe() + "': connection '" + end.name +
                        "' learns with " + rule_name(rule) +
-                       ", which takes no error (only PES has an error input)");
+                       ", which takes no error (only PES and Voja have an input)");
     // The error has the learned output's size; a weights probe records post x pre neurons
     // (all of a decoded pre's, the slice of a pre of neurons).
+    // Voja's learning signal is a scalar, and its probe records the post's scaled encoders.
     r.full_size = post.indices.size();
     if (end.kind == Endpoint::Kind::connection) {
       if (!end.slice.all())
         throw BuildError(where + "a weights probe records the whole matrix; remove the slice");
-      r.full_size *= pre.kind == Endpoint::Kind::ensemble ? net.ensembles()[pre.index].n_neurons()
-                                                          : pre.indices.size();
+      if (learns_encoders(rule)) r.full_size *= net.ensembles()[post.index].n_neurons();
+      else
+        r.full_size *= pre.kind == Endpoint::Kind::ensemble ? net.ensembles()[pre.index].n_neurons()
+                                                            : pre.indices.size();
+    } else if (learns_encoders(rule)) {
+      r.full_size = 1;
     }
     found = true;
   }
@@ -187,6 +192,11 @@ void check_learning(const Connection& conn, const ResolvedEnd& pre, const Resolv
   const LearningRule& rule = *conn.learning_rule();
   if (const char* end = learning_ends_problem(rule, pre.kind, post.kind))
     throw BuildError(where + learning_ends_message(rule, end, conn.pre(), conn.post()));
+  if (learns_encoders(rule) && !conn.post().slice.all())
+    throw BuildError(where +
+                     "Voja learns all of the post ensemble's encoders; remove the post "
+                     "slice ('" +
+                     conn.post().describe() + "')");
 }
 
 // A connection's ends resolved, and its kinds and sizes checked: pre slice -> function ->

@@ -122,10 +122,21 @@ NodeModelPtr frontend_node_model(const Fields& f) {
 
 /// {pes: {learning_rate: 1.0e-4, pre_synapse: 0.005}},
 /// {bcm: {learning_rate: 1.0e-9, pre_synapse: 0.005, post_synapse: 0.005, theta_synapse: 1.0}}
-/// or {oja: {learning_rate: 1.0e-6, beta: 1.0, pre_synapse: 0.005, post_synapse: 0.005}}, every
+/// {oja: {learning_rate: 1.0e-6, beta: 1.0, pre_synapse: 0.005, post_synapse: 0.005}} or
+/// {voja: {learning_rate: 1.0e-2, post_synapse: 0.005}}, every
 /// field optional (Nengo's defaults; an unset post_synapse is the pre_synapse).
 LearningRule read_learning_rule(const Value& v) {
-  const auto [kind, arg] = yaml::single_entry(v, {"pes", "bcm", "oja"}, "learning rule");
+  const auto [kind, arg] = yaml::single_entry(v, {"pes", "bcm", "oja", "voja"}, "learning rule");
+  if (kind == "voja") {
+    Voja rule;
+    if (yaml::is_null(arg)) return rule;
+    const Fields p(arg);
+    p.check_known({"learning_rate", "post_synapse"});
+    double rate = rule.learning_rate;
+    if (const auto x = p.get("learning_rate")) rate = yaml::read_double(*x);
+    if (const auto x = p.get("post_synapse")) rule.post_synapse = yaml::read_synapse(*x);
+    return p.guard([&]() -> LearningRule { return Voja::make(rate, rule.post_synapse); });
+  }
   if (kind == "pes") {
     Pes rule;
     if (yaml::is_null(arg)) return rule;

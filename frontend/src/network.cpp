@@ -329,6 +329,9 @@ Connection& Connection::learning_rule(LearningRule rule) {
             },
             [](const Oja& r) -> LearningRule {
               return Oja::make(r.learning_rate, r.pre_synapse, r.post_synapse, r.beta);
+            },
+            [](const Voja& r) -> LearningRule {
+              return Voja::make(r.learning_rate, r.post_synapse);
             }},
         rule);
   } catch (const ValidationError& e) {
@@ -339,6 +342,7 @@ Connection& Connection::learning_rule(LearningRule rule) {
 
 const char* learning_ends_problem(const LearningRule& rule, Endpoint::Kind pre,
                                   Endpoint::Kind post) {
+  if (learns_encoders(rule)) return post == Endpoint::Kind::ensemble ? nullptr : "post";
   if (takes_error(rule))
     return pre == Endpoint::Kind::ensemble || pre == Endpoint::Kind::neurons ? nullptr : "pre";
   if (pre != Endpoint::Kind::neurons) return "pre";
@@ -348,6 +352,9 @@ const char* learning_ends_problem(const LearningRule& rule, Endpoint::Kind pre,
 
 std::string learning_ends_message(const LearningRule& rule, const std::string& end,
                                   const Endpoint& pre, const Endpoint& post) {
+  if (learns_encoders(rule))
+    return "Voja learns the post ensemble's encoders, so post must be an ensemble (got '" +
+           post.describe() + "')";
   if (takes_error(rule))
     return "PES learns decoders, so pre must be an ensemble's decoded value or its neurons "
            "(got '" +

@@ -44,9 +44,15 @@ std::vector<ProbeInfo> probe_info(const BuiltModel& m) {
         names.labels, names.units, "",     std::nullopt};
     if (p.kind == BuiltProbe::Kind::spikes || p.kind == BuiltProbe::Kind::voltage)
       info.ensemble = m.ensembles[p.ensemble_index].name;
-    if (p.kind == BuiltProbe::Kind::weights) {  // L, row-major: [rows, pre neurons]
-      const Eigen::MatrixXd& L = m.connections[p.connection_index].learned()->initial;
-      info.shape = {static_cast<std::size_t>(L.rows()), static_cast<std::size_t>(L.cols())};
+    if (p.kind == BuiltProbe::Kind::weights) {  // L, row-major: [rows, columns]
+      const BuiltConnection& c = m.connections[p.connection_index];
+      if (c.learned_encoders) {  // the post's scaled encoders: [neurons, dimensions]
+        const BuiltEnsemble& e = m.ensembles[c.learned_encoders->ensemble];
+        info.shape = {e.n_neurons, e.dimensions};
+      } else {
+        const Eigen::MatrixXd& L = c.learned()->initial;
+        info.shape = {static_cast<std::size_t>(L.rows()), static_cast<std::size_t>(L.cols())};
+      }
     }
     out.push_back(std::move(info));
   }

@@ -139,7 +139,9 @@ RunReport Simulation::report_with(std::vector<ProbeData> probes) const {
                                    : (decoded ? &decoded->solve : nullptr);
     if (!solve) continue;
     r.decoders.push_back({c.label, *solve, c.sink == SinkKind::probe, backend_solves != nullptr,
-                          c.learned() ? describe(c.learned()->rule) : ""});
+                          c.learned()          ? describe(c.learned()->rule)
+                          : c.learned_encoders ? c.learned_encoders->rule.describe()
+                                               : ""});
   }
   r.gains = m.gains;
   r.probes = std::move(probes);

@@ -193,3 +193,51 @@ def test_weights_probe_of_a_neuron_slice_is_post_by_slice():
         sim.run_steps(3)
         assert sim.data[p].shape == (3, 15)
         np.testing.assert_array_equal(sim.data[p][0], np.full(15, 0.01))
+
+
+def voja_input(t):
+    return [0.6 * np.sin(2 * np.pi * 3 * t), 0.5 * np.cos(2 * np.pi * 2 * t)]
+
+
+@pytest.mark.parametrize("tau,signal", [(0.005, False), (None, True), (0.02, True)])
+def test_voja_is_nengos(tau, signal):
+    def learning_signal(t):
+        return [np.sin(2 * np.pi * 4 * t) - 0.5]
+
+    with nengo.Network(seed=0) as net:
+        x = nengo.Node(voja_input)
+        b = nengo.Ensemble(5, 2, radius=1.5, neuron_type=nengo.LIFRate(), encoders=B[0],
+                           gain=B[1], bias=B[2])
+        c = nengo.Connection(x, b, learning_rule_type=nengo.Voja(2e-3, post_synapse=synapse(tau)))
+        if signal:
+            nengo.Connection(nengo.Node(learning_signal), c.learning_rule, synapse=None)
+        p = nengo.Probe(c.learning_rule, "scaled_encoders")
+    with nengo.Simulator(net, dt=DT, progress_bar=False) as sim:
+        sim.run_steps(STEPS)
+    theirs = sim.data[p]
+
+    ours_net = nefsim.Network(seed=0)
+    x = ours_net.node("x", output=voja_input)
+    b = ours_net.ensemble("b", 5, 2, radius=1.5, neuron=nefsim.NeuronType("lif_rate"),
+                          encoders=B[0], gain=B[1], bias=B[2])
+    c = ours_net.connect(x, b, name="c", learning_rule=nefsim.Voja(2e-3, post_synapse=tau))
+    if signal:
+        ours_net.connect(ours_net.node("s", output=learning_signal), c.learning_rule,
+                         synapse=None)
+    q = ours_net.probe("e", c)
+    with nefsim.Simulator(ours_net, dt=DT) as ours:
+        ours.run_steps(STEPS)
+        assert_same(ours.data[q], theirs)
+    assert theirs.shape == (STEPS, 5, 2)
+
+
+def test_voja_defaults_and_ends():
+    assert nefsim.Voja().learning_rate == nengo.Voja().learning_rate
+    assert nefsim.Voja().post_synapse.tau == nengo.Voja().post_synapse.tau
+    net = nefsim.Network()
+    a = net.ensemble("a", 5, 1)
+    b = net.ensemble("b", 4, 1)
+    with pytest.raises(nefsim.ValidationError,
+                       match=r"Voja learns the post ensemble's encoders, so post must be an "
+                             r"ensemble \(got 'b.neurons'\)"):
+        net.connect(a, b.neurons, learning_rule=nefsim.Voja())

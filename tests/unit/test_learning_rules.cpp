@@ -290,8 +290,8 @@ connections:
             std::string::npos);
   EXPECT_NE(error(head + "  - {name: c, pre: a.neurons, post: b.neurons, learning_rule: {oja: "
                          "{}}}\n  - {pre: stim, post: c.learning_rule}\n")
-                .find("connection 'c' learns with Oja, which takes no error (only PES has an "
-                      "error input)"),
+                .find("connection 'c' learns with Oja, which takes no error (only PES and "
+                      "Voja have an input)"),
             std::string::npos);
   EXPECT_NE(error(head + "  - {name: c, pre: a.neurons, post: b.neurons, learning_rule: {stdp: "
                          "{}}}\n")
@@ -340,6 +340,113 @@ TEST(LearningRules, TheLoihiBackendRefusesWhatItCannotMap) {
             std::string::npos);
 }
 
+// Voja: the post's scaled encoders E against Nengo's SimVoja transcribed over the recorded
+// outputs; the ensemble's input x is a node's value straight (no synapse), known exactly.
+std::string voja_model(const std::string& rule, const std::string& signal) {
+  std::string text = R"(
+dt: 0.001
+nodes:
+  - {name: x, output: [0.6, -0.3]}
+  - {name: s, output: )" +
+                     signal + R"(}
+ensembles:
+  - {name: b, n_neurons: 5, dimensions: 2, radius: 1.5, neuron: {type: lif_rate}}
+connections:
+  - {name: c, pre: x, post: b, synapse: null, learning_rule: )" +
+                     rule + R"(}
+  - {pre: s, post: c.learning_rule, synapse: null}
+probes:
+  - {name: e, target: c}
+  - {name: out, target: b.neurons}
+)";
+  return text;
+}
+
+TEST(Voja, FollowsNengosStep) {
+  for (const auto& [signal, s] : {std::pair<std::string, double>{"0.0", 1.0}, {"-0.4", 0.6}}) {
+    SCOPED_TRACE(signal);
+    const test::ModelRun r =
+        run(voja_model("{voja: {learning_rate: 2.0e-3, post_synapse: 0.01}}", signal));
+    const BuiltEnsemble& b = r.model.ensembles[0];
+    const ProbeData& e = test::probe_named(*r.sim, "e");
+    const ProbeData& out = test::probe_named(*r.sim, "out");
+    ASSERT_EQ(e.size, 10u);
+    Eigen::MatrixXd E = b.scaled_encoders;
+    Filtered p(0.01, 5);
+    const double x[2] = {0.6, -0.3}, alpha = 2e-3 * kDt;
+    double moved = 0;
+    for (std::size_t k = 0; k < kSteps; ++k) {
+      for (Eigen::Index i = 0; i < 5; ++i)
+        for (Eigen::Index j = 0; j < 2; ++j) {
+          const double got = e.at(k, static_cast<std::size_t>(i * 2 + j));
+          ASSERT_NEAR(got, E(i, j), 1e-12 + 1e-9 * std::abs(E(i, j)))
+              << "step " << k + 1 << ", neuron " << i << ", dim " << j;
+          moved = std::max(moved, std::abs(got - b.scaled_encoders(i, j)));
+        }
+      p.input(row_of(out, k));
+      for (Eigen::Index i = 0; i < 5; ++i)
+        for (Eigen::Index j = 0; j < 2; ++j) {
+          const double pi = p.value()[static_cast<std::size_t>(i)];
+          E(i, j) += alpha * s * (b.gain[i] / 1.5 * pi * x[j] - pi * E(i, j));
+        }
+    }
+    EXPECT_GT(moved, 1e-3);
+  }
+  // A learning signal of -1 turns learning off: the encoders stay the built ones.
+  const test::ModelRun off = run(voja_model("{voja: {}}", "-1.0"));
+  const ProbeData& e = test::probe_named(*off.sim, "e");
+  for (std::size_t j = 0; j < 10; ++j)
+    EXPECT_EQ(e.at(kSteps - 1, j),
+              off.model.ensembles[0].scaled_encoders(static_cast<Eigen::Index>(j / 2),
+                                                     static_cast<Eigen::Index>(j % 2)));
+}
+
+TEST(Voja, BadInputNamesTheConnection) {
+  const auto error = [](const std::string& text) {
+    return error_of([&] {
+      const ModelFile f = parse_model_text(text, "m.yaml");
+      build(f.network, {0.001});
+    });
+  };
+  const std::string head = R"(
+nodes:
+  - {name: stim, output: [1.0, 0.0]}
+ensembles:
+  - {name: b, n_neurons: 10, dimensions: 2}
+connections:
+)";
+  EXPECT_NE(error(head + "  - {name: c, pre: stim, post: b.neurons, transform: [[1, 0]], "
+                         "learning_rule: {voja: {}}}\n")
+                .find("connections[0].learning_rule: connection 'c': Voja learns the post "
+                      "ensemble's encoders, so post must be an ensemble (got 'b.neurons')"),
+            std::string::npos);
+  EXPECT_NE(error(head + "  - {name: c, pre: stim, post: \"b[0]\", transform: [[1, 0]], "
+                         "learning_rule: {voja: {}}}\n")
+                .find("connection 'c': Voja learns all of the post ensemble's encoders; remove "
+                      "the post slice ('b[0]')"),
+            std::string::npos);
+  EXPECT_NE(error(head + "  - {name: c, pre: stim, post: b, learning_rule: {voja: "
+                         "{learning_rate: -1}}}\n")
+                .find("connections[0].learning_rule.voja.learning_rate: connection 'c': must be"),
+            std::string::npos);
+  EXPECT_NE(error(head + "  - {name: c, pre: stim, post: b, learning_rule: {voja: {}}}\n"
+                         "  - {name: d, pre: stim, post: b, learning_rule: {voja: {}}}\n")
+                .find("connection 'd': ensemble 'b' already learns its encoders by Voja on "
+                      "connection 'c'"),
+            std::string::npos);
+  EXPECT_NE(error(head + "  - {name: c, pre: stim, post: b, learning_rule: {voja: {}}}\n"
+                         "  - {pre: stim, post: c.learning_rule}\n")
+                .find("dimension mismatch"),
+            std::string::npos);
+  const ModelFile f = parse_model_text(
+      head + "  - {name: c, pre: stim, post: b, learning_rule: {voja: {}}}\n", "m.yaml");
+  const BuiltModel model = build(f.network, {0.001});
+  EXPECT_NE(error_of([&] {
+              backend("loihi").compile(model);
+            }).find("loihi: connection 'c': Voja cannot run on the chip"),
+            std::string::npos);
+}
+
 // Learning steps allocate nothing: a run's allocations (probe storage and its checks) do not
 // grow with its steps.
 TEST(LearningRules, StepsAllocateNothing) {
@@ -357,16 +464,17 @@ TEST(LearningRules, StepsAllocateNothing) {
     sim->run_steps(500);
     EXPECT_EQ(test::allocations() - before - ten, ten);
   }
-  std::string text = pes_model("{pes: {}}");
-  text = text.substr(0, text.find("probes:"));
-  const BuiltModel model = build(parse_model_text(text, "m.yaml").network, {0.001});
-  auto sim = backend("reference").compile(model);
-  sim->run_steps(5);
-  const long before = test::allocations();
-  sim->run_steps(10);
-  const long ten = test::allocations() - before;
-  sim->run_steps(500);
-  EXPECT_EQ(test::allocations() - before - ten, ten);
+  for (std::string text : {pes_model("{pes: {}}"), voja_model("{voja: {}}", "0.5")}) {
+    text = text.substr(0, text.find("probes:"));
+    const BuiltModel model = build(parse_model_text(text, "m.yaml").network, {0.001});
+    auto sim = backend("reference").compile(model);
+    sim->run_steps(5);
+    const long before = test::allocations();
+    sim->run_steps(10);
+    const long ten = test::allocations() - before;
+    sim->run_steps(500);
+    EXPECT_EQ(test::allocations() - before - ten, ten);
+  }
 }
 
 }  // namespace

@@ -63,6 +63,7 @@ from ._nefsim import (  # noqa: F401  (the package's API)
     Uniform,
     UniformHypersphere,
     ValidationError,
+    Voja,
     blas_kernels,
     blas_kernels_chosen,
     function_names,

@@ -28,14 +28,15 @@ using frontend::Slice;
 
 /// An endpoint with the number of values it has where that is known, for slices such as
 /// ens[1:] and ens.neurons[-2:].
-// A nefsim.PES, BCM or Oja, or a ValidationError naming the keyword.
+// A nefsim.PES, BCM, Oja or Voja, or a ValidationError naming the keyword.
 LearningRule learning_rule(const py::object& v, const std::string& object) {
   if (py::isinstance<Pes>(v)) return v.cast<Pes>();
   if (py::isinstance<Bcm>(v)) return v.cast<Bcm>();
   if (py::isinstance<Oja>(v)) return v.cast<Oja>();
-  throw ValidationError(
-      object, "learning_rule",
-      "expected a nefsim.PES, nefsim.BCM or nefsim.Oja, got " + std::string(py::str(py::repr(v))));
+  if (py::isinstance<Voja>(v)) return v.cast<Voja>();
+  throw ValidationError(object, "learning_rule",
+                        "expected a nefsim.PES, nefsim.BCM, nefsim.Oja or nefsim.Voja, got " +
+                            std::string(py::str(py::repr(v))));
 }
 
 struct PyEndpoint {
@@ -349,7 +350,7 @@ void bind_network(py::module_& m) {
           "Connects pre to post. Keywords: name, transform (a number, array, scipy.sparse matrix "
           "or nefsim.Design), function (a callable or a named function), synapse (default "
           "Lowpass(0.005); None: none), solver, eval_points, delay_steps, learning_rule (a "
-          "nefsim.PES, BCM or Oja).")
+          "nefsim.PES, BCM, Oja or Voja).")
       .def(
           "probe",
           [](Network& net, const std::string& name, const py::object& target,

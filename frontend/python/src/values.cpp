@@ -1,5 +1,5 @@
 // The values a model is described with: distributions, neuron types, solvers, synapses,
-// learning rules (PES, BCM, Oja), and the conversions from Python's numbers and arrays, with
+// learning rules (PES, BCM, Oja, Voja), and the conversions from Python's numbers and arrays, with
 // the library's own checks.
 
 #include <map>
@@ -233,6 +233,16 @@ void bind_values(py::module_& m) {
       .def_readonly("pre_synapse", &Oja::pre_synapse)
       .def_readonly("post_synapse", &Oja::post_synapse)
       .def("__repr__", &Oja::describe);
+  py::class_<Voja>(m, "Voja",
+                   "Vector Oja: the post ensemble's encoders learn to follow its input "
+                   "(connection.learning_rule takes a scalar learning signal, 0 normal, -1 off).")
+      .def(py::init([](double learning_rate, const py::object& post) {
+             return Voja::make(learning_rate, to_synapse(post, "voja.post_synapse"));
+           }),
+           py::arg("learning_rate") = 1e-2, py::arg("post_synapse") = 0.005)
+      .def_readonly("learning_rate", &Voja::learning_rate)
+      .def_readonly("post_synapse", &Voja::post_synapse)
+      .def("__repr__", &Voja::describe);
 
   py::class_<PyDesign>(m, "Design",
                        "A transform designed when the model is built, such as LQR gains on a "

@@ -51,7 +51,7 @@ void build_connections(BuildContext& ctx) {
         conn.solver(),
         derive_seed(net.seed(), "connection/" + conn.label() + "/eval_points")};
     connection_unit(pre.kind)(request, ctx, bc);
-    add_learning(conn, request, bc);
+    add_learning(conn, request, ctx, bc);
     ctx.model.connections.push_back(std::move(bc));
   }
 }

@@ -42,6 +42,7 @@ void build_from_node(const ConnectionRequest& r, BuildContext& ctx, BuiltConnect
 ConnectionUnit connection_unit(Endpoint::Kind pre);
 
 /// Makes the decoded connection `bc` learn by its rule (learning.cpp's table).
-void add_learning(const Connection& conn, const ConnectionRequest& r, BuiltConnection& bc);
+void add_learning(const Connection& conn, const ConnectionRequest& r, BuildContext& ctx,
+                  BuiltConnection& bc);
 
 }  // namespace nefsim::frontend::builder

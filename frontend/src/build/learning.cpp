@@ -2,7 +2,8 @@
 // a decoded connection (an ensemble pre) or a neuron one (a pre of neurons); here it becomes a
 // LearnedConnection with the matrix L the rule changes: the transform times the decoders, or
 // the transform itself (post slice x pre slice). Every rule shares the record; the graph check
-// has refused ends a rule cannot learn (BCM and Oja need neurons at both ends).
+// has refused ends a rule cannot learn (BCM and Oja need neurons at both ends). Voja instead
+// learns the post ensemble's encoders: the connection keeps its kind and records that.
 
 #include "build/connection_units.hpp"
 #include "nefsim/core/errors.hpp"
@@ -10,8 +11,21 @@
 
 namespace nefsim::frontend::builder {
 
-void add_learning(const Connection& conn, const ConnectionRequest& r, BuiltConnection& bc) {
+void add_learning(const Connection& conn, const ConnectionRequest& r, BuildContext& ctx,
+                  BuiltConnection& bc) {
   if (!conn.learning_rule()) return;
+  if (const Voja* voja = std::get_if<Voja>(&*conn.learning_rule())) {
+    // The connection stays as built; its post's encoders learn (one rule per ensemble).
+    const std::size_t e = r.sink.index;
+    for (const BuiltConnection& other : ctx.model.connections)
+      if (other.learned_encoders && other.learned_encoders->ensemble == e)
+        throw BuildError(r.where + "ensemble '" + ctx.model.ensembles[e].name +
+                         "' already learns its encoders by Voja on connection '" + other.label +
+                         "'; one Voja connection per ensemble");
+    const BuiltEnsemble& post = ctx.model.ensembles[e];
+    bc.learned_encoders = LearnedEncoders{e, *voja, post.gain / post.radius};
+    return;
+  }
   const std::size_t rows = r.sink.rows.size();
   Eigen::VectorXd scale = Eigen::VectorXd::Ones(static_cast<Eigen::Index>(rows));
   for (std::size_t k = 0; r.sink.gain && k < rows; ++k)

@@ -112,6 +112,15 @@ struct LearnedConnection {
   }
 };
 
+/// A connection whose rule (Voja) learns its post ensemble's scaled encoders, which the
+/// ensemble then encodes its input with: E starts as the ensemble's scaled_encoders, and
+/// scale[i] = gain[i] / radius.
+struct LearnedEncoders {
+  std::size_t ensemble = 0;
+  Voja rule;
+  Eigen::VectorXd scale;
+};
+
 /// A node's output: sliced, through `function` (empty: the identity), then the weights.
 struct NodeConnection {
   std::size_t node = 0;
@@ -131,6 +140,8 @@ struct BuiltConnection {
   Eigen::SparseMatrix<double> weights;
   Synapse synapse;
   std::size_t delay_steps = 0;  // whole steps between emission and arrival
+  /// Set when the connection's rule learns the post's encoders (its kind is then unchanged).
+  std::optional<LearnedEncoders> learned_encoders;
 
   /// The decoders of a decoded connection or of a learned one that has them; nullptr for the
   /// other kinds.
@@ -160,7 +171,8 @@ struct BuiltProbe {
   /// spikes); voltage: read from the neurons; spikes: unfiltered spikes, recorded sparsely
   /// straight from the neurons that fired; weights: a learning connection's matrix L,
   /// row-major (sample value r * columns + j is post row r, column j: pre neuron j of a
-  /// decoded pre, entry j of the pre slice of a pre of neurons).
+  /// decoded pre, entry j of the pre slice of a pre of neurons), or for a connection that
+  /// learns encoders the post's scaled encoders, row-major (value i * d + j: neuron i, dim j).
   enum class Kind { connection, voltage, spikes, weights } kind = Kind::connection;
   std::size_t size = 0;                   // values per sample
   std::size_t period_steps = 1;           // sample every this many steps

@@ -22,6 +22,13 @@
 //   BCM: delta W = learning_rate * dt * (p * (p - theta)) (x) a, theta the post outputs
 //        filtered by theta_synapse (an estimate of their mean);
 //   Oja: delta W = learning_rate * dt * (p (x) a - beta * p^2 * W), row by row.
+//
+// Voja (vector Oja, SimVoja) learns the scaled encoders E (n x d: encoders * gain / radius) of
+// the connection's post ensemble, from the ensemble's input x (the sum of every connection into
+// it, as it encodes it this step) and its neurons' outputs p filtered by post_synapse:
+//   delta E = learning_rate * dt * s * (scale * (p (x) x) - p * E),  row i scaled by p_i,
+// where scale_i = gain_i / radius and s = 1 plus the sum of the connections into the rule's
+// '<name>.learning_rule' input (a scalar: 0 is normal learning, -1 none).
 
 #include <optional>
 #include <string>
@@ -69,16 +76,30 @@ struct Oja {
   std::string describe() const;
 };
 
+struct Voja {
+  double learning_rate = 1e-2;  // Nengo's defaults
+  Synapse post_synapse = Synapse::lowpass(0.005);
+
+  /// Throws ValidationError("voja", ...) unless learning_rate is finite and >= 0.
+  static Voja make(double learning_rate, Synapse post_synapse);
+  /// "voja(learning_rate=0.01, post_synapse=Lowpass(0.005))".
+  std::string describe() const;
+};
+
 /// A connection's learning rule.
-using LearningRule = std::variant<Pes, Bcm, Oja>;
+using LearningRule = std::variant<Pes, Bcm, Oja, Voja>;
 
 /// The rule's describe().
 std::string describe(const LearningRule& rule);
-/// "PES", "BCM", "Oja": for messages.
+/// "PES", "BCM", "Oja", "Voja": for messages.
 std::string rule_name(const LearningRule& rule);
-/// Whether the rule takes an error (a connection into '<name>.learning_rule'): PES.
-inline bool takes_error(const LearningRule& rule) { return std::holds_alternative<Pes>(rule); }
-/// The rule's pre_synapse.
-const Synapse& pre_synapse(const LearningRule& rule);
+/// Whether the rule takes an input (connections into '<name>.learning_rule'): PES its error,
+/// Voja its learning signal.
+inline bool takes_error(const LearningRule& rule) {
+  return std::holds_alternative<Pes>(rule) || std::holds_alternative<Voja>(rule);
+}
+/// Whether the rule learns the post ensemble's encoders (Voja) rather than the connection's
+/// matrix.
+inline bool learns_encoders(const LearningRule& rule) { return std::holds_alternative<Voja>(rule); }
 
 }  // namespace nefsim

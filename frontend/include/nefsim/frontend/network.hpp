@@ -216,7 +216,9 @@ class Connection {
   /// Learn online (nefsim/core/learning_rule.hpp), and (checked at build) a name. PES learns
   /// the decoders of an ensemble pre or the weights of a pre of neurons; its error arrives
   /// through connections whose post is learning_rule_input(). BCM and Oja learn the weights of
-  /// a connection from an ensemble's neurons to an ensemble's neurons, and take no error.
+  /// a connection from an ensemble's neurons to an ensemble's neurons, and take no error. Voja
+  /// learns the post ensemble's encoders; its learning signal arrives at
+  /// learning_rule_input().
   Connection& learning_rule(LearningRule rule);
   Connection& location(SourceLocation loc) {
     loc_ = std::move(loc);
@@ -257,7 +259,8 @@ class Connection {
 };
 
 /// Which end of a connection with these end kinds cannot take `rule` ("pre" or "post"), or
-/// nullptr: PES needs an ensemble or its neurons as pre, BCM and Oja neurons at both ends.
+/// nullptr: PES needs an ensemble or its neurons as pre, BCM and Oja neurons at both ends,
+/// Voja an ensemble as post.
 const char* learning_ends_problem(const LearningRule& rule, Endpoint::Kind pre,
                                   Endpoint::Kind post);
 /// The message for learning_ends_problem's answer `end`.
