@@ -37,29 +37,84 @@ struct FanOut {
 struct EnsembleRun;
 struct Conn;
 
-// A connection that learns with PES: its matrix L (learned rows x n), the pre neurons'
-// outputs filtered by the rule's pre synapse, and the error connections into it. L is
-// row-major: the update, which touches every weight every step, runs along contiguous rows
-// and vectorizes; a spike reads one weight per row (few rows: the post's dimensions).
+// One ensemble's neuron outputs as a learning rule reads them: through the rule's synapse, up
+// to and including this step's outputs (Nengo builds a rule's synapses in "set" mode, so its
+// rules read the filter's output of the same step), or without one this step's outputs. The
+// step's outputs are scattered densely for the filter and cleared again, so the cost is the
+// filter's n plus the spikes.
+struct Activity {
+  const EnsembleRun* ens = nullptr;
+  std::unique_ptr<FilterState> filter;  // null: no synapse
+  std::vector<double> outputs, filtered;
+
+  Activity(const EnsembleRun& e, std::size_t n, const Synapse& synapse, double dt)
+      : ens(&e), outputs(n, 0.0) {
+    if (synapse.is_none()) return;
+    filter = std::make_unique<FilterState>(discretize(synapse, dt), n);
+    filtered.assign(n, 0.0);
+  }
+  const double* read() const { return filter ? filtered.data() : outputs.data(); }
+  void advance();  // takes in this step's outputs
+  void clear();    // once read
+};
+
+// A connection that learns: its matrix L (rows x columns), the activities its rule reads (the
+// pre's, and for BCM and Oja the post's and theta), and for PES the error connections into it.
+// L is row-major: the update, which touches every weight every step, runs along contiguous
+// rows and vectorizes; a spike reads one weight per row.
 struct Learner {
+  enum class Rule { pes, bcm, oja };
   const LearnedConnection* spec;
+  Rule rule;
   Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> L;
-  double alpha;  // -learning_rate * dt / n
-  const EnsembleRun* pre = nullptr;
-  FilterState activity_filter;
-  std::vector<double> spikes, activity;  // this step's pre outputs (dense), and filtered
+  double alpha;  // PES: -learning_rate * dt / columns; BCM, Oja: learning_rate * dt
+  double beta = 0;
+  std::unique_ptr<Activity> pre, post, theta;
+  // The pre activities by column (a copy when the columns are a slice of the neurons), and the
+  // columns each pre neuron feeds: column_list[column_start[i] .. column_start[i+1]).
+  bool identity_columns = true;
+  std::vector<double> pre_columns;
+  std::vector<std::uint32_t> column_start, column_list;
   std::vector<const Conn*> errors;
   std::vector<double> error;
 
   Learner(const LearnedConnection& l, double dt)
       : spec(&l),
+        rule(std::holds_alternative<Pes>(l.rule)   ? Rule::pes
+             : std::holds_alternative<Bcm>(l.rule) ? Rule::bcm
+                                                   : Rule::oja),
         L(l.initial),
-        alpha(-l.rule.learning_rate * dt / static_cast<double>(l.initial.cols())),
-        activity_filter(discretize(l.rule.pre_synapse, dt),
-                        static_cast<std::size_t>(l.initial.cols())),
-        spikes(static_cast<std::size_t>(l.initial.cols()), 0.0),
-        activity(spikes.size(), 0.0),
-        error(static_cast<std::size_t>(l.initial.rows()), 0.0) {}
+        error(static_cast<std::size_t>(l.initial.rows()), 0.0) {
+    std::visit(Overloaded{[&](const Pes& r) {
+                            alpha = -r.learning_rate * dt /
+                                    static_cast<double>(std::max<Eigen::Index>(1, L.cols()));
+                          },
+                          [&](const Bcm& r) { alpha = r.learning_rate * dt; },
+                          [&](const Oja& r) {
+                            alpha = r.learning_rate * dt;
+                            beta = r.beta;
+                          },
+                          [&](const Voja&) { alpha = 0; }},  // an EncoderLearner's
+               l.rule);
+  }
+
+  // The activities, sized for the pre ensemble (and the post's, for BCM and Oja).
+  void attach(const EnsembleRun& pre_ens, const EnsembleRun* post_ens, double dt);
+};
+
+// A connection whose rule (Voja) learns its post ensemble's scaled encoders E: the ensemble
+// encodes with E (column-major, as the built ones) instead of its built encoders.
+struct EncoderLearner {
+  const LearnedEncoders* spec;
+  EnsembleRun* ens = nullptr;
+  Eigen::MatrixXd E;  // n x d
+  double alpha;       // learning_rate * dt
+  std::unique_ptr<Activity> post;
+  std::vector<const Conn*> signals;  // into the rule: the learning signal is 1 + their sum
+
+  EncoderLearner(const LearnedEncoders& l, double dt)
+      : spec(&l), alpha(l.rule.learning_rate * dt) {}
+  void attach(EnsembleRun& e, double dt);
 };
 
 struct Conn {
@@ -75,6 +130,7 @@ struct Conn {
   bool node_identity = true;
   std::vector<double> gathered, mapped;
   std::unique_ptr<Learner> learner;
+  std::unique_ptr<EncoderLearner> encoder_learner;
 
   Conn(const BuiltConnection& c, double dt)
       : built(&c),
@@ -88,6 +144,8 @@ struct Conn {
       filtered.assign(size, 0.0);
     }
     if (const LearnedConnection* l = c.learned()) learner = std::make_unique<Learner>(*l, dt);
+    if (c.learned_encoders)
+      encoder_learner = std::make_unique<EncoderLearner>(*c.learned_encoders, dt);
   }
   // The ring slots of the current step k (k % slots) and of its arrivals ((k + delay) % slots),
   // kept as cursors rather than recomputed: a division per use costs more than the delivery.
@@ -108,10 +166,53 @@ struct EnsembleRun {
   std::vector<std::uint32_t> active;
   std::size_t n_active = 0;
   std::vector<Conn*> in_value, in_current, out;
+  const double* encoders = nullptr;  // n x d, column-major: the built ones, or Voja's
   std::uint64_t spikes = 0;
   // dt / amplitude where a step may hold several spikes of a neuron, else 0
   double spikes_per_value = 0;
 };
+
+void Activity::advance() {
+  for (std::size_t a = 0; a < ens->n_active; ++a) outputs[ens->active[a]] = ens->value[a];
+  if (filter) filter->step(outputs.data(), filtered.data());
+}
+
+void Activity::clear() {
+  for (std::size_t a = 0; a < ens->n_active; ++a) outputs[ens->active[a]] = 0.0;
+}
+
+void Learner::attach(const EnsembleRun& pre_ens, const EnsembleRun* post_ens, double dt) {
+  const std::size_t n = pre_ens.built->n_neurons;
+  const Synapse pre_synapse =
+      std::visit(Overloaded{[](const Voja&) { return Synapse::none(); },  // not a Learner's
+                            [](const auto& r) { return r.pre_synapse; }},
+                 spec->rule);
+  pre = std::make_unique<Activity>(pre_ens, n, pre_synapse, dt);
+  if (const Bcm* b = std::get_if<Bcm>(&spec->rule)) {
+    post = std::make_unique<Activity>(*post_ens, post_ens->built->n_neurons, b->post_synapse, dt);
+    theta = std::make_unique<Activity>(*post_ens, post_ens->built->n_neurons, b->theta_synapse, dt);
+  } else if (const Oja* o = std::get_if<Oja>(&spec->rule)) {
+    post = std::make_unique<Activity>(*post_ens, post_ens->built->n_neurons, o->post_synapse, dt);
+  }
+  const auto& cols = spec->columns;
+  identity_columns = cols.size() == n;
+  for (std::size_t c = 0; identity_columns && c < cols.size(); ++c) identity_columns = cols[c] == c;
+  pre_columns.assign(cols.size(), 0.0);
+  column_start.assign(n + 1, 0);
+  for (std::size_t i : cols) ++column_start[i + 1];
+  for (std::size_t i = 0; i < n; ++i) column_start[i + 1] += column_start[i];
+  column_list.assign(cols.size(), 0);
+  std::vector<std::uint32_t> next(column_start.begin(), column_start.end() - 1);
+  for (std::size_t c = 0; c < cols.size(); ++c)
+    column_list[next[cols[c]]++] = static_cast<std::uint32_t>(c);
+}
+
+void EncoderLearner::attach(EnsembleRun& e, double dt) {
+  ens = &e;
+  E = e.built->scaled_encoders;
+  e.encoders = E.data();
+  post = std::make_unique<Activity>(e, e.built->n_neurons, spec->rule.post_synapse, dt);
+}
 
 struct NodeRun {
   const BuiltNode* built;
@@ -143,6 +244,7 @@ class ReferenceSimulator final : public Simulator {
     for (const auto& e : model_.ensembles) {
       EnsembleRun& r = ens_.emplace_back();
       r.built = &e;
+      r.encoders = e.scaled_encoders.data();
       Rng rng(derive_seed(e.seed, "neuron_state"));
       r.group = e.neuron->make_group(e.n_neurons, model_.dt, rng, e.initial_state);
       r.x.assign(e.dimensions, 0.0);
@@ -206,12 +308,19 @@ class ReferenceSimulator final : public Simulator {
   // Each kind of connection joins its source here, the one place that tells them apart.
   void wire(Conn& c) {
     const BuiltConnection& b = *c.built;
+    if (c.encoder_learner) {
+      c.encoder_learner->attach(ens_[c.encoder_learner->spec->ensemble], model_.dt);
+      encoder_learners_.push_back(c.encoder_learner.get());
+    }
     std::visit(Overloaded{
                    [&](const DecodedConnection& d) { ens_[d.ensemble].out.push_back(&c); },
                    [&](const NeuronConnection& n) { ens_[n.ensemble].out.push_back(&c); },
                    [&](const LearnedConnection& l) {
-                     ens_[l.decoded.ensemble].out.push_back(&c);
-                     c.learner->pre = &ens_[l.decoded.ensemble];
+                     ens_[l.ensemble()].out.push_back(&c);
+                     // BCM and Oja read the post's neurons (their sink, by the graph check).
+                     const EnsembleRun* post =
+                         b.sink == SinkKind::neurons ? &ens_[b.sink_index] : nullptr;
+                     c.learner->attach(ens_[l.ensemble()], post, model_.dt);
                      learners_.push_back(c.learner.get());
                    },
                    [&](const NodeConnection& n) { wire_node_source(c, n); },
@@ -222,7 +331,11 @@ class ReferenceSimulator final : public Simulator {
       case SinkKind::neurons: ens_[b.sink_index].in_current.push_back(&c); break;
       case SinkKind::node: nodes_[b.sink_index].inputs.push_back(&c); break;
       case SinkKind::probe: break;
-      case SinkKind::learning_rule: conns_[b.sink_index].learner->errors.push_back(&c); break;
+      case SinkKind::learning_rule:
+        if (Conn& rule = conns_[b.sink_index]; rule.encoder_learner)
+          rule.encoder_learner->signals.push_back(&c);
+        else rule.learner->errors.push_back(&c);
+        break;
     }
   }
 
@@ -274,9 +387,10 @@ class ReferenceSimulator final : public Simulator {
     // is an update too), and an unfiltered one this step's value.
     ++steps_;
     record_probes();
+    for (Learner* l : learners_) learn(*l);
+    for (EncoderLearner* l : encoder_learners_) learn_encoders(*l);
     for (Conn& c : conns_)
       if (c.filter) c.filter->step(c.current_slot(), c.filtered.data());
-    for (Learner* l : learners_) filter_activity(*l);
     for (Conn& c : conns_) {
       double* slot = c.current_slot();
       std::fill(slot, slot + c.size, 0.0);
@@ -294,7 +408,7 @@ class ReferenceSimulator final : public Simulator {
     for (std::size_t j = 0; j < d; ++j) {
       const double xj = e.x[j];
       if (xj == 0.0) continue;
-      const double* col = b.scaled_encoders.col(static_cast<Eigen::Index>(j)).data();
+      const double* col = e.encoders + j * n;
       for (std::size_t i = 0; i < n; ++i) e.J[i] += col[i] * xj;
     }
     for (const Conn* c : e.in_current) add_into(e.J.data(), c->visible(), n);
@@ -315,7 +429,6 @@ class ReferenceSimulator final : public Simulator {
     for (Conn* c : e.out) {
       double* slot = c->arrival_slot();
       if (c->learner) {
-        learn(*c->learner);
         deliver_learned(*c->learner, e, slot);
         continue;
       }
@@ -323,22 +436,82 @@ class ReferenceSimulator final : public Simulator {
     }
   }
 
-  // PES, before this step's spikes are delivered: L += alpha * e (x) a, with the error visible
-  // this step (filtered at the end of the previous step, or this step's arrivals without a
-  // synapse) and the activities filtered up to the previous step, as Nengo reads them before
-  // its synapses update. A zero error, or learning rate 0, leaves L untouched.
+  // The step's delta, once the step has delivered and its probes recorded (Nengo's rules
+  // compute delta after its weights are read; weights += delta runs in the next step, before
+  // they are read again). Every rule reads the activities filtered up to this step's outputs,
+  // and PES the error visible this step (filtered at the end of the previous step, or this
+  // step's arrivals without a synapse). A zero coefficient leaves its row untouched.
   static void learn(Learner& l) {
-    std::fill(l.error.begin(), l.error.end(), 0.0);
-    for (const Conn* c : l.errors) add_into(l.error.data(), c->visible(), l.error.size());
-    if (l.alpha == 0.0) return;
-    const std::size_t n = l.activity.size();
-    const double* a = l.activity.data();
-    for (Eigen::Index r = 0; r < l.L.rows(); ++r) {
-      const double c = l.alpha * l.error[static_cast<std::size_t>(r)];
-      if (c == 0.0) continue;
-      double* row = l.L.row(r).data();
-      for (std::size_t j = 0; j < n; ++j) row[j] += c * a[j];
+    l.pre->advance();
+    if (l.post) l.post->advance();
+    if (l.theta) l.theta->advance();
+    if (l.rule == Learner::Rule::pes) {
+      std::fill(l.error.begin(), l.error.end(), 0.0);
+      for (const Conn* c : l.errors) add_into(l.error.data(), c->visible(), l.error.size());
     }
+    if (l.alpha != 0.0) update(l);
+    l.pre->clear();
+    if (l.post) l.post->clear();
+    if (l.theta) l.theta->clear();
+  }
+
+  // Nengo's SimPES, SimBCM and SimOja, row by row: row r of L reads post neuron rows[r].
+  static void update(Learner& l) {
+    const double* a = l.pre->read();
+    if (!l.identity_columns) {
+      const auto& cols = l.spec->columns;
+      for (std::size_t c = 0; c < cols.size(); ++c) l.pre_columns[c] = a[cols[c]];
+      a = l.pre_columns.data();
+    }
+    const std::size_t n = l.pre_columns.size();
+    const auto& rows = l.spec->rows;
+    const double* post = l.post ? l.post->read() : nullptr;
+    const double* theta = l.theta ? l.theta->read() : nullptr;
+    for (std::size_t r = 0; r < rows.size(); ++r) {
+      double* row = l.L.row(static_cast<Eigen::Index>(r)).data();
+      switch (l.rule) {
+        case Learner::Rule::pes:
+        case Learner::Rule::bcm: {
+          // PES: alpha e_r; BCM: alpha p (p - theta).
+          const double c = l.rule == Learner::Rule::pes
+                               ? l.alpha * l.error[r]
+                               : l.alpha * post[rows[r]] * (post[rows[r]] - theta[rows[r]]);
+          if (c == 0.0) continue;
+          for (std::size_t j = 0; j < n; ++j) row[j] += c * a[j];
+          break;
+        }
+        case Learner::Rule::oja: {
+          // delta = alpha p a - beta (alpha p^2) w, in Nengo's order of operations.
+          const double p = post[rows[r]];
+          if (p == 0.0) continue;
+          const double ap = l.alpha * p, forget = l.alpha * p * p;
+          for (std::size_t j = 0; j < n; ++j) row[j] += -l.beta * row[j] * forget + ap * a[j];
+          break;
+        }
+      }
+    }
+  }
+
+  // Nengo's SimVoja, after the step as the other rules: E += alpha s (scale p x^T - p E), with
+  // x the ensemble's input this step, p its outputs filtered up to this step and s the
+  // learning signal visible this step.
+  static void learn_encoders(EncoderLearner& l) {
+    l.post->advance();
+    double signal = 1.0;
+    for (const Conn* c : l.signals) signal += c->visible()[0];
+    const double a = l.alpha * signal;
+    if (a != 0.0) {
+      const double* p = l.post->read();
+      const double* x = l.ens->x.data();
+      const double* scale = l.spec->scale.data();
+      const std::size_t n = static_cast<std::size_t>(l.E.rows());
+      for (Eigen::Index j = 0; j < l.E.cols(); ++j) {
+        double* col = l.E.col(j).data();
+        const double xj = x[j];
+        for (std::size_t i = 0; i < n; ++i) col[i] += a * (scale[i] * (p[i] * xj) - p[i] * col[i]);
+      }
+    }
+    l.post->clear();
   }
 
   static void deliver_learned(const Learner& l, const EnsembleRun& e, double* slot) {
@@ -347,19 +520,18 @@ class ReferenceSimulator final : public Simulator {
     const double* L = l.L.data();
     const std::size_t n = static_cast<std::size_t>(l.L.cols());
     for (std::size_t a = 0; a < e.n_active; ++a) {
-      const double* w = L + e.active[a];
+      const std::uint32_t i = e.active[a];
       const double v = e.value[a];
-      for (std::size_t r = 0; r < rows.size(); ++r) slot[rows[r]] += scale[r] * w[r * n] * v;
+      if (l.identity_columns) {
+        const double* w = L + i;
+        for (std::size_t r = 0; r < rows.size(); ++r) slot[rows[r]] += scale[r] * w[r * n] * v;
+        continue;
+      }
+      for (std::uint32_t p = l.column_start[i], end = l.column_start[i + 1]; p < end; ++p) {
+        const double* w = L + l.column_list[p];
+        for (std::size_t r = 0; r < rows.size(); ++r) slot[rows[r]] += scale[r] * w[r * n] * v;
+      }
     }
-  }
-
-  // The rule's pre synapse over this step's pre outputs, scattered densely for the filter and
-  // cleared again, so the cost is the filter's n plus the spikes.
-  static void filter_activity(Learner& l) {
-    const EnsembleRun& e = *l.pre;
-    for (std::size_t a = 0; a < e.n_active; ++a) l.spikes[e.active[a]] = e.value[a];
-    l.activity_filter.step(l.spikes.data(), l.activity.data());
-    for (std::size_t a = 0; a < e.n_active; ++a) l.spikes[e.active[a]] = 0.0;
   }
 
   // A non-finite current (an input that overflowed through a huge transform) would leave NaN
@@ -464,6 +636,11 @@ class ReferenceSimulator final : public Simulator {
           break;
         }
         case BuiltProbe::Kind::weights: {
+          if (const EncoderLearner* v = conns_[b.connection_index].encoder_learner.get()) {
+            for (Eigen::Index i = 0; i < v->E.rows(); ++i)  // row-major, as recorded
+              for (Eigen::Index j = 0; j < v->E.cols(); ++j) d.values.push_back(v->E(i, j));
+            break;
+          }
           const auto& L = conns_[b.connection_index].learner->L;  // row-major, as recorded
           d.values.insert(d.values.end(), L.data(), L.data() + L.size());
           break;
@@ -506,6 +683,7 @@ class ReferenceSimulator final : public Simulator {
   std::deque<NodeRun> nodes_;
   std::vector<ProbeRun> probes_;
   std::vector<Learner*> learners_;
+  std::vector<EncoderLearner*> encoder_learners_;
   std::vector<ProbeData> data_;
   std::size_t steps_ = 0;
 };

@@ -35,6 +35,7 @@ if not _nefsim.blas_kernels_chosen():
         "before numpy for the same bits)", RuntimeWarning, stacklevel=2)
 from ._nefsim import (  # noqa: F401  (the package's API)
     Alpha,
+    BCM,
     BuildError,
     Choice,
     Connection,
@@ -54,6 +55,7 @@ from ._nefsim import (  # noqa: F401  (the package's API)
     Node,
     NodeModel,
     NodeModelStepper,
+    Oja,
     PES,
     Probe,
     Report,
@@ -65,6 +67,7 @@ from ._nefsim import (  # noqa: F401  (the package's API)
     Uniform,
     UniformHypersphere,
     ValidationError,
+    Voja,
     blas_kernels,
     blas_kernels_chosen,
     design,

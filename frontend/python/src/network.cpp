@@ -28,6 +28,17 @@ using frontend::Slice;
 
 /// An endpoint with the number of values it has where that is known, for slices such as
 /// ens[1:] and ens.neurons[-2:].
+// A nefsim.PES, BCM, Oja or Voja, or a ValidationError naming the keyword.
+LearningRule learning_rule(const py::object& v, const std::string& object) {
+  if (py::isinstance<Pes>(v)) return v.cast<Pes>();
+  if (py::isinstance<Bcm>(v)) return v.cast<Bcm>();
+  if (py::isinstance<Oja>(v)) return v.cast<Oja>();
+  if (py::isinstance<Voja>(v)) return v.cast<Voja>();
+  throw ValidationError(object, "learning_rule",
+                        "expected a nefsim.PES, nefsim.BCM, nefsim.Oja or nefsim.Voja, got " +
+                            std::string(py::str(py::repr(v))));
+}
+
 struct PyEndpoint {
   Endpoint e;
   std::optional<std::size_t> length;
@@ -362,7 +373,7 @@ void bind_network(py::module_& m) {
               c.eval_points(to_distribution(*v, what, "eval_points"));
             if (auto v = k.take("delay_steps"))
               c.delay_steps(static_cast<int>(count(*v, what, "delay_steps")));
-            if (auto v = k.take_as<Pes>("learning_rule", "a nefsim.PES")) c.learning_rule(*v);
+            if (auto v = k.take("learning_rule")) c.learning_rule(learning_rule(*v, what));
             k.done();
             return net.connect(a, b) = std::move(c);
           },
@@ -371,7 +382,7 @@ void bind_network(py::module_& m) {
           "or nefsim.Design), function (a callable or a named function), synapse (default "
           "Lowpass(0.005); None: none), solver, decoders (explicit, pre neurons x decoded "
           "values, instead of solver), weights (True: full post x pre neuron weights), "
-          "eval_points, delay_steps, learning_rule.")
+          "eval_points, delay_steps, learning_rule (a nefsim.PES, BCM, Oja or Voja).")
       .def(
           "probe",
           [](Network& net, const std::string& name, const py::object& target,

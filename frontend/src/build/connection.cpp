@@ -85,7 +85,7 @@ void build_connections(BuildContext& ctx) {
         conn.decoders() ? &*conn.decoders() : nullptr,
         conn.weights() ? &decoded_sink : nullptr};
     connection_unit(pre.kind)(request, ctx, bc);
-    add_learning(conn, request, bc);
+    add_learning(conn, request, ctx, bc);
     ctx.model.connections.push_back(std::move(bc));
   }
 }
