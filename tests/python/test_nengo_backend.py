@@ -60,8 +60,9 @@ def test_outputs_agree():
 
 def test_unsupported_names_the_object():
     with nengo.Network() as net:
-        nengo.Ensemble(10, 1, neuron_type=nengo.Izhikevich(), label="izzy")
-    with pytest.raises(nefsim.nengo.Unsupported, match="izzy.*Izhikevich"):
+        a = nengo.Ensemble(10, 1)
+        nengo.Connection(a, a, learning_rule_type=nengo.RLS(), label="recursive")
+    with pytest.raises(nefsim.nengo.Unsupported, match="recursive.*RLS"):
         nefsim.nengo.Simulator(net)
     assert issubclass(nefsim.nengo.Unsupported, nengo.exceptions.BuildError)
 

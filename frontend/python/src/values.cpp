@@ -313,7 +313,9 @@ void bind_values(py::module_& m) {
         "Nengo's triangular FIR filter of length t seconds (round(t / dt) + 1 taps); t = 0 "
         "passes its input through (with the one-step delay).");
 
-  py::class_<Pes>(m, "PES", "Prescribed error sensitivity: decoders learned online.")
+  py::class_<Pes>(m, "PES",
+                  "Prescribed error sensitivity: decoders (or a neuron pre's weights) learned "
+                  "online from an error.")
       .def(py::init([](double learning_rate, const py::object& pre_synapse) {
              return Pes::make(learning_rate, to_synapse(pre_synapse, "pes.pre_synapse"));
            }),

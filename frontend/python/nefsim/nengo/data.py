@@ -6,6 +6,8 @@ import numpy as np
 
 from nengo.builder.connection import BuiltConnection
 
+from . import params
+
 
 class SimulationData(collections.abc.Mapping):
     def __init__(self, sim):
@@ -56,10 +58,14 @@ class SimulationData(collections.abc.Mapping):
         name, transform = t.connections[conn]
         built = self._sim._sim.connection(name)
         if "decoders" in built:
-            weights = built["weights"]  # n_post x n_pre where nefsim solved full weights
-            if conn.solver.weights and conn.learning_rule_type is not None:
-                encoders = t.built[conn.post_obj].scaled_encoders
-                weights = encoders[:, conn.post_slice] @ weights
+            if conn.solver.weights:
+                weights = built["weights"]  # n_post x n_pre, as nefsim solved them
+                if conn.learning_rule_type is not None:  # learned as decoders
+                    encoders = t.built[conn.post_obj].scaled_encoders
+                    weights = encoders[:, conn.post_slice] @ weights
+            else:  # the transform times the decoders, before a neuron post's gains
+                weights = params.as_matrix(transform, conn.size_out, conn.size_mid) @ \
+                    built["decoders"]
         else:
             weights = transform
         return BuiltConnection(eval_points=built.get("eval_points"),

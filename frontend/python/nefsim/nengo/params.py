@@ -61,8 +61,6 @@ def synapse(syn, obj):
     if type(syn) is nengo.LinearFilter:
         if syn.method != "zoh":
             raise Unsupported(obj, f"the {syn.method!r} discretisation of {syn}")
-        if syn.y0 not in (None, 0):
-            raise Unsupported(obj, f"the initial value y0={syn.y0} of {syn}")
         return nefsim.LinearFilter(np.asarray(syn.num, dtype=float).tolist(),
                                    np.asarray(syn.den, dtype=float).tolist(), analog=syn.analog)
     raise Unsupported(obj, f"the synapse {syn}")
@@ -88,18 +86,28 @@ def solver(solv, obj):
     raise Unsupported(obj, f"the solver {solv}")
 
 
+def as_matrix(transform, size_out, size_in):
+    """A number, a vector (a diagonal) or a matrix as the matrix it applies."""
+    t = np.asarray(transform, dtype=float)
+    if t.ndim == 2:
+        return t
+    return np.diag(np.broadcast_to(t, size_out)) if t.ndim == 1 else t * np.eye(size_out,
+                                                                                  size_in)
+
+
 def connection_solver(conn, n_neurons, size_mid, learning):
     """A decoded connection's solve as connect's keywords: a solver, or explicit decoders
     (NoSolver), and weights=True for Nengo's full-weight solvers into an ensemble (PES learns
     the decoders of a compositional one instead: the same weights, encoded alike)."""
     solv = conn.solver
     if type(solv) is nengo.solvers.NoSolver:
-        if solv.weights:
-            raise Unsupported(conn, f"the full-weight solver {solv}")
+        # Its values are decoders; with weights, Nengo's full weights are the post's scaled
+        # encoders times them, as nefsim's explicit decoders with weights=True.
         values = (np.zeros((n_neurons, size_mid)) if solv.values is None
                   else np.asarray(solv.values, dtype=float))
-        return dict(decoders=values)
-    kw = dict(solver=solver(solv, conn))
+        kw = dict(decoders=values)
+    else:
+        kw = dict(solver=solver(solv, conn))
     if solv.weights:
         if not isinstance(conn.post_obj, nengo.Ensemble):
             raise Unsupported(conn, f"the full-weight solver {solv} into {conn.post_obj}")
@@ -175,3 +183,24 @@ def transform(conn, rng, decoded):
         indices = np.asarray(w.indices)  # a nengo.transforms.SparseMatrix
         return _Coo(w.shape, indices[:, 0], indices[:, 1], np.asarray(w.data, dtype=float)), w
     raise Unsupported(conn, f"the transform {t}")
+
+
+def learning_rule(rule, conn):
+    """One Nengo learning rule as nefsim's (nefsim checks where each may go: PES on a decoded
+    or a neuron pre; BCM and Oja neuron to neuron; Voja on the post ensemble's encoders)."""
+    if isinstance(rule, (dict, list, tuple)):
+        raise Unsupported(conn, f"several learning rules on one connection ({rule})")
+    t = type(rule)
+    lr = float(rule.learning_rate)
+    if t is nengo.PES:
+        return nefsim.PES(learning_rate=lr, pre_synapse=synapse(rule.pre_synapse, conn))
+    if t is nengo.BCM:
+        return nefsim.BCM(learning_rate=lr, pre_synapse=synapse(rule.pre_synapse, conn),
+                          post_synapse=synapse(rule.post_synapse, conn),
+                          theta_synapse=synapse(rule.theta_synapse, conn))
+    if t is nengo.Oja:
+        return nefsim.Oja(learning_rate=lr, pre_synapse=synapse(rule.pre_synapse, conn),
+                          post_synapse=synapse(rule.post_synapse, conn), beta=float(rule.beta))
+    if t is nengo.Voja:
+        return nefsim.Voja(learning_rate=lr, post_synapse=synapse(rule.post_synapse, conn))
+    raise Unsupported(conn, f"the learning rule {rule}")

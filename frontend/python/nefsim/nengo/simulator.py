@@ -50,7 +50,8 @@ class Simulator:
         are drawn once), and builds it; processes start afresh from the simulator's seed."""
         kept = self._translation.seeds if self._translation else None
         with as_nengo_errors():
-            self._translation = Translation(self.network, self._dt, self.seed, kept)
+            self._translation = Translation(self.network, self._dt, self.seed, kept,
+                                            initial_state=self.backend == "reference")
             self._sim = nefsim.Simulator(self._translation.net, dt=self._dt,
                                          backend=self.backend, chip=self.chip)
 

@@ -52,8 +52,10 @@ class Translation:
     Nengo's build seeds of an earlier translation (a reset keeps them: an unseeded network's
     are drawn at random); `process_seed` seeds the processes, as nengo.Simulator's seed does."""
 
-    def __init__(self, network, dt, process_seed, seeds=None):
+    def __init__(self, network, dt, process_seed, seeds=None, initial_state=True):
         self.dt = dt
+        # Nengo's initial neuron state; the chip's compartments start at 0 (as nengo-loihi's).
+        self.with_initial_state = initial_state
         self.process_seed = process_seed
         if seeds is None:
             seeds, seeded = {}, {}
@@ -69,9 +71,13 @@ class Translation:
         self.reshaped = {}  # nengo.Probe -> the shape of one sample, recorded flat
         self.connection_args = {}  # nengo.Connection -> (nefsim pre, connect's keywords)
         self.learned = {}  # nengo.Connection -> the nefsim connection, for learning ones
+        self.voja = {}  # nengo.Ensemble -> the connection whose Voja learns its encoders
         self.connections = {}  # nengo.Connection -> (nefsim name, Nengo's transform)
         for ens in network.all_ensembles:
             self.ensemble(ens)
+        # What something reads: a node nothing reads is a sink, whatever it returns.
+        self.read = ({c.pre_obj for c in network.all_connections}
+                     | {p.obj for p in network.all_probes})
         for node in network.all_nodes:
             self.node(node)
         self.inputs = {}  # nengo.Ensemble -> the node its decoded input passes through
@@ -86,11 +92,19 @@ class Translation:
     def initial_state(self, ens):
         """The neurons' initial state as nengo.builder.neurons draws it (the neuron type's
         make_state, from the ensemble's seed + 1), so the spikes are nengo.Simulator's."""
+        if not (self.with_initial_state or ens.neuron_type.initial_state):
+            return {}  # the chip's own start (a user's initial_state goes on, to be refused)
         n = ens.n_neurons
         state = ens.neuron_type.make_state(n, rng=np.random.RandomState(self.seeds[ens] + 1))
+        for key, init in state.items():  # nengo.builder.neurons' checks, with its messages
+            if key in ("in", "out"):
+                raise BuildError(f"State name '{key}' overlaps with existing signal name")
+            if not (is_array_like(init) or isinstance(init, np.random.RandomState)):
+                raise BuildError(f"State '{key}' is of type '{type(init).__name__}'. Only "
+                                 "array-likes and RandomStates are currently supported.")
         # Arrays only: a stochastic type's RandomState is nefsim's own stream.
         return {k: np.asarray(v, dtype=float).ravel() for k, v in state.items()
-                if isinstance(v, np.ndarray) and v.size == n}
+                if is_array_like(v)}
 
     def direct(self, ens):
         """A Direct-mode ensemble is the value it is given: a passthrough node, whose
@@ -128,10 +142,11 @@ class Translation:
         elif not np.allclose(np.linalg.norm(encoders, axis=1), 1):
             raise Unsupported(ens, "normalize_encoders=False with encoders not of unit length")
         gain, bias, max_rates, intercepts = get_gain_bias(ens, rng)
+        initial_state = self.initial_state(ens)
         e = self.net.ensemble(f"ens{len(self.built)}", ens.n_neurons, ens.dimensions,
                               radius=float(ens.radius),
                               neuron=params.neuron_type(ens.neuron_type, ens),
-                              initial_state=self.initial_state(ens),
+                              initial_state=initial_state,
                               encoders=encoders, gain=gain, bias=bias,
                               eval_points=nefsim.Samples(eval_points),
                               seed=_seed(self.seeds[ens]))
@@ -191,8 +206,12 @@ class Translation:
             values = values.reshape(period + 1, node.size_out)
             if np.array_equal(values[0], values[-1]):  # it repeats as its definition says
                 return self.net.node(name, "sampled_signal", values=values[:-1], dt=self.dt)
-        return self.net.node(name, output=self.stepper(process, node.size_in, node.size_out, seed),
-                             size_in=node.size_in, size_out=node.size_out)
+        step = self.stepper(process, node.size_in, node.size_out, seed)
+        if node not in self.read and node.size_in:
+            # Nengo stores what a process returns, None as NaN, where nothing reads it.
+            return self.net.node(name, output=lambda t, x: step(t, x) and None,
+                                 size_in=node.size_in, size_out=0)
+        return self.net.node(name, output=step, size_in=node.size_in, size_out=node.size_out)
 
     def noise(self, ens, e, gain):
         """Nengo adds an ensemble's noise to its neurons' input currents as they are; a
@@ -239,17 +258,19 @@ class Translation:
                 and not isinstance(conn.post_slice, slice)):
             raise BuildError("PES learning rule does not support advanced indexing on "
                              "non-decoded connections")
-        if type(rule) is not nengo.PES or not self.decoded(conn.pre_obj):
-            raise Unsupported(conn, f"the learning rule {rule}")
-        return nefsim.PES(learning_rate=float(rule.learning_rate),
-                          pre_synapse=params.synapse(rule.pre_synapse, conn))
+        return params.learning_rule(rule, conn)
 
     def connection(self, conn, name):
+        for end in (conn.pre_obj, conn.post_obj):
+            known = end.connection if isinstance(end, nengo.connection.LearningRule) else end
+            if known not in self.names and known not in self.connections:
+                raise BuildError(f"{conn}: {end} is not in the network being built")
         decoded = self.decoded(conn.pre_obj)
         rng = np.random.RandomState(self.seeds[conn])
         kw = dict(name=name, synapse=params.synapse(conn.synapse, conn))
         points = None
         if decoded:
+            self.check_activities(conn)
             kw.update(params.connection_solver(conn, conn.pre_obj.n_neurons, conn.size_mid,
                                                conn.learning_rule_type is not None))
             if conn.eval_points is not None:
@@ -273,6 +294,8 @@ class Translation:
         if conn.learning_rule_type is not None:
             self.names[conn.learning_rule] = c.learning_rule
             self.learned[conn] = c
+            if isinstance(conn.learning_rule_type, nengo.Voja):
+                self.voja[conn.post_obj] = conn
 
     def local_error(self, conn, transform):
         """Nengo's PES on a connection into neurons takes its error in the post ensemble's
@@ -285,9 +308,18 @@ class Translation:
         encoders = self.built[learning.post_obj.ensemble].scaled_encoders[learning.post_slice]
         if not isinstance(transform, (float, np.ndarray)):
             raise Unsupported(conn, f"a {type(transform).__name__} transform into an error")
-        matrix = transform if np.ndim(transform) == 2 else \
-            np.diag(np.broadcast_to(transform, conn.size_out))
-        return encoders @ matrix
+        return encoders @ params.as_matrix(transform, conn.size_out, conn.size_mid)
+
+    def check_activities(self, conn):
+        """Nengo's check that some neuron fires at some eval point, where it is decided
+        without the eval points: every gain zero, so each neuron's rate is its bias's."""
+        built = self.built[conn.pre_obj]
+        if not np.any(built.gain):
+            rates = conn.pre_obj.neuron_type.rates(np.zeros(1), built.gain, built.bias)
+            if not np.any(rates):
+                raise BuildError(
+                    f"Building {conn}: 'activities' matrix is all zero for {conn.pre_obj}. This "
+                    "is because no evaluation points fall in the firing ranges of any neurons.")
 
     def targets(self, conn, points):
         """Explicit targets (Nengo's function given as an array, a row per eval point) as the
@@ -325,8 +357,9 @@ class Translation:
             self.net.probe(name, end, attr="output", **kw)
             self.probes[probe] = name
             return
-        if isinstance(obj, nengo.Ensemble) and attr == "scaled_encoders":
-            return self.constant(probe, self.built[obj].scaled_encoders)
+        if attr == "scaled_encoders" and isinstance(obj, (nengo.Ensemble,
+                                                          nengo.connection.LearningRule)):
+            return self.probe_encoders(probe, obj, name)
         key = (type(obj), attr)
         if key not in _PROBE_ATTRS or obj not in self.names:
             raise Unsupported(probe, f"probing {attr} of {obj}")
@@ -362,11 +395,26 @@ class Translation:
         self.constants[probe] = (np.asarray(value, dtype=float), period)
         self.probes[probe] = None
 
+    def probe_encoders(self, probe, obj, name):
+        """An ensemble's scaled encoders: fixed at build, unless a Voja rule learns them (then
+        recorded, as are the rule's own)."""
+        conn = obj.connection if isinstance(obj, nengo.connection.LearningRule) else \
+            self.voja.get(obj)
+        if conn is None:
+            return self.constant(probe, self.built[obj].scaled_encoders)
+        self.net.probe(name, self.learned[conn], attr="weights", **self.probe_options(probe))
+        self.probes[probe] = name
+        ens = conn.post_obj
+        self.reshaped[probe] = ((ens.n_neurons, ens.dimensions), None)
+
     def probe_connection_weights(self, probe, conn, name):
         """Nengo's weights: the transform times the decoders for a decoded connection (which
         PES changes, recorded by nefsim), else the transform."""
         cname, sampled = self.connections[conn]
         if conn.learning_rule_type is None:
+            if isinstance(conn.transform, nengo.transforms.NoTransform) and \
+                    not self.decoded(conn.pre_obj):
+                raise BuildError(f"Attribute 'weights' on {conn} is None, cannot be probed")
             if self.decoded(conn.pre_obj):
                 self.derived[probe] = ("weights", conn)
                 self.probes[probe] = None
@@ -379,7 +427,8 @@ class Translation:
         # scaled encoders times those, which PES keeps so (its error is encoded alike).
         encoders = (self.built[conn.post_obj].scaled_encoders[:, conn.post_slice]
                     if conn.solver.weights else None)
-        self.reshaped[probe] = ((conn.size_out, conn.pre_obj.n_neurons), encoders)
+        columns = conn.pre_obj.n_neurons if self.decoded(conn.pre_obj) else conn.size_in
+        self.reshaped[probe] = ((conn.size_out, columns), encoders)
 
     def probe_connection_output(self, probe, conn, name):
         """A connection's output (after its synapse and transform, and the gains of a post's
@@ -392,8 +441,7 @@ class Translation:
             t = kw["transform"]
             if not isinstance(t, (float, np.ndarray)):
                 raise Unsupported(probe, f"probing the output of a {type(t).__name__} transform")
-            # The transform as a matrix (a number or a vector is its diagonal), then the gains.
-            matrix = t if np.ndim(t) == 2 else np.diag(np.broadcast_to(t, conn.size_out))
+            matrix = params.as_matrix(t, conn.size_out, conn.size_mid)
             gain = self.built[conn.post_obj.ensemble].gain[conn.post_slice]
             kw["transform"] = gain[:, None] * matrix
         sink = self.net.node(f"{name}_output", size_in=conn.size_out)
