@@ -136,8 +136,7 @@ Lif::Lif(double tau_rc, double tau_ref, double min_voltage, double amplitude)
   check_lif_params("lif", tau_rc, tau_ref, amplitude);
   // Nengo's bound; the step relies on it (a voltage above 1 is always a spike). -inf is no
   // floor at all, as in Nengo.
-  require(!std::isnan(min_voltage) && min_voltage <= 0, "lif", "min_voltage", "<= 0",
-          min_voltage);
+  require(!std::isnan(min_voltage) && min_voltage <= 0, "lif", "min_voltage", "<= 0", min_voltage);
 }
 
 Params Lif::params() const {

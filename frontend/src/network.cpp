@@ -405,7 +405,7 @@ Probe::Probe(std::string name, Endpoint target)
 }
 
 const std::vector<Probe::Attr>& Probe::all_attrs() {
-  static const std::vector<Attr> all{Attr::decoded, Attr::spikes,  Attr::voltage,
+  static const std::vector<Attr> all{Attr::decoded, Attr::spikes, Attr::voltage,
                                      Attr::current, Attr::output, Attr::weights};
   return all;
 }
@@ -423,17 +423,17 @@ std::string Probe::attr_name(Attr a) {
 }
 
 Probe& Probe::attr(Attr a) {
-  const bool ok =
-      (target_.kind == Endpoint::Kind::ensemble && a == Attr::decoded) ||
-      (target_.kind == Endpoint::Kind::neurons &&
-       (a == Attr::spikes || a == Attr::voltage || a == Attr::current)) ||
-      (target_.kind == Endpoint::Kind::node && a == Attr::output) ||
-      (target_.kind == Endpoint::Kind::connection && a == Attr::weights);
-  require(ok, "probe '" + name_ + "'", "attr",
-          std::string("'") + attr_name(a) + "' cannot be probed on '" + target_.describe() +
-              "' (an ensemble has 'decoded', its .neurons 'spikes', 'voltage' and 'current', a node "
-              "'output', "
-              "a learning connection 'weights')");
+  const bool ok = (target_.kind == Endpoint::Kind::ensemble && a == Attr::decoded) ||
+                  (target_.kind == Endpoint::Kind::neurons &&
+                   (a == Attr::spikes || a == Attr::voltage || a == Attr::current)) ||
+                  (target_.kind == Endpoint::Kind::node && a == Attr::output) ||
+                  (target_.kind == Endpoint::Kind::connection && a == Attr::weights);
+  require(
+      ok, "probe '" + name_ + "'", "attr",
+      std::string("'") + attr_name(a) + "' cannot be probed on '" + target_.describe() +
+          "' (an ensemble has 'decoded', its .neurons 'spikes', 'voltage' and 'current', a node "
+          "'output', "
+          "a learning connection 'weights')");
   attr_ = a;
   return *this;
 }

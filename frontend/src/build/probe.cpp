@@ -1,6 +1,6 @@
 // Probes, by what they record: a learning connection's weights, a neuron state read straight
-// from the neurons (voltages, input currents, unfiltered spikes), or a value fed by a connection into the
-// probe (decoded values, node outputs, filtered spikes), built by the connection units.
+// from the neurons (voltages, input currents, unfiltered spikes), or a value fed by a connection
+// into the probe (decoded values, node outputs, filtered spikes), built by the connection units.
 
 #include <cmath>
 
