@@ -8,10 +8,12 @@ and their ratios. Needs Nengo on PYTHONPATH:
 1. Nengo's communication channel (100 + 100 LIF, 10 s, its input a WhiteSignal), built and
    run by both simulators. nefsim.nengo steps the WhiteSignal through its period once at
    build and replays it in C++, so no Python runs per step.
-2. The decoders of a 2048-neuron ensemble (Nengo's defaults, 1-D): the build of both.
+2. The decoders of a 2048-neuron ensemble (Nengo's defaults, 1-D): the build of both, with
+   Nengo's decoder cache off.
 3. The flagship spiking-LQR cartpole (examples/cartpole_spiking_lqr.yaml, 10 s) as a
-   nengo.Network whose plant is nefsim's cart_pendulum (nefsim.nengo.NodeModel), built and
-   run by nefsim.nengo.Simulator, against the model file built and run by the library
+   nengo.Network whose plant is nefsim's cart_pendulum (examples/nengo/
+   cartpole_spiking_lqr.py, with nefsim.nengo.NodeModel), built and run by
+   nefsim.nengo.Simulator, against the model file built and run by the library
    ``nefsim run`` calls.
 """
 import nefsim  # noqa: I001  (before numpy: nefsim's OpenBLAS kernels)
@@ -25,8 +27,10 @@ import nengo
 
 import nefsim.nengo
 
-FLAGSHIP = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "examples",
-                        "cartpole_spiking_lqr.yaml")
+EXAMPLES = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "examples")
+FLAGSHIP = os.path.join(EXAMPLES, "cartpole_spiking_lqr.yaml")
+sys.path.insert(0, os.path.join(EXAMPLES, "nengo"))
+import cartpole_spiking_lqr  # noqa: E402  (the flagship as a nengo.Network)
 
 
 def channel():
@@ -44,23 +48,6 @@ def big_ensemble():
     with nengo.Network(seed=0) as net:
         a = nengo.Ensemble(2048, 1)
         nengo.Connection(a, nengo.Node(size_in=1))
-    return net
-
-
-def flagship():
-    """examples/cartpole_spiking_lqr.yaml as a nengo.Network, value for value."""
-    cart = nefsim.nengo.NodeModel("cart_pendulum", cart_mass=1.0,
-                                  links=[{"mass": 1.0, "length": 2.0}], gravity=9.81,
-                                  initial_angles=[0.2])
-    with nengo.Network(seed=0) as net:
-        plant = nengo.Node(cart)
-        ctrl = nengo.Ensemble(100, 1, radius=15)
-        nengo.Connection(plant, ctrl, transform=cart.lqr(Q=[1, 1, 1.0e4, 1.0e3], R=20),
-                         synapse=None)
-        nengo.Connection(ctrl, plant, synapse=0.005)
-        nengo.Probe(plant)
-        nengo.Probe(ctrl, synapse=0.005)
-        nengo.Probe(ctrl.neurons)
     return net
 
 
@@ -91,6 +78,9 @@ def compare(title, a_name, a, b_name, b, rounds, seconds, parts=("build", "run")
 
 def main():
     rounds = int(sys.argv[1]) if len(sys.argv) > 1 else 5
+    # Nengo's decoder cache would serve every round after the first from disk; nefsim solves
+    # each time (its own store is off unless asked for), so both solve.
+    nengo.rc["decoder_cache"]["enabled"] = "False"
     quiet = dict(progress_bar=False)
     compare("1. communication channel, 10 s", "nengo.Simulator",
             lambda: nengo.Simulator(channel(), **quiet), "nefsim.nengo",
@@ -99,7 +89,7 @@ def main():
             lambda: nengo.Simulator(big_ensemble(), **quiet), "nefsim.nengo",
             lambda: nefsim.nengo.Simulator(big_ensemble(), **quiet), rounds, 0.0, ("build",))
     compare("3. flagship cartpole, 10 s", "nefsim.nengo (nengo.Network)",
-            lambda: nefsim.nengo.Simulator(flagship(), **quiet), "nefsim (model file)",
+            lambda: nefsim.nengo.Simulator(cartpole_spiking_lqr.network(), **quiet), "nefsim (model file)",
             lambda: nefsim.Simulator(nefsim.load(FLAGSHIP)), rounds, 10.0)
 
 

@@ -5,11 +5,19 @@ when it is there; tests/nengo runs Nengo's own suite)."""
 
 import nefsim  # noqa: I001  (before numpy: nefsim's OpenBLAS kernels)
 
+import os
+import sys
+
 import numpy as np
 import pytest
 
 nengo = pytest.importorskip("nengo")
 import nefsim.nengo  # noqa: E402
+
+ROOT = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..")
+FLAGSHIP = os.path.join(ROOT, "examples", "cartpole_spiking_lqr.yaml")
+sys.path.insert(0, os.path.join(ROOT, "examples", "nengo"))
+import cartpole_spiking_lqr  # noqa: E402  (the flagship as a nengo.Network)
 
 
 def channel(seed=3):
@@ -155,31 +163,19 @@ def test_sparse_and_convolution_transforms_are_nengos(transform):
     np.testing.assert_allclose(sim.data[p], ref.data[p], rtol=0, atol=1e-12)
 
 
-def flagship_network():
-    cart = nefsim.nengo.NodeModel("cart_pendulum", cart_mass=1.0,
-                                  links=[{"mass": 1.0, "length": 2.0}], gravity=9.81,
-                                  initial_angles=[0.2])
-    with nengo.Network(seed=0) as net:
-        plant = nengo.Node(cart)
-        ctrl = nengo.Ensemble(100, 1, radius=15)
-        nengo.Connection(plant, ctrl, transform=cart.lqr(Q=[1, 1, 1.0e4, 1.0e3], R=20),
-                         synapse=None)
-        nengo.Connection(ctrl, plant, synapse=0.005)
-        p = nengo.Probe(plant)
-    return cart, net, p
-
-
 def test_a_nefsim_plant_balances_in_a_nengo_network_on_both_simulators():
-    # nefsim's cart_pendulum as a Nengo process: native on nefsim.nengo, stepped through the
-    # binding on nengo.Simulator. The same LQR gains as the model file's; both keep the pole up.
-    cart, net, p = flagship_network()
-    K = cart.lqr(Q=[1, 1, 1.0e4, 1.0e3], R=20)
-    assert K.shape == (1, 4)
+    # examples/nengo/cartpole_spiking_lqr.py: nefsim's cart_pendulum as a Nengo process,
+    # native on nefsim.nengo, stepped through the binding on nengo.Simulator; the LQR gains
+    # are the model file's (its summary reports them). Both keep the pole up.
+    net = cartpole_spiking_lqr.network()
+    gains = nefsim.Simulator(nefsim.load(FLAGSHIP)).report().summary["gains"]["plant -> ctrl"]
+    transform = next(c.transform.init for c in net.all_connections if c.pre_obj.label == "plant")
+    np.testing.assert_allclose(transform, -np.asarray(gains), rtol=1e-12)  # u = -K x
     ref, sim = both(net, 3.0)
-    for data in (ref.data[p], sim.data[p]):
+    for data in (ref.data[net.state], sim.data[net.state]):
         assert data.shape == (3000, 4)
         assert abs(data[0, 2] - 0.2) < 0.01  # the initial angle
         assert np.abs(data[-500:, 2]).max() < 0.05  # balanced
     # nengo.Simulator's probe reads the plant's output (the state at the step's start), one
-    # step behind nefsim's (the state after the step's advance).
-    assert np.abs(ref.data[p][1:, 2] - sim.data[p][:-1, 2]).max() < 0.02
+    # step behind nefsim's (the state after the step's advance): the same trajectory.
+    assert np.abs(ref.data[net.state][1:, 2] - sim.data[net.state][:-1, 2]).max() < 0.02
