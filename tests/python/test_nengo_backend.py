@@ -31,6 +31,15 @@ def channel(seed=3):
     return net, a, b, conn, p
 
 
+def both(net, seconds, **kw):
+    """The network run by nengo.Simulator and by nefsim.nengo.Simulator."""
+    with nengo.Simulator(net, progress_bar=False, **kw) as ref:
+        ref.run(seconds)
+    with nefsim.nengo.Simulator(net, progress_bar=False, **kw) as sim:
+        sim.run(seconds)
+    return ref, sim
+
+
 def test_ensembles_are_nengos():
     net, a, b, _, _ = channel()
     with nengo.Simulator(net, progress_bar=False) as ref, nefsim.nengo.Simulator(net) as sim:
@@ -48,22 +57,19 @@ def test_decoders_are_nengos_within_rounding():
         np.testing.assert_allclose(ours, theirs, rtol=0, atol=1e-9 * np.abs(theirs).max())
 
 
-def test_outputs_agree():
-    net, _, _, _, p = channel()
-    with nengo.Simulator(net, progress_bar=False) as ref:
-        ref.run(1.0)
-    with nefsim.nengo.Simulator(net) as sim:
-        sim.run(1.0)
+def test_spikes_and_outputs_are_nengos():
+    # With Nengo's initial state and its LIF step, the spikes are nengo.Simulator's, spike for
+    # spike, through a decoded connection too (decoders equal within rounding); the decoded
+    # output then differs by rounding alone.
+    net, a, b, _, p = channel()
+    with net:
+        pa, pb = nengo.Probe(a.neurons), nengo.Probe(b.neurons)
+    ref, sim = both(net, 1.0)
     np.testing.assert_array_equal(sim.trange(), ref.trange())
+    np.testing.assert_array_equal(sim.data[pa], ref.data[pa])
+    np.testing.assert_array_equal(sim.data[pb], ref.data[pb])
     assert sim.data[p].shape == ref.data[p].shape == (1000, 2)
-    t = ref.trange()
-    target = np.column_stack([np.sin(2 * np.pi * t), np.sin(2 * np.pi * t) ** 2])
-    late = t > 0.1  # past the filters' rise
-    ours = np.sqrt(np.mean((sim.data[p][late] - target[late]) ** 2))
-    theirs = np.sqrt(np.mean((ref.data[p][late] - target[late]) ** 2))
-    # The initial voltages are nefsim's own draw, so the spikes differ: the errors are alike.
-    assert ours < 0.2 and theirs < 0.2  # mostly the filters' lag on a 1 Hz sine
-    assert abs(ours - theirs) < 0.03
+    np.testing.assert_allclose(sim.data[p], ref.data[p], rtol=0, atol=1e-9)
 
 
 def test_unsupported_names_the_object():
@@ -96,15 +102,6 @@ def test_reset_starts_processes_afresh():
         sim.reset(seed=sim.seed + 1)
         sim.run(0.05)
         assert not np.array_equal(sim.data[p], first)
-
-
-def both(net, seconds, **kw):
-    """The network run by nengo.Simulator and by nefsim.nengo.Simulator."""
-    with nengo.Simulator(net, progress_bar=False, **kw) as ref:
-        ref.run(seconds)
-    with nefsim.nengo.Simulator(net, progress_bar=False, **kw) as sim:
-        sim.run(seconds)
-    return ref, sim
 
 
 def test_a_filtered_probe_reads_as_nengos():
