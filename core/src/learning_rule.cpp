@@ -1,6 +1,7 @@
 #include "nefsim/core/learning_rule.hpp"
 
 #include <cmath>
+#include <utility>
 
 #include "nefsim/core/errors.hpp"
 #include "nefsim/core/format.hpp"
@@ -20,7 +21,7 @@ void require_rate(const std::string& rule, const std::string& attr, double value
 
 Pes Pes::make(double learning_rate, Synapse pre_synapse) {
   require_rate("pes", "learning_rate", learning_rate);
-  return {learning_rate, pre_synapse};
+  return {learning_rate, std::move(pre_synapse)};
 }
 
 std::string Pes::describe() const {
@@ -31,7 +32,8 @@ std::string Pes::describe() const {
 Bcm Bcm::make(double learning_rate, Synapse pre_synapse, std::optional<Synapse> post_synapse,
               Synapse theta_synapse) {
   require_rate("bcm", "learning_rate", learning_rate);
-  return {learning_rate, pre_synapse, post_synapse.value_or(pre_synapse), theta_synapse};
+  Synapse post = post_synapse ? std::move(*post_synapse) : pre_synapse;
+  return {learning_rate, std::move(pre_synapse), std::move(post), std::move(theta_synapse)};
 }
 
 std::string Bcm::describe() const {
@@ -44,7 +46,8 @@ Oja Oja::make(double learning_rate, Synapse pre_synapse, std::optional<Synapse> 
               double beta) {
   require_rate("oja", "learning_rate", learning_rate);
   require_rate("oja", "beta", beta);
-  return {learning_rate, beta, pre_synapse, post_synapse.value_or(pre_synapse)};
+  Synapse post = post_synapse ? std::move(*post_synapse) : pre_synapse;
+  return {learning_rate, beta, std::move(pre_synapse), std::move(post)};
 }
 
 std::string Oja::describe() const {
@@ -55,7 +58,7 @@ std::string Oja::describe() const {
 
 Voja Voja::make(double learning_rate, Synapse post_synapse) {
   require_rate("voja", "learning_rate", learning_rate);
-  return {learning_rate, post_synapse};
+  return {learning_rate, std::move(post_synapse)};
 }
 
 std::string Voja::describe() const {

@@ -4,6 +4,7 @@
 #include <charconv>
 #include <cmath>
 #include <limits>
+#include <utility>
 
 #include "lif_kernels.hpp"
 #include "nefsim/core/adaptive_lif.hpp"
@@ -121,7 +122,7 @@ void NeuronType::check_initial_state(std::size_t n, const NeuronState& initial) 
 }
 
 std::string NeuronType::describe() const {
-  const std::string call = describe_call(name(), params());
+  std::string call = describe_call(name(), params());  // not const: returned by move
   if (!base()) return call;
   // The base first, as Nengo's RegularSpiking(Tanh()) takes it.
   const std::size_t open = call.find('(') + 1;
@@ -341,7 +342,8 @@ NeuronTypePtr make_neuron_type(const std::string& name, const Params& params, Ne
     if (!base)
       throw ValidationError(name, "base",
                             "needs a base rate type, e.g. {type: " + name + ", base: lif_rate}");
-    return w->make(base, merged_params(name, w->make_default(base)->params(), params));
+    const Params merged = merged_params(name, w->make_default(base)->params(), params);
+    return w->make(std::move(base), merged);
   }
   const std::vector<std::string> names = neuron_type_names();
   if (std::find(names.begin(), names.end(), name) == names.end())

@@ -55,7 +55,7 @@ void check_coefficients(const std::vector<double>& v, const char* attr) {
 std::vector<double> poly(const Eigen::VectorXcd& roots) {
   std::vector<std::complex<double>> c{1.0};
   for (Eigen::Index i = 0; i < roots.size(); ++i) {
-    c.push_back(0.0);
+    c.emplace_back(0.0);
     for (std::size_t k = c.size() - 1; k > 0; --k) c[k] -= roots[i] * c[k - 1];
   }
   std::vector<double> r(c.size());

@@ -203,9 +203,10 @@ Synapse read_synapse(const Value& v) {
     return f.guard([&] { return Synapse::linear_filter(num, den, is_analog); });
   }
   const double tau = read_double(arg);
-  return arg.guard([&] {
-    if (kind == "lowpass") return Synapse::lowpass(tau);
-    if (kind == "alpha") return Synapse::alpha(tau);
+  // A copy, not the structured binding: clang 14 cannot capture one.
+  return arg.guard([&, name = kind] {
+    if (name == "lowpass") return Synapse::lowpass(tau);
+    if (name == "alpha") return Synapse::alpha(tau);
     return Synapse::triangle(tau);
   });
 }

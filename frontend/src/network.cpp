@@ -298,7 +298,7 @@ Connection& Connection::function(ValueFunction f) {
 }
 
 Connection& Connection::synapse(Synapse s) {
-  synapse_ = s;
+  synapse_ = std::move(s);
   return *this;
 }
 
@@ -439,7 +439,7 @@ Probe& Probe::attr(Attr a) {
 }
 
 Probe& Probe::synapse(Synapse s) {
-  synapse_ = s;
+  synapse_ = std::move(s);
   return *this;
 }
 

@@ -29,6 +29,8 @@ const std::vector<double> kJ{-50.0, 5.0, 10.0, 25.0, 3.0};
 const std::vector<double> kRatesJ{-40.0, 0.0, 3.7, 5.0, 12.5, 40.0};
 
 const std::vector<NengoFigures>& nengo_figures() {
+  // Each spike train is one string split over lines, not a list missing its commas.
+  // NOLINTBEGIN(bugprone-suspicious-missing-comma)
   static const std::vector<NengoFigures> figures{
       {Izhikevich(),
        {"1000000000000000000000000000000000000000000000000000000000000000000000000000000000000000"
@@ -91,6 +93,7 @@ const std::vector<NengoFigures>& nengo_figures() {
        {142.0, 0.0},
        {0.15999999999999992, -1.0}},
   };
+  // NOLINTEND(bugprone-suspicious-missing-comma)
   return figures;
 }
 

@@ -30,6 +30,8 @@ NeuronTypePtr wrap(const std::string& name, NeuronTypePtr base, double amplitude
 TEST(RatesToSpikes, RegularTanhIsNengos) {
   const double dt = 0.001, amplitude = 0.5;
   const std::vector<double> v0{0.1, 0.5, 0.9, 0.0, 0.75};
+  // Each neuron's counts are one string split over lines, not a list missing its commas.
+  // NOLINTBEGIN(bugprone-suspicious-missing-comma)
   const std::vector<std::string> nengo_counts{
       "-00-0-00-00-00-0-00-00-00-0-00-00-00-0-00-00-00-0-00-00-00-00-0-00-00-00-0-00-00-00-0-00-00-"
       "00-0-00-00-00-0-00-00-00-00-0-00-00-00-0-00-00-00-0-00-00-00-0-00-00-00-0-00-00-00-00-0-00-"
@@ -48,6 +50,7 @@ TEST(RatesToSpikes, RegularTanhIsNengos) {
       "1000000000000000-00000-000-00-000-00-00-00-00-0-00-00-00-00-0-00-00-00-00-0-00-00-000-00-"
       "000-"
       "000-000000-00000"};
+  // NOLINTEND(bugprone-suspicious-missing-comma)
   const std::vector<double> nengo_voltage{0.688139708410675, 0.7099743820076796,
                                           0.20500899612726858, 0.1222064060653576,
                                           0.750000000000001};

@@ -114,7 +114,7 @@ TEST(ReferenceSimulator, LowpassZeroIsAOneStepDelaySoALoopThroughItRuns) {
   // out = 1 + out through Lowpass(0): no filtering, but as in Nengo the value is read a step
   // late, so the loop is no algebraic loop and out after s steps is s (with no synapse it
   // would be refused).
-  const auto loop = [](Synapse s) {
+  const auto loop = [](const Synapse& s) {
     Network net;
     net.node("one", constant_node(Eigen::VectorXd::Ones(1)));
     net.node("out", passthrough_node(1));
