@@ -4,6 +4,7 @@ import collections
 
 import numpy as np
 
+import nengo
 from nengo.builder.connection import BuiltConnection
 
 from . import params
@@ -26,12 +27,10 @@ class SimulationData(collections.abc.Mapping):
     def _probe(self, probe):
         t = self._sim._translation
         if probe in t.constants:
-            value, period = t.constants[probe]
-            return self._repeated(value, period)
-        if probe in t.derived:  # a decoded connection's weights, fixed at build
-            _, conn = t.derived[probe]
-            period = 1 if probe.sample_every is None else probe.sample_every / self._sim.dt
-            return self._repeated(self._connection(conn).weights, period)
+            value = t.constants[probe]
+            if isinstance(value, nengo.Connection):  # its weights, fixed at build
+                value = self._connection(value).weights
+            return self._repeated(value, probe)
         x = self._sim._sim.data[t.probes[probe]]
         period = t.subsampled.get(probe)
         if period is not None:  # Nengo's sampling rule for a period of no whole step count
@@ -44,8 +43,9 @@ class SimulationData(collections.abc.Mapping):
                 x = left @ x
         return x
 
-    def _repeated(self, value, period):
+    def _repeated(self, value, probe):
         """The samples of an unchanging value: one per step that Nengo's rule samples."""
+        period = 1 if probe.sample_every is None else probe.sample_every / self._sim.dt
         steps = np.arange(1, self._sim.n_steps + 1)
         n = np.count_nonzero(steps % period < 1)
         return np.broadcast_to(value, (n,) + np.shape(value))

@@ -66,8 +66,9 @@ class Translation:
         self.names = {}  # Nengo object -> nefsim object
         self.probes = {}  # nengo.Probe -> nefsim probe name
         self.subsampled = {}  # nengo.Probe -> its period in steps, not a whole number
-        self.constants = {}  # nengo.Probe -> (value, period in steps), of an unchanging value
-        self.derived = {}  # nengo.Probe -> (what, object), read from the built model
+        # nengo.Probe -> an unchanging value: an array, or a decoded connection (its weights,
+        # read from the built model)
+        self.constants = {}
         self.reshaped = {}  # nengo.Probe -> the shape of one sample, recorded flat
         self.connection_args = {}  # nengo.Connection -> (nefsim pre, connect's keywords)
         self.learned = {}  # nengo.Connection -> the nefsim connection, for learning ones
@@ -391,8 +392,8 @@ class Translation:
         if probe.synapse is not None:
             raise Unsupported(probe, "a synapse on a probe of a constant")
         self.probe_options(probe)  # a period of no whole step count is noted
-        period = 1 if probe.sample_every is None else probe.sample_every / self.dt
-        self.constants[probe] = (np.asarray(value, dtype=float), period)
+        self.constants[probe] = (value if isinstance(value, nengo.Connection)
+                                 else np.asarray(value, dtype=float))
         self.probes[probe] = None
 
     def probe_encoders(self, probe, obj, name):
@@ -415,11 +416,7 @@ class Translation:
             if isinstance(conn.transform, nengo.transforms.NoTransform) and \
                     not self.decoded(conn.pre_obj):
                 raise BuildError(f"Attribute 'weights' on {conn} is None, cannot be probed")
-            if self.decoded(conn.pre_obj):
-                self.derived[probe] = ("weights", conn)
-                self.probes[probe] = None
-                return
-            return self.constant(probe, sampled)
+            return self.constant(probe, conn if self.decoded(conn.pre_obj) else sampled)
         kw = self.probe_options(probe)
         self.net.probe(name, self.learned[conn], attr="weights", **kw)
         self.probes[probe] = name
