@@ -391,7 +391,6 @@ class Translation:
         sample (a synapse would filter it from 0, which is not translated)."""
         if probe.synapse is not None:
             raise Unsupported(probe, "a synapse on a probe of a constant")
-        self.probe_options(probe)  # a period of no whole step count is noted
         self.constants[probe] = (value if isinstance(value, nengo.Connection)
                                  else np.asarray(value, dtype=float))
         self.probes[probe] = None
