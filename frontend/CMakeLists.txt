@@ -1,5 +1,6 @@
 add_library(nefsim_frontend
   src/network.cpp
+  src/subnetworks.cpp
   src/graph.cpp
   src/builder.cpp
   src/build/context.cpp

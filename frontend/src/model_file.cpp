@@ -10,6 +10,7 @@
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
+#include <filesystem>
 #include <map>
 #include <optional>
 #include <set>
@@ -46,6 +47,10 @@ using Names = std::map<std::string, SourceLocation>;
 std::string read_name(Fields& f, const std::string& kind, Names& names) {
   const Value v = f.require("name");
   std::string name = yaml::read_string(v);
+  if (name.find('.') != std::string::npos)
+    v.fail(
+        "'.' joins a subnetwork's name to its objects' names ('arm.ctrl'), so a name written "
+        "here cannot hold one");
   if (const auto it = names.find(name); it != names.end())
     v.fail("duplicate name '" + name + "' (already used at line " +
            std::to_string(it->second.line) + ", " + it->second.path + ")");
@@ -183,21 +188,37 @@ Probe::Attr read_attr(const Value& v) {
                                         names.begin())];
 }
 
+/// The whole file; throws nefsim::Error naming it when it cannot be read.
+std::string read_text(const std::string& path);
+/// parse_model_text for a file that `including` (outermost first) include.
+ModelFile parse_model(const std::string& text, const std::string& file_name,
+                      const NodeModelRegistry& registry, std::vector<Override> overrides,
+                      std::vector<std::string> including);
+
 class Loader {
  public:
-  Loader(const std::string& file, const NodeModelRegistry& registry)
-      : file_(file), registry_(registry) {}
+  /// `including`: the files that include this one, outermost first (a cycle is refused);
+  /// `forwarded`: overrides for its subnetworks' files, by include entry.
+  Loader(const std::string& file, const NodeModelRegistry& registry,
+         std::vector<std::string> including, std::map<std::size_t, std::vector<Override>> forwarded)
+      : file_(file),
+        registry_(registry),
+        including_(std::move(including)),
+        forwarded_(std::move(forwarded)) {}
 
   ModelFile load(const YAML::Node& root) {
     const Fields f(Value{root, &file_, root.Mark(), "", ""});
     refuse_sweep_spec(f);
-    f.check_known(
-        {"seed", "dt", "duration", "nodes", "ensembles", "connections", "probes", "metrics"});
+    f.check_known({"seed", "dt", "duration", "networks", "nodes", "ensembles", "connections",
+                   "probes", "metrics"});
     ModelFile out;
     out.path = file_;
     if (const auto v = f.get("seed")) network_.set_seed(yaml::read_uint64(*v));
     if (const auto v = f.get("dt")) out.run.dt = yaml::read_positive(*v);
     if (const auto v = f.get("duration")) out.run.duration = yaml::read_positive(*v);
+    // Subnetworks first, so that everything in this file may name their objects.
+    const std::vector<Value> networks = section(f, "networks");
+    for (std::size_t i = 0; i < networks.size(); ++i) subnetwork(networks[i], i);
     // Connections and probes name nodes and ensembles, so those come first whatever the
     // order of the keys in the file.
     // Node models may name other nodes (an LQR names its plant), so every node is declared
@@ -227,6 +248,58 @@ class Loader {
         "this is a sweep spec (it has 'model' and 'axes'), not a model file; run it with `nefsim "
         "sweep " +
         file_ + "`");
+  }
+
+  /// One `networks` entry, {name, file, set}: the model file `file` (relative to this file's
+  /// folder) read as a subnetwork named `name`, with the overrides of `set` and those forwarded
+  /// from outside applied to it, its objects added under qualified names ("name.ctrl").
+  void subnetwork(const Value& v, std::size_t index) {
+    Fields f(v);
+    const std::string name = read_name(f, "subnetwork", objects_);
+    f.check_known({"name", "file", "set"});
+    const Value file_value = f.require("file");
+    const std::filesystem::path written(yaml::read_string(file_value));
+    const std::string path =
+        (written.is_absolute() ? written : std::filesystem::path(file_).parent_path() / written)
+            .lexically_normal()
+            .string();
+    std::vector<std::string> including = including_;
+    including.push_back(file_);
+    std::error_code error;
+    const std::filesystem::path canonical = std::filesystem::weakly_canonical(path, error);
+    for (const std::string& outer : including) {
+      std::error_code other_error;
+      if (!error && std::filesystem::weakly_canonical(outer, other_error) == canonical &&
+          !other_error)
+        file_value.fail("'" + path + "' includes itself (through " + join(including) + ")");
+    }
+    std::vector<Override> overrides;
+    if (const auto set = f.get("set")) {
+      const Fields entries(*set);
+      for (const auto& [key, value] : entries.entries()) {
+        YAML::Emitter out;
+        out << YAML::Flow << value.node;
+        // Named as --set is, at the entry: "top.yaml:5:39: set ensembles.a.radius=-1".
+        const SourceLocation at = key.location();
+        const std::string path = yaml::read_string(key);
+        overrides.push_back({path, out.c_str(),
+                             at.file + ":" + std::to_string(at.line) + ":" +
+                                 std::to_string(at.col) + ": set " + path + "=" + out.c_str()});
+      }
+    }
+    if (const auto it = forwarded_.find(index); it != forwarded_.end())
+      overrides.insert(overrides.end(), it->second.begin(), it->second.end());
+    const std::string text = file_value.guard([&] { return read_text(path); });
+    ModelFile sub = parse_model(text, path, registry_, overrides, including);
+    f.guard([&] { network_.include(name, sub.network); });
+    // The loader's own lookups learn the new names, so that this file can name them.
+    const std::string prefix = name + ".";
+    for (const Connection& c : network_.connections())
+      if (c.name().starts_with(prefix)) connection_names_.emplace(c.name(), c.location());
+    for (const Probe& p : network_.probes())
+      if (p.name().starts_with(prefix)) probe_names_.emplace(p.name(), p.location());
+    for (const Metric& m : network_.metrics())
+      if (m.name().starts_with(prefix)) metric_names_.emplace(m.name(), m.location());
   }
 
   /// "a", "a.neurons", "stim[0]", "a[0:2]", "a.neurons[1:10:2]", "learned.learning_rule"
@@ -354,6 +427,8 @@ class Loader {
   /// Resolves node names for node-model factories, reporting unknown ones at the parameter.
   NodeResolver resolver() {
     return [this](const std::string& name, const ParamValues& from, const std::string& param) {
+      if (const Node* included = network_.find_node(name); included && !declared_.count(name))
+        return included->model();
       if (!declared_.count(name)) {
         if (network_.find_ensemble(name))
           from.fail(param, "'" + name + "' is an ensemble; a node is needed");
@@ -380,27 +455,53 @@ class Loader {
   void ensemble(const Value& v) {
     Fields f(v);
     const std::string name = read_name(f, "ensemble", objects_);
-    f.check_known({"name", "n_neurons", "dimensions", "radius", "neuron", "max_rates", "intercepts",
-                   "gain", "bias", "encoders", "eval_points", "n_eval_points", "initial_state",
-                   "seed"});
+    f.check_known({"name", "n_neurons", "dimensions", "ensemble_array", "radius", "neuron",
+                   "max_rates", "intercepts", "gain", "bias", "encoders", "eval_points",
+                   "n_eval_points", "initial_state", "seed"});
     check_gain_bias_pair(f);
+    if (const auto array = f.get("ensemble_array")) {
+      ensemble_array(f, name, *array);
+      return;
+    }
     const int n = yaml::read_int(f.require("n_neurons"));
     const int d = yaml::read_int(f.require("dimensions"));
+    f.guard([&] { ensemble_fields(network_.ensemble(name, n, d), f); });
+  }
+
+  /// {ensemble_array: {n_ensembles, n_neurons, dimensions}} (Nengo's EnsembleArray; dimensions
+  /// per ensemble, default 1, as Nengo's ens_dimensions), the entry's other fields given to
+  /// every ensemble of it.
+  void ensemble_array(const Fields& f, const std::string& name, const Value& array) {
+    for (const char* key : {"n_neurons", "dimensions"})
+      if (const auto x = f.get(key))
+        x->fail("an ensemble array gives it inside 'ensemble_array' (per ensemble)");
+    if (const auto x = f.get("seed"))
+      x->fail("each ensemble of an array is seeded by its own name; an array takes no seed");
+    const Fields a(array);
+    a.check_known({"n_ensembles", "n_neurons", "dimensions"});
+    const int count = yaml::read_int(a.require("n_ensembles"));
+    const int n = yaml::read_int(a.require("n_neurons"));
+    const int d = a.get("dimensions") ? yaml::read_int(*a.get("dimensions")) : 1;
+    const EnsembleArray made = a.guard([&] { return network_.ensemble_array(name, count, n, d); });
     f.guard([&] {
-      Ensemble& e = network_.ensemble(name, n, d);
-      e.location(v.location());
-      if (const auto x = f.get("radius")) e.radius(yaml::read_double(*x));
-      if (const auto x = f.get("neuron")) e.neuron(yaml::read_neuron(*x));
-      if (const auto x = f.get("max_rates")) e.max_rates(yaml::read_distribution(*x));
-      if (const auto x = f.get("intercepts")) e.intercepts(yaml::read_distribution(*x));
-      if (const auto x = f.get("gain")) e.gain(yaml::read_distribution(*x));
-      if (const auto x = f.get("bias")) e.bias(yaml::read_distribution(*x));
-      if (const auto x = f.get("encoders")) e.encoders(yaml::read_distribution(*x));
-      if (const auto x = f.get("eval_points")) e.eval_points(yaml::read_distribution(*x));
-      if (const auto x = f.get("n_eval_points")) e.n_eval_points(yaml::read_int(*x));
-      if (const auto x = f.get("initial_state")) initial_state(e, *x);
-      if (const auto x = f.get("seed")) e.seed(yaml::read_uint64(*x));
+      for (Ensemble* e : made.ensembles) ensemble_fields(*e, f);
     });
+  }
+
+  /// An ensemble entry's fields other than its name and sizes.
+  static void ensemble_fields(Ensemble& e, const Fields& f) {
+    e.location(f.self().location());
+    if (const auto x = f.get("radius")) e.radius(yaml::read_double(*x));
+    if (const auto x = f.get("neuron")) e.neuron(yaml::read_neuron(*x));
+    if (const auto x = f.get("max_rates")) e.max_rates(yaml::read_distribution(*x));
+    if (const auto x = f.get("intercepts")) e.intercepts(yaml::read_distribution(*x));
+    if (const auto x = f.get("gain")) e.gain(yaml::read_distribution(*x));
+    if (const auto x = f.get("bias")) e.bias(yaml::read_distribution(*x));
+    if (const auto x = f.get("encoders")) e.encoders(yaml::read_distribution(*x));
+    if (const auto x = f.get("eval_points")) e.eval_points(yaml::read_distribution(*x));
+    if (const auto x = f.get("n_eval_points")) e.n_eval_points(yaml::read_int(*x));
+    if (const auto x = f.get("initial_state")) initial_state(e, *x);
+    if (const auto x = f.get("seed")) e.seed(yaml::read_uint64(*x));
   }
 
   // {variable: distribution, ...}, each variable one of the neuron type's (checked here, for
@@ -553,6 +654,8 @@ class Loader {
 
   const std::string& file_;
   const NodeModelRegistry& registry_;
+  const std::vector<std::string> including_;
+  const std::map<std::size_t, std::vector<Override>> forwarded_;
   Network network_;
   // Ensembles and nodes share one namespace, since both are connection ends; probes and
   // named connections have their own.
@@ -616,11 +719,25 @@ std::vector<DocumentMarks::Document> first_documents(const std::string& text) {
   return marks.documents;
 }
 
-}  // namespace
+std::string read_text(const std::string& path) {
+  const auto cannot_read = [&](int error) {
+    return Error("cannot read model file '" + path + "': " + std::strerror(error));
+  };
+  std::FILE* file = std::fopen(path.c_str(), "rb");
+  if (!file) throw cannot_read(errno);
+  std::string text;
+  char buffer[65536];
+  std::size_t n;
+  while ((n = std::fread(buffer, 1, sizeof buffer, file)) > 0) text.append(buffer, n);
+  const int error = std::ferror(file) ? errno : 0;  // e.g. EISDIR: fopen accepts a directory
+  std::fclose(file);
+  if (error) throw cannot_read(error);
+  return text;
+}
 
-ModelFile parse_model_text(const std::string& text, const std::string& file_name,
-                           const NodeModelRegistry& registry,
-                           const std::vector<Override>& overrides) {
+ModelFile parse_model(const std::string& text, const std::string& file_name,
+                      const NodeModelRegistry& registry, std::vector<Override> overrides,
+                      std::vector<std::string> including) {
   std::vector<DocumentMarks::Document> documents;
   YAML::Node root;
   try {
@@ -652,27 +769,27 @@ ModelFile parse_model_text(const std::string& text, const std::string& file_name
     throw ModelFileError(file_name, m.line + 1, m.column + 1, "",
                          "a model file holds one YAML document, but a second one starts here");
   }
+  const std::vector<Override> given = overrides;
+  std::map<std::size_t, std::vector<Override>> forwarded =
+      take_subnetwork_overrides(root, overrides);
   const yaml::OverrideOrigins origins(apply_overrides(root, overrides));
-  ModelFile file = Loader(file_name, registry).load(root);
-  file.overrides = overrides;
+  ModelFile file =
+      Loader(file_name, registry, std::move(including), std::move(forwarded)).load(root);
+  file.overrides = given;
   return file;
+}
+
+}  // namespace
+
+ModelFile parse_model_text(const std::string& text, const std::string& file_name,
+                           const NodeModelRegistry& registry,
+                           const std::vector<Override>& overrides) {
+  return parse_model(text, file_name, registry, overrides, {});
 }
 
 ModelFile load_model_file(const std::string& path, const NodeModelRegistry& registry,
                           const std::vector<Override>& overrides) {
-  const auto cannot_read = [&](int error) {
-    return Error("cannot read model file '" + path + "': " + std::strerror(error));
-  };
-  std::FILE* file = std::fopen(path.c_str(), "rb");
-  if (!file) throw cannot_read(errno);
-  std::string text;
-  char buffer[65536];
-  std::size_t n;
-  while ((n = std::fread(buffer, 1, sizeof buffer, file)) > 0) text.append(buffer, n);
-  const int error = std::ferror(file) ? errno : 0;  // e.g. EISDIR: fopen accepts a directory
-  std::fclose(file);
-  if (error) throw cannot_read(error);
-  return parse_model_text(text, path, registry, overrides);
+  return parse_model(read_text(path), path, registry, overrides, {});
 }
 
 }  // namespace nefsim::frontend

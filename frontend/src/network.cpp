@@ -496,18 +496,10 @@ Metric& Metric::steady_fraction(double f) {
 // ----------------------------------------------------------------------------------- Network
 
 void Network::check_new_name(const std::string& kind, const std::string& name) const {
-  // Names become file names (probes) and key paths ("a.neurons", "a[0]"), so they are
-  // identifiers: a letter or underscore, then letters, digits, '_' or '-'.
-  const auto ident = [](char c) {
-    return std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '-';
-  };
-  const bool ok = !name.empty() &&
-                  (std::isalpha(static_cast<unsigned char>(name[0])) || name[0] == '_') &&
-                  std::all_of(name.begin(), name.end(), ident);
-  if (!ok)
-    throw ValidationError(
-        kind + " '" + name + "'", "name",
-        "must start with a letter or '_' and hold only letters, digits, '_' and '-'");
+  if (!is_qualified_name(name))
+    throw ValidationError(kind + " '" + name + "'", "name",
+                          "must start with a letter or '_' and hold only letters, digits, '_' "
+                          "and '-' ('.' joins a subnetwork's name to its objects' names)");
   if (kind == "probe") {
     if (probe_names_.count(name))
       throw ValidationError("probe '" + name + "'", "name",
@@ -523,6 +515,9 @@ void Network::check_new_name(const std::string& kind, const std::string& name) c
   if (ensemble_at_.count(name) || node_at_.count(name))
     throw ValidationError(kind + " '" + name + "'", "name",
                           "an ensemble or node with this name already exists");
+  if (subnetworks_.count(name))
+    throw ValidationError(kind + " '" + name + "'", "name",
+                          "a subnetwork with this name already exists");
 }
 
 Ensemble& Network::ensemble(std::string name, int n_neurons, int dimensions) {

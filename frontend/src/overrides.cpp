@@ -1,6 +1,7 @@
 #include "nefsim/frontend/overrides.hpp"
 
 #include <charconv>
+#include <map>
 #include <optional>
 
 #include <yaml-cpp/depthguard.h>
@@ -64,10 +65,36 @@ Override parse_override(const std::string& text) {
   const std::size_t eq = text.find('=');
   if (eq == std::string::npos || eq == 0)
     throw Error("--set '" + text + "': expected KEY.PATH=VALUE, e.g. ensembles.ctrl.n_neurons=16");
-  return {text.substr(0, eq), text.substr(eq + 1)};
+  return {text.substr(0, eq), text.substr(eq + 1), {}};
 }
 
-std::string describe(const Override& o) { return "--set " + o.path + "=" + o.value; }
+std::string describe(const Override& o) {
+  return o.origin.empty() ? "--set " + o.path + "=" + o.value : o.origin;
+}
+
+std::map<std::size_t, std::vector<Override>> take_subnetwork_overrides(
+    const YAML::Node& root, std::vector<Override>& overrides) {
+  std::map<std::size_t, std::vector<Override>> taken;
+  const YAML::Node networks = root.IsMap() ? root["networks"] : YAML::Node();
+  if (!networks || !networks.IsSequence()) return taken;
+  std::vector<Override> own;
+  for (Override& o : overrides) {
+    const std::vector<std::string> parts = split_path(o.path);
+    const auto item =
+        parts.size() >= 3 && parts[0] == "networks" ? find_item(networks, parts[1]) : std::nullopt;
+    // The include entry's own keys are overridden in this file; any other key is the
+    // subnetwork's.
+    if (!item || parts[2] == "name" || parts[2] == "file" || parts[2] == "set") {
+      own.push_back(std::move(o));
+      continue;
+    }
+    const std::size_t skip = parts[0].size() + parts[1].size() + 2;
+    std::string origin = describe(o);
+    taken[*item].push_back({o.path.substr(skip), std::move(o.value), std::move(origin)});
+  }
+  overrides = std::move(own);
+  return taken;
+}
 
 std::vector<std::pair<YAML::Node, std::string>> apply_overrides(
     YAML::Node& root, const std::vector<Override>& overrides) {

@@ -274,7 +274,7 @@ SweepRow row_at(const SweepSpec& spec, std::size_t i) {
   row.model = at.front();
   for (std::size_t a = 0; a < spec.axes.size(); ++a)
     for (std::size_t p = 0; p < spec.axes[a].paths.size(); ++p)
-      row.overrides.push_back({spec.axes[a].paths[p], spec.axes[a].values[at[a + 1]][p]});
+      row.overrides.push_back({spec.axes[a].paths[p], spec.axes[a].values[at[a + 1]][p], {}});
   row.seed = spec.seeds[at[at.size() - 2]];
   row.backend = spec.backends[at.back()];
   return row;

@@ -455,9 +455,9 @@ TEST(ModelFileErrors, DocumentShape) {
 }
 
 TEST(ModelFileErrors, UnknownKeys) {
-  expect_error(
-      "seed: 1\nprobs: []\n", 2, 1, "probs",
-      "unknown key 'probs' (did you mean 'probes'?); allowed keys: seed, dt, duration, nodes");
+  expect_error("seed: 1\nprobs: []\n", 2, 1, "probs",
+               "unknown key 'probs' (did you mean 'probes'?); allowed keys: seed, dt, duration, "
+               "networks, nodes");
   expect_error(R"(ensembles:
   - name: a
     n_neuron: 100
@@ -593,7 +593,7 @@ TEST(ModelFileErrors, DuplicateNames) {
 
 TEST(ModelFileErrors, BadNames) {
   expect_error("ensembles:\n  - {name: a.b, n_neurons: 1, dimensions: 1}\n", 2, 12,
-               "ensembles[0].name", "ensemble 'a.b': must start with a letter");
+               "ensembles[0].name", "'.' joins a subnetwork's name to its objects' names");
 }
 
 TEST(ModelFileErrors, Distributions) {

@@ -150,11 +150,8 @@ frontend::Transform designed(const PyDesign& d, const Network& net, const std::s
   return frontend::Transform::designed(make_design(d, resolver(net), what));
 }
 
-Ensemble& add_ensemble(Network& net, const std::string& name, int n_neurons, int dimensions,
-                       const py::kwargs& kwargs) {
-  // Made and checked before the network holds it, so that a failed call adds nothing.
-  Ensemble e(name, n_neurons, dimensions);
-  Kwargs k(kwargs, "ensemble '" + name + "'");
+/// Sets an ensemble's parameters from the keywords of Network.ensemble (all but seed).
+void set_ensemble_kwargs(Ensemble& e, Kwargs& k) {
   const auto dist = [&](const char* attr, Ensemble& (Ensemble::*set)(DistributionPtr)) {
     if (auto v = k.take(attr)) (e.*set)(to_distribution(*v, k.object(), attr));
   };
@@ -183,9 +180,46 @@ Ensemble& add_ensemble(Network& net, const std::string& name, int n_neurons, int
       e.initial_state(variable, to_distribution(value, k.object(), "initial_state." + variable));
     }
   }
+}
+
+Ensemble& add_ensemble(Network& net, const std::string& name, int n_neurons, int dimensions,
+                       const py::kwargs& kwargs) {
+  // Made and checked before the network holds it, so that a failed call adds nothing.
+  Ensemble e(name, n_neurons, dimensions);
+  Kwargs k(kwargs, "ensemble '" + name + "'");
+  set_ensemble_kwargs(e, k);
   if (auto v = k.take_as<std::uint64_t>("seed", "a whole number >= 0")) e.seed(*v);
   k.done();
   return net.ensemble(name, n_neurons, dimensions) = std::move(e);
+}
+
+/// Network.ensemble_array: the array's input and output nodes and its ensembles, as Python
+/// references into the network.
+py::object add_ensemble_array(const py::object& self, const std::string& name, int n_ensembles,
+                              int n_neurons, int dimensions, const py::kwargs& kwargs) {
+  Network& net = self.cast<Network&>();
+  const std::string what = "ensemble array '" + name + "'";
+  {
+    // The keywords are checked on one ensemble first, so that a failed call adds nothing.
+    Ensemble like(name, n_neurons, dimensions);
+    Kwargs k(kwargs, what);
+    set_ensemble_kwargs(like, k);
+    k.done();
+  }
+  const frontend::EnsembleArray made = net.ensemble_array(name, n_ensembles, n_neurons, dimensions);
+  const auto ref = [&](auto& object) {
+    return py::cast(object, py::return_value_policy::reference_internal, self);
+  };
+  py::list ensembles;
+  for (Ensemble* e : made.ensembles) {
+    Kwargs k(kwargs, what);
+    set_ensemble_kwargs(*e, k);
+    ensembles.append(ref(*e));
+  }
+  const py::object ns = py::module_::import("types").attr("SimpleNamespace");
+  return ns(py::arg("input") = ref(*net.find_node(made.input.name)),
+            py::arg("output") = ref(*net.find_node(made.output.name)),
+            py::arg("ensembles") = ensembles);
 }
 
 NodeModelPtr node_model(const Network& net, const std::string& name, const py::object& model,
@@ -422,6 +456,27 @@ void bind_network(py::module_& m) {
           py::arg("name"), py::arg("signal"), py::return_value_policy::reference_internal,
           "A control metric of the probe `signal`. Keywords: index, control, control_index, "
           "reference, band, steady_fraction.")
+      .def("include", &Network::include, py::arg("prefix"), py::arg("sub"),
+           "Adds a copy of every object of network `sub` under the name '<prefix>.<its name>' "
+           "(a subnetwork); reach them with net['<prefix>.<name>']. Each is seeded by that "
+           "qualified name, so including never changes the objects outside.")
+      .def("ensemble_array", &add_ensemble_array, py::arg("name"), py::arg("n_ensembles"),
+           py::arg("n_neurons"), py::arg("dimensions") = 1,
+           "Nengo's EnsembleArray: n_ensembles ensembles '<name>.0', ... of n_neurons neurons and "
+           "`dimensions` dimensions each, between the passthrough nodes '<name>.input' and "
+           "'<name>.output'. Keywords: those of ensemble() but seed, given to each ensemble. "
+           "Returns a namespace of input, output and ensembles.")
+      .def(
+          "__getitem__",
+          [](const py::object& self, const std::string& name) -> py::object {
+            const Network& net = self.cast<const Network&>();
+            if (const Ensemble* e = net.find_ensemble(name))
+              return py::cast(*e, py::return_value_policy::reference_internal, self);
+            if (const Node* n = net.find_node(name))
+              return py::cast(*n, py::return_value_policy::reference_internal, self);
+            throw py::key_error("no ensemble or node '" + name + "' in the network");
+          },
+          py::arg("name"), "The ensemble or node of that name (qualified inside a subnetwork).")
       .def_property_readonly("ensembles",
                              [](const Network& n) {
                                std::vector<std::string> names;

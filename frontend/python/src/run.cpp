@@ -173,7 +173,7 @@ void bind_run(py::module_& m) {
                 py::isinstance<py::str>(value)
                     ? value.cast<std::string>()
                     : py::module_::import("json").attr("dumps")(value).cast<std::string>();
-            overrides.push_back({key.cast<std::string>(), text});
+            overrides.push_back({key.cast<std::string>(), text, {}});
           }
         }
         const py::gil_scoped_release release;

@@ -167,6 +167,7 @@ class Ensemble {
   Endpoint neurons() const { return {Endpoint::Kind::neurons, name_, {}}; }
 
  private:
+  friend class Network;  // include() renames a subnetwork's copies
   /// Sets a shared-pointer member, refusing null (a ValidationError naming attr).
   template <class T>
   Ensemble& set(std::shared_ptr<const T>& member, std::shared_ptr<const T> value, const char* attr);
@@ -204,6 +205,7 @@ class Node {
   Endpoint operator[](Slice s) const { return static_cast<Endpoint>(*this)[std::move(s)]; }
 
  private:
+  friend class Network;  // include() renames a subnetwork's copies
   std::string name_;
   NodeModelPtr model_;
   SourceLocation loc_;
@@ -269,6 +271,7 @@ class Connection {
   }
 
  private:
+  friend class Network;  // include() renames a subnetwork's copies
   Endpoint pre_, post_;
   std::string name_;
   Transform transform_;
@@ -321,6 +324,7 @@ class Probe {
   static std::string attr_name(Attr a);
 
  private:
+  friend class Network;  // include() renames a subnetwork's copies
   std::string name_;
   Endpoint target_;
   Attr attr_;
@@ -365,6 +369,7 @@ class Metric {
   const SourceLocation& location() const { return loc_; }
 
  private:
+  friend class Network;  // include() renames a subnetwork's copies
   std::string name_, signal_;
   std::size_t index_ = 0;
   std::optional<std::string> control_;
@@ -373,8 +378,25 @@ class Metric {
   SourceLocation loc_;
 };
 
+/// What Network::ensemble_array made (Nengo's EnsembleArray): n_ensembles ensembles named
+/// "<name>.0", "<name>.1", ... (Nengo's labels), fed by the passthrough node "<name>.input"
+/// (ensemble i reads its values [i d, (i + 1) d)) and decoded into the passthrough node
+/// "<name>.output", every one of those connections without a synapse, as Nengo's. The pointers
+/// stay valid as the network grows; set the ensembles' parameters through them.
+struct EnsembleArray {
+  Endpoint input, output;
+  std::vector<Ensemble*> ensembles;
+};
+
+/// Whether `name` is an object name: an identifier (a letter or '_', then letters, digits, '_'
+/// or '-'), or identifiers joined by '.' whose parts after the first may start with a digit.
+bool is_qualified_name(const std::string& name);
+
 /// A model description. Object names are unique per kind (ensembles and nodes share one
-/// namespace, since both can be connection ends); adding a duplicate throws.
+/// namespace, since both can be connection ends); adding a duplicate throws. A name is an
+/// identifier (a letter or '_', then letters, digits, '_' or '-'), or a qualified name such as
+/// "arm.ctrl" or "ea.0" for an object of a subnetwork: identifiers joined by '.', where the
+/// parts after the first may start with a digit.
 class Network {
  public:
   explicit Network(std::uint64_t seed = 0) : seed_(seed) {}
@@ -388,6 +410,19 @@ class Network {
   Probe& probe(std::string name, Endpoint target);
   /// A control metric of the probe named `signal`.
   Metric& metric(std::string name, std::string signal);
+  /// Adds a copy of every object of `sub` (Nengo's subnetwork), each named "<prefix>.<its
+  /// name>", with the connections, probes and metrics renamed to match, so that the rest of
+  /// the model refers to them by those qualified names. `sub`'s seed is not used: an object
+  /// is seeded by its qualified name, so including a network never changes the numbers of the
+  /// objects outside it. `prefix` is a name as above, unused by any ensemble, node or other
+  /// subnetwork.
+  void include(const std::string& prefix, const Network& sub);
+  /// Nengo's EnsembleArray of n_ensembles ensembles of n_neurons neurons and `dimensions`
+  /// dimensions each (see EnsembleArray).
+  EnsembleArray ensemble_array(const std::string& name, int n_ensembles, int n_neurons,
+                               int dimensions);
+  /// The prefixes of the included subnetworks (and ensemble arrays).
+  const std::unordered_set<std::string>& subnetworks() const { return subnetworks_; }
 
   const std::deque<Ensemble>& ensembles() const { return ensembles_; }
   const std::deque<Node>& nodes() const { return nodes_; }
@@ -417,7 +452,7 @@ class Network {
   std::deque<Metric> metrics_;
   // Name lookups; objects are added only through ensemble(), node(), probe() and metric().
   std::unordered_map<std::string, std::size_t> ensemble_at_, node_at_;
-  std::unordered_set<std::string> probe_names_, metric_names_;
+  std::unordered_set<std::string> probe_names_, metric_names_, subnetworks_;
 };
 
 }  // namespace nefsim::frontend

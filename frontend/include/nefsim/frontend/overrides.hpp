@@ -14,13 +14,16 @@ namespace nefsim::frontend {
 struct Override {
   std::string path;   // "ensembles.ctrl.n_neurons"
   std::string value;  // YAML text, "16"
+  /// How errors name it when not "--set path=value": an override forwarded into a
+  /// subnetwork's file keeps the name it was given by, a subnetwork's `set` entry its place.
+  std::string origin;
 };
 
 /// "a.b.c=value", split at the first '='. Throws nefsim::Error naming the text when there is
 /// no '=' or the path is empty.
 Override parse_override(const std::string& text);
 
-/// "--set ensembles.ctrl.n_neurons=16", as errors name an override.
+/// "--set ensembles.ctrl.n_neurons=16" (or the origin), as errors name an override.
 std::string describe(const Override& o);
 
 }  // namespace nefsim::frontend
