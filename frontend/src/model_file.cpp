@@ -289,6 +289,9 @@ class Loader {
     }
     if (const auto it = forwarded_.find(index); it != forwarded_.end())
       overrides.insert(overrides.end(), it->second.begin(), it->second.end());
+    // A device or a pipe (/dev/zero, /dev/stdin) as an included file would never end.
+    if (std::filesystem::exists(path, error) && !std::filesystem::is_regular_file(path, error))
+      file_value.fail("'" + path + "' is not a regular file");
     const std::string text = file_value.guard([&] { return read_text(path); });
     ModelFile sub = parse_model(text, path, registry_, overrides, including);
     f.guard([&] { network_.include(name, sub.network); });

@@ -189,6 +189,11 @@ TEST(Subnetworks, ErrorsInsideAnIncludedFileCarryItsOwnLineAndColumn) {
       files.write("missing.yaml", outer("networks:\n  - {name: c, file: nothere.yaml}\n"));
   EXPECT_NE(error_of([&] { load(missing); }).find(missing + ":4:21: networks[0].file"),
             std::string::npos);
+  // So is one that is not a regular file, which could be endless.
+  const std::string device =
+      files.write("device.yaml", outer("networks:\n  - {name: c, file: /dev/zero}\n"));
+  EXPECT_NE(error_of([&] { load(device); }).find("'/dev/zero' is not a regular file"),
+            std::string::npos);
   // A file that includes itself, directly or not, is refused where the cycle closes.
   files.write("x.yaml", "networks:\n  - {name: y, file: y.yaml}\n");
   const std::string y = files.write("y.yaml", "networks:\n  - {name: x, file: ./x.yaml}\n");
