@@ -24,8 +24,8 @@ set -euo pipefail
 cd "$(dirname "$0")"
 
 packages=(cmake g++ libeigen3-dev libboost-graph-dev libboost-program-options-dev libyaml-cpp-dev
-          libopenblas-dev libsleef-dev nlohmann-json3-dev libgtest-dev googletest libbenchmark-dev
-          python3-matplotlib pybind11-dev python3-dev python3-numpy python3-pytest)
+          libopenblas-dev libsleef-dev libmuparser-dev nlohmann-json3-dev libgtest-dev googletest
+          libbenchmark-dev python3-matplotlib pybind11-dev python3-dev python3-numpy python3-pytest)
 
 install_missing() {
   local missing=()

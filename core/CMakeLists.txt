@@ -17,6 +17,7 @@ add_library(nefsim_core
   src/dense_kernels.cpp
   src/node_model.cpp
   src/value_function.cpp
+  src/expression.cpp
   src/parameters.cpp
   src/node_model_registry.cpp
   src/node_model_docs.cpp
@@ -41,7 +42,12 @@ target_include_directories(nefsim_core PRIVATE ${NEFSIM_SLEEF_INCLUDE})
 # with dlopen at its first use (src/dense_kernels.cpp says why); the library it loads is found
 # here, so that a missing package fails the configure step, not the first solve.
 find_library(NEFSIM_OPENBLAS NAMES libopenblas.so.0 REQUIRED)
-target_link_libraries(nefsim_core PUBLIC Eigen3::Eigen PRIVATE ${NEFSIM_SLEEF} ${CMAKE_DL_LIBS})
+# muparser (Debian's libmuparser-dev) compiles the expressions of src/expression.cpp; its headers
+# stay private, and the static library is linked by path, as SLEEF is.
+find_path(NEFSIM_MUPARSER_INCLUDE muParser.h REQUIRED)
+find_library(NEFSIM_MUPARSER muparser REQUIRED)
+target_include_directories(nefsim_core PRIVATE ${NEFSIM_MUPARSER_INCLUDE})
+target_link_libraries(nefsim_core PUBLIC Eigen3::Eigen PRIVATE ${NEFSIM_SLEEF} ${NEFSIM_MUPARSER} ${CMAKE_DL_LIBS})
 nefsim_precompile(nefsim_core)
 # Usage requirements that programs built against the library must share with it. Eigen aligns
 # heap blocks to what the instruction set wants (32 bytes with -march=x86-64-v3, through its own

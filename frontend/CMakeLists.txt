@@ -15,6 +15,7 @@ add_library(nefsim_frontend
   src/build/metric.cpp
   src/model_file.cpp
   src/model_values.cpp
+  src/expression_values.cpp
   src/yaml_values.cpp
   src/overrides.cpp
   src/decoder_store.cpp

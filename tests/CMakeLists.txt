@@ -18,6 +18,7 @@ add_executable(nefsim_unit_tests
   unit/test_solvers.cpp
   unit/test_model_file.cpp
   unit/test_yaml_values.cpp
+  unit/test_expressions.cpp
   unit/test_builder.cpp
   unit/test_reference_simulator.cpp
   unit/test_cart_pendulum.cpp

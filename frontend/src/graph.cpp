@@ -215,7 +215,12 @@ std::size_t check_connection(const Network& net, const Connection& conn, const s
     throw BuildError(where + "node '" + conn.pre().name + "' has no output (size_out 0)");
 
   std::size_t mid = pre.indices.size();
-  if (!conn.function().empty()) mid = conn.function().size_out(mid);
+  // An expression's x[i] are checked here, where the pre's size is known.
+  if (!conn.function().empty()) try {
+      mid = conn.function().size_out(mid);
+    } catch (const ValidationError& e) {
+      throw BuildError(where + "function '" + conn.function().name + "': " + e.message());
+    }
   const Transform& t = conn.transform();
   const auto t_in = t.size_in(), t_out = t.size_out();
   const std::size_t in_expected = t_in.value_or(mid);

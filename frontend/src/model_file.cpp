@@ -20,6 +20,7 @@
 #include <yaml-cpp/depthguard.h>
 #include <yaml-cpp/eventhandler.h>
 
+#include "expression_values.hpp"
 #include "model_values.hpp"
 #include "node_params.hpp"
 #include "yaml_overrides.hpp"
@@ -75,7 +76,7 @@ NodeModelPtr time_function(const std::string& kind, const Value& arg) {
 }
 
 /// What a node computes, from its `output` and `size_in` keys: a constant, a function of
-/// time, a named function of its input, or (output omitted) a passthrough.
+/// time, a named function of its input, an expression, or (output omitted) a passthrough.
 NodeModelPtr frontend_node_model(const Fields& f) {
   const auto size_in_value = f.get("size_in");
   std::optional<std::size_t> size_in;
@@ -103,9 +104,11 @@ NodeModelPtr frontend_node_model(const Fields& f) {
     return v.guard([&] { return constant_node(value); });
   }
   if (!v.node.IsMap())
-    v.fail("expected a number, a list of numbers or {sine|step|function: ...}, got " +
+    v.fail("expected a number, a list of numbers or {sine|step|function|expr: ...}, got " +
            yaml::describe(v.node));
-  const auto [kind, arg] = yaml::single_entry(v, {"sine", "step", "function"}, "node output");
+  if (yaml::is_expression(v)) return yaml::read_expression_node(v, size_in_value);
+  const auto [kind, arg] =
+      yaml::single_entry(v, {"sine", "step", "function", "expr"}, "node output");
   if (kind != "function") {
     without_input();
     return time_function(kind, arg);
@@ -653,6 +656,7 @@ ModelFile parse_model_text(const std::string& text, const std::string& file_name
                          "a model file holds one YAML document, but a second one starts here");
   }
   const yaml::OverrideOrigins origins(apply_overrides(root, overrides));
+  const yaml::SourceText source(text, file_name);
   ModelFile file = Loader(file_name, registry).load(root);
   file.overrides = overrides;
   return file;

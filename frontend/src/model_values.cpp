@@ -9,6 +9,8 @@
 #include <set>
 #include <vector>
 
+#include "expression_values.hpp"
+
 namespace nefsim::frontend::yaml {
 namespace {
 
@@ -243,10 +245,11 @@ NeuronTypePtr read_neuron(const Value& v) {
 }
 
 ValueFunction read_function(const Value& v) {
+  if (is_expression(v)) return read_expression_function(v);
   if (v.node.IsMap()) {
     // {zero: n}: n zeros whatever the input, the usual start of a learned connection whose
     // output size differs from its pre's (Nengo's function=lambda x: [0] * n).
-    const auto [kind, arg] = single_entry(v, {"zero"}, "sized function");
+    const auto [kind, arg] = single_entry(v, {"zero", "expr"}, "sized function");
     const int n = read_int(arg);
     if (n < 1) arg.fail("must be >= 1 (got " + std::to_string(n) + ")");
     return fixed_size_function(

@@ -26,7 +26,7 @@ Synapse read_synapse(const Value& v);
 SolverPtr read_solver(const Value& v);
 /// A neuron type name, or {type: name, parameter: value, ...}.
 NeuronTypePtr read_neuron(const Value& v);
-/// One of the named functions of value_function.hpp, or {zero: n} (n zeros).
+/// One of the named functions of value_function.hpp, {zero: n} (n zeros) or {expr: ...}.
 ValueFunction read_function(const Value& v);
 /// A number (scalar), a list (diagonal), a list of rows (post x pre) or {sparse: ...}.
 /// A number, a list (diagonal), a list of rows or {sparse: ...}; a sparse side may be no longer
