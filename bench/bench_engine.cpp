@@ -12,6 +12,7 @@
 #include <fstream>
 #include <memory>
 #include <numbers>
+#include <span>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -20,6 +21,7 @@
 
 #include "nefsim/backends/backend.hpp"
 #include "nefsim/core/distributions.hpp"
+#include "nefsim/core/expression.hpp"
 #include "nefsim/core/neuron_types.hpp"
 #include "nefsim/core/node_model.hpp"
 #include "nefsim/core/rng.hpp"
@@ -262,6 +264,38 @@ void BM_DecoderSolve(benchmark::State& state) {
 }
 BENCHMARK(BM_DecoderSolve)->Arg(2048)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_DecoderSolve)->Arg(10000)->Iterations(1)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+// ---------------------------------------------------------------------------------------
+// 4. A node's output per step: `0.5*sin(2*pi*t) + x[0]*x[1]` as an expression
+//    (nefsim/core/expression.hpp, muparser's bytecode) against the same formula as a C++
+//    lambda (function_node), the baseline. Arg 0: the lambda; 1: the expression.
+
+void BM_NodeExpression(benchmark::State& state) {
+  const NodeModelPtr model =
+      state.range(0) == 0
+          ? function_node(
+                2, 1,
+                [](double t, std::span<const double> in, std::span<double> out) {
+                  out[0] = 0.5 * std::sin(2 * std::numbers::pi * t) + in[0] * in[1];
+                },
+                "lambda")
+          : expression_node("0.5*sin(2*pi*t) + x[0]*x[1]", 2);
+  const std::unique_ptr<NodeModel> node = model->clone();
+  const std::size_t steps = 1000;
+  double in[2] = {0.3, -0.7}, out[1] = {0.0}, sum = 0.0;
+  std::uint64_t k = 0;
+  for ([[maybe_unused]] auto _ : state) {
+    for (std::size_t s = 0; s < steps; ++s, ++k) {
+      in[0] = static_cast<double>(k % 7) * 0.1;
+      node->output(static_cast<double>(k) * kDt, in, out);
+      sum += out[0];
+    }
+    benchmark::DoNotOptimize(sum);
+  }
+  state.counters["steps_per_second"] =
+      Counter(static_cast<double>(steps) * static_cast<double>(state.iterations()), Counter::kIsRate);
+}
+BENCHMARK(BM_NodeExpression)->Arg(0)->Arg(1)->Unit(benchmark::kMicrosecond)->UseRealTime();
 
 }  // namespace
 
