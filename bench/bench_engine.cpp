@@ -272,14 +272,13 @@ BENCHMARK(BM_DecoderSolve)->Arg(10000)->Iterations(1)->Unit(benchmark::kMillisec
 
 void BM_NodeExpression(benchmark::State& state) {
   const NodeModelPtr model =
-      state.range(0) == 0
-          ? function_node(
-                2, 1,
-                [](double t, std::span<const double> in, std::span<double> out) {
-                  out[0] = 0.5 * std::sin(2 * std::numbers::pi * t) + in[0] * in[1];
-                },
-                "lambda")
-          : expression_node("0.5*sin(2*pi*t) + x[0]*x[1]", 2);
+      state.range(0) == 0 ? function_node(
+                                2, 1,
+                                [](double t, std::span<const double> in, std::span<double> out) {
+                                  out[0] = 0.5 * std::sin(2 * std::numbers::pi * t) + in[0] * in[1];
+                                },
+                                "lambda")
+                          : expression_node("0.5*sin(2*pi*t) + x[0]*x[1]", 2);
   const std::unique_ptr<NodeModel> node = model->clone();
   const std::size_t steps = 1000;
   double in[2] = {0.3, -0.7}, out[1] = {0.0}, sum = 0.0;
@@ -292,8 +291,8 @@ void BM_NodeExpression(benchmark::State& state) {
     }
     benchmark::DoNotOptimize(sum);
   }
-  state.counters["steps_per_second"] =
-      Counter(static_cast<double>(steps) * static_cast<double>(state.iterations()), Counter::kIsRate);
+  state.counters["steps_per_second"] = Counter(
+      static_cast<double>(steps) * static_cast<double>(state.iterations()), Counter::kIsRate);
 }
 BENCHMARK(BM_NodeExpression)->Arg(0)->Arg(1)->Unit(benchmark::kMicrosecond)->UseRealTime();
 

@@ -42,6 +42,16 @@ struct PyDesign {
   py::dict params;
 };
 
+/// An expression (nefsim.expr("x[0] * x[1]")): its text, compiled where it is used, as a
+/// connection's function (of x) or a node's output (of t and x).
+struct PyExpr {
+  std::string text;
+};
+/// The expression's compiled forms; an error names the character it concerns, what.attr and
+/// the text (nefsim/core/expression.hpp).
+ValueFunction expression_function_of(const PyExpr& e, const std::string& what);
+NodeModelPtr expression_node_of(const PyExpr& e, std::size_t size_in, const std::string& what);
+
 /// A registered node model made on its own (nefsim.NodeModel('cart_pendulum', ...)), to step
 /// from Python, to design a transform on, or to put into a network as it is.
 struct PyNodeModel {

@@ -216,6 +216,13 @@ NodeModelPtr node_model(const Network& net, const std::string& name, const py::o
     return type->make(read_params(k.rest(), what, type->schema), resolver(net));
   }
   const std::size_t in = size_in ? count(*size_in, what, "size_in") : 0;
+  if (output && py::isinstance<PyExpr>(*output)) {
+    NodeModelPtr m = expression_node_of(output->cast<const PyExpr&>(), in, what);
+    if (size_out && count(*size_out, what, "size_out") != m->size_out())
+      throw ValidationError(what, "size_out",
+                            "the expression gives " + std::to_string(m->size_out()) + " values");
+    return m;
+  }
   if (output && py::isinstance<py::function>(*output)) {
     const auto f = output->cast<py::function>();
     const std::size_t out =
@@ -322,7 +329,8 @@ void bind_network(py::module_& m) {
           py::arg("name"), py::arg("model") = py::none(),
           py::return_value_policy::reference_internal,
           "Adds a node: a node model by name with its parameters (net.node('cart', "
-          "'cart_pendulum', ...)), output=f(t) or f(t, x) with size_in, output=values (a "
+          "'cart_pendulum', ...)), output=f(t) or f(t, x) with size_in, output=nefsim.expr(...), "
+          "output=values (a "
           "constant), or size_in alone (a passthrough).")
       .def(
           "connect",
@@ -342,8 +350,11 @@ void bind_network(py::module_& m) {
               if (py::isinstance<py::str>(*v)) c.function(named_function(v->cast<std::string>()));
               else if (py::isinstance<py::function>(*v))
                 c.function(python_function(v->cast<py::function>(), c.label()));
+              else if (py::isinstance<PyExpr>(*v))
+                c.function(expression_function_of(v->cast<const PyExpr&>(), what));
               else if (!v->is_none())
-                throw ValidationError(what, "function", "expected a function or its name");
+                throw ValidationError(what, "function",
+                                      "expected a function, its name or a nefsim.expr");
             }
             if (auto v = k.take("synapse")) c.synapse(to_synapse(*v, what));
             const bool has_solver = kwargs.contains("solver");
@@ -379,7 +390,8 @@ void bind_network(py::module_& m) {
           },
           py::arg("pre"), py::arg("post"), py::return_value_policy::reference_internal,
           "Connects pre to post. Keywords: name, transform (a number, array, scipy.sparse matrix "
-          "or nefsim.Design), function (a callable or a named function), synapse (default "
+          "or nefsim.Design), function (a callable, a named function or a nefsim.expr), synapse "
+          "(default "
           "Lowpass(0.005); None: none), solver, decoders (explicit, pre neurons x decoded "
           "values, instead of solver), weights (True: full post x pre neuron weights), "
           "eval_points, delay_steps, learning_rule (a nefsim.PES, BCM, Oja or Voja).")

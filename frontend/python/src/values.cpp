@@ -10,6 +10,7 @@
 
 #include "bindings.hpp"
 #include "nefsim/core/errors.hpp"
+#include "nefsim/core/expression.hpp"
 #include "nefsim/core/learning_rule.hpp"
 
 namespace nefsim::python {
@@ -370,6 +371,19 @@ void bind_values(py::module_& m) {
       .def_readonly("post_synapse", &Voja::post_synapse)
       .def("__repr__", &Voja::describe);
 
+  py::class_<PyExpr>(m, "Expression",
+                     "An expression of x[i] (and t in a node), such as 'x[0] * x[1], x[0]': "
+                     "nefsim.expr(text) where a function or a node output is taken.")
+      .def(py::init([](std::string text) { return PyExpr{std::move(text)}; }), py::arg("text"))
+      .def_readonly("text", &PyExpr::text)
+      .def("__repr__", [](const PyExpr& e) {
+        return "expr(" + py::repr(py::str(e.text)).cast<std::string>() + ")";
+      });
+  m.def(
+      "expr", [](std::string text) { return PyExpr{std::move(text)}; }, py::arg("text"),
+      "An expression, such as nefsim.expr('x[0] * x[1] + sin(x[2])'), for connect(function=...) "
+      "or node(output=..., size_in=...); docs/model-files.md lists its functions.");
+
   py::class_<PyDesign>(m, "Design",
                        "A transform designed when the model is built, such as LQR gains on a "
                        "plant: nefsim.Design('lqr', plant='cart', Q=..., R=...).")
@@ -382,6 +396,30 @@ void bind_values(py::module_& m) {
       .def("__repr__", [](const PyDesign& d) {
         return "Design('" + d.type + "', " + py::repr(d.params).cast<std::string>() + ")";
       });
+}
+
+namespace {
+
+// Runs f, an ExpressionError becoming a ValidationError at what.attr that names the character.
+template <class F>
+auto placed(const PyExpr& e, const std::string& what, const char* attr, F&& f) -> decltype(f()) {
+  try {
+    return f();
+  } catch (const ExpressionError& error) {
+    throw ValidationError(what, attr,
+                          error.message() + " (at character " + std::to_string(error.offset() + 1) +
+                              " of '" + e.text + "')");
+  }
+}
+
+}  // namespace
+
+ValueFunction expression_function_of(const PyExpr& e, const std::string& what) {
+  return placed(e, what, "function", [&] { return expression_function(e.text); });
+}
+
+NodeModelPtr expression_node_of(const PyExpr& e, std::size_t size_in, const std::string& what) {
+  return placed(e, what, "output", [&] { return expression_node(e.text, size_in); });
 }
 
 }  // namespace nefsim::python
