@@ -131,22 +131,36 @@ std::size_t unclosed_parenthesis(const std::string& expr) {
   return open.empty() ? expr.size() : open.back();
 }
 
+// A muparser token as the text has it: "x$0$" is x[0].
+std::string untranslated(std::string token) {
+  bool open = true;
+  for (char& c : token)
+    if (c == '$') {
+      c = open ? '[' : ']';
+      open = !open;
+    }
+  return token;
+}
+
 // A muparser error as an ExpressionError at the character of the text it concerns, in words
 // that name the unknown name, the function or the unbalanced parenthesis.
 ExpressionError compile_error(const mu::Parser::exception_type& e, const std::string& expr,
                               const mu::Parser& parser, const std::string& variables) {
   const std::size_t last = expr.empty() ? 0 : expr.size() - 1;
   std::size_t pos = std::min(static_cast<std::size_t>(std::max(e.GetPos(), 0)), last);
-  const std::string token = e.GetToken();
+  const std::string token = e.GetToken(), shown = untranslated(token);
   switch (e.GetCode()) {
     case mu::ecEMPTY_EXPRESSION: return {"the expression is empty", 0};
     case mu::ecUNASSIGNABLE_TOKEN: {
+      if (shown != token) return {"unexpected '" + shown + "' (an operator missing?)", pos};
       if (!name_start(expr[pos]))
         return {"unexpected character '" + expr.substr(pos, 1) + "'", pos};
       std::size_t end = pos;
       while (end < expr.size() && name_char(expr[end])) ++end;
       const std::string name = expr.substr(pos, end - pos);
       const std::size_t next = skip_spaces(expr, end);
+      if (parser.GetFunDef().count(name))
+        return {"'" + name + "' is a function: write " + name + "(...)", pos};
       if (next < expr.size() && expr[next] == '(') {
         std::vector<std::string> functions;
         for (const auto& entry : parser.GetFunDef()) functions.push_back(entry.first);
@@ -167,7 +181,12 @@ ExpressionError compile_error(const mu::Parser::exception_type& e, const std::st
               pos};
     }
     case mu::ecUNEXPECTED_EOF: return {"unexpected end of the expression", last};
-    default: return {without_position(e.GetMsg()), pos};
+    default: {
+      std::string message = without_position(e.GetMsg());
+      if (const auto at = message.find(token); !token.empty() && at != std::string::npos)
+        message.replace(at, token.size(), shown);
+      return {message, pos};
+    }
   }
 }
 

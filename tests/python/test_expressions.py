@@ -1,6 +1,6 @@
 """nefsim.expr: an expression where a function or a node output is taken, computing what its
-text says (against NumPy), decoding as the named function it equals, and naming the character
-of a mistake.
+text says (against NumPy) and naming the character of a mistake (test_nefsim.py checks that a
+connection's expression decodes as the named function it equals).
 
 Run by CTest (Python.Package); by hand:
     PYTHONPATH=build/python /usr/bin/python3 -m pytest tests/python/test_expressions.py
@@ -26,20 +26,6 @@ def test_node_expression_of_time_and_input():
                                rtol=0, atol=1e-15)
     np.testing.assert_array_equal(sim.data[pf][:, 1], np.full(20, 0.5))
     np.testing.assert_allclose(sim.data[pg][:, 0], t**2, rtol=1e-15)
-
-
-def test_connection_expression_equals_the_named_function():
-    def build(function):
-        net = nefsim.Network(seed=3)
-        stim = net.node("stim", output=lambda t: [np.sin(6 * t)])
-        a = net.ensemble("a", 50, 1)
-        b = net.node("b", size_in=1)
-        net.connect(stim, a)
-        net.connect(a, b, function=function)
-        net.probe("b", b)
-        return nefsim.run(net, duration=0.3).probe("b")
-
-    np.testing.assert_array_equal(build(nefsim.expr("x[0]^2")), build("square"))
 
 
 def test_expression_errors_name_the_character():

@@ -144,6 +144,7 @@ def test_python_connection_function_equals_the_named_one():
         return nefsim.run(net, duration=0.3).probe("b")
 
     np.testing.assert_array_equal(build(lambda x: x * x), build("square"))
+    np.testing.assert_array_equal(build(nefsim.expr("x[0]^2")), build("square"))
 
 
 def test_seed_replaces_the_networks():

@@ -168,6 +168,12 @@ TEST(Expressions, ErrorsNameTheirCharacter) {
   EXPECT_EQ(error_at("x[0] $ 1", 1).first, 5u);
   EXPECT_EQ(error_at("x[0] +", 1).first, 5u);
   EXPECT_EQ(error_at("", 1).second, "the expression is empty");
+  // muparser's own messages name x[i] as the text has it.
+  EXPECT_EQ(error_at("2 x[0]", 1),
+            (std::pair<std::size_t, std::string>{2, "Unexpected variable \"x[0]\""}));
+  EXPECT_EQ(error_at("x[0]x[1]", 2).second, "unexpected 'x[0]x[1]' (an operator missing?)");
+  EXPECT_EQ(error_at("1 + sin x[0]", 1),
+            (std::pair<std::size_t, std::string>{4, "'sin' is a function: write sin(...)"}));
   // A connection's function has no time.
   EXPECT_EQ(error_at("t * x[0]", 1).second, "unknown variable 't'; known: x[i], pi, e");
   try {
