@@ -148,7 +148,8 @@ ExpressionError compile_error(const mu::Parser::exception_type& e, const std::st
                               const mu::Parser& parser, const std::string& variables) {
   const std::size_t last = expr.empty() ? 0 : expr.size() - 1;
   std::size_t pos = std::min(static_cast<std::size_t>(std::max(e.GetPos(), 0)), last);
-  const std::string token = e.GetToken(), shown = untranslated(token);
+  const std::string& token = e.GetToken();
+  const std::string shown = untranslated(token);
   switch (e.GetCode()) {
     case mu::ecEMPTY_EXPRESSION: return {"the expression is empty", 0};
     case mu::ecUNASSIGNABLE_TOKEN: {

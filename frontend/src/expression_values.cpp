@@ -117,7 +117,7 @@ NodeModelPtr read_expression_node(const Value& v, const std::optional<Value>& no
                   std::to_string(*size_in));
     size_in = n;
   }
-  const NodeModelPtr model =
+  NodeModelPtr model =
       at_expression(expr, [&] { return expression_node(text, size_in.value_or(0)); });
   check_size_out(f, model->size_out());
   return model;

@@ -108,8 +108,8 @@ TEST(Expressions, ClonesOwnTheirParsers) {
   a.reset();  // b's parser must not refer to a's variables
   auto c = original->clone();
   for (int k = 0; k < 10; ++k) {
-    EXPECT_EQ(output_of(*b, 1.0, {double(k)})[0], 10.0 * k + 1);
-    EXPECT_EQ(output_of(*c, 2.0, {-double(k)})[0], -10.0 * k + 2);
+    EXPECT_EQ(output_of(*b, 1.0, {static_cast<double>(k)})[0], 10.0 * k + 1);
+    EXPECT_EQ(output_of(*c, 2.0, {-static_cast<double>(k)})[0], -10.0 * k + 2);
   }
 }
 
@@ -133,7 +133,7 @@ TEST(Expressions, AFunctionMayBeEvaluatedOnTwoThreads) {
   const auto work = [&](int id) {
     std::vector<double> y(1);
     for (int k = 0; k < 20000; ++k) {
-      const std::vector<double> x{double(k), double(id + 1)};
+      const std::vector<double> x{static_cast<double>(k), static_cast<double>(id + 1)};
       f.fn(x, y);
       if (y[0] != x[0] * x[1] + x[0]) ++wrong[static_cast<std::size_t>(id)];
     }
