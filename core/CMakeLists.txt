@@ -16,6 +16,7 @@ add_library(nefsim_core
   src/decoder_solve.cpp
   src/dense_kernels.cpp
   src/node_model.cpp
+  src/processes.cpp
   src/value_function.cpp
   src/parameters.cpp
   src/node_model_registry.cpp

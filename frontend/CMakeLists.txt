@@ -6,6 +6,7 @@ add_library(nefsim_frontend
   src/build/sizes.cpp
   src/build/ensemble.cpp
   src/build/node.cpp
+  src/build/noise.cpp
   src/build/transform.cpp
   src/build/decoded.cpp
   src/build/direct.cpp
@@ -15,6 +16,7 @@ add_library(nefsim_frontend
   src/build/metric.cpp
   src/model_file.cpp
   src/model_values.cpp
+  src/process_values.cpp
   src/yaml_values.cpp
   src/overrides.cpp
   src/decoder_store.cpp

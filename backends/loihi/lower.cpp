@@ -141,6 +141,13 @@ class Lowering {
     blk.ensemble = e;
     const std::string where = ens_name(e);
     ce.neuron = lower_neuron(*b.neuron, blk, m_.dt, where);
+    // Only spikes reach the chip from the host, so a host signal cannot be added to the
+    // compartments' currents (see host_input): noise would be dropped or changed, so it is
+    // refused.
+    if (b.noise_node)
+      throw BuildError("loihi: " + where +
+                       ": noise (Ensemble.noise) cannot be mapped: only spikes reach the chip's "
+                       "compartments from the host; run it on the reference backend");
     if (!b.initial_state.empty()) {
       std::vector<std::string> names;
       for (const auto& kv : b.initial_state) names.push_back(kv.first);

@@ -68,4 +68,8 @@ std::uint64_t derive_seed(std::uint64_t parent, std::string_view key) {
   return mix64(mix64(parent + kGolden) ^ h);
 }
 
+std::uint64_t derive_seed_at(std::uint64_t parent, std::uint64_t index) {
+  return mix64(mix64(parent + kGolden) ^ mix64(index + kGolden));
+}
+
 }  // namespace nefsim

@@ -29,6 +29,8 @@ BuiltModel build(const Network& net, const BuildOptions& options) {
   builder::build_connections(ctx);
   builder::build_probes(ctx);
   builder::build_metrics(ctx);
+  // Last, so that its hidden nodes and connections follow every user object's, moving none.
+  builder::build_ensemble_noise(ctx);
   m.build_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return m;
 }

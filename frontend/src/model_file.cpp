@@ -22,6 +22,7 @@
 
 #include "model_values.hpp"
 #include "node_params.hpp"
+#include "process_values.hpp"
 #include "yaml_overrides.hpp"
 #include "yaml_values.hpp"
 
@@ -75,7 +76,8 @@ NodeModelPtr time_function(const std::string& kind, const Value& arg) {
 }
 
 /// What a node computes, from its `output` and `size_in` keys: a constant, a function of
-/// time, a named function of its input, or (output omitted) a passthrough.
+/// time, a process (process_values.hpp), a named function of its input, or (output omitted) a
+/// passthrough.
 NodeModelPtr frontend_node_model(const Fields& f) {
   const auto size_in_value = f.get("size_in");
   std::optional<std::size_t> size_in;
@@ -102,13 +104,17 @@ NodeModelPtr frontend_node_model(const Fields& f) {
                                       : yaml::read_vector(v);
     return v.guard([&] { return constant_node(value); });
   }
+  std::vector<std::string> kinds{"sine", "step", "function"};
+  const std::vector<std::string>& processes = yaml::process_kinds();
+  kinds.insert(kinds.end(), processes.begin(), processes.end());
   if (!v.node.IsMap())
-    v.fail("expected a number, a list of numbers or {sine|step|function: ...}, got " +
-           yaml::describe(v.node));
-  const auto [kind, arg] = yaml::single_entry(v, {"sine", "step", "function"}, "node output");
+    v.fail("expected a number, a list of numbers or a mapping with one key (" + join(kinds) +
+           "), got " + yaml::describe(v.node));
+  const auto [kind, arg] = yaml::single_entry(v, kinds, "node output");
   if (kind != "function") {
     without_input();
-    return time_function(kind, arg);
+    if (kind == "sine" || kind == "step") return time_function(kind, arg);
+    return yaml::read_process(kind, arg);
   }
   if (!size_in) f.self().fail("a function output needs 'size_in', the size of its input");
   const ValueFunction fn = yaml::read_function(arg);
@@ -382,7 +388,7 @@ class Loader {
     const std::string name = read_name(f, "ensemble", objects_);
     f.check_known({"name", "n_neurons", "dimensions", "radius", "neuron", "max_rates", "intercepts",
                    "gain", "bias", "encoders", "eval_points", "n_eval_points", "initial_state",
-                   "seed"});
+                   "seed", "noise"});
     check_gain_bias_pair(f);
     const int n = yaml::read_int(f.require("n_neurons"));
     const int d = yaml::read_int(f.require("dimensions"));
@@ -400,6 +406,8 @@ class Loader {
       if (const auto x = f.get("n_eval_points")) e.n_eval_points(yaml::read_int(*x));
       if (const auto x = f.get("initial_state")) initial_state(e, *x);
       if (const auto x = f.get("seed")) e.seed(yaml::read_uint64(*x));
+      if (const auto x = f.get("noise"))
+        e.noise(yaml::read_process(*x, static_cast<std::size_t>(n)));
     });
   }
 

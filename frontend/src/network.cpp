@@ -228,6 +228,19 @@ Ensemble& Ensemble::seed(std::uint64_t s) {
   return *this;
 }
 
+Ensemble& Ensemble::noise(NodeModelPtr model) {
+  const std::string obj = "ensemble '" + name_ + "'";
+  require_set(model, obj, "noise");
+  require(model->size_in() == 0, obj, "noise",
+          "must take no input (" + model->describe() + " takes " +
+              std::to_string(model->size_in()) + ")");
+  require(model->size_out() == n_neurons_, obj, "noise",
+          "must give one value per neuron, " + std::to_string(n_neurons_) + " (" +
+              model->describe() + " gives " + std::to_string(model->size_out()) + ")");
+  noise_ = std::move(model);
+  return *this;
+}
+
 std::size_t Ensemble::n_eval_points() const {
   if (n_eval_points_) return *n_eval_points_;
   // Nengo's default_n_eval_points: enough points per dimension, and at least twice the

@@ -37,6 +37,9 @@ struct BuiltEnsemble {
   /// The neurons' given initial state (valid for the neuron type and n_neurons); the variables
   /// not in it start at the type's defaults.
   NeuronState initial_state;
+  /// Its noise (Nengo's Ensemble.noise): the node, into nodes, whose output a connection with
+  /// no synapse and unit weights adds to the neurons' input current each step.
+  std::optional<std::size_t> noise_node;
 };
 
 struct BuiltNode {

@@ -4,6 +4,7 @@
 // interface, in graph order.
 
 #include <cstddef>
+#include <cstdint>
 #include <functional>
 #include <memory>
 #include <optional>
@@ -42,6 +43,13 @@ class NodeModel {
   virtual bool stateful() const { return true; }
   /// A fresh copy in its initial state: each simulator runs its own instance.
   virtual std::unique_ptr<NodeModel> clone() const = 0;
+  /// The copy a run with step `dt` uses, for a model whose output depends on the step or on
+  /// random numbers (Nengo's processes, processes.hpp): `seed` starts its random stream unless
+  /// the model was given its own. The builder calls it once per node (seed derived from the
+  /// network seed and the node's name); null means the model runs as it is, as most do.
+  virtual std::unique_ptr<NodeModel> for_run(std::uint64_t /*seed*/, double /*dt*/) const {
+    return nullptr;
+  }
   /// A short description such as "sine(frequency=1, amplitude=1)".
   virtual std::string describe() const = 0;
   /// What the outputs and inputs are, where the model knows (a plant's state and force).

@@ -30,5 +30,8 @@ class Rng {
 /// A child seed from a parent seed and a key (e.g. "ensemble/a/encoders"); a pure function
 /// of both, so each object's stream depends only on the network seed and its own name.
 std::uint64_t derive_seed(std::uint64_t parent, std::string_view key);
+/// A child seed from a parent seed and a counter (a random process's step), so that the
+/// draws of any step can be made on their own, in any order.
+std::uint64_t derive_seed_at(std::uint64_t parent, std::uint64_t index);
 
 }  // namespace nefsim

@@ -133,6 +133,9 @@ class Ensemble {
   /// checked against the neuron type when the model is built.
   Ensemble& initial_state(const std::string& variable, DistributionPtr d);
   Ensemble& seed(std::uint64_t s);
+  /// Noise added to the neurons' input currents each step (Nengo's Ensemble.noise): a model
+  /// with no input and one output per neuron, such as white_noise_node (processes.hpp).
+  Ensemble& noise(NodeModelPtr model);
   Ensemble& location(SourceLocation loc) {
     loc_ = std::move(loc);
     return *this;
@@ -156,6 +159,7 @@ class Ensemble {
   bool n_eval_points_set() const { return n_eval_points_.has_value(); }
   const std::map<std::string, DistributionPtr>& initial_state() const { return initial_state_; }
   const std::optional<std::uint64_t>& seed() const { return seed_; }
+  const NodeModelPtr& noise() const { return noise_; }
   const SourceLocation& location() const { return loc_; }
 
   /// The ensemble as a decoded-value endpoint, and its neurons as an endpoint.
@@ -180,6 +184,7 @@ class Ensemble {
   std::optional<std::size_t> n_eval_points_;
   std::map<std::string, DistributionPtr> initial_state_;
   std::optional<std::uint64_t> seed_;
+  NodeModelPtr noise_;
   SourceLocation loc_;
 };
 
