@@ -14,6 +14,7 @@ add_executable(nefsim_unit_tests
   unit/test_izhikevich.cpp
   unit/test_synapse.cpp
   unit/test_node_models.cpp
+  unit/test_processes.cpp
   unit/test_sampled_signal.cpp
   unit/test_solvers.cpp
   unit/test_model_file.cpp
