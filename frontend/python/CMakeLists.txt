@@ -17,6 +17,7 @@ pybind11_add_module(_nefsim MODULE
   src/callables.cpp
   src/node_params.cpp
   src/node_models.cpp
+  src/processes.cpp
   src/network.cpp
   src/run.cpp
 )

@@ -316,3 +316,34 @@ def test_a_failed_call_adds_nothing():
         net.connect(x, x, solver="lstsq")
     report = nefsim.run(net, duration=0.01)  # no half-made connection or probe in it
     assert report.probes == ["p"]
+
+
+def test_processes_and_ensemble_noise_are_their_model_files():
+    """Nengo's processes as nefsim.NodeModel values, and an ensemble's noise=, give the numbers
+    of examples/integrator_white_noise.yaml and of the node output forms in YAML."""
+    path = os.path.join(ROOT, "examples", "integrator_white_noise.yaml")
+    net = nefsim.Network(seed=1)
+    u = net.node("u", nefsim.WhiteNoise(std=0.3))
+    x = net.ensemble("x", 200, 1, noise=nefsim.WhiteNoise(size=200, std=0.002))
+    net.connect(u, x, transform=0.1, synapse=0.1)
+    net.connect(x, x, synapse=0.1)
+    net.probe("u", u)
+    net.probe("x", x, synapse=0.01)
+    net.probe("x_current", x.neurons[0:5], attr="current")
+    from_python = nefsim.run(net, duration=2)
+    from_yaml = nefsim.run(nefsim.load(path))
+    for name in ("u", "x", "x_current"):
+        np.testing.assert_array_equal(from_python.probe(name), from_yaml.probe(name))
+
+    net = nefsim.Network()
+    p = net.node("p", nefsim.Piecewise({0.05: [1, 0], 0.1: [0, 1]}))
+    r = net.node("r", nefsim.PresentInput([[1, 2], [3, 4]], presentation_time=0.01))
+    s = net.node("s", nefsim.WhiteSignal(1.0, 5.0, rms=0.3, size=2))
+    for node in (p, r, s):
+        net.probe(node.name, node)
+    report = nefsim.run(net, duration=0.1)
+    np.testing.assert_array_equal(report.probe("p")[[48, 49, 99]], [[0, 0], [1, 0], [0, 1]])
+    np.testing.assert_array_equal(report.probe("r")[[9, 10]], [[1, 2], [3, 4]])
+    assert report.probe("s").shape == (100, 2)
+    with pytest.raises(nefsim.ValidationError, match="one value per neuron, 3"):
+        net.ensemble("a", 3, 1, noise=nefsim.WhiteNoise(size=2))

@@ -23,6 +23,7 @@ void bind_values(py::module_& m);
 void bind_network(py::module_& m);
 void bind_run(py::module_& m);
 void bind_node_models(py::module_& m);
+void bind_processes(py::module_& m);
 
 // The values' Python forms hold the library's shared pointers to const objects, which
 // pybind11 cannot hold directly.

@@ -7,6 +7,7 @@ PYBIND11_MODULE(_nefsim, m) {
   nefsim::python::bind_errors(m);
   nefsim::python::bind_values(m);
   nefsim::python::bind_node_models(m);
+  nefsim::python::bind_processes(m);
   nefsim::python::bind_network(m);
   nefsim::python::bind_run(m);
 }

@@ -184,6 +184,8 @@ Ensemble& add_ensemble(Network& net, const std::string& name, int n_neurons, int
     }
   }
   if (auto v = k.take_as<std::uint64_t>("seed", "a whole number >= 0")) e.seed(*v);
+  if (auto v = k.take_as<PyNodeModel>("noise", "a nefsim.NodeModel such as nefsim.WhiteNoise()"))
+    e.noise(v->ptr);
   k.done();
   return net.ensemble(name, n_neurons, dimensions) = std::move(e);
 }
@@ -309,7 +311,8 @@ void bind_network(py::module_& m) {
            "Adds an ensemble. Keywords: radius, neuron, encoders, intercepts, max_rates, gain, "
            "bias, eval_points, n_eval_points, initial_state (a dict of the neuron type's state "
            "variables, e.g. {'voltage': array}, to arrays of n_neurons values or distributions), "
-           "seed.")
+           "seed, noise (added to the neurons' input currents: a NodeModel with one value per "
+           "neuron, e.g. nefsim.WhiteNoise(size=n_neurons)).")
       .def(
           "node",
           [](Network& net, const std::string& name, const py::object& model,
