@@ -7,6 +7,7 @@
 
 #include "nefsim/core/errors.hpp"
 #include "nefsim/core/format.hpp"
+#include "nefsim/core/memory.hpp"
 #include "nefsim/core/rng.hpp"
 
 namespace nefsim {
@@ -136,12 +137,25 @@ class WhiteSignal final : public Process<WhiteSignal> {
       throw ValidationError("white_signal", "high",
                             "must not exceed the Nyquist frequency 0.5 / dt = " +
                                 format_number(nyquist) + " (got " + format_number(high_) + ")");
-    const auto n = static_cast<std::size_t>(std::ceil(period_ / dt_ / 2.0));
+    const double half = std::ceil(period_ / dt_ / 2.0);
+    require_memory(16.0 * half * static_cast<double>(size_ + 2),
+                   "white_signal: one period of " + format_number(2 * half) + " steps");
+    const auto n = static_cast<std::size_t>(half);
     const std::size_t length = 2 * n;
     // numpy's rfftfreq: k * (1 / (L dt)); the kept ones, k = 1 .. kept, are those <= high.
     const double df = 1.0 / (static_cast<double>(length) * dt_);
     std::size_t kept = 0;
     while (kept < n && static_cast<double>(kept + 1) * df <= high_) ++kept;
+    // The direct sum costs a step of the period per kept coefficient and signal: beyond about
+    // a minute's work it is refused rather than left to run.
+    const double cost = static_cast<double>(kept) * static_cast<double>(length * size_);
+    if (cost > 1e11)
+      throw ValidationError("white_signal", "period",
+                            "one period of " + std::to_string(length) + " steps with " +
+                                std::to_string(kept) + " frequencies up to high takes " +
+                                format_number(cost) +
+                                " operations to compute (more than 1e11); shorten the period, "
+                                "lower high or use a larger dt");
     // Nengo counts the zeroed coefficients over n (of n + 1, the first of which it keeps).
     const double correction = std::sqrt(static_cast<double>(kept) / static_cast<double>(n));
     const double sigma = rms_ * std::sqrt(0.5), gain = std::sqrt(2.0 * static_cast<double>(n));

@@ -172,6 +172,13 @@ TEST(WhiteSignal, RefusesHighBelowOneOverPeriodAndAboveNyquist) {
   const std::string e = test::error_of([&] { m->for_run(1, 0.002); });
   EXPECT_NE(e.find("Nyquist"), std::string::npos) << e;
   EXPECT_NE(e.find("250"), std::string::npos) << e;
+  // A period too long to compute is refused, not left to run or to exhaust memory.
+  const std::string slow =
+      test::error_of([] { white_signal_node(1, 1e4, 400.0)->for_run(1, 1e-3); });
+  EXPECT_NE(slow.find("operations to compute"), std::string::npos) << slow;
+  const std::string huge =
+      test::error_of([] { white_signal_node(1, 1e300, 1.0)->for_run(1, 1e-3); });
+  EXPECT_NE(huge.find("white_signal: one period of"), std::string::npos) << huge;
 }
 
 // Nengo's TestPiecewise.test_basic and test_lists_in_data, at dt = 0.001.

@@ -16,6 +16,8 @@ NodeModelPtr model_for_run(const NodeModelPtr& model, const std::string& name,
     return run ? NodeModelPtr(std::move(run)) : model;
   } catch (const ValidationError& e) {
     throw BuildError(where + e.attr() + ": " + e.message());
+  } catch (const Error& e) {  // require_memory's
+    throw BuildError(where + e.what());
   }
 }
 
