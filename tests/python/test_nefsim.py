@@ -347,3 +347,14 @@ def test_processes_and_ensemble_noise_are_their_model_files():
     assert report.probe("s").shape == (100, 2)
     with pytest.raises(nefsim.ValidationError, match="one value per neuron, 3"):
         net.ensemble("a", 3, 1, noise=nefsim.WhiteNoise(size=2))
+
+
+def test_a_process_steps_from_python_with_its_step():
+    step = nefsim.Piecewise({0.05: 1.0}).stepper(dt=0.01)
+    # Nengo's rule: a value from half a step before its time.
+    assert [step(t)[0] for t in (0.03, 0.04, 0.05)] == [0.0, 0.0, 1.0]
+    a = nefsim.WhiteNoise(size=3).stepper(dt=0.001, seed=4)
+    b = nefsim.WhiteNoise(size=3).stepper(dt=0.001, seed=4)
+    np.testing.assert_array_equal(a(0.001), b(0.001))
+    with pytest.raises(nefsim.ValidationError, match="Nyquist"):
+        nefsim.WhiteSignal(1.0, 100.0).stepper(dt=0.01)

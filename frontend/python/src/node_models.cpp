@@ -3,6 +3,8 @@
 // transform on it (nefsim.design: LQR gains on a plant), or hand it to a network as it is
 // (net.node(name, model); nefsim.nengo runs it so, natively).
 
+#include <cmath>
+#include <cstdint>
 #include <memory>
 #include <optional>
 #include <vector>
@@ -50,9 +52,11 @@ PyNodeModel make_node_model(const std::string& type_name, const py::dict& nodes,
 
 // One running instance: each call is one step of a simulator, the output of the step's time
 // (reading this step's input when the model has direct feedthrough), then the advance with it.
+// A model that depends on the step or a seed (a process) runs as its for_run copy.
 class Stepper {
  public:
-  explicit Stepper(const NodeModel& m) : m_(m.clone()), in_(m_->size_in()), out_(m_->size_out()) {}
+  Stepper(const NodeModel& m, double dt, std::uint64_t seed)
+      : m_(for_run(m, dt, seed)), in_(m_->size_in()), out_(m_->size_out()) {}
   py::array_t<double> step(double t, const std::optional<py::handle>& x) {
     if (x && !x->is_none()) {
       const Eigen::VectorXd v = to_vector(*x, "NodeModel step", "x");
@@ -73,6 +77,13 @@ class Stepper {
   }
 
  private:
+  static std::unique_ptr<NodeModel> for_run(const NodeModel& m, double dt, std::uint64_t seed) {
+    if (!(dt > 0) || !std::isfinite(dt))
+      throw ValidationError("NodeModel stepper", "dt",
+                            "must be finite and > 0 (got " + std::to_string(dt) + ")");
+    std::unique_ptr<NodeModel> run = m.for_run(seed, dt);
+    return run ? std::move(run) : m.clone();
+  }
   std::unique_ptr<NodeModel> m_;
   std::vector<double> in_, out_;
 };
@@ -105,8 +116,13 @@ void bind_node_models(py::module_& m) {
       .def_property_readonly("direct_feedthrough",
                              [](const PyNodeModel& n) { return n.ptr->direct_feedthrough(); })
       .def(
-          "stepper", [](const PyNodeModel& n) { return Stepper(*n.ptr); },
-          "A fresh instance in the model's initial state, stepped by calling it.")
+          "stepper",
+          [](const PyNodeModel& n, double dt, std::uint64_t seed) {
+            return Stepper(*n.ptr, dt, seed);
+          },
+          py::arg("dt") = 0.001, py::arg("seed") = 0,
+          "A fresh instance in the model's initial state, stepped by calling it; a process "
+          "(nefsim.WhiteNoise, ...) runs with step dt and, unless it has its own, this seed.")
       .def("__repr__", [](const PyNodeModel& n) { return n.ptr->describe(); });
 
   m.def(
