@@ -13,6 +13,7 @@
 
 #include <gtest/gtest.h>
 
+#include "allocation_counter.hpp"
 #include "error_of.hpp"
 #include "model_runs.hpp"
 #include "nefsim/core/errors.hpp"
@@ -244,6 +245,27 @@ TEST(PresentInput, CyclesThroughTheInputs) {
   EXPECT_EQ(at(*m, 100, dt), (std::vector<double>{1, 2}));  // the first input's last step
   EXPECT_EQ(at(*m, 101, dt), (std::vector<double>{3, 4}));
   EXPECT_EQ(at(*m, 301, dt), (std::vector<double>{1, 2}));
+}
+
+// Every process's output, asked for every step, allocates nothing.
+TEST(Processes, OutputIsAllocationFree) {
+  const double dt = 0.001;
+  std::vector<std::unique_ptr<NodeModel>> models;
+  models.push_back(prepared(white_noise_node(8), dt));
+  models.push_back(prepared(white_signal_node(8, 1.0, 10.0), dt));
+  models.push_back(
+      prepared(piecewise_node({{0.0, Eigen::Vector2d(0, 1)}, {0.5, Eigen::Vector2d(1, 0)}}), dt));
+  models.push_back(
+      prepared(piecewise_node({{0.0, Eigen::Vector2d(0, 1)}, {0.5, Eigen::Vector2d(1, 0)}},
+                              Interpolation::linear),
+               dt));
+  models.push_back(prepared(present_input_node({Eigen::Vector2d(1, 2)}, 0.1), dt));
+  std::vector<double> out(8);
+  const long before = test::allocations();
+  for (auto& m : models)
+    for (std::size_t k = 1; k <= 2000; ++k)
+      m->output(static_cast<double>(k) * dt, {}, std::span<double>(out.data(), m->size_out()));
+  EXPECT_EQ(test::allocations(), before);
 }
 
 // --- In networks: the builder's seeds, the model-file forms, ensemble noise ---
