@@ -7,6 +7,7 @@ add_library(nefsim_frontend
   src/build/sizes.cpp
   src/build/ensemble.cpp
   src/build/node.cpp
+  src/build/noise.cpp
   src/build/transform.cpp
   src/build/decoded.cpp
   src/build/direct.cpp
@@ -17,6 +18,7 @@ add_library(nefsim_frontend
   src/model_file.cpp
   src/model_values.cpp
   src/expression_values.cpp
+  src/process_values.cpp
   src/yaml_values.cpp
   src/overrides.cpp
   src/decoder_store.cpp
