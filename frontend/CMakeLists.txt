@@ -7,6 +7,7 @@ add_library(nefsim_frontend
   src/build/ensemble.cpp
   src/build/node.cpp
   src/build/transform.cpp
+  src/build/random_sparse.cpp
   src/build/decoded.cpp
   src/build/direct.cpp
   src/build/learning.cpp

@@ -19,6 +19,7 @@ add_executable(nefsim_unit_tests
   unit/test_model_file.cpp
   unit/test_yaml_values.cpp
   unit/test_builder.cpp
+  unit/test_random_sparse.cpp
   unit/test_reference_simulator.cpp
   unit/test_cart_pendulum.cpp
   unit/test_lqr.cpp

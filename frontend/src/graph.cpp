@@ -217,9 +217,17 @@ std::size_t check_connection(const Network& net, const Connection& conn, const s
   std::size_t mid = pre.indices.size();
   if (!conn.function().empty()) mid = conn.function().size_out(mid);
   const Transform& t = conn.transform();
+  // Random connectivity joins neurons: its pairs are of neurons, and a decoded value or a
+  // node's output has no neurons to pair. Its shape is that of the ends.
+  const bool random = t.kind == Transform::Kind::random_sparse;
+  if (random && (pre.kind != Endpoint::Kind::neurons || post.kind != Endpoint::Kind::neurons))
+    throw BuildError(where +
+                     "transform random_sparse pairs neurons, so pre and post must be "
+                     "'.neurons' ends (got '" +
+                     conn.pre().describe() + "' -> '" + conn.post().describe() + "')");
   const auto t_in = t.size_in(), t_out = t.size_out();
   const std::size_t in_expected = t_in.value_or(mid);
-  const std::size_t out_size = t_out.value_or(mid);
+  const std::size_t out_size = random ? post.indices.size() : t_out.value_or(mid);
   if (in_expected != mid)
     throw BuildError(
         where + "transform " + t.describe() + " takes " + std::to_string(in_expected) +

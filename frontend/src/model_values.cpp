@@ -127,6 +127,21 @@ Transform read_sparse(const Value& v, std::size_t largest) {
   return Transform::sparse_matrix(m);  // Eigen's SparseMatrix has no move constructor
 }
 
+/// {p, weight, seed, allow_self}: random neuron-to-neuron connectivity, sampled at build time.
+Transform read_random_sparse(const Value& v) {
+  if (!v.node.IsMap())
+    v.fail("expected {p: probability, weight: number or distribution, seed, allow_self}, got " +
+           describe(v.node));
+  const Fields f(v);
+  f.check_known({"p", "weight", "seed", "allow_self"});
+  RandomSparse r;
+  r.p = read_double(f.require("p"));  // checked by Transform::random_sparse, located by guard
+  r.weight = read_distribution(f.require("weight"));
+  if (const auto s = f.get("seed")) r.seed = read_uint64(*s);
+  if (const auto a = f.get("allow_self")) r.allow_self = read_bool(*a);
+  return f.guard([&] { return Transform::random_sparse(std::move(r)); });
+}
+
 /// The parts of `text` between separators, without surrounding spaces.
 std::vector<std::string> split(const std::string& text, char separator) {
   std::vector<std::string> parts;
@@ -263,8 +278,12 @@ Transform read_transform(const Value& v, std::size_t largest) {
   if (is_nested_list(v)) return Transform::matrix(read_matrix(v));
   if (v.node.IsSequence()) return Transform::diag(read_vector(v));
   if (!v.node.IsMap())
-    v.fail("expected a number, a list, a list of rows or {sparse: ...}, got " + describe(v.node));
-  return read_sparse(single_entry(v, {"sparse"}, "transform").second, largest);
+    v.fail(
+        "expected a number, a list, a list of rows, {sparse: ...} or {random_sparse: ...}, got " +
+        describe(v.node));
+  const auto [kind, arg] = single_entry(v, {"sparse", "random_sparse"}, "transform");
+  if (kind == "random_sparse") return read_random_sparse(arg);
+  return read_sparse(arg, largest);
 }
 
 Slice read_slice(const Value& v, const std::string& text) {

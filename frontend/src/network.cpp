@@ -99,6 +99,16 @@ Transform Transform::designed(TransformDesignPtr d) {
   return t;
 }
 
+Transform Transform::random_sparse(RandomSparse r) {
+  require(r.p >= 0 && r.p <= 1, "random_sparse transform", "p",
+          "must be a probability in [0, 1] (got " + format_number(r.p) + ")");
+  require_set(r.weight, "random_sparse transform", "weight");
+  Transform t;
+  t.kind = Kind::random_sparse;
+  t.random = std::make_shared<const RandomSparse>(std::move(r));
+  return t;
+}
+
 Transform Transform::sparse_matrix(Eigen::SparseMatrix<double> m) {
   Transform t;
   t.kind = Kind::sparse;
@@ -113,6 +123,7 @@ std::optional<std::size_t> Transform::size_in() const {
     case Kind::dense: return static_cast<std::size_t>(dense.cols());
     case Kind::sparse: return static_cast<std::size_t>(sparse.cols());
     case Kind::designed: return design->size_in();
+    case Kind::random_sparse: return std::nullopt;
   }
   return std::nullopt;
 }
@@ -124,6 +135,7 @@ std::optional<std::size_t> Transform::size_out() const {
     case Kind::dense: return static_cast<std::size_t>(dense.rows());
     case Kind::sparse: return static_cast<std::size_t>(sparse.rows());
     case Kind::designed: return design->size_out();
+    case Kind::random_sparse: return std::nullopt;
   }
   return std::nullopt;
 }
@@ -137,6 +149,9 @@ std::string Transform::describe() const {
     case Kind::sparse:
       return "sparse(" + std::to_string(sparse.rows()) + "x" + std::to_string(sparse.cols()) + ")";
     case Kind::designed: return design->describe();
+    case Kind::random_sparse:
+      return "random_sparse(p " + format_number(random->p) + ", weight " +
+             random->weight->describe() + ")";
   }
   return {};
 }
@@ -276,8 +291,9 @@ Connection& Connection::transform(Transform t) {
       require(t.dense.size() > 0 && t.dense.allFinite(), obj, "transform",
               "a matrix transform must be non-empty and finite");
       break;
-    // Transform::designed refuses a null design; the build designs it
-    case Transform::Kind::designed: break;
+    // Transform::designed refuses a null design, random_sparse a bad p; the build samples it
+    case Transform::Kind::designed:
+    case Transform::Kind::random_sparse: break;
     case Transform::Kind::sparse: {
       bool finite = true;
       for (int k = 0; k < t.sparse.outerSize(); ++k)

@@ -4,6 +4,7 @@
 #include <map>
 
 #include "build/connection_units.hpp"
+#include "build/random_sparse.hpp"
 #include "build/steps.hpp"
 #include "nefsim/core/errors.hpp"
 #include "nefsim/core/memory.hpp"
@@ -52,7 +53,10 @@ void build_connections(BuildContext& ctx) {
     const Connection& conn = net.connections()[c];
     const ResolvedEnd& pre = ctx.graph.pre[c];
     const std::string where = conn.location().prefix() + "connection '" + conn.label() + "': ";
-    const Transform transform = designed_transform(conn, where, ctx.model);
+    const ResolvedEnd& post = ctx.graph.post[c];
+    const Transform transform = sampled_transform(
+        designed_transform(conn, where, ctx.model), pre, post,
+        derive_seed(net.seed(), "connection/" + conn.label() + "/random_sparse"), where);
     BuiltConnection bc;
     bc.label = conn.label();
     bc.synapse = conn.synapse();
@@ -61,7 +65,6 @@ void build_connections(BuildContext& ctx) {
     require_memory(8.0 * (static_cast<double>(bc.delay_steps) + 1) *
                        static_cast<double>(ctx.graph.post[c].full_size),
                    where + "a delay of " + std::to_string(bc.delay_steps) + " steps");
-    const ResolvedEnd& post = ctx.graph.post[c];
     check_decoders_and_weights(conn, pre, post, where);
     const Sink decoded_sink = sink_of(post, ctx.model.ensembles);
     // Full weights feed the post's neurons, with its gains already in its scaled encoders.

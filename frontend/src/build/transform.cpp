@@ -38,6 +38,8 @@ void transform_triplets(const Transform& t, std::size_t mid,
       break;
     case Transform::Kind::designed:
       throw InternalError("a designed transform reached the build undesigned");
+    case Transform::Kind::random_sparse:
+      throw InternalError("a random_sparse transform reached the build unsampled");
   }
 }
 

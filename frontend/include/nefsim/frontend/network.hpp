@@ -78,16 +78,29 @@ struct Endpoint {
   }
 };
 
+/// Random neuron-to-neuron connectivity, sampled when the model is built: each (post, pre)
+/// pair of neurons is connected with probability p, with a weight drawn from `weight`.
+struct RandomSparse {
+  double p = 0;
+  DistributionPtr weight;
+  /// The seed of the draw; by default derived from the network seed and the connection label.
+  std::optional<std::uint64_t> seed;
+  /// Whether a neuron may connect to itself when pre and post are the same ensemble's neurons.
+  bool allow_self = false;
+};
+
 /// A linear transform: a scalar, a diagonal (vector), a dense matrix, a sparse matrix
-/// (post x pre), or one designed when the model is built (LQR gains on a plant).
+/// (post x pre), one designed when the model is built (LQR gains on a plant), or random sparse
+/// connectivity sampled when the model is built (its shape is that of the ends).
 struct Transform {
-  enum class Kind { scalar, diagonal, dense, sparse, designed };
+  enum class Kind { scalar, diagonal, dense, sparse, designed, random_sparse };
   Kind kind = Kind::scalar;
   double scalar = 1.0;
   Eigen::VectorXd diagonal;
   Eigen::MatrixXd dense;
   Eigen::SparseMatrix<double> sparse;
   TransformDesignPtr design;
+  std::shared_ptr<const RandomSparse> random;
 
   static Transform identity() { return {}; }
   static Transform of(double s) {
@@ -100,7 +113,10 @@ struct Transform {
   static Transform sparse_matrix(Eigen::SparseMatrix<double> m);
   /// Throws ValidationError on a null design.
   static Transform designed(TransformDesignPtr d);
-  /// Input and output sizes; for scalar and diagonal the input size is that of the output.
+  /// Throws ValidationError on p outside [0, 1] or a null weight.
+  static Transform random_sparse(RandomSparse r);
+  /// Input and output sizes; for scalar and diagonal the input size is that of the output,
+  /// for random_sparse both are those of the ends.
   std::optional<std::size_t> size_in() const;
   std::optional<std::size_t> size_out() const;
   std::string describe() const;
