@@ -540,9 +540,10 @@ class ReferenceSimulator final : public Simulator {
   void require_finite_currents(const EnsembleRun& e) const {
     const double* J = e.J.data();
     const std::size_t n = e.built->n_neurons;
-    bool finite = true;
+    // An int, not a bool: GCC vectorizes the AND of int compares, not of bools.
+    int finite = 1;
     for (std::size_t i = 0; i < n; ++i)
-      finite &= std::abs(J[i]) <= std::numeric_limits<double>::max();
+      finite &= static_cast<int>(std::abs(J[i]) <= std::numeric_limits<double>::max());
     if (finite) return;
     std::size_t i = 0;
     while (std::abs(J[i]) <= std::numeric_limits<double>::max()) ++i;

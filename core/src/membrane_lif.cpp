@@ -1,7 +1,10 @@
 #include "nefsim/core/membrane_lif.hpp"
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
+#include <cstdint>
+#include <cstring>
 #include <limits>
 #include <vector>
 
@@ -36,11 +39,49 @@ class MembraneLifGroup final : public NeuronGroup {
         em1_dt_(std::expm1(-dt / type.tau_mem())),
         v_(initial_or(initial, "voltage", n,
                       [&] { return v_reset_ + (v_th_ - v_reset_) * rng.uniform(); })),
-        rt_(initial_or(initial, "refractory_time", n, [] { return 0.0; })) {}
+        rt_(initial_or(initial, "refractory_time", n, [] { return 0.0; })),
+        slow_((n + 7) / 8 * 8, 0) {}  // whole words of flags, the padding never set
 
+  // First every neuron whose whole step ends clearly below threshold, the common case, in one
+  // pass without a logarithm or a branch, which vectorizes: its end voltage is the one
+  // advance's no-spike branch computes, and the margin (far above the rounding of either test)
+  // keeps the decision advance's time to threshold would make. Then the others (refractory,
+  // reaching threshold, a non-finite current or voltage) one by one through advance, in order.
   std::size_t step(const double* J, std::uint32_t* active, double* value) override {
-    return compact_outputs(v_.size(), active, value,
-                           [&](std::size_t i) { return spike_ * advance(v_[i], rt_[i], J[i]); });
+    const std::size_t n = v_.size();
+    double* v = v_.data();
+    const double* rt = rt_.data();
+    std::uint8_t* slow = slow_.data();
+    // Locals, so that the stores to v cannot be taken to change them.
+    const double v_leak = v_leak_, inv_g = inv_g_, em1 = em1_dt_, v_th = v_th_, v_min = v_min_;
+    const double range = v_th_ - v_reset_, largest = std::numeric_limits<double>::max();
+    for (std::size_t i = 0; i < n; ++i) {
+      const double vi = v[i], Ji = J[i];
+      const double v_inf = v_leak + Ji * inv_g;
+      const double next = vi - (v_inf - vi) * em1;
+      // & rather than &&: no branches, so the loop vectorizes.
+      const bool fast = static_cast<int>(next < v_th - 1e-9 * (std::abs(v_inf - vi) + range)) &
+                        static_cast<int>(!(rt[i] > 0)) & static_cast<int>(std::abs(Ji) <= largest);
+      v[i] = fast ? std::max(next, v_min) : vi;
+      slow[i] = fast ? 0 : 1;
+    }
+    // The few slow neurons (a refractory one is slow too), found 8 flags at a time: a word of
+    // zeros is skipped whole, and each set flag of the others is found by its lowest bit.
+    static_assert(std::endian::native == std::endian::little, "flag i is byte i % 8 of its word");
+    std::size_t k = 0;
+    for (std::size_t base = 0; base < n; base += 8) {
+      std::uint64_t word = 0;
+      std::memcpy(&word, slow + base, sizeof word);
+      while (word != 0) {
+        const std::size_t i = base + static_cast<std::size_t>(std::countr_zero(word)) / 8;
+        word &= word - 1;
+        const double r = spike_ * advance(v[i], rt_[i], J[i]);
+        active[k] = static_cast<std::uint32_t>(i);
+        value[k] = r;
+        k += (r != 0);
+      }
+    }
+    return k;
   }
 
   const double* voltage() const override { return v_.data(); }
@@ -89,6 +130,7 @@ class MembraneLifGroup final : public NeuronGroup {
 
   double dt_, tau_, inv_g_, v_leak_, v_th_, v_reset_, v_min_, tau_ref_, spike_, em1_dt_;
   std::vector<double> v_, rt_;
+  std::vector<std::uint8_t> slow_;  // 1: this step's neuron left to advance
 };
 
 }  // namespace
