@@ -47,6 +47,7 @@ add_executable(nefsim_integration_tests
   integration/test_cli.cpp
   integration/test_sweep.cpp
   integration/test_examples.cpp
+  integration/test_cuba.cpp
 )
 foreach(t nefsim_unit_tests nefsim_integration_tests)
   target_link_libraries(${t} PRIVATE nefsim_run yaml-cpp GTest::gtest_main)
