@@ -404,14 +404,27 @@ class ReferenceSimulator final : public Simulator {
     std::fill(e.x.begin(), e.x.end(), 0.0);
     for (const Conn* c : e.in_value) add_into(e.x.data(), c->visible(), d);
     const double* bias = b.bias.data();
-    for (std::size_t i = 0; i < n; ++i) e.J[i] = bias[i];
-    for (std::size_t j = 0; j < d; ++j) {
-      const double xj = e.x[j];
-      if (xj == 0.0) continue;
-      const double* col = e.encoders + j * n;
-      for (std::size_t i = 0; i < n; ++i) e.J[i] += col[i] * xj;
+    double* J = e.J.data();
+    bool encoded = false;
+    for (const double xj : e.x) encoded |= xj != 0.0;
+    std::size_t first = 0;
+    if (!encoded && !e.in_current.empty()) {
+      // Neurons driven only through .neurons (a spiking network such as CUBA): the bias and
+      // the first current in one pass, the same sums in the same order.
+      const double* c0 = e.in_current[0]->visible();
+      for (std::size_t i = 0; i < n; ++i) J[i] = bias[i] + c0[i];
+      first = 1;
+    } else {
+      for (std::size_t i = 0; i < n; ++i) J[i] = bias[i];
+      for (std::size_t j = 0; j < d; ++j) {
+        const double xj = e.x[j];
+        if (xj == 0.0) continue;
+        const double* col = e.encoders + j * n;
+        for (std::size_t i = 0; i < n; ++i) J[i] += col[i] * xj;
+      }
     }
-    for (const Conn* c : e.in_current) add_into(e.J.data(), c->visible(), n);
+    for (std::size_t k = first; k < e.in_current.size(); ++k)
+      add_into(J, e.in_current[k]->visible(), n);
     require_finite_currents(e);
     e.n_active = e.group->step(e.J.data(), e.active.data(), e.value.data());
     if (e.spikes_per_value > 0) {
