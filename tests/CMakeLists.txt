@@ -22,6 +22,7 @@ add_executable(nefsim_unit_tests
   unit/test_yaml_values.cpp
   unit/test_expressions.cpp
   unit/test_builder.cpp
+  unit/test_random_sparse.cpp
   unit/test_reference_simulator.cpp
   unit/test_cart_pendulum.cpp
   unit/test_lqr.cpp
@@ -49,6 +50,7 @@ add_executable(nefsim_integration_tests
   integration/test_cli.cpp
   integration/test_sweep.cpp
   integration/test_examples.cpp
+  integration/test_cuba.cpp
 )
 foreach(t nefsim_unit_tests nefsim_integration_tests)
   target_link_libraries(${t} PRIVATE nefsim_run yaml-cpp GTest::gtest_main)
