@@ -321,5 +321,37 @@ probes:
   EXPECT_EQ(max_named_gap, 0.0);
 }
 
+// examples/oscillator.yaml: a recurrent connection decoding the expression g(x) = x + tau f(x)
+// makes the ensemble follow dx/dt = f(x), here the Hopf normal form, whose limit cycle is the
+// unit circle at w = 2 pi rad/s. Measured after 2 s (the kick's transient over): the phase
+// advances at 1 Hz and the radius is 1, each to within what 400 neurons' decoding error and the
+// discrete-time synapse leave (a few percent).
+TEST(OscillatorExample, CirclesTheUnitCircleAtOneHertz) {
+  const frontend::ModelFile file =
+      load_model_file(std::string(NEFSIM_SOURCE_DIR) + "/examples/oscillator.yaml");
+  const auto r = test::run_model(file, *file.run.duration);
+  const auto& osc = test::probe_named(*r.sim, "osc");
+  // A least-squares line through the unwrapped phase gives the frequency.
+  double phase = 0, previous = 0, st = 0, sp = 0, stt = 0, stp = 0, radius = 0;
+  std::size_t n = 0;
+  for (std::size_t s = 0; s < osc.samples(); ++s) {
+    const double angle = std::atan2(osc.at(s, 1), osc.at(s, 0));
+    if (s > 0) phase += std::remainder(angle - previous, 2 * pi);
+    previous = angle;
+    const double t = osc.t[s];
+    if (t < 2.0) continue;
+    radius += std::hypot(osc.at(s, 0), osc.at(s, 1));
+    st += t;
+    sp += phase;
+    stt += t * t;
+    stp += t * phase;
+    ++n;
+  }
+  const double count = static_cast<double>(n);
+  const double slope = (count * stp - st * sp) / (count * stt - st * st);
+  EXPECT_NEAR(slope / (2 * pi), 1.0, 0.03);
+  EXPECT_NEAR(radius / count, 1.0, 0.05);
+}
+
 }  // namespace
 }  // namespace nefsim
