@@ -62,3 +62,22 @@ def test_include_and_lookup_errors():
     with pytest.raises(nefsim.ValidationError, match="unknown keyword|unexpected"):
         net.ensemble_array("eb", 2, 10, radiuss=2)
     assert "eb.0" not in net.ensembles
+
+
+def test_random_sparse_cuba_is_its_model_file():
+    """examples/cuba.yaml built in Python with nefsim.RandomSparse: the same synapses, so the
+    same spikes (0.1 s of it)."""
+    net = nefsim.Network(seed=1)
+    p = net.ensemble("P", 4000, 1, gain=1, bias=0, neuron=nefsim.NeuronType(
+        "membrane_lif", c_mem=0.02, g_leak=1.0, v_leak=-0.049, v_th=-0.050, v_reset=-0.060,
+        v_min=-1.0, tau_ref=0.005))
+    net.connect(p.neurons[0:3200], p.neurons, name="excitatory", synapse=0.005,
+                transform=nefsim.RandomSparse(0.02, 8.1e-6, allow_self=True))
+    net.connect(p.neurons[3200:4000], p.neurons, name="inhibitory", synapse=0.010,
+                transform=nefsim.RandomSparse(0.02, -9.0e-5, allow_self=True))
+    net.probe("spikes", p.neurons, attr="spikes")
+    ours = nefsim.run(net, dt=0.0001, duration=0.1)
+    theirs = nefsim.run(nefsim.load(os.path.join(ROOT, "examples", "cuba.yaml")), duration=0.1)
+    np.testing.assert_array_equal(ours.probe("spikes"), theirs.probe("spikes"))
+    with pytest.raises(nefsim.ValidationError, match="probability"):
+        nefsim.RandomSparse(1.5, 1.0)

@@ -60,6 +60,7 @@ from ._nefsim import (  # noqa: F401  (the package's API)
     PES,
     Piecewise,
     PresentInput,
+    RandomSparse,
     Probe,
     Report,
     Samples,

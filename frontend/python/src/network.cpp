@@ -426,7 +426,8 @@ void bind_network(py::module_& m) {
             return net.connect(a, b) = std::move(c);
           },
           py::arg("pre"), py::arg("post"), py::return_value_policy::reference_internal,
-          "Connects pre to post. Keywords: name, transform (a number, array, scipy.sparse matrix "
+          "Connects pre to post. Keywords: name, transform (a number, array, scipy.sparse matrix, "
+          "nefsim.RandomSparse "
           "or nefsim.Design), function (a callable, a named function or a nefsim.expr), synapse "
           "(default "
           "Lowpass(0.005); None: none), solver, decoders (explicit, pre neurons x decoded "

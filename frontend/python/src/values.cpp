@@ -3,6 +3,7 @@
 // the library's own checks.
 
 #include <map>
+#include <optional>
 
 #include <pybind11/eigen.h>
 #include <pybind11/numpy.h>
@@ -105,6 +106,8 @@ Synapse to_synapse(py::handle v, const std::string& object) {
 
 frontend::Transform to_transform(py::handle v, const std::string& object) {
   if (is_number(v)) return frontend::Transform::of(v.cast<double>());
+  if (py::isinstance<frontend::RandomSparse>(v))
+    return frontend::Transform::random_sparse(v.cast<frontend::RandomSparse>());
   if (py::hasattr(v, "tocoo")) {  // a scipy.sparse matrix
     const py::object coo = v.attr("tocoo")();
     const py::tuple shape = coo.attr("shape");
@@ -165,6 +168,24 @@ void bind_values(py::module_& m) {
         return PyDistribution{to_distribution(values, "Samples", "values")};
       },
       py::arg("values"), "Explicit values, one row per sample.");
+
+  py::class_<frontend::RandomSparse>(
+      m, "RandomSparse",
+      "A transform between two .neurons ends: each (post, pre) pair connected with probability "
+      "p, with a weight (a number, or a distribution drawn once per synapse), sampled when the "
+      "model is built (a model file's {random_sparse: {p, weight, seed, allow_self}}).")
+      .def(py::init([](double p, const py::object& weight, std::optional<std::uint64_t> seed,
+                       bool allow_self) {
+             frontend::RandomSparse r{p, to_distribution(weight, "RandomSparse", "weight"), seed,
+                                      allow_self};
+             frontend::Transform::random_sparse(r);  // checks it now, where it is written
+             return r;
+           }),
+           py::arg("p"), py::arg("weight"), py::arg("seed") = py::none(),
+           py::arg("allow_self") = false)
+      .def_readonly("p", &frontend::RandomSparse::p)
+      .def_readonly("seed", &frontend::RandomSparse::seed)
+      .def_readonly("allow_self", &frontend::RandomSparse::allow_self);
 
   py::class_<PyNeuronType>(m, "NeuronType", "A neuron type with its parameters.")
       .def(py::init([](const std::string& name, const py::object& base, const py::kwargs& params) {
