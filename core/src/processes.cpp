@@ -104,7 +104,8 @@ class WhiteNoise final : public Process<WhiteNoise> {
   // often and in whatever order it is asked for.
   void compute(double t, std::span<double> out) const {
     Rng rng(derive_seed_at(seed_, static_cast<std::uint64_t>(std::max(0.0, step_of(t)))));
-    for (double& v : out) v = alpha_ * (mean_ + std_ * rng.normal());
+    rng.normals(out);
+    for (double& v : out) v = alpha_ * (mean_ + std_ * v);
   }
 
  private:

@@ -49,6 +49,20 @@ double Rng::normal() {
   return std::sqrt(-2.0 * std::log(u1)) * std::cos(2.0 * std::numbers::pi * u2);
 }
 
+void Rng::normals(std::span<double> out) {
+  std::size_t i = 0;
+  while (i < out.size()) {
+    // A point uniform in the unit disc (rejecting the corners of the square, 21 % of draws and
+    // the origin); then x sqrt(-2 ln s / s) and y sqrt(-2 ln s / s) are independent normals.
+    const double x = 2.0 * uniform() - 1.0, y = 2.0 * uniform() - 1.0;
+    const double s = x * x + y * y;
+    if (s >= 1.0 || s == 0.0) continue;
+    const double f = std::sqrt(-2.0 * std::log(s) / s);
+    out[i++] = x * f;
+    if (i < out.size()) out[i++] = y * f;
+  }
+}
+
 std::uint64_t Rng::below(std::uint64_t n) {
   if (n == 0) throw InternalError("Rng::below: n must be > 0");
   // Reject the lowest 2^64 mod n values so that every residue is equally likely.

@@ -1,6 +1,7 @@
 // Rng and distributions. Reference values come from an independent Python transcription of
 // the published xoshiro256** / SplitMix64 / FNV-1a definitions and of numpy.linspace.
 
+#include <algorithm>
 #include <cmath>
 #include <set>
 #include <string>
@@ -90,6 +91,44 @@ TEST(Rng, NormalMoments) {
   EXPECT_NEAR(sum / n, 0.0, 5 / std::sqrt(n));
   EXPECT_NEAR(sum_sq / n, 1.0, 5 * std::sqrt(2.0 / n));
   EXPECT_NEAR(sum_4 / n, 3.0, 0.1);  // the fourth moment separates a normal from look-alikes
+}
+
+// The polar method's vector of normals: the moments as above, the CDF against the normal's
+// (Kolmogorov-Smirnov: sqrt(n) D stays below 1.95 with probability 0.999), and the two values
+// of a pair uncorrelated. An odd length takes one value of the last pair.
+TEST(Rng, NormalsArePolarNormals) {
+  Rng rng(5);
+  const std::size_t n = 200001;
+  std::vector<double> z(n);
+  rng.normals(z);
+  double sum = 0, sum_sq = 0, sum_4 = 0, pair = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    ASSERT_TRUE(std::isfinite(z[i]));
+    sum += z[i];
+    sum_sq += z[i] * z[i];
+    sum_4 += z[i] * z[i] * z[i] * z[i];
+    if (i % 2 == 1) pair += z[i - 1] * z[i];
+  }
+  const auto count = static_cast<double>(n);
+  EXPECT_NEAR(sum / count, 0.0, 5 / std::sqrt(count));
+  EXPECT_NEAR(sum_sq / count, 1.0, 5 * std::sqrt(2.0 / count));
+  EXPECT_NEAR(sum_4 / count, 3.0, 0.1);
+  EXPECT_NEAR(pair / (count / 2), 0.0, 5 / std::sqrt(count / 2));
+  std::sort(z.begin(), z.end());
+  double d = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    const double cdf = 0.5 * std::erfc(-z[i] / std::sqrt(2.0));
+    d = std::max({d, std::abs(cdf - static_cast<double>(i) / count),
+                  std::abs(cdf - static_cast<double>(i + 1) / count)});
+  }
+  EXPECT_LT(std::sqrt(count) * d, 1.95);
+  // The same seed, the same values, whatever the vector is split into.
+  std::vector<double> whole(6), first(4), second(2);
+  Rng(9).normals(whole);
+  Rng again(9);
+  again.normals(first);
+  again.normals(second);
+  EXPECT_EQ(std::vector<double>(whole.begin(), whole.begin() + 4), first);
 }
 
 TEST(Rng, BelowIsInRangeAndUniform) {

@@ -4,6 +4,7 @@
 // derivation so that adding an object to a model does not change another object's draws.
 
 #include <cstdint>
+#include <span>
 #include <string_view>
 
 namespace nefsim {
@@ -20,6 +21,11 @@ class Rng {
   double uniform(double lo, double hi) { return lo + (hi - lo) * uniform(); }
   /// Standard normal by the Box–Muller transform (one draw per call, no cached pair).
   double normal();
+  /// Fills `out` with standard normals by Marsaglia's polar method, two from each accepted
+  /// pair of uniforms (one logarithm and one square root a pair, no trigonometry): about three
+  /// times the rate of normal(), for a process that draws a vector every step. Its values are
+  /// not normal()'s.
+  void normals(std::span<double> out);
   /// Uniform integer on [0, n); n > 0.
   std::uint64_t below(std::uint64_t n);
 
