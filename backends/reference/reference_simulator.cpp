@@ -4,6 +4,7 @@
 #include <cmath>
 #include <deque>
 #include <limits>
+#include <optional>
 #include <span>
 #include <string>
 
@@ -117,13 +118,38 @@ struct EncoderLearner {
   void attach(EnsembleRun& e, double dt);
 };
 
+// A first-order synapse (Lowpass, the common one) as FilterState's first-order step, y = a y
+// + b x, with its state as its output, stepped in the pass that also empties the arrival slot
+// it reads: one pass over the connection's entries each step rather than three (the filter,
+// its copy into the output, the slot's clearing).
+struct FirstOrder {
+  double a, b;
+  std::vector<double> y;
+
+  static std::optional<FirstOrder> of(const DiscreteFilter& f, std::size_t n) {
+    if (f.a.size() != 1 || f.b.size() != 1) return std::nullopt;
+    return FirstOrder{f.a[0], f.b[0], std::vector<double>(n, 0.0)};
+  }
+  void step_clearing(double* x) {
+    const double a1 = a, b0 = b;
+    double* out = y.data();
+    for (std::size_t i = 0, n = y.size(); i < n; ++i) {
+      out[i] = a1 * out[i] + b0 * x[i];
+      x[i] = 0.0;
+    }
+  }
+};
+
 struct Conn {
   const BuiltConnection* built;
   FanOut fan;
   std::size_t size, slots;
   std::vector<double> arrivals;  // slots x size ring of per-step arrivals
+  // The synapse, read in the step after it is computed: a first-order one, or any other
+  // (FilterState) with its output in filtered.
+  std::optional<FirstOrder> lowpass;
   std::unique_ptr<FilterState> filter;
-  std::vector<double> filtered;  // the synapse output, read in the step after it is computed
+  std::vector<double> filtered;
   // Node sources: the node's record, the sliced output and the function's result, when not
   // the output itself.
   const NodeConnection* node = nullptr;
@@ -140,8 +166,12 @@ struct Conn {
         arrivals(slots * size, 0.0),
         ahead(c.delay_steps % slots) {
     if (!c.synapse.is_none()) {
-      filter = std::make_unique<FilterState>(discretize(c.synapse, dt), size);
-      filtered.assign(size, 0.0);
+      const DiscreteFilter f = discretize(c.synapse, dt);
+      lowpass = FirstOrder::of(f, size);
+      if (!lowpass) {
+        filter = std::make_unique<FilterState>(f, size);
+        filtered.assign(size, 0.0);
+      }
     }
     if (const LearnedConnection* l = c.learned()) learner = std::make_unique<Learner>(*l, dt);
     if (c.learned_encoders)
@@ -152,8 +182,20 @@ struct Conn {
   std::size_t now = 0, ahead = 0;
   double* arrival_slot() { return arrivals.data() + ahead * size; }
   double* current_slot() { return arrivals.data() + now * size; }
-  const double* visible() const { return filter ? filtered.data() : arrivals.data() + now * size; }
-  void next_step() {
+  const double* visible() const {
+    if (lowpass) return lowpass->y.data();
+    return filter ? filtered.data() : arrivals.data() + now * size;
+  }
+  // The end of the step: the synapse takes in the step's arrivals, whose slot is emptied for
+  // its next use, and the ring turns.
+  void end_step() {
+    double* slot = current_slot();
+    if (lowpass) {
+      lowpass->step_clearing(slot);
+    } else {
+      if (filter) filter->step(slot, filtered.data());
+      std::fill(slot, slot + size, 0.0);
+    }
     if (++now == slots) now = 0;
     if (++ahead == slots) ahead = 0;
   }
@@ -233,6 +275,30 @@ struct ProbeRun {
 
 void add_into(double* dst, const double* src, std::size_t n) {
   for (std::size_t i = 0; i < n; ++i) dst[i] += src[i];
+}
+
+// J[i] = current(i) for every i, and whether every J[i] is finite, in the one pass: the AND of
+// compares vectorizes, so the check costs next to nothing (an int, not a bool: GCC vectorizes
+// the AND of int compares, not of bools).
+template <class Current>
+bool fill_checked(double* J, std::size_t n, Current current) {
+  constexpr double largest = std::numeric_limits<double>::max();
+  int finite = 1;
+  for (std::size_t i = 0; i < n; ++i) {
+    const double v = current(i);
+    J[i] = v;
+    finite &= static_cast<int>(std::abs(v) <= largest);
+  }
+  return finite != 0;
+}
+
+// J = base + c0 + c1, left to right, as adding the currents one by one would; c0 or c1 null:
+// no such term (base may be J itself).
+bool sum_currents(double* J, const double* base, const double* c0, const double* c1,
+                  std::size_t n) {
+  if (c1) return fill_checked(J, n, [&](std::size_t i) { return base[i] + c0[i] + c1[i]; });
+  if (c0) return fill_checked(J, n, [&](std::size_t i) { return base[i] + c0[i]; });
+  return fill_checked(J, n, [&](std::size_t i) { return base[i]; });
 }
 
 class ReferenceSimulator final : public Simulator {
@@ -389,13 +455,7 @@ class ReferenceSimulator final : public Simulator {
     record_probes();
     for (Learner* l : learners_) learn(*l);
     for (EncoderLearner* l : encoder_learners_) learn_encoders(*l);
-    for (Conn& c : conns_)
-      if (c.filter) c.filter->step(c.current_slot(), c.filtered.data());
-    for (Conn& c : conns_) {
-      double* slot = c.current_slot();
-      std::fill(slot, slot + c.size, 0.0);
-      c.next_step();
-    }
+    for (Conn& c : conns_) c.end_step();
   }
 
   void run_ensemble(EnsembleRun& e) {
@@ -403,29 +463,36 @@ class ReferenceSimulator final : public Simulator {
     const std::size_t n = b.n_neurons, d = b.dimensions;
     std::fill(e.x.begin(), e.x.end(), 0.0);
     for (const Conn* c : e.in_value) add_into(e.x.data(), c->visible(), d);
-    const double* bias = b.bias.data();
     double* J = e.J.data();
     bool encoded = false;
     for (const double xj : e.x) encoded |= xj != 0.0;
-    std::size_t first = 0;
-    if (!encoded && !e.in_current.empty()) {
-      // Neurons driven only through .neurons (a spiking network such as CUBA): the bias and
-      // the first current in one pass, the same sums in the same order.
-      const double* c0 = e.in_current[0]->visible();
-      for (std::size_t i = 0; i < n; ++i) J[i] = bias[i] + c0[i];
-      first = 1;
-    } else {
-      for (std::size_t i = 0; i < n; ++i) J[i] = bias[i];
+    // J = bias + encoders x + the currents into .neurons, summed in this order. Neurons
+    // driven only through .neurons (a spiking network such as CUBA) skip the encoding and
+    // start from the bias.
+    const double* base = b.bias.data();
+    if (encoded) {
+      std::copy(b.bias.begin(), b.bias.end(), J);
       for (std::size_t j = 0; j < d; ++j) {
         const double xj = e.x[j];
         if (xj == 0.0) continue;
         const double* col = e.encoders + j * n;
         for (std::size_t i = 0; i < n; ++i) J[i] += col[i] * xj;
       }
+      base = J;
     }
-    for (std::size_t k = first; k < e.in_current.size(); ++k)
-      add_into(J, e.in_current[k]->visible(), n);
-    require_finite_currents(e);
+    // The currents two to a pass, the last pass checking that every current is finite (a sum
+    // with a non-finite term is non-finite, so the final one tells).
+    const std::vector<Conn*>& in = e.in_current;
+    std::size_t k = 0;
+    bool finite = false;
+    do {
+      const double* c0 = k < in.size() ? in[k]->visible() : nullptr;
+      const double* c1 = k + 1 < in.size() ? in[k + 1]->visible() : nullptr;
+      finite = sum_currents(J, base, c0, c1, n);
+      base = J;
+      k += 2;
+    } while (k < in.size());
+    if (!finite) throw_non_finite_current(e);
     e.n_active = e.group->step(e.J.data(), e.active.data(), e.value.data());
     if (e.spikes_per_value > 0) {
       // A step may hold several spikes of one neuron (spiking_rectified_linear, membrane_lif,
@@ -548,16 +615,9 @@ class ReferenceSimulator final : public Simulator {
   }
 
   // A non-finite current (an input that overflowed through a huge transform) would leave NaN
-  // voltages that never fire again: the run stops, saying where and when. The AND of compares
-  // vectorizes, so the check costs a small fraction of the step.
-  void require_finite_currents(const EnsembleRun& e) const {
+  // voltages that never fire again: the run stops, saying where and when.
+  [[noreturn]] void throw_non_finite_current(const EnsembleRun& e) const {
     const double* J = e.J.data();
-    const std::size_t n = e.built->n_neurons;
-    // An int, not a bool: GCC vectorizes the AND of int compares, not of bools.
-    int finite = 1;
-    for (std::size_t i = 0; i < n; ++i)
-      finite &= static_cast<int>(std::abs(J[i]) <= std::numeric_limits<double>::max());
-    if (finite) return;
     std::size_t i = 0;
     while (std::abs(J[i]) <= std::numeric_limits<double>::max()) ++i;
     throw SimulationError("ensemble '" + e.built->name +
