@@ -110,6 +110,56 @@ TEST(ReferenceSimulator, ACurrentProbeRecordsBiasPlusEncodedInputPlusNeuronInput
   EXPECT_NEAR(e.scaled_encoders(0, 0), e.gain[0] * e.encoders(0, 0) / 2.0, 1e-12);
 }
 
+// The currents into .neurons are summed two to a pass: three of them (two filtered, one not)
+// take both kinds of pass. c into neuron i is gain_i c, and through Lowpass(tau) after s steps
+// 1 - exp(-s dt / tau) of it (the filter's output is read a step late).
+Network three_neuron_inputs(double last) {
+  Network net(5);
+  auto& a = net.ensemble("a", 2, 1);
+  const double values[] = {1.0, 2.0, last};
+  const Synapse synapses[] = {Synapse::lowpass(0.005), Synapse::lowpass(0.02), Synapse::none()};
+  for (int k = 0; k < 3; ++k) {
+    const std::string name = "c" + std::to_string(k);
+    net.node(name, constant_node(Eigen::VectorXd::Constant(2, values[k])));
+    net.connect(*net.find_node(name), a.neurons()).synapse(synapses[k]);
+  }
+  net.probe("J", a.neurons()).attr(frontend::Probe::Attr::current);
+  return net;
+}
+
+TEST(ReferenceSimulator, CurrentsIntoNeuronsSumWhateverTheirNumber) {
+  const Network net = three_neuron_inputs(4.0);
+  const BuiltModel m = frontend::build(net, {0.001});
+  const auto sim = run(net, 10);
+  const ProbeData& p = probe(*sim, "J");
+  ASSERT_EQ(p.samples(), 10u);
+  const BuiltEnsemble& e = m.ensembles[0];
+  for (std::size_t s = 0; s < 10; ++s)
+    for (Eigen::Index i = 0; i < 2; ++i) {
+      const double k = static_cast<double>(s) * 0.001;
+      const double input = 1.0 * -std::expm1(-k / 0.005) + 2.0 * -std::expm1(-k / 0.02) + 4.0;
+      EXPECT_NEAR(p.at(s, static_cast<std::size_t>(i)), e.bias[i] + e.gain[i] * input, 1e-12)
+          << "step " << s << ", neuron " << i;
+    }
+}
+
+TEST(ReferenceSimulator, ANonFiniteCurrentInTheLastPassStopsTheRun) {
+  // 1e308 x a gain above 1.8 overflows in the third current, the pass of one.
+  const Network net = three_neuron_inputs(1e308);
+  const BuiltModel m = frontend::build(net, {0.001});
+  ASSERT_GT(m.ensembles[0].gain.minCoeff(), 1.8);
+  auto sim = backend("reference").compile(m);
+  try {
+    sim->run_steps(3);
+    FAIL() << "expected a SimulationError";
+  } catch (const SimulationError& e) {
+    EXPECT_NE(std::string(e.what()).find("ensemble 'a' at t = 0.001 s: the input current of "
+                                         "neuron 0 is not finite (inf)"),
+              std::string::npos)
+        << e.what();
+  }
+}
+
 TEST(ReferenceSimulator, LowpassZeroIsAOneStepDelaySoALoopThroughItRuns) {
   // out = 1 + out through Lowpass(0): no filtering, but as in Nengo the value is read a step
   // late, so the loop is no algebraic loop and out after s steps is s (with no synapse it
