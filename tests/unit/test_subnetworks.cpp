@@ -206,6 +206,37 @@ TEST(Subnetworks, ErrorsInsideAnIncludedFileCarryItsOwnLineAndColumn) {
             std::string::npos);
 }
 
+TEST(Subnetworks, ANodeModelMayNameAnIncludedNode) {
+  // An LQR designed on a plant inside a subnetwork ("arm.plant") has the gains of one designed
+  // on the same plant in its own file, and the loop runs the same.
+  const Files files;
+  const std::string plant =
+      "  - name: plant\n    model: {type: cart_pendulum, cart_mass: 1.0, links: [{mass: 1.0, "
+      "length: 2.0}], initial_angles: [0.2]}\n";
+  files.write("plant.yaml", "nodes:\n" + plant + "probes:\n  - {name: state, target: plant}\n");
+  const std::string lqr =
+      "  - {name: ctrl, model: {type: lqr, plant: P, Q: [1, 1, 1.0e4, 1.0e3], R: 20}}\n";
+  const auto with_plant = [&](const std::string& p) {
+    std::string l = lqr;
+    l.replace(l.find("plant: P"), 8, "plant: " + p);
+    return l + "connections:\n  - {pre: " + p +
+           ", post: ctrl, synapse: null}\n  - {pre: ctrl, post: " + p + ", synapse: null}\n";
+  };
+  const auto included = run_model(
+      load(files.write("in.yaml", "networks:\n  - {name: arm, file: plant.yaml}\nnodes:\n" +
+                                      with_plant("arm.plant"))),
+      1.0);
+  const auto flat =
+      run_model(load(files.write("flat.yaml", "nodes:\n" + plant + with_plant("plant") +
+                                                  "probes:\n  - {name: state, target: plant}\n")),
+                1.0);
+  ASSERT_EQ(included.model.gains.size(), 1U);
+  EXPECT_EQ(included.model.gains[0].second, flat.model.gains[0].second);
+  const ProbeData& a = probe_named(*included.sim, "arm.state");
+  const ProbeData& b = probe_named(*flat.sim, "state");
+  EXPECT_EQ(a.values, b.values);
+}
+
 TEST(EnsembleArrays, MembersAreNengosEnsemblesAndSlicedConnections) {
   // The YAML array against the same objects made by hand in C++, as Nengo's EnsembleArray
   // makes them: the numbers agree bit for bit.
