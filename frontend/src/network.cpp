@@ -21,6 +21,13 @@ void require_set(const std::shared_ptr<T>& p, const std::string& object, const s
   require(p != nullptr, object, attr, "must be set (got null)");
 }
 
+/// Marks every proper prefix of a qualified name ("arm" and "arm.inner" of "arm.inner.a") as a
+/// subnetwork's, so that no ensemble or node takes one of those names later.
+void claim_prefixes(std::unordered_set<std::string>& subnetworks, const std::string& name) {
+  for (std::size_t dot = name.find('.'); dot != std::string::npos; dot = name.find('.', dot + 1))
+    subnetworks.insert(name.substr(0, dot));
+}
+
 }  // namespace
 
 std::string SourceLocation::prefix() const {
@@ -547,11 +554,20 @@ void Network::check_new_name(const std::string& kind, const std::string& name) c
   if (subnetworks_.count(name))
     throw ValidationError(kind + " '" + name + "'", "name",
                           "a subnetwork with this name already exists");
+  // "a.noise" cannot be made beside an ensemble "a": the names under "a." are a subnetwork's
+  // (or, for the builder, its ensemble noise's).
+  for (std::size_t dot = name.find('.'); dot != std::string::npos; dot = name.find('.', dot + 1))
+    if (const std::string part = name.substr(0, dot);
+        ensemble_at_.count(part) || node_at_.count(part))
+      throw ValidationError(
+          kind + " '" + name + "'", "name",
+          "'" + part + "' is an ensemble or node, so no name may start with '" + part + ".'");
 }
 
 Ensemble& Network::ensemble(std::string name, int n_neurons, int dimensions) {
   check_new_name("ensemble", name);
   Ensemble& e = ensembles_.emplace_back(name, n_neurons, dimensions);
+  claim_prefixes(subnetworks_, name);
   ensemble_at_.emplace(std::move(name), ensembles_.size() - 1);
   return e;
 }
@@ -559,6 +575,7 @@ Ensemble& Network::ensemble(std::string name, int n_neurons, int dimensions) {
 Node& Network::node(std::string name, NodeModelPtr model) {
   check_new_name("node", name);
   Node& n = nodes_.emplace_back(name, std::move(model));
+  claim_prefixes(subnetworks_, name);
   node_at_.emplace(std::move(name), nodes_.size() - 1);
   return n;
 }

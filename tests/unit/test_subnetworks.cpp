@@ -138,6 +138,14 @@ TEST(Subnetworks, CppIncludeNamesEveryObjectAndReference) {
   net.ensemble("solo", 1, 1);
   EXPECT_NE(error_of([&] { net.include("solo", sub); }).find("already exists"), std::string::npos);
   EXPECT_NE(error_of([&] { net.ensemble("arm", 1, 1); }).find("subnetwork"), std::string::npos);
+  // The names under an ensemble's or node's name are not to be had (the builder names an
+  // ensemble's noise "<ensemble>.noise"), and a qualified name claims its prefixes.
+  EXPECT_NE(error_of([&] {
+              net.node("solo.noise", passthrough_node(1));
+            }).find("'solo' is an ensemble or node, so no name may start with 'solo.'"),
+            std::string::npos);
+  net.node("q.r", passthrough_node(1));
+  EXPECT_NE(error_of([&] { net.ensemble("q", 1, 1); }).find("subnetwork"), std::string::npos);
   // Included networks nest: an object two levels down is "outer.inner.name".
   Network top;
   top.include("outer", net);
