@@ -302,15 +302,18 @@ class Loader {
       file_value.fail("'" + path + "' is not a regular file");
     const std::string text = file_value.guard([&] { return read_text(path); });
     ModelFile sub = parse_model(text, path, registry_, overrides, including);
+    const std::size_t connections = network_.connections().size(),
+                      probes = network_.probes().size(), metrics = network_.metrics().size();
     f.guard([&] { network_.include(name, sub.network); });
-    // The loader's own lookups learn the new names, so that this file can name them.
-    const std::string prefix = name + ".";
-    for (const Connection& c : network_.connections())
-      if (c.name().starts_with(prefix)) connection_names_.emplace(c.name(), c.location());
-    for (const Probe& p : network_.probes())
-      if (p.name().starts_with(prefix)) probe_names_.emplace(p.name(), p.location());
-    for (const Metric& m : network_.metrics())
-      if (m.name().starts_with(prefix)) metric_names_.emplace(m.name(), m.location());
+    // The loader's own lookups learn the names just added (the objects after those already
+    // there), so that this file can name them.
+    const auto learn = [](const auto& added, std::size_t from, Names& names) {
+      for (std::size_t i = from; i < added.size(); ++i)
+        if (!added[i].name().empty()) names.emplace(added[i].name(), added[i].location());
+    };
+    learn(network_.connections(), connections, connection_names_);
+    learn(network_.probes(), probes, probe_names_);
+    learn(network_.metrics(), metrics, metric_names_);
   }
 
   /// "a", "a.neurons", "stim[0]", "a[0:2]", "a.neurons[1:10:2]", "learned.learning_rule"
